@@ -53,6 +53,7 @@ struct SignalModel {
   double phase_m = 0.0;
   double phase_rate_m_s = 0.0;
   double elevation_rad = 0.0;
+  double azimuth_rad = 0.0;  ///< From north through east (rad).
   double distance_m = 0.0;
 };
 
@@ -98,7 +99,12 @@ class ReceiverSimulator {
  public:
   ReceiverSimulator(const Scenario& sc, const EphemerisStore& store, const NavData& nav,
                     const ReceiverSetup& rx)
-      : sc_(sc), store_(store), nav_(nav), rx_(rx), lambda_(l1_wavelength_m()) {
+      : sc_(sc),
+        store_(store),
+        nav_(nav),
+        rx_(rx),
+        lambda_(l1_wavelength_m()),
+        sky_(rx.sky ? *rx.sky : sc.base_sky()) {
     for (const auto& s : store.satellites())
       if (s.sys == GnssSystem::kGps) gps_.push_back(s);
     for (const auto& pl : sc.pseudolites) {
@@ -169,6 +175,7 @@ class ReceiverSimulator {
     m.code_m = p.pseudorange_m;
     m.phase_m = p.pseudorange_m - 2.0 * p.iono_m;  // the ionosphere advances the phase
     m.elevation_rad = p.elevation_rad;
+    m.azimuth_rad = p.azimuth_rad;
     m.distance_m = p.geometric_range_m;
     return m;
   }
@@ -183,6 +190,16 @@ class ReceiverSimulator {
     m.elevation_rad = p.elevation_rad;
     m.distance_m = p.geometric_range_m;
     return m;
+  }
+
+  /// The signal is not received at this epoch: its next reception starts a new track.
+  void lose(const SatId& sat) {
+    if (auto it = tracks_.find(sat.index()); it != tracks_.end()) it->second->active = false;
+  }
+
+  static bool blocked(const PseudoliteSpec& pl, double t_drive_s) {
+    return std::any_of(pl.rover_blocked.begin(), pl.rover_blocked.end(),
+                       [t_drive_s](const DriveWindow& w) { return w.contains(t_drive_s); });
   }
 
   Track& track(const SatId& sat, const GaussMarkovParams& mp) {
@@ -228,11 +245,11 @@ class ReceiverSimulator {
     const RxInstant now = instant(tag, bias_m, drift_m_s, 0.0);
     const RxInstant before = instant(tag, bias_m, drift_m_s, -kDopplerHalfStep_s);
     const RxInstant after = instant(tag, bias_m, drift_m_s, kDopplerHalfStep_s);
-    const double mask_rad = sc_.elevation_mask_deg * kDegToRad;
+    const double t_drive_s = sc_.drive_time_s(tag);
     for (const auto& sat : gps_) {
       auto m = satellite_model(sat, now);
-      if (!m || m->elevation_rad < mask_rad) {
-        if (auto it = tracks_.find(sat.index()); it != tracks_.end()) it->second->active = false;
+      if (!m || !sky_.visible(t_drive_s, m->elevation_rad, m->azimuth_rad)) {
+        lose(sat);
         continue;
       }
       const auto m0 = satellite_model(sat, before), m1 = satellite_model(sat, after);
@@ -241,6 +258,10 @@ class ReceiverSimulator {
       e.sats.push_back(observe(sat, *m, satellite_cn0_dbhz(sc_.cn0, m->elevation_rad), false, dt));
     }
     for (size_t i = 0; i < sc_.pseudolites.size(); ++i) {
+      if (rx_.pl_blocking && blocked(sc_.pseudolites[i], t_drive_s)) {
+        lose(sc_.pseudolites[i].sat);
+        continue;
+      }
       SignalModel m = pseudolite_model(i, now, 0.0);
       const SignalModel m0 = pseudolite_model(i, before, -kDopplerHalfStep_s);
       const SignalModel m1 = pseudolite_model(i, after, kDopplerHalfStep_s);
@@ -258,6 +279,7 @@ class ReceiverSimulator {
   const NavData& nav_;
   const ReceiverSetup& rx_;
   const double lambda_;
+  const SkyMask sky_;
   std::vector<SatId> gps_;
   std::vector<ClockProcess> pl_clocks_;
   std::vector<NormalStream> pl_clock_rngs_;

@@ -133,10 +133,11 @@ Cn0Model parse_cn0(const Reader& r, const YAML::Node& n) {
   return c;
 }
 
-PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Llh& origin) {
+PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s) {
+  const Llh& origin = s.origin;
   r.check_keys(n,
                {"id", "sat", "position_enu_m", "position_llh_deg_m", "position_ecef_m",
-                "troposphere", "sigma_m", "clock"},
+                "troposphere", "sigma_m", "clock", "rover_blocked"},
                "pseudolites[]");
   PseudoliteSpec pl;
   pl.line = yaml::line_of(n);
@@ -149,38 +150,20 @@ PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Llh& origin)
   if (n["troposphere"]) pl.troposphere = r.boolean(n["troposphere"], "troposphere");
   pl.sigma_m = r.positive_or(n, "sigma_m", pl.sigma_m);
   if (n["clock"]) pl.clock = detail::parse_clock(r, n["clock"], "pseudolite " + pl.id + ".clock");
+  pl.rover_blocked = detail::parse_drive_windows(r, n["rover_blocked"], s,
+                                                 "pseudolite " + pl.id + ".rover_blocked");
   return pl;
 }
 
 /// outages: [{start_s, duration_s}, ...], times after the start of the evaluated drive.
 std::vector<OutageSpec> parse_outages(const Reader& r, const YAML::Node& n, const Scenario& s) {
-  std::vector<OutageSpec> out;
-  if (!n) return out;
-  if (!n.IsSequence()) r.fail(n, "outages must be a list of {start_s, duration_s}");
-  for (const auto& o : n) {
-    r.check_keys(o, {"start_s", "duration_s"}, "outages[]");
-    OutageSpec x;
-    x.line = yaml::line_of(o);
-    x.start_s = r.number(r.require(o, "start_s", "outages[]"), "outages[].start_s");
-    x.duration_s = r.number(r.require(o, "duration_s", "outages[]"), "outages[].duration_s");
-    if (!(x.duration_s > 0.0)) r.fail(o, "outages[].duration_s must be > 0");
-    if (!(x.start_s >= 0.0) || x.start_s + x.duration_s > s.duration_s + 1e-9)
-      r.fail(o,
-             fmt::format("outage {:.3f} .. {:.3f} s is outside the evaluated drive 0 .. {:.3f} s "
-                         "(times are after the settling)",
-                         x.start_s, x.start_s + x.duration_s, s.duration_s));
-    // The first rover epoch anchors the evaluation window (docs/run.md): it must exist.
-    if (s.settling_s == 0.0 && x.start_s == 0.0)
-      r.fail(o, "an outage may not remove the first epoch of the recording (settling_s is 0)");
-    out.push_back(x);
-  }
-  std::sort(out.begin(), out.end(),
-            [](const OutageSpec& a, const OutageSpec& b) { return a.start_s < b.start_s; });
-  for (size_t i = 1; i < out.size(); ++i)
-    if (out[i].start_s < out[i - 1].start_s + out[i - 1].duration_s)
-      throw InputError(r.file, std::max(out[i].line, out[i - 1].line),
-                       fmt::format("outages starting at {:.3f} s and {:.3f} s overlap",
-                                   out[i - 1].start_s, out[i].start_s));
+  std::vector<OutageSpec> out = detail::parse_drive_windows(r, n, s, "outages");
+  // The first rover epoch anchors the evaluation window (docs/run.md): it must exist.
+  for (const OutageSpec& o : out)
+    if (s.settling_s == 0.0 && o.start_s == 0.0)
+      throw InputError(r.file, o.line,
+                       "an outage may not remove the first epoch of the recording (settling_s is "
+                       "0)");
   return out;
 }
 
@@ -196,11 +179,12 @@ void parse_errors(const Reader& r, const YAML::Node& n, Scenario& s) {
 }
 
 Scenario parse_root(const Reader& r, const YAML::Node& root) {
-  r.check_keys(root,
-               {"name", "nav_file", "start_time", "settling_s", "duration_s", "origin_llh_deg_m",
-                "gnss_rate_hz", "imu_rate_hz", "elevation_mask_deg", "max_gps", "seed",
-                "lever_arm_frd_m", "trajectory", "base", "pseudolites", "errors", "imu", "outages"},
-               "the scenario");
+  r.check_keys(
+      root,
+      {"name", "nav_file", "start_time", "settling_s", "duration_s", "origin_llh_deg_m",
+       "gnss_rate_hz", "imu_rate_hz", "elevation_mask_deg", "max_gps", "seed", "lever_arm_frd_m",
+       "trajectory", "base", "pseudolites", "errors", "imu", "outages", "rover_sky_mask"},
+      "the scenario");
   Scenario s;
   s.path = r.file;
   s.name = root["name"] ? r.string(root["name"], "name") : "scenario";
@@ -244,22 +228,29 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
   if (const YAML::Node pls = root["pseudolites"]) {
     if (!pls.IsSequence()) r.fail(pls, "pseudolites must be a list");
     for (const auto& p : pls)
-      s.pseudolites.push_back(parse_pl(r, p, s.origin));
+      s.pseudolites.push_back(parse_pl(r, p, s));
   }
   parse_errors(r, root["errors"], s);
   s.imu = detail::parse_imu(r, root["imu"], s.imu_rate_hz, s.seed);
   s.outages = parse_outages(r, root["outages"], s);
+  s.rover_sky_mask = detail::parse_sky_mask(r, root["rover_sky_mask"], s);
   return s;
 }
 
 }  // namespace
 
 bool Scenario::in_outage(const GpsTime& t) const {
-  // Receiver tags are start + k / rate: a microsecond margin keeps the half-open interval exact.
-  const double tau = (t - start) - settling_s;
-  for (const OutageSpec& o : outages)
-    if (tau >= o.start_s - 1e-6 && tau < o.start_s + o.duration_s - 1e-6) return true;
-  return false;
+  const double tau = drive_time_s(t);
+  return std::any_of(outages.begin(), outages.end(),
+                     [tau](const OutageSpec& o) { return o.contains(tau); });
+}
+
+SkyMask Scenario::rover_sky() const {
+  return SkyMask(elevation_mask_deg * kDegToRad, rover_sky_mask);
+}
+
+SkyMask Scenario::base_sky() const {
+  return SkyMask(elevation_mask_deg * kDegToRad, {});
 }
 
 uint64_t imu_seed(uint64_t scenario_seed) {

@@ -16,6 +16,15 @@ TrajectorySpec parse_trajectory(const yaml::Reader& r, const YAML::Node& n);
 /// seed come from the scenario's imu_rate_hz and seed, so they are refused here.
 ImuErrorModel parse_imu(const yaml::Reader& r, const YAML::Node& n, double rate_hz, uint64_t seed);
 
+/// A list of {start_s, duration_s} drive windows (outages, a pseudolite's rover_blocked) named
+/// `where` in messages: durations > 0, inside the drive, sorted, no overlaps. Absent: empty.
+std::vector<DriveWindow> parse_drive_windows(const yaml::Reader& r, const YAML::Node& n,
+                                             const Scenario& s, const std::string& where);
+/// rover_sky_mask: windows as above, each with a non-empty list of azimuth sectors (az in
+/// [0, 360] deg, from != to, elevation in [-90, 90] deg). Absent: empty.
+std::vector<SkyMaskWindow> parse_sky_mask(const yaml::Reader& r, const YAML::Node& n,
+                                          const Scenario& s);
+
 /// Nav file exists and reads; every GNSS epoch has >= 4 GPS satellites with a valid ephemeris;
 /// no pseudolite uses a satellite id present in the nav file; PL ids and sats unique.
 void check_against_nav(const yaml::Reader& r, const YAML::Node& root, const Scenario& s);

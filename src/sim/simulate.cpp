@@ -101,6 +101,8 @@ Simulation simulate(const Scenario& sc, const SimulateOptions& opt) {
   rover.stream = kRoverStream;
   rover.noise = opt.noise;
   rover.outages = true;
+  rover.sky = sc.rover_sky();
+  rover.pl_blocking = true;
   sim.rover = simulate_receiver(sc, store, sim.nav, rover);
 
   ReceiverSetup base;

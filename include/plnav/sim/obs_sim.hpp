@@ -14,11 +14,14 @@
 /// M a first-order Gauss-Markov code multipath per signal, m = ratio * M its phase counterpart,
 /// e, eps white noise (sigma from C/N0 or elevation), N an integer ambiguity drawn at the first
 /// epoch of each track. D1C = -(d/dt of the noise-free phase range) / lambda + noise (Hz), S1C the
-/// modelled C/N0 (dB-Hz). Satellites below the elevation mask are not tracked; pseudolites are
-/// always tracked.
+/// modelled C/N0 (dB-Hz). Satellites below the receiver's sky mask (the global elevation mask,
+/// for the rover also the scenario's rover_sky_mask) are not tracked; pseudolites are tracked
+/// but in the rover's rover_blocked windows of the transmitter. A signal that is lost restarts
+/// its track when it comes back (new ambiguity, stationary multipath).
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +31,7 @@
 #include "plnav/rinex/nav_types.hpp"
 #include "plnav/rinex/obs_types.hpp"
 #include "plnav/sim/scenario.hpp"
+#include "plnav/sim/sky_mask.hpp"
 
 namespace plnav::sim {
 
@@ -45,6 +49,11 @@ struct ReceiverSetup {
   /// Apply the scenario's outages (the rover): no epoch inside them, every track lost (new
   /// ambiguity at re-acquisition); the clock and error processes run on through them.
   bool outages = false;
+  /// Which satellites the receiver sees (sky mask at drive time and azimuth); absent: the
+  /// scenario's elevation_mask_deg only (Scenario::base_sky()).
+  std::optional<SkyMask> sky;
+  /// Apply the pseudolites' rover_blocked windows (the rover): no signal of a PL inside them.
+  bool pl_blocking = false;
 };
 
 /// The receiver clock truth per epoch, next to the observations.

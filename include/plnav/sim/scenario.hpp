@@ -19,6 +19,7 @@
 #include "plnav/core/sat_id.hpp"
 #include "plnav/sim/processes.hpp"
 #include "plnav/sim/scenario_parts.hpp"
+#include "plnav/sim/sky_mask.hpp"
 
 namespace plnav::sim {
 
@@ -32,6 +33,10 @@ struct PseudoliteSpec {
   /// Clock synchronisation error of the transmitter w.r.t. GPS time (m of range); the true
   /// error, not told to the receiver (pl.yaml gets clock_bias_m: 0).
   ClockParams clock;
+  /// Windows in which the rover does not receive this transmitter (a wall or pillar between
+  /// them), sorted, not overlapping, inside the drive; the base always receives it. The track
+  /// restarts (new carrier ambiguity) after each window.
+  std::vector<DriveWindow> rover_blocked;
   long line = 0;  ///< Line in the scenario file (for error messages).
 };
 
@@ -80,11 +85,7 @@ struct ReceiverErrors {
 /// whose time tag lies in [start_s, start_s + duration_s) after the start of the evaluated drive
 /// (i.e. after settling_s). IMU, truth and the base receiver are unaffected; every signal is
 /// re-acquired after it (new carrier ambiguities).
-struct OutageSpec {
-  double start_s = 0.0;     ///< After the start of the evaluated drive (s).
-  double duration_s = 0.0;  ///< Length (s), > 0.
-  long line = 0;            ///< Line in the scenario file (for error messages).
-};
+using OutageSpec = DriveWindow;
 
 /// A whole scenario.
 struct Scenario {
@@ -114,9 +115,18 @@ struct Scenario {
   int max_gps = 4;
   /// Rover outages, sorted by start, not overlapping, inside the evaluated drive.
   std::vector<OutageSpec> outages;
+  /// The rover's obstructed sky (buildings): windows sorted by start, not overlapping, inside
+  /// the evaluated drive. Pseudolites and the base receiver are not affected.
+  std::vector<SkyMaskWindow> rover_sky_mask;
 
+  /// Time of a receiver time tag after the start of the evaluated drive (s).
+  double drive_time_s(const GpsTime& t) const { return (t - start) - settling_s; }
   /// True when the receiver time tag t lies in one of the outages.
   bool in_outage(const GpsTime& t) const;
+  /// The rover's sky: elevation_mask_deg everywhere plus the rover_sky_mask windows.
+  SkyMask rover_sky() const;
+  /// The sky of the base receiver: elevation_mask_deg only.
+  SkyMask base_sky() const;
   double total_s() const { return settling_s + duration_s; }
   GpsTime end() const { return start + total_s(); }
 };
