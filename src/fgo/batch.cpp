@@ -1,4 +1,5 @@
-// Batch smoother: one Ceres problem over all nodes.
+// Batch smoother: one Ceres problem over all nodes. The IMU chain (nodes, preintegration,
+// prior, IMU and bias factors) is shared with the tightly coupled smoother (batch_tight.cpp).
 #include <chrono>
 #include <cmath>
 
@@ -36,6 +37,11 @@ void FgoOptions::validate() const {
   positive(max_node_interval_s, "max node interval");
   positive(max_imu_gap_s, "max IMU gap");
   positive(max_imu_gap_error_s, "max IMU gap (error)");
+  positive(function_tolerance, "function tolerance");
+  positive(window_function_tolerance, "window function tolerance");
+  positive(gradient_tolerance, "gradient tolerance");
+  positive(parameter_tolerance, "parameter tolerance");
+  positive(initial_trust_region_radius, "initial trust region radius");
   if (!lever_arm_frd_m.allFinite()) throw InputError("fuse: lever arm is not finite");
   if (max_iterations < 1) throw InputError("fuse: max_iterations must be >= 1");
   if (window_nodes < 2) throw InputError("fuse: window length must be >= 2 nodes");
@@ -43,67 +49,51 @@ void FgoOptions::validate() const {
   if (num_threads < 1) throw InputError("fuse: num_threads must be >= 1");
 }
 
-SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
-                         const NavState& init, const FgoOptions& opt) {
-  SmootherResult res;
-  const auto t_start = std::chrono::steady_clock::now();
-  detail::validate_inputs(imu, fixes, opt, res.report);
-  const std::vector<detail::Node> nodes = detail::make_nodes(imu, fixes, opt, res.report);
-  const size_t n = nodes.size();
+namespace detail {
 
+BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times,
+                             const std::vector<Anchor>& anchors, const NavState& init,
+                             const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,
+                             PoseManifold& manifold) {
+  BatchChain c;
+  c.nodes = make_nodes(imu, times, opt, report);
+  const size_t n = c.nodes.size();
   // Preintegrate between nodes about the initial bias; the initial state is propagated to the
   // first node when it refers to an earlier time.
-  detail::ImuCursor cursor(imu);
-  NavState x0 = init;
-  if (init.t_s < nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
-    auto p = cursor.integrate(init.t_s, nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
-    x0 = detail::predict(init, *p, opt, nodes[0].t_s);
+  ImuCursor cursor(imu);
+  c.x0 = init;
+  if (init.t_s < c.nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
+    auto p = cursor.integrate(init.t_s, c.nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
+    c.x0 = predict(init, *p, opt, c.nodes[0].t_s);
   }
-  std::vector<std::shared_ptr<Preintegration>> pre(n - 1);
+  c.pre.resize(n - 1);
   for (size_t k = 0; k + 1 < n; ++k)
-    pre[k] = cursor.integrate(nodes[k].t_s, nodes[k + 1].t_s, x0.bg_rad_s, x0.ba_m_s2, opt.noise);
-  const std::vector<NavState> x_init = detail::initial_values(nodes, fixes, pre, x0, opt);
+    c.pre[k] = cursor.integrate(c.nodes[k].t_s, c.nodes[k + 1].t_s, c.x0.bg_rad_s, c.x0.ba_m_s2,
+                                opt.noise);
+  c.x_init = initial_values(c.nodes, anchors, c.pre, c.x0, opt);
+  c.origin_ecef_m = c.x0.p_ecef_m;
 
-  std::vector<StateBlocks> blocks(n);
-  for (size_t k = 0; k < n; ++k)
-    blocks[k] = detail::blocks_from_state(x_init[k]);
-
-  ceres::Problem::Options po;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);  // takes the cost functions
-  PoseManifold manifold;
-  const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
+  c.blocks.resize(n);
   for (size_t k = 0; k < n; ++k) {
-    problem.AddParameterBlock(blocks[k].pose, 7, &manifold);
-    problem.AddParameterBlock(blocks[k].motion, 9);
+    c.blocks[k] = blocks_from_state(c.x_init[k], c.origin_ecef_m);
+    problem.AddParameterBlock(c.blocks[k].pose, 7, &manifold);
+    problem.AddParameterBlock(c.blocks[k].motion, 9);
   }
-  problem.AddResidualBlock(detail::make_prior_factor(x0, opt).release(), nullptr, blocks[0].pose,
-                           blocks[0].motion);
-  for (size_t k = 0; k < n; ++k) {
-    if (nodes[k].fix >= 0)
-      problem.AddResidualBlock(detail::make_position_factor(fixes[nodes[k].fix], opt).release(),
-                               loss.get(), blocks[k].pose);
-    if (k + 1 == n) continue;
-    problem.AddResidualBlock(detail::make_imu_factor(pre[k], x_init[k], opt).release(), nullptr,
-                             blocks[k].pose, blocks[k].motion, blocks[k + 1].pose,
-                             blocks[k + 1].motion);
-    problem.AddResidualBlock(detail::make_bias_factor(pre[k]->dt_s(), opt).release(), nullptr,
-                             blocks[k].motion, blocks[k + 1].motion);
+  problem.AddResidualBlock(make_prior_factor(c.x0, opt, c.origin_ecef_m).release(), nullptr,
+                           c.blocks[0].pose, c.blocks[0].motion);
+  for (size_t k = 0; k + 1 < n; ++k) {
+    problem.AddResidualBlock(make_imu_factor(c.pre[k], c.x_init[k], opt).release(), nullptr,
+                             c.blocks[k].pose, c.blocks[k].motion, c.blocks[k + 1].pose,
+                             c.blocks[k + 1].motion);
+    problem.AddResidualBlock(make_bias_factor(c.pre[k]->dt_s(), opt).release(), nullptr,
+                             c.blocks[k].motion, c.blocks[k + 1].motion);
   }
+  return c;
+}
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = opt.batch_linear_solver;
-  so.max_num_iterations = opt.max_iterations;
-  so.num_threads = opt.num_threads;
-  so.function_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-12;
-  // Parameters hold ECEF coordinates (~6e6 m): a relative step tolerance would stop at
-  // centimetre steps or worse. Stop on the cost instead.
-  so.parameter_tolerance = 1e-16;
-  // The information spans ~13 decades; LM's default start (radius 1e4) then crawls, tripling
-  // its step per iteration. Start nearly Gauss-Newton; LM shrinks the region when needed.
-  so.initial_trust_region_radius = 1e10;
+void solve_batch(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
+                 std::chrono::steady_clock::time_point t_start, SmootherResult& res) {
+  const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
   const auto t_solve = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &summary);
@@ -115,30 +105,57 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
   res.report.solver_summary = summary.BriefReport();
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the batch solve failed: " + summary.message);
+  for (size_t k = 0; k < c.nodes.size(); ++k) {
+    res.states.push_back(state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m));
+    res.has_position.push_back(c.nodes[k].fix >= 0);
+  }
+}
 
-  for (size_t k = 0; k < n; ++k) {
-    res.states.push_back(detail::state_from_blocks(blocks[k], nodes[k].t_s));
-    res.has_position.push_back(nodes[k].fix >= 0);
+void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
+                      SmootherResult& res) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.num_threads = opt.num_threads;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const StateBlocks& b : c.blocks)
+    pairs.emplace_back(b.pose, b.pose);
+  if (!cov.Compute(pairs, &problem)) {
+    res.report.warnings.push_back("position std not available: covariance computation failed");
+    return;
   }
-  if (opt.compute_covariance) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::SPARSE_QR;
-    co.num_threads = opt.num_threads;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (size_t k = 0; k < n; ++k)
-      pairs.emplace_back(blocks[k].pose, blocks[k].pose);
-    if (!cov.Compute(pairs, &problem)) {
-      res.report.warnings.push_back("position std not available: covariance computation failed");
-    } else {
-      for (size_t k = 0; k < n; ++k) {
-        Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-        cov.GetCovarianceBlockInTangentSpace(blocks[k].pose, blocks[k].pose, C.data());
-        res.p_ant_std_enu_m.push_back(
-            detail::antenna_std_enu(res.states[k], C, opt.lever_arm_frd_m));
-      }
-    }
+  for (size_t k = 0; k < c.blocks.size(); ++k) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
+    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
+    res.p_ant_std_enu_m.push_back(antenna_std_enu(res.states[k], C, opt.lever_arm_frd_m));
   }
+}
+
+}  // namespace detail
+
+SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
+                         const NavState& init, const FgoOptions& opt) {
+  SmootherResult res;
+  const auto t_start = std::chrono::steady_clock::now();
+  detail::validate_inputs(imu, fixes, opt, res.report);
+
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);  // takes the cost functions
+  PoseManifold manifold;
+  detail::BatchChain c =
+      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes), init, opt,
+                                res.report, problem, manifold);
+  const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
+  for (size_t k = 0; k < c.nodes.size(); ++k) {
+    if (c.nodes[k].fix < 0) continue;
+    problem.AddResidualBlock(
+        detail::make_position_factor(fixes[c.nodes[k].fix], opt, c.origin_ecef_m).release(),
+        loss.get(), c.blocks[k].pose);
+  }
+  detail::solve_batch(problem, c, opt, t_start, res);
+  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res);
   return res;
 }
 

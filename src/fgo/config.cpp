@@ -80,6 +80,95 @@ struct Reader {
   }
 };
 
+RobustLoss loss_of(const Reader& r, const YAML::Node& n, const char* key, RobustLoss def) {
+  if (!n[key]) return def;
+  const std::string l = r.str(n, key, "none");
+  if (l == "none") return RobustLoss::kNone;
+  if (l == "huber") return RobustLoss::kHuber;
+  if (l == "cauchy") return RobustLoss::kCauchy;
+  r.fail(n[key], std::string(key) + ": expected none, huber or cauchy");
+}
+
+void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
+  r.keys(n,
+         {"rover", "base", "nav", "pl_config", "base_llh_deg_m", "code", "max_gps",
+          "elevation_mask_deg", "pls", "sat_sigma_a_m", "sat_sigma_b_m", "pl_sigma_m"},
+         "gnss");
+  g.rover_file = r.path(n, "rover");
+  g.base_file = r.path(n, "base");
+  g.pl_config_file = r.path(n, "pl_config");
+  if (const YAML::Node nav = n["nav"]) {
+    g.nav_files.clear();
+    if (nav.IsSequence()) {
+      for (size_t i = 0; i < nav.size(); ++i) {
+        YAML::Node one(YAML::NodeType::Map);
+        one["f"] = nav[i];
+        g.nav_files.push_back(r.path(one, "f"));
+      }
+    } else {
+      g.nav_files.push_back(r.path(n, "nav"));
+    }
+  }
+  if (n["base_llh_deg_m"]) {
+    g.base_llh_deg_m = r.vec3(n, "base_llh_deg_m", g.base_llh_deg_m);
+    g.has_base_llh = true;
+    if (std::abs(g.base_llh_deg_m.x()) > 90.0 || std::abs(g.base_llh_deg_m.y()) > 360.0 ||
+        std::abs(g.base_llh_deg_m.z()) > 1.0e5)
+      r.fail(n["base_llh_deg_m"], "base_llh_deg_m out of range (lat deg, lon deg, height m)");
+  }
+  g.code = r.str(n, "code", g.code);
+  if (const YAML::Node m = n["max_gps"]) {
+    const double v = r.num(n, "max_gps", 0.0);
+    if (v < 0.0 || v != std::floor(v) || v > 32.0)
+      r.fail(m, "max_gps: expected an integer 0..32 (0 = all)");
+    g.max_gps = static_cast<int>(v);
+  }
+  g.elevation_mask_deg = r.num(n, "elevation_mask_deg", g.elevation_mask_deg);
+  if (g.elevation_mask_deg < -90.0 || g.elevation_mask_deg >= 90.0)
+    r.fail(n["elevation_mask_deg"], "elevation_mask_deg: expected -90 <= mask < 90");
+  if (const YAML::Node p = n["pls"]) {
+    if (p.IsScalar() && p.as<std::string>() == "all") {
+      g.all_pls = true;
+    } else if (p.IsSequence()) {
+      g.all_pls = false;
+      g.pls.clear();
+      for (const auto& id : p) {
+        if (!id.IsScalar() || id.as<std::string>().empty())
+          r.fail(id, "pls: expected PL ids, e.g. [PL01, PL02], or all");
+        g.pls.push_back(id.as<std::string>());
+      }
+    } else {
+      r.fail(p, "pls: expected a list of PL ids or all");
+    }
+  }
+  g.sat_sigma_a_m = r.num(n, "sat_sigma_a_m", g.sat_sigma_a_m);
+  g.sat_sigma_b_m = r.num(n, "sat_sigma_b_m", g.sat_sigma_b_m);
+  if (g.sat_sigma_a_m < 0.0 || g.sat_sigma_b_m < 0.0 || !(g.sat_sigma_a_m + g.sat_sigma_b_m > 0.0))
+    r.fail(n, "gnss: sat_sigma_a_m, sat_sigma_b_m must be >= 0 and not both 0");
+  g.pl_sigma_m = r.positive(n, "pl_sigma_m", g.pl_sigma_m);
+}
+
+void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
+  r.keys(n,
+         {"clock_white_frequency_m_sqrt_s", "clock_random_walk_frequency_m_s_sqrt_s",
+          "prior_clock_m", "prior_clock_drift_m_s", "estimate_pl_bias", "pl_bias_rw_m_sqrt_s",
+          "prior_pl_bias_m", "robust_loss", "loss_scale", "doppler", "doppler_sigma_m_s"},
+         "tight");
+  t.clock_white_frequency_m_sqrt_s =
+      r.positive(n, "clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s);
+  t.clock_random_walk_frequency_m_s_sqrt_s = r.positive(n, "clock_random_walk_frequency_m_s_sqrt_s",
+                                                        t.clock_random_walk_frequency_m_s_sqrt_s);
+  t.prior_clock_m = r.positive(n, "prior_clock_m", t.prior_clock_m);
+  t.prior_clock_drift_m_s = r.positive(n, "prior_clock_drift_m_s", t.prior_clock_drift_m_s);
+  t.estimate_pl_bias = r.flag(n, "estimate_pl_bias", t.estimate_pl_bias);
+  t.pl_bias_rw_m_sqrt_s = r.positive(n, "pl_bias_rw_m_sqrt_s", t.pl_bias_rw_m_sqrt_s);
+  t.prior_pl_bias_m = r.positive(n, "prior_pl_bias_m", t.prior_pl_bias_m);
+  t.loss = loss_of(r, n, "robust_loss", t.loss);
+  t.loss_scale = r.positive(n, "loss_scale", t.loss_scale);
+  t.use_doppler = r.flag(n, "doppler", t.use_doppler);
+  t.doppler_sigma_m_s = r.positive(n, "doppler_sigma_m_s", t.doppler_sigma_m_s);
+}
+
 }  // namespace
 
 FuseConfig load_fuse_config(const std::string& file) {
@@ -106,7 +195,8 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
   FuseConfig c = defaults;
   if (!root || root.IsNull()) throw InputError(file, 0, "empty configuration");
   r.keys(root,
-         {"imu", "noise", "lever_arm_frd_m", "positions", "prior", "init", "solver", "output"},
+         {"imu", "noise", "lever_arm_frd_m", "positions", "prior", "init", "solver", "output",
+          "coupling", "gnss", "tight"},
          "the top level");
   const YAML::Node& croot = root;  // const access: a missing key gives an undefined node
   auto section = [&](const char* name) { return croot[name]; };
@@ -216,12 +306,24 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
     o.max_iterations = static_cast<int>(r.num(n, "max_iterations", o.max_iterations));
     o.compute_covariance = r.flag(n, "compute_covariance", o.compute_covariance);
   }
+  if (const YAML::Node n = croot["coupling"]) {
+    const std::string v = r.str(croot, "coupling", "loose");
+    if (v == "loose")
+      c.coupling = Coupling::kLoose;
+    else if (v == "tight")
+      c.coupling = Coupling::kTight;
+    else
+      r.fail(n, "coupling: expected loose or tight");
+  }
+  if (YAML::Node n = section("gnss")) parse_gnss(r, n, c.gnss);
+  if (YAML::Node n = section("tight")) parse_tight(r, n, c.tight);
   if (YAML::Node n = section("output")) {
     r.keys(n, {"imu_rate"}, "output");
     c.output_imu_rate = r.flag(n, "imu_rate", false);
   }
   try {
     c.fgo.validate();
+    c.tight.validate();
   } catch (const InputError& e) {
     throw InputError(file, 0, e.what());
   }
@@ -258,6 +360,21 @@ std::string describe(const FuseConfig& c) {
      << ", max_imu_gap_s: " << o.max_imu_gap_s
      << ", earth_rotation: " << (o.earth_rotation ? "true" : "false")
      << ", compute_covariance: " << (o.compute_covariance ? "true" : "false") << "}\n";
+  os << "coupling: " << (c.coupling == Coupling::kTight ? "tight" : "loose") << "\n";
+  if (c.coupling == Coupling::kTight) {
+    const TightOptions& t = c.tight;
+    os << "gnss: {rover: " << c.gnss.rover_file << ", base: " << c.gnss.base_file
+       << ", pl_config: " << c.gnss.pl_config_file << ", max_gps: " << c.gnss.max_gps
+       << ", elevation_mask_deg: " << c.gnss.elevation_mask_deg << "}\n"
+       << "tight: {clock_white_frequency_m_sqrt_s: " << t.clock_white_frequency_m_sqrt_s
+       << ", clock_random_walk_frequency_m_s_sqrt_s: " << t.clock_random_walk_frequency_m_s_sqrt_s
+       << ", estimate_pl_bias: " << (t.estimate_pl_bias ? "true" : "false") << ", robust_loss: "
+       << (t.loss == RobustLoss::kNone    ? "none"
+           : t.loss == RobustLoss::kHuber ? "huber"
+                                          : "cauchy")
+       << ", loss_scale: " << t.loss_scale << ", doppler: " << (t.use_doppler ? "true" : "false")
+       << ", doppler_sigma_m_s: " << t.doppler_sigma_m_s << "}\n";
+  }
   return os.str();
 }
 

@@ -22,6 +22,7 @@ struct FixedLagSmoother::Impl {
   };
   FgoOptions opt;
   NavState init;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // local origin of the position blocks
   std::deque<std::unique_ptr<Entry>> win;
   std::unique_ptr<PriorFactor> prior;  // on win.front(): initial prior or marginalisation prior
   std::unique_ptr<ceres::LossFunction> loss;
@@ -40,6 +41,7 @@ FixedLagSmoother::FixedLagSmoother(const FgoOptions& options, const NavState& in
   options.validate();
   impl_->opt = options;
   impl_->init = init;
+  impl_->origin = init.p_ecef_m;
   impl_->loss = detail::make_loss(options);
 }
 
@@ -54,19 +56,19 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
   if (m.win.empty()) {
     NavState x0 = m.init;
     x0.t_s = t_s;
-    e->x = detail::blocks_from_state(x0);
-    m.prior = detail::make_prior_factor(x0, m.opt);
+    e->x = detail::blocks_from_state(x0, m.origin);
+    m.prior = detail::make_prior_factor(x0, m.opt, m.origin);
   } else {
     if (!pre || !(pre->dt_s() > 0.0))
       throw std::invalid_argument("fixed lag: node needs a non-empty preintegration");
     Impl::Entry& last = *m.win.back();
-    const NavState xl = detail::state_from_blocks(last.x, last.t_s);
-    e->x = detail::blocks_from_state(detail::predict(xl, *pre, m.opt, t_s));
+    const NavState xl = detail::state_from_blocks(last.x, last.t_s, m.origin);
+    e->x = detail::blocks_from_state(detail::predict(xl, *pre, m.opt, t_s), m.origin);
     last.imu = detail::make_imu_factor(pre, xl, m.opt);
     last.bias = detail::make_bias_factor(pre->dt_s(), m.opt);
   }
   if (fix) {
-    e->pos = detail::make_position_factor(*fix, m.opt);
+    e->pos = detail::make_position_factor(*fix, m.opt, m.origin);
     ++m.fixes_seen;
     ++m.report.positions_used;
   }
@@ -100,17 +102,7 @@ void FixedLagSmoother::Impl::solve() {
     problem.AddResidualBlock(e.imu.get(), nullptr, e.x.pose, e.x.motion, n.x.pose, n.x.motion);
     problem.AddResidualBlock(e.bias.get(), nullptr, e.x.motion, n.x.motion);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 150 parameters: dense wins
-  so.max_num_iterations = opt.window_iterations;
-  so.num_threads = 1;
-  // Parameters hold ECEF coordinates (~6e6 m): the default relative step tolerance would stop
-  // at decimetre steps. Stop on the cost instead.
-  so.parameter_tolerance = 1e-16;
-  so.function_tolerance = 1e-8;
-  // The information spans ~13 decades; LM's default start (radius 1e4) then crawls, tripling
-  // its step per iteration. Start nearly Gauss-Newton; LM shrinks the region when needed.
-  so.initial_trust_region_radius = 1e10;
+  const ceres::Solver::Options so = detail::solver_options(opt, true);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   report.iterations += static_cast<int>(summary.iterations.size()) - 1;
@@ -120,7 +112,7 @@ void FixedLagSmoother::Impl::solve() {
 void FixedLagSmoother::Impl::marginalise_front() {
   Entry& d = *win[0];
   Entry& k = *win[1];
-  marginalised.push_back(detail::state_from_blocks(d.x, d.t_s));
+  marginalised.push_back(detail::state_from_blocks(d.x, d.t_s, origin));
   std::vector<detail::MargTerm> terms;
   terms.push_back({prior.get(), nullptr, {0, 1}});
   if (d.pos) terms.push_back({d.pos.get(), loss.get(), {0}});
@@ -133,7 +125,7 @@ void FixedLagSmoother::Impl::marginalise_front() {
 
 NavState FixedLagSmoother::latest() const {
   const auto& e = *impl_->win.back();
-  return detail::state_from_blocks(e.x, e.t_s);
+  return detail::state_from_blocks(e.x, e.t_s, impl_->origin);
 }
 
 const std::vector<NavState>& FixedLagSmoother::marginalised() const {
@@ -143,7 +135,7 @@ const std::vector<NavState>& FixedLagSmoother::marginalised() const {
 std::vector<NavState> FixedLagSmoother::window() const {
   std::vector<NavState> out;
   for (const auto& e : impl_->win)
-    out.push_back(detail::state_from_blocks(e->x, e->t_s));
+    out.push_back(detail::state_from_blocks(e->x, e->t_s, impl_->origin));
   return out;
 }
 
@@ -159,7 +151,8 @@ SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
                              const FgoOptions& opt, std::vector<NavState>* lagged) {
   SmootherResult res;
   detail::validate_inputs(imu, fixes, opt, res.report);
-  const std::vector<detail::Node> nodes = detail::make_nodes(imu, fixes, opt, res.report);
+  const std::vector<detail::Node> nodes =
+      detail::make_nodes(imu, detail::fix_times(fixes), opt, res.report);
   detail::ImuCursor cursor(imu);
   NavState x0 = init;
   if (init.t_s < nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {

@@ -14,21 +14,21 @@ namespace plnav::fgo::detail {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-StateBlocks blocks_from_state(const NavState& s) {
+StateBlocks blocks_from_state(const NavState& s, const Vector3d& origin) {
   StateBlocks b;
   Eigen::Map<Vector3d> p(b.pose);
   Eigen::Map<Eigen::Quaterniond> q(b.pose + 3);
   Eigen::Map<Eigen::Matrix<double, 9, 1>> m(b.motion);
-  p = s.p_ecef_m;
+  p = s.p_ecef_m - origin;
   q = s.q_eb.normalized();
   m << s.v_ecef_m_s, s.bg_rad_s, s.ba_m_s2;
   return b;
 }
 
-NavState state_from_blocks(const StateBlocks& b, double t_s) {
+NavState state_from_blocks(const StateBlocks& b, double t_s, const Vector3d& origin) {
   NavState s;
   s.t_s = t_s;
-  s.p_ecef_m = Eigen::Map<const Vector3d>(b.pose);
+  s.p_ecef_m = origin + Eigen::Map<const Vector3d>(b.pose);
   s.q_eb = Eigen::Map<const Eigen::Quaterniond>(b.pose + 3).normalized();
   s.v_ecef_m_s = Eigen::Map<const Vector3d>(b.motion);
   s.bg_rad_s = Eigen::Map<const Vector3d>(b.motion + 3);
@@ -36,8 +36,8 @@ NavState state_from_blocks(const StateBlocks& b, double t_s) {
   return s;
 }
 
-void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
-                     const FgoOptions& opt, SmootherReport& report) {
+void validate_imu(const std::vector<ImuSample>& imu, const FgoOptions& opt,
+                  SmootherReport& report) {
   opt.validate();
   if (imu.size() < 2) throw InputError("fuse: fewer than two IMU samples");
   for (size_t k = 0; k < imu.size(); ++k) {
@@ -72,6 +72,11 @@ void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<Positi
        << report.longest_imu_gap_s << " s)";
     report.warnings.push_back(os.str());
   }
+}
+
+void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
+                     const FgoOptions& opt, SmootherReport& report) {
+  validate_imu(imu, opt, report);
   for (size_t k = 0; k < fixes.size(); ++k) {
     const PositionFix& f = fixes[k];
     const std::string where = "fuse: position " + std::to_string(k);
@@ -85,13 +90,28 @@ void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<Positi
   }
 }
 
-std::vector<Node> make_nodes(const std::vector<ImuSample>& imu,
-                             const std::vector<PositionFix>& fixes, const FgoOptions& opt,
-                             SmootherReport& report) {
+std::vector<double> fix_times(const std::vector<PositionFix>& fixes) {
+  std::vector<double> t;
+  t.reserve(fixes.size());
+  for (const PositionFix& f : fixes)
+    t.push_back(f.t_s);
+  return t;
+}
+
+std::vector<Anchor> anchors_of(const std::vector<PositionFix>& fixes) {
+  std::vector<Anchor> a;
+  a.reserve(fixes.size());
+  for (const PositionFix& f : fixes)
+    a.push_back({f.t_s, true, f.p_ant_ecef_m});
+  return a;
+}
+
+std::vector<Node> make_nodes(const std::vector<ImuSample>& imu, const std::vector<double>& times,
+                             const FgoOptions& opt, SmootherReport& report) {
   std::vector<Node> nodes;
   const double t_first = imu.front().t_s, t_last = imu.back().t_s;
-  for (size_t k = 0; k < fixes.size(); ++k) {
-    const double t = fixes[k].t_s;
+  for (size_t k = 0; k < times.size(); ++k) {
+    const double t = times[k];
     if (t < t_first || t > t_last) {
       ++report.positions_outside_imu;
       continue;
@@ -120,7 +140,7 @@ std::vector<Node> make_nodes(const std::vector<ImuSample>& imu,
                               " position epoch(s) within 1 ms of the previous one skipped");
   if (report.positions_used < 2)
     throw InputError("fuse: fewer than two position epochs inside the IMU time span (" +
-                     std::to_string(report.positions_used) + " of " + std::to_string(fixes.size()) +
+                     std::to_string(report.positions_used) + " of " + std::to_string(times.size()) +
                      "): nothing to fuse");
   return nodes;
 }
@@ -197,28 +217,34 @@ std::unique_ptr<BiasRandomWalkFactor> make_bias_factor(double dt_s, const FgoOpt
                                                 opt.noise.accel_bias_rw_m_s3_sqrt_hz);
 }
 
-std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const FgoOptions& opt) {
-  return std::make_unique<PositionFactor>(f.p_ant_ecef_m, f.cov_ecef_m2 * opt.position_cov_scale,
-                                          opt.lever_arm_frd_m);
+std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const FgoOptions& opt,
+                                                     const Vector3d& origin) {
+  return std::make_unique<PositionFactor>(
+      f.p_ant_ecef_m - origin, f.cov_ecef_m2 * opt.position_cov_scale, opt.lever_arm_frd_m);
 }
 
-std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt) {
+std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt,
+                                               const Vector3d& origin) {
   const PriorSigmas& ps = opt.prior;
   Eigen::Matrix<double, 15, 1> sig;
   sig << Vector3d::Constant(ps.position_m), ps.roll_pitch_rad, ps.roll_pitch_rad, ps.yaw_rad,
       Vector3d::Constant(ps.velocity_m_s), Vector3d::Constant(ps.gyro_bias_rad_s),
       Vector3d::Constant(ps.accel_bias_m_s2);
-  const StateBlocks b = blocks_from_state(s);
+  const StateBlocks b = blocks_from_state(s, origin);
   return std::make_unique<PriorFactor>(
       b.pose, b.motion, Eigen::Matrix<double, 15, 15>(sig.array().square().matrix().asDiagonal()));
 }
 
 std::unique_ptr<ceres::LossFunction> make_loss(const FgoOptions& opt) {
-  switch (opt.loss) {
+  return make_loss(opt.loss, opt.loss_scale);
+}
+
+std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
+  switch (loss) {
     case RobustLoss::kHuber:
-      return std::make_unique<ceres::HuberLoss>(opt.loss_scale);
+      return std::make_unique<ceres::HuberLoss>(scale);
     case RobustLoss::kCauchy:
-      return std::make_unique<ceres::CauchyLoss>(opt.loss_scale);
+      return std::make_unique<ceres::CauchyLoss>(scale);
     case RobustLoss::kNone:
       break;
   }
@@ -226,7 +252,7 @@ std::unique_ptr<ceres::LossFunction> make_loss(const FgoOptions& opt) {
 }
 
 std::vector<NavState> initial_values(const std::vector<Node>& nodes,
-                                     const std::vector<PositionFix>& fixes,
+                                     const std::vector<Anchor>& fixes,
                                      const std::vector<std::shared_ptr<Preintegration>>& pre,
                                      const NavState& init, const FgoOptions& opt) {
   std::vector<NavState> x(nodes.size());
@@ -234,17 +260,31 @@ std::vector<NavState> initial_values(const std::vector<Node>& nodes,
   x[0].t_s = nodes[0].t_s;
   for (size_t k = 1; k < nodes.size(); ++k) {
     x[k] = predict(x[k - 1], *pre[k - 1], opt, nodes[k].t_s);
-    if (nodes[k].fix < 0) continue;
+    if (nodes[k].fix < 0 || !fixes[nodes[k].fix].valid) continue;
     // Position from the fix; velocity from the neighbouring fixes (dead-reckoned velocity and
     // position drift quickly with a MEMS IMU; the attitude is kept from the gyros).
-    const PositionFix& f = fixes[nodes[k].fix];
+    const Anchor& f = fixes[nodes[k].fix];
     x[k].p_ecef_m = f.p_ant_ecef_m - x[k].q_eb.toRotationMatrix() * opt.lever_arm_frd_m;
     const int a = nodes[k].fix - 1, b = nodes[k].fix + 1;
-    if (a >= 0 && b < static_cast<int>(fixes.size()) && fixes[b].t_s - fixes[a].t_s < 3.0)
+    if (a >= 0 && b < static_cast<int>(fixes.size()) && fixes[a].valid && fixes[b].valid &&
+        fixes[b].t_s - fixes[a].t_s < 3.0)
       x[k].v_ecef_m_s =
           (fixes[b].p_ant_ecef_m - fixes[a].p_ant_ecef_m) / (fixes[b].t_s - fixes[a].t_s);
   }
   return x;
+}
+
+ceres::Solver::Options solver_options(const FgoOptions& opt, bool window) {
+  ceres::Solver::Options so;
+  // A window holds ~150 parameters: dense wins there (bench/fgo_bench.cpp).
+  so.linear_solver_type = window ? ceres::DENSE_NORMAL_CHOLESKY : opt.batch_linear_solver;
+  so.max_num_iterations = window ? opt.window_iterations : opt.max_iterations;
+  so.num_threads = window ? 1 : opt.num_threads;
+  so.function_tolerance = window ? opt.window_function_tolerance : opt.function_tolerance;
+  so.gradient_tolerance = opt.gradient_tolerance;
+  so.parameter_tolerance = opt.parameter_tolerance;
+  so.initial_trust_region_radius = opt.initial_trust_region_radius;
+  return so;
 }
 
 Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,

@@ -1,10 +1,13 @@
 #pragma once
 // Internal: graph assembly shared by the batch and fixed-lag smoothers (nodes, IMU
 // preintegration between nodes, parameter blocks, factor construction).
+#include <chrono>
 #include <memory>
 #include <vector>
 
 #include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
 
 #include "plnav/fgo/factors.hpp"
 #include "plnav/fgo/smoother.hpp"
@@ -13,27 +16,31 @@ namespace plnav::fgo::detail {
 
 struct Node {
   double t_s = 0.0;
-  int fix = -1;  // index into the fixes, -1 = no position factor
+  int fix = -1;  // index into the measurement epochs (fixes or GNSS epochs), -1 = none
 };
 
-/// Parameter blocks of one state (layouts in factors.hpp).
+/// Parameter blocks of one state (layouts in factors.hpp). The pose block holds the position as
+/// an offset from a local origin near the data (ECEF axes, m), so that Ceres' relative step
+/// tolerances work (absolute ECEF coordinates are ~6e6 m).
 struct StateBlocks {
   double pose[7];
   double motion[9];
 };
-StateBlocks blocks_from_state(const NavState& s);
-NavState state_from_blocks(const StateBlocks& b, double t_s);
+StateBlocks blocks_from_state(const NavState& s, const Eigen::Vector3d& origin_ecef_m);
+NavState state_from_blocks(const StateBlocks& b, double t_s, const Eigen::Vector3d& origin_ecef_m);
 
-/// Checks the IMU stream (strictly increasing time, finite values, gaps) and the fixes (strictly
-/// increasing, finite, positive-definite covariance); fills report.imu_gaps_*. InputError.
+/// Checks the IMU stream (strictly increasing time, finite values, gaps); fills
+/// report.imu_gaps_*. InputError.
+void validate_imu(const std::vector<ImuSample>& imu, const FgoOptions& opt, SmootherReport& report);
+/// validate_imu, and the fixes (strictly increasing, finite, positive-definite covariance).
 void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
                      const FgoOptions& opt, SmootherReport& report);
 
-/// Node times: position epochs inside the IMU span (others counted as skipped), plus extra nodes
-/// so that no two consecutive nodes are more than max_node_interval_s apart.
-std::vector<Node> make_nodes(const std::vector<ImuSample>& imu,
-                             const std::vector<PositionFix>& fixes, const FgoOptions& opt,
-                             SmootherReport& report);
+/// Node times: measurement epochs inside the IMU span (others counted as skipped), plus extra
+/// nodes so that no two consecutive nodes are more than max_node_interval_s apart.
+std::vector<Node> make_nodes(const std::vector<ImuSample>& imu, const std::vector<double>& times_s,
+                             const FgoOptions& opt, SmootherReport& report);
+std::vector<double> fix_times(const std::vector<PositionFix>& fixes);
 
 /// Walks the IMU stream forward and preintegrates between consecutive times. Samples are taken
 /// as instantaneous: each sub-interval uses the mean of its end values (trapezoid), and node
@@ -60,18 +67,58 @@ NavState predict(const NavState& s, const Preintegration& p, const FgoOptions& o
 std::unique_ptr<ImuFactor> make_imu_factor(std::shared_ptr<const Preintegration> p,
                                            const NavState& at_i, const FgoOptions& opt);
 std::unique_ptr<BiasRandomWalkFactor> make_bias_factor(double dt_s, const FgoOptions& opt);
-std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const FgoOptions& opt);
-std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt);
+std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const FgoOptions& opt,
+                                                     const Eigen::Vector3d& origin_ecef_m);
+std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt,
+                                               const Eigen::Vector3d& origin_ecef_m);
 /// Robust loss on the position factors (nullptr for kNone).
 std::unique_ptr<ceres::LossFunction> make_loss(const FgoOptions& opt);
+std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale);
+
+/// An antenna position known at a measurement epoch (a fix, or an LS solution of a TC epoch),
+/// used only to start the solver.
+struct Anchor {
+  double t_s = 0.0;
+  bool valid = false;
+  Eigen::Vector3d p_ant_ecef_m = Eigen::Vector3d::Zero();
+};
+std::vector<Anchor> anchors_of(const std::vector<PositionFix>& fixes);
 
 /// Initial values of all node states: attitude by dead reckoning (gyro) from init, positions
-/// from the fixes (lever arm removed) where present, else IMU-predicted; velocities from the
-/// fixes' central differences where possible.
+/// from the anchors (lever arm removed) where valid, else IMU-predicted; velocities from the
+/// anchors' central differences where possible. anchors: one per measurement epoch (Node::fix).
 std::vector<NavState> initial_values(const std::vector<Node>& nodes,
-                                     const std::vector<PositionFix>& fixes,
+                                     const std::vector<Anchor>& anchors,
                                      const std::vector<std::shared_ptr<Preintegration>>& pre,
                                      const NavState& init, const FgoOptions& opt);
+
+/// Ceres options shared by the smoothers; window = true for a fixed-lag update.
+ceres::Solver::Options solver_options(const FgoOptions& opt, bool window);
+
+/// The IMU chain of a batch problem, shared by the loosely and tightly coupled smoothers: node
+/// times, preintegrations, initial values and the parameter blocks, with the prior, IMU and bias
+/// factors already in the problem. The caller adds its measurement factors and solves.
+struct BatchChain {
+  std::vector<Node> nodes;
+  NavState x0;  ///< Initial state propagated to the first node.
+  Eigen::Vector3d origin_ecef_m = Eigen::Vector3d::Zero();  ///< Local origin of the positions.
+  std::vector<std::shared_ptr<Preintegration>> pre;
+  std::vector<NavState> x_init;
+  std::vector<StateBlocks> blocks;
+};
+/// Builds the chain over the measurement epochs at times_s (anchors: one per epoch, to start the
+/// solver). problem must not own its manifolds (manifold outlives it).
+BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times_s,
+                             const std::vector<Anchor>& anchors, const NavState& init,
+                             const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,
+                             PoseManifold& manifold);
+/// Solves the batch problem, fills the report (timings from t_start) and the states; throws
+/// std::runtime_error when Ceres has no usable solution.
+void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
+                 std::chrono::steady_clock::time_point t_start, SmootherResult& res);
+/// Antenna position std per node (res.p_ant_std_enu_m) via ceres::Covariance, or a warning.
+void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
+                      SmootherResult& res);
 
 /// ENU position std (m) at the antenna from the 6x6 pose tangent covariance.
 Eigen::Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,

@@ -6,6 +6,7 @@
 #include <ceres/manifold_test_utils.h>
 #include <gtest/gtest.h>
 
+#include "gradient_check.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/fgo/factors.hpp"
@@ -13,15 +14,13 @@
 namespace plnav::fgo {
 namespace {
 
+using test::expect_jacobians_ok;
+using test::random_pose;
+using test::Rng;
+
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-
-struct Rng {
-  std::mt19937 gen{42};
-  double u(double a = -1.0, double b = 1.0) { return std::uniform_real_distribution<>(a, b)(gen); }
-  Vector3d v(double s) { return Vector3d(u(), u(), u()) * s; }
-};
 
 ImuNoise test_noise() {
   ImuNoise n;
@@ -37,39 +36,6 @@ std::shared_ptr<Preintegration> random_preint(Rng& rng, int n = 100, double dt =
   for (int k = 0; k < n; ++k)
     P->integrate(dt, rng.v(0.5), Vector3d(0, 0, -9.8) + rng.v(2.0));
   return P;
-}
-
-void random_pose(Rng& rng, double* pose) {
-  const Vector3d p = ecef_from_llh({48.08, 11.64, 500.0}) + rng.v(10.0);
-  const Quaterniond q = so3::exp_quat(rng.v(3.0));
-  Eigen::Map<Vector3d> mp(pose);
-  Eigen::Map<Quaterniond> mq(pose + 3);
-  mp = p;
-  mq = q;
-}
-
-// Checks the cost function at the given blocks; pose blocks get a PoseManifold.
-void expect_jacobians_ok(const ceres::CostFunction& f, std::vector<double*> blocks,
-                         std::vector<bool> is_pose) {
-  PoseManifold pm;
-  std::vector<const ceres::Manifold*> manifolds;
-  for (bool b : is_pose)
-    manifolds.push_back(b ? &pm : nullptr);
-  ceres::NumericDiffOptions nd;
-  nd.relative_step_size = 1e-7;
-  ceres::GradientChecker checker(&f, &manifolds, nd);
-  ceres::GradientChecker::ProbeResults res;
-  checker.Probe(blocks.data(), 1e-5, &res);
-  // Compare in the tangent space with a tolerance relative to the largest entry of each block
-  // (entries that are exactly zero analytically come out ~1e-9 numerically).
-  for (size_t k = 0; k < blocks.size(); ++k) {
-    const Eigen::MatrixXd& A = res.local_jacobians[k];
-    const Eigen::MatrixXd& N = res.local_numeric_jacobians[k];
-    const double scale = std::max(1.0, N.cwiseAbs().maxCoeff());
-    EXPECT_LT((A - N).cwiseAbs().maxCoeff() / scale, 2e-6) << "block " << k << "\nanalytic\n"
-                                                           << A << "\nnumeric\n"
-                                                           << N;
-  }
 }
 
 TEST(PoseManifold, InvariantsHold) {

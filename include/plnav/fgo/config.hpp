@@ -8,6 +8,7 @@
 
 #include "plnav/fgo/init.hpp"
 #include "plnav/fgo/smoother.hpp"
+#include "plnav/fgo/tight.hpp"
 
 namespace YAML {
 class Node;
@@ -16,6 +17,22 @@ class Node;
 namespace plnav::fgo {
 
 enum class InitMode { kAuto, kConfig, kReference };
+enum class Coupling { kLoose, kTight };
+
+/// The raw-observation inputs of a tightly coupled run (the `gnss:` section; docs/fgo.md).
+/// Selection and weighting mean what they mean for `plnav ls` (docs/ls.md).
+struct GnssInputs {
+  std::string rover_file, base_file, pl_config_file;
+  std::vector<std::string> nav_files;
+  bool has_base_llh = false;
+  Eigen::Vector3d base_llh_deg_m = Eigen::Vector3d::Zero();  ///< Absent: base header position.
+  std::string code = "C1C";  ///< Pseudorange code(s), "C1C" or "C1C,C1X".
+  int max_gps = 0;           ///< N highest GPS satellites; 0 = all above the mask.
+  double elevation_mask_deg = 15.0;
+  std::vector<std::string> pls;  ///< PL ids to use; empty with all_pls = false: none.
+  bool all_pls = true;
+  double sat_sigma_a_m = 0.3, sat_sigma_b_m = 0.3, pl_sigma_m = 0.5;
+};
 
 struct FuseConfig {
   std::string imu_file, imu_format = "plnav_csv";  ///< plnav_csv | rtklibexplorer_sf
@@ -23,6 +40,9 @@ struct FuseConfig {
   std::string positions_file;
   double positions_sigma_h_m = 0.0, positions_sigma_u_m = 0.0;  ///< 0 = from the file
   std::string mode = "batch";                                   ///< batch | fixed-lag
+  Coupling coupling = Coupling::kLoose;  ///< loose: positions file; tight: gnss section
+  GnssInputs gnss;
+  TightOptions tight;
   InitMode init_mode = InitMode::kAuto;
   Eigen::Vector3d init_llh = Eigen::Vector3d::Zero();  ///< lat deg, lon deg, h m
   Eigen::Vector3d init_vel_ned_m_s = Eigen::Vector3d::Zero();

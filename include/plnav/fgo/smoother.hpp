@@ -69,9 +69,20 @@ struct FgoOptions {
   double max_imu_gap_s = 0.05;       ///< IMU sample gaps above this are bridged and reported.
   double max_imu_gap_error_s = 5.0;  ///< IMU gaps above this are an error (InputError).
   int max_iterations = 30;           ///< Levenberg-Marquardt iterations (batch).
-  bool compute_covariance = false;   ///< Position std via ceres::Covariance.
-  int window_nodes = 10;             ///< Fixed-lag window length (nodes, >= 2).
-  int window_iterations = 4;         ///< LM iterations per fixed-lag update.
+  /// LM stops when the relative cost decrease of a step is below this (batch / fixed-lag).
+  double function_tolerance = 1e-10;
+  double window_function_tolerance = 1e-8;
+  double gradient_tolerance = 1e-12;  ///< LM stops at this max-norm of the projected gradient.
+  /// LM stops when a step is below parameter_tolerance * (|x| + parameter_tolerance). States
+  /// hold positions relative to a local origin near the data (m), so this is a step of well
+  /// under a micrometre on a drive of kilometres.
+  double parameter_tolerance = 1e-10;
+  /// The information spans ~13 decades; LM's default start (radius 1e4) then crawls, tripling
+  /// its step per iteration. Start nearly Gauss-Newton; LM shrinks the region when needed.
+  double initial_trust_region_radius = 1e10;
+  bool compute_covariance = false;  ///< Position std via ceres::Covariance.
+  int window_nodes = 10;            ///< Fixed-lag window length (nodes, >= 2).
+  int window_iterations = 4;        ///< LM iterations per fixed-lag update.
   int num_threads = 1;
   /// Batch linear solver (bench/fgo_bench.cpp measures the choices; sparse Cholesky wins).
   ceres::LinearSolverType batch_linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;

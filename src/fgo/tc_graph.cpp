@@ -1,0 +1,141 @@
+#include "tc_graph.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plnav/core/error.hpp"
+
+namespace plnav::fgo {
+
+void TightOptions::validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(std::string("fuse: tight.") + name + " must be a finite number > 0 (got " +
+                       std::to_string(v) + ")");
+  };
+  positive(clock_white_frequency_m_sqrt_s, "clock_white_frequency_m_sqrt_s");
+  positive(clock_random_walk_frequency_m_s_sqrt_s, "clock_random_walk_frequency_m_s_sqrt_s");
+  positive(prior_clock_m, "prior_clock_m");
+  positive(prior_clock_drift_m_s, "prior_clock_drift_m_s");
+  positive(pl_bias_rw_m_sqrt_s, "pl_bias_rw_m_sqrt_s");
+  positive(prior_pl_bias_m, "prior_pl_bias_m");
+  positive(loss_scale, "loss_scale");
+  positive(doppler_sigma_m_s, "doppler_sigma_m_s");
+}
+
+namespace detail {
+
+void validate_epochs(const std::vector<GnssEpoch>& epochs) {
+  for (size_t k = 0; k < epochs.size(); ++k) {
+    const GnssEpoch& e = epochs[k];
+    const std::string where = "fuse: GNSS epoch " + std::to_string(k);
+    if (!std::isfinite(e.t_s)) throw InputError(where + ": time is not finite");
+    if (k > 0 && !(e.t_s > epochs[k - 1].t_s))
+      throw InputError(where + ": time not strictly increasing");
+    if (e.has_fix && !e.fix_p_ant_ecef_m.allFinite())
+      throw InputError(where + ": LS position is not finite");
+    for (const SdPseudorange& s : e.pseudoranges) {
+      if (!s.tx_ecef_m.allFinite() || !std::isfinite(s.observed_m) ||
+          !std::isfinite(s.constant_m) || !(s.range_scale > 0.0) || !std::isfinite(s.range_scale))
+        throw InputError(where + ", signal " + s.signal + ": pseudorange term not finite");
+      if (!(s.sigma_m > 0.0) || !std::isfinite(s.sigma_m))
+        throw InputError(where + ", signal " + s.signal + ": sigma must be > 0");
+    }
+    for (const SdRangeRate& s : e.range_rates) {
+      if (!s.tx_ecef_m.allFinite() || !s.tx_vel_m_s.allFinite() || !std::isfinite(s.observed_m_s) ||
+          !std::isfinite(s.constant_m_s))
+        throw InputError(where + ", signal " + s.signal + ": range-rate term not finite");
+      if (!(s.sigma_m_s > 0.0) || !std::isfinite(s.sigma_m_s))
+        throw InputError(where + ", signal " + s.signal + ": range-rate sigma must be > 0");
+    }
+  }
+}
+
+std::vector<double> epoch_times(const std::vector<GnssEpoch>& epochs) {
+  std::vector<double> t;
+  t.reserve(epochs.size());
+  for (const GnssEpoch& e : epochs)
+    t.push_back(e.t_s);
+  return t;
+}
+
+std::vector<Anchor> anchors_of(const std::vector<GnssEpoch>& epochs) {
+  std::vector<Anchor> a;
+  a.reserve(epochs.size());
+  for (const GnssEpoch& e : epochs)
+    a.push_back({e.t_s, e.has_fix, e.fix_p_ant_ecef_m});
+  return a;
+}
+
+bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant, double* clock_m) {
+  std::vector<double> r;
+  r.reserve(e.pseudoranges.size());
+  for (const SdPseudorange& s : e.pseudoranges)
+    r.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_ant).norm());
+  if (r.empty()) return false;
+  const size_t mid = r.size() / 2;
+  std::nth_element(r.begin(), r.begin() + static_cast<long>(mid), r.end());
+  *clock_m = r[mid];
+  return true;
+}
+
+std::vector<Eigen::Vector2d> interpolate_clocks(const std::vector<double>& t,
+                                                const std::vector<double>& c,
+                                                const std::vector<bool>& known) {
+  const size_t n = t.size();
+  std::vector<size_t> idx;
+  for (size_t k = 0; k < n; ++k)
+    if (known[k]) idx.push_back(k);
+  std::vector<Eigen::Vector2d> out(n, Eigen::Vector2d::Zero());
+  if (idx.empty()) return out;
+  if (idx.size() == 1) {
+    for (auto& o : out)
+      o = Eigen::Vector2d(c[idx[0]], 0.0);
+    return out;
+  }
+  size_t seg = 0;  // segment [idx[seg], idx[seg + 1]]
+  for (size_t k = 0; k < n; ++k) {
+    while (seg + 2 < idx.size() && idx[seg + 1] <= k)
+      ++seg;
+    const size_t a = idx[seg], b = idx[seg + 1];
+    const double slope = (c[b] - c[a]) / (t[b] - t[a]);
+    out[k] = Eigen::Vector2d(known[k] ? c[k] : c[a] + slope * (t[k] - t[a]), slope);
+  }
+  return out;
+}
+
+EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origin,
+                                const Eigen::Vector3d& omega_b, const FgoOptions& opt,
+                                const TightOptions& tight) {
+  EpochFactors f;
+  for (const SdPseudorange& s : e.pseudoranges) {
+    SdPseudorangeData d;
+    d.tx_local_m = s.tx_ecef_m - origin;
+    d.observed_m = s.observed_m;
+    d.constant_m = s.constant_m;
+    d.range_scale = s.range_scale;
+    d.sigma_m = s.sigma_m;
+    const bool bias = s.pseudolite && tight.estimate_pl_bias;
+    if (bias) {
+      f.pseudoranges.push_back(std::make_unique<SdPseudorangeBiasFactor>(d, opt.lever_arm_frd_m));
+    } else {
+      f.pseudoranges.push_back(std::make_unique<SdPseudorangeFactor>(d, opt.lever_arm_frd_m));
+    }
+    f.on_bias.push_back(bias);
+  }
+  if (!tight.use_doppler) return f;
+  for (const SdRangeRate& s : e.range_rates) {
+    SdRangeRateData d;
+    d.tx_local_m = s.tx_ecef_m - origin;
+    d.tx_vel_m_s = s.tx_vel_m_s;
+    d.omega_b_rad_s = omega_b;
+    d.observed_m_s = s.observed_m_s;
+    d.constant_m_s = s.constant_m_s;
+    d.sigma_m_s = s.sigma_m_s;
+    f.range_rates.push_back(std::make_unique<SdRangeRateFactor>(d, opt.lever_arm_frd_m));
+  }
+  return f;
+}
+
+}  // namespace detail
+}  // namespace plnav::fgo
