@@ -1,6 +1,7 @@
 #include "plnav/core/gps_time.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -8,6 +9,9 @@ namespace plnav {
 
 namespace {
 constexpr double kWeek_s = 604800.0;
+// Week limits of the int representation, as double for range checks before conversion.
+constexpr double kMaxWeek = static_cast<double>(std::numeric_limits<int>::max());
+constexpr double kMinWeek = static_cast<double>(std::numeric_limits<int>::min());
 // Days from 1970-01-01 to the GPS epoch 1980-01-06.
 constexpr int64_t kGpsEpochDays = 3657;
 
@@ -35,14 +39,19 @@ int64_t days_from_civil(int year, int month, int day) {
 }
 
 GpsTime GpsTime::from_week_tow(int week, double tow_s) {
+  if (!std::isfinite(tow_s)) return GpsTime{week, tow_s};
   if (tow_s >= kWeek_s || tow_s < 0.0) {
     const double w = std::floor(tow_s / kWeek_s);
-    week += static_cast<int>(w);
+    // The new week in double first: a tow of 1e20 s is 1.7e14 weeks, beyond int.
+    double new_week = static_cast<double>(week) + w;
     tow_s -= w * kWeek_s;
     if (tow_s >= kWeek_s) {  // rounding at the boundary
       tow_s -= kWeek_s;
-      ++week;
+      new_week += 1.0;
     }
+    if (new_week > kMaxWeek) return GpsTime{std::numeric_limits<int>::max(), 0.0};
+    if (new_week < kMinWeek) return GpsTime{std::numeric_limits<int>::min(), 0.0};
+    week = static_cast<int>(new_week);
   }
   return GpsTime{week, tow_s};
 }
@@ -52,12 +61,14 @@ GpsTime GpsTime::from_calendar(const CalendarTime& c) {
   const int64_t week = days >= 0 ? days / 7 : (days - 6) / 7;
   const double tow =
       static_cast<double>(days - week * 7) * 86400.0 + c.hour * 3600.0 + c.minute * 60.0 + c.second;
+  if (week > kMaxWeek) return GpsTime{std::numeric_limits<int>::max(), 0.0};
+  if (week < kMinWeek) return GpsTime{std::numeric_limits<int>::min(), 0.0};
   return from_week_tow(static_cast<int>(week), tow);
 }
 
 GpsTime GpsTime::from_seconds(double gps_s) {
-  const double w = std::floor(gps_s / kWeek_s);
-  return from_week_tow(static_cast<int>(w), gps_s - w * kWeek_s);
+  if (!std::isfinite(gps_s)) return GpsTime{0, gps_s};
+  return from_week_tow(0, gps_s);  // splits into weeks, saturating
 }
 
 double GpsTime::seconds() const {
@@ -78,6 +89,7 @@ CalendarTime GpsTime::to_calendar() const {
 }
 
 std::string GpsTime::to_string(int decimals) const {
+  if (!std::isfinite(tow_s)) return fmt::format("invalid time (week {}, tow {})", week, tow_s);
   // Round first so that 59.9996 prints as the next minute, not as 60.000.
   const double scale = std::pow(10.0, decimals);
   const GpsTime r = from_week_tow(week, std::round(tow_s * scale) / scale);

@@ -57,6 +57,10 @@ EphemerisStore::EphemerisStore(std::vector<KeplerEphemeris> records, EphemerisSe
 void EphemerisStore::build_index() {
   by_sat_.assign(kIndexSize, {});
   for (uint32_t i = 0; i < records_.size(); ++i) {
+    // A record with a non-finite toe can never be valid, and NaN would break the strict weak
+    // order the sort below needs (the RINEX reader refuses such records; this guards records
+    // built in code).
+    if (!std::isfinite(records_[i].toe.tow_s)) continue;
     const int idx = records_[i].sat.index();
     if (idx >= 0 && idx < kIndexSize) by_sat_[idx].push_back(i);
   }

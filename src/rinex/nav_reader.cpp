@@ -3,7 +3,10 @@
 #include <cmath>
 #include <tuple>
 
+#include <fmt/format.h>
+
 #include "line_reader.hpp"
+#include "plnav/core/constants.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 
 namespace plnav {
@@ -111,13 +114,48 @@ void skip_record(LineReader& rd, size_t cont_col) {
 }
 
 /// Week moved by multiples of 1024 to the one nearest ref_week (mod-1024 or GST weeks).
+/// week and ref_week are checked plausible (0 <= week <= ref_week + 1, ref_week of a year
+/// <= 2200) before this is called, so the arithmetic stays far from int limits.
 int unroll_week(int week, int ref_week) {
-  while (week + 512 < ref_week)
-    week += 1024;
+  if (week + 512 < ref_week) week += (ref_week - 512 - week + 1023) / 1024 * 1024;
   return week;
 }
 
-/// A record's values as KeplerEphemeris; errors name the record's first line.
+/// Line (1-based) of value v[index] of a record whose first line is first_line: v[0..2] are on
+/// the first line, then 4 values per continuation line.
+long line_of_value(long first_line, size_t index) {
+  return index < 3 ? first_line : first_line + 1 + static_cast<long>((index - 3) / 4);
+}
+
+/// toe from the toe seconds (v[11]) and week field (v[21]), checked plausible against toc so
+/// that nothing absurd (a corrupt 1e20 s or a week of -2^31) reaches GpsTime arithmetic or the
+/// ephemeris selection. Errors name the line of the offending field.
+GpsTime checked_toe(const LineReader& rd, long first_line, const SatId& sat, const GpsTime& toc,
+                    const std::array<double, kKeplerValues>& v) {
+  const double toe_s = v[11], week_f = v[21];
+  if (!(toe_s >= 0.0 && toe_s <= kSecondsPerWeek))
+    rd.fail_at(line_of_value(first_line, 11),
+               fmt::format("toe {:g} s outside [0, 604800] seconds of week in {}", toe_s,
+                           sat.to_string()));
+  // A week field is the continuous week, or smaller (modulo 1024, GST); never after toc's week.
+  const double max_week = toc.week + 1.0;
+  if (!(week_f >= 0.0 && week_f <= max_week && week_f == std::floor(week_f)))
+    rd.fail_at(line_of_value(first_line, 21),
+               fmt::format("week field {:g} in {} is not a whole week in [0, {}] (toc week + 1)",
+                           week_f, sat.to_string(), max_week));
+  const GpsTime toe =
+      GpsTime::from_week_tow(unroll_week(static_cast<int>(week_f), toc.week), toe_s);
+  // Broadcast toe and toc are the same instant or hours apart; a week is a generous limit.
+  if (std::abs(toe - toc) > kSecondsPerWeek)
+    rd.fail_at(line_of_value(first_line, 21),
+               fmt::format("toe (week {}, {:g} s) is more than a week from toc (week {}, {:g} s) "
+                           "in {}",
+                           toe.week, toe.tow_s, toc.week, toc.tow_s, sat.to_string()));
+  return toe;
+}
+
+/// A record's values as KeplerEphemeris; errors name the record's first line (the toe checks:
+/// the line of the field).
 KeplerEphemeris make_ephemeris(const LineReader& rd, long line, SatId sat, const GpsTime& toc,
                                const std::array<double, kKeplerValues>& v) {
   KeplerEphemeris e;
@@ -142,8 +180,7 @@ KeplerEphemeris make_ephemeris(const LineReader& rd, long line, SatId sat, const
   e.omega_rad = v[17];
   e.omega_dot_rad_s = v[18];
   e.idot_rad_s = v[19];
-  const int week = unroll_week(static_cast<int>(std::lround(v[21])), toc.week);
-  e.toe = GpsTime::from_week_tow(week, v[11]);
+  e.toe = checked_toe(rd, line, sat, toc, v);
   e.accuracy_m = v[23];
   e.health = static_cast<int>(std::lround(v[24]));
   e.tgd_s = v[25];

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -38,6 +39,41 @@ TEST(GpsTime, WeekRolloverAndDifferences) {
   EXPECT_NEAR(t - GpsTime::from_week_tow(2000, 604799.5), 1.0, 1e-12);
   EXPECT_TRUE(GpsTime::from_week_tow(2000, 1.0) < t);
   EXPECT_EQ(GpsTime::from_week_tow(2000, 59.9996).to_string(3), "2018/05/06 00:01:00.000");
+}
+
+// Absurd inputs (a corrupt file's toe of 1e20 s, a week of -2^31) must not overflow int
+// arithmetic (UBSan in CI): differences are computed in double, out-of-range weeks saturate.
+TEST(GpsTime, AbsurdValuesDoNotOverflow) {
+  const GpsTime lo{std::numeric_limits<int>::min(), 0.0};
+  const GpsTime hi{std::numeric_limits<int>::max(), 0.0};
+  // (2^31 - 1) - (-2^31) weeks, exact in double.
+  EXPECT_DOUBLE_EQ(hi - lo, 4294967295.0 * 604800.0);
+  EXPECT_TRUE(lo < hi);
+  EXPECT_TRUE(hi > lo);
+  // A tow of 1e20 s or 1e308 s is ~1.7e14 weeks: beyond int, so the week saturates.
+  for (const double tow : {1e20, 1e308, -1e20, -1e308}) {
+    const GpsTime t = GpsTime::from_week_tow(2320, tow);
+    EXPECT_EQ(t.week, tow > 0 ? std::numeric_limits<int>::max() : std::numeric_limits<int>::min())
+        << tow;
+    EXPECT_GE(t.tow_s, 0.0) << tow;
+    EXPECT_LT(t.tow_s, 604800.0) << tow;
+    EXPECT_EQ(tow > 0, t > GpsTime::from_week_tow(2320, 0.0)) << tow;
+  }
+  EXPECT_EQ((hi + 1e9).week, std::numeric_limits<int>::max());
+  EXPECT_EQ((lo - 1e9).week, std::numeric_limits<int>::min());
+  EXPECT_EQ(GpsTime::from_seconds(1e300).week, std::numeric_limits<int>::max());
+  EXPECT_EQ(GpsTime::from_seconds(-1e300).week, std::numeric_limits<int>::min());
+  // A non-finite tow stays non-finite (ephemeris selection reports it as a bad time), the week
+  // is kept, and printing it does not convert NaN to int.
+  const GpsTime nan_t = GpsTime::from_week_tow(2320, std::nan(""));
+  EXPECT_EQ(nan_t.week, 2320);
+  EXPECT_TRUE(std::isnan(nan_t.tow_s));
+  EXPECT_TRUE(std::isinf(GpsTime::from_week_tow(2320, INFINITY).tow_s));
+  EXPECT_EQ(nan_t.to_string(3), "invalid time (week 2320, tow nan)");
+  EXPECT_EQ(GpsTime::from_seconds(std::nan("")).week, 0);
+  // Ordinary values are untouched by the guards.
+  EXPECT_EQ(GpsTime::from_week_tow(2320, -1.0).week, 2319);
+  EXPECT_DOUBLE_EQ(GpsTime::from_week_tow(2320, -1.0).tow_s, 604799.0);
 }
 
 TEST(Geodesy, RoundTripAndEnuAxes) {

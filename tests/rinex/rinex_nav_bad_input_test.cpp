@@ -200,6 +200,51 @@ TEST(RinexNavBad, RecordProblems) {
   expect_error("r2_mid", join({r2ok.begin(), r2ok.end() - 3}), 22, "ends in the middle");
 }
 
+// Absurd toe seconds and week fields (found by mutation: a toe of 1e20 overflowed int week
+// arithmetic while ephemerides were sorted, a week of -2147483649 overflowed the week unrolling)
+// are refused at the line of the field, before any GpsTime is built from them.
+TEST(RinexNavBad, ImplausibleToeAndWeek) {
+  const auto l3 = lines_of(kNav3), l2 = lines_of(kNav2);
+  // RINEX 3, G05 (lines 11-18): toe seconds on line 14 at column 5, week on line 16 at 43.
+  for (const char* toe : {" 1.000000000000E+20", "1.000000000000E+308", "-1.000000000000E+00",
+                          " 6.048010000000E+05"}) {
+    auto t = l3;
+    t[13].replace(4, 19, toe);
+    expect_error(std::string("toe3_") + toe, join(t), 14, "toe");
+  }
+  // RINEX 2, G01 (lines 9-16): toe on line 12 at column 4, week on line 14 at column 42.
+  // 1e309 does not fit a double: refused as an invalid number, on the same line.
+  const std::pair<const char*, const char*> toe2[] = {{" 0.100000000000D+21", "toe 1e+20 s"},
+                                                      {"0.100000000000D+309", "toe 1e+308 s"},
+                                                      {"0.100000000000D+310", "invalid number"}};
+  for (const auto& [toe, what] : toe2) {
+    auto t = l2;
+    t[11].replace(3, 19, toe);
+    expect_error(std::string("toe2_") + toe, join(t), 12, what);
+  }
+  for (const char* week : {"-2.147483649000E+09", " 2.147483648000E+09", " 1.000000000000E+20",
+                           "-1.000000000000E+00", " 2.320500000000E+03", " 2.322000000000E+03"}) {
+    auto w = l3;
+    w[15].replace(42, 19, week);
+    expect_error(std::string("week3_") + week, join(w), 16, "week field");
+  }
+  auto w2 = l2;
+  w2[13].replace(41, 19, "-0.214748364900D+10");
+  expect_error("week2_neg", join(w2), 14, "week field");
+  // A plausible week field that unrolls to a toe far from toc (week 2200 against toc 2320).
+  auto far = l3;
+  far[15].replace(42, 19, " 2.200000000000E+03");
+  expect_error("week_far", join(far), 16, "more than a week from toc");
+  // toe = 604800 s (the end of the week, allowed) with the week of toc - 1: the same instant as
+  // the start of toc's week, within a week of toc.
+  auto edge = l3;
+  edge[13].replace(4, 19, " 6.048000000000E+05");
+  edge[15].replace(42, 19, " 2.319000000000E+03");
+  const NavData e = read_text("toe_edge", join(edge));
+  EXPECT_EQ(e.ephemerides[0].toe.week, 2320);
+  EXPECT_DOUBLE_EQ(e.ephemerides[0].toe.tow_s, 0.0);
+}
+
 TEST(RinexNavBad, CountedSkipsAndWeeks) {
   auto l = lines_of(kNav3);
   // An unknown system letter: skipped with its continuation lines, counted.

@@ -23,7 +23,9 @@ namespace plnav {
 ///   ["qzss_records"], ["irnss_records"], ["unknown_system_records"].
 /// @throws InputError (file:line: message): empty file, unsupported version or file type,
 ///         missing END OF HEADER, letters in numeric fields, a record cut short or with a
-///         non-positive sqrt(A) or an eccentricity outside [0, 1).
+///         non-positive sqrt(A) or an eccentricity outside [0, 1), toe seconds outside
+///         [0, 604800], a week field that is not a whole number in [0, toc week + 1], a toe more
+///         than a week from toc.
 NavData read_rinex_nav(const std::string& path);
 
 /// Merges several navigation data sets: ephemerides concatenated and sorted by (satellite,
