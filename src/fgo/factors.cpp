@@ -205,17 +205,6 @@ PriorFactor::PriorFactor(const double* pose0, const double* motion0,
       motion0_(Map<const Eigen::Matrix<double, 9, 1>>(motion0)),
       sqrt_info_(sqrt_information(cov)) {}
 
-std::unique_ptr<PriorFactor> PriorFactor::linearised(const double* pose0, const double* motion0,
-                                                     const Eigen::Matrix<double, 15, 15>& sqrt_info,
-                                                     const Eigen::Matrix<double, 15, 1>& r0) {
-  auto f = std::make_unique<PriorFactor>(pose0, motion0, Eigen::Matrix<double, 15, 15>::Identity());
-  if (!sqrt_info.allFinite() || !r0.allFinite())
-    throw std::invalid_argument("linearised prior: non-finite information");
-  f->sqrt_info_ = sqrt_info;
-  f->r0_ = r0;
-  return f;
-}
-
 bool PriorFactor::Evaluate(double const* const* x, double* residuals, double** jac) const {
   Map<const Vector3d> p(x[0]);
   Map<const Quaterniond> q(x[0] + 3);
@@ -226,7 +215,7 @@ bool PriorFactor::Evaluate(double const* const* x, double* residuals, double** j
   r.segment<3>(3) = rphi;
   r.tail<9>() = Map<const Eigen::Matrix<double, 9, 1>>(x[1]) - motion0_;
   Map<Eigen::Matrix<double, 15, 1>> res(residuals);
-  res = sqrt_info_ * r + r0_;
+  res = sqrt_info_ * r;
   if (!jac) return true;
   if (jac[0]) {
     Eigen::Matrix<double, 15, 6> J = Eigen::Matrix<double, 15, 6>::Zero();

@@ -5,41 +5,27 @@
 #include <ceres/ceres.h>
 
 #include "graph.hpp"
-#include "marginalization.hpp"
 #include "plnav/core/error.hpp"
+#include "window.hpp"
 
 namespace plnav::fgo {
 
-using detail::StateBlocks;
-
 struct FixedLagSmoother::Impl {
-  struct Entry {
-    double t_s = 0.0;
-    StateBlocks x{};
-    std::unique_ptr<PositionFactor> pos;         // at this node
-    std::unique_ptr<ImuFactor> imu;              // this node -> next
-    std::unique_ptr<BiasRandomWalkFactor> bias;  // this node -> next
-  };
+  explicit Impl(const FgoOptions& o) : opt(o), window(o, detail::WindowLayout{}) {}
   FgoOptions opt;
   NavState init;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // local origin of the position blocks
-  std::deque<std::unique_ptr<Entry>> win;
-  std::unique_ptr<PriorFactor> prior;  // on win.front(): initial prior or marginalisation prior
+  detail::SlidingWindow window;
   std::unique_ptr<ceres::LossFunction> loss;
-  PoseManifold manifold;
   std::vector<NavState> marginalised;
   SmootherReport report;
   long fixes_seen = 0;
   double last_update_s = 0.0;
-
-  void solve();
-  void marginalise_front();
 };
 
 FixedLagSmoother::FixedLagSmoother(const FgoOptions& options, const NavState& init)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(options)) {
   options.validate();
-  impl_->opt = options;
   impl_->init = init;
   impl_->origin = init.p_ecef_m;
   impl_->loss = detail::make_loss(options);
@@ -51,80 +37,45 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
                                     const PositionFix* fix) {
   Impl& m = *impl_;
   const auto start = std::chrono::steady_clock::now();
-  auto e = std::make_unique<Impl::Entry>();
+  auto& win = m.window.nodes();
+  auto e = std::make_unique<detail::WindowNode>();
   e->t_s = t_s;
-  if (m.win.empty()) {
+  if (win.empty()) {
     NavState x0 = m.init;
     x0.t_s = t_s;
     e->x = detail::blocks_from_state(x0, m.origin);
-    m.prior = detail::make_prior_factor(x0, m.opt, m.origin);
+    detail::add_nav_prior(m.window, x0, m.opt, m.origin);
   } else {
     if (!pre || !(pre->dt_s() > 0.0))
       throw std::invalid_argument("fixed lag: node needs a non-empty preintegration");
-    Impl::Entry& last = *m.win.back();
+    detail::WindowNode& last = *win.back();
     const NavState xl = detail::state_from_blocks(last.x, last.t_s, m.origin);
     e->x = detail::blocks_from_state(detail::predict(xl, *pre, m.opt, t_s), m.origin);
-    last.imu = detail::make_imu_factor(pre, xl, m.opt);
-    last.bias = detail::make_bias_factor(pre->dt_s(), m.opt);
+    detail::add_imu_link(last, pre, xl, m.opt);
   }
   if (fix) {
-    e->pos = detail::make_position_factor(*fix, m.opt, m.origin);
+    e->factors.push_back({detail::make_position_factor(*fix, m.opt, m.origin),
+                          m.loss.get(),
+                          {{0, detail::kPoseBlock}}});
     ++m.fixes_seen;
     ++m.report.positions_used;
   }
-  m.win.push_back(std::move(e));
+  win.push_back(std::move(e));
   if (m.fixes_seen >= 2) {
-    m.solve();
+    m.window.solve(m.report);
   } else {
     ++m.report.updates_skipped;
   }
-  if (static_cast<int>(m.win.size()) > m.opt.window_nodes) m.marginalise_front();
+  if (static_cast<int>(win.size()) > m.opt.window_nodes) {
+    const std::unique_ptr<detail::WindowNode> d = m.window.marginalise_front();
+    m.marginalised.push_back(detail::state_from_blocks(d->x, d->t_s, m.origin));
+  }
   m.last_update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return latest();
 }
 
-void FixedLagSmoother::Impl::solve() {
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  for (auto& e : win) {
-    problem.AddParameterBlock(e->x.pose, 7, &manifold);
-    problem.AddParameterBlock(e->x.motion, 9);
-  }
-  problem.AddResidualBlock(prior.get(), nullptr, win.front()->x.pose, win.front()->x.motion);
-  for (size_t k = 0; k < win.size(); ++k) {
-    Entry& e = *win[k];
-    if (e.pos) problem.AddResidualBlock(e.pos.get(), loss.get(), e.x.pose);
-    if (k + 1 == win.size()) continue;
-    Entry& n = *win[k + 1];
-    problem.AddResidualBlock(e.imu.get(), nullptr, e.x.pose, e.x.motion, n.x.pose, n.x.motion);
-    problem.AddResidualBlock(e.bias.get(), nullptr, e.x.motion, n.x.motion);
-  }
-  const ceres::Solver::Options so = detail::solver_options(opt, true);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  report.iterations += static_cast<int>(summary.iterations.size()) - 1;
-  report.final_cost = summary.final_cost;
-}
-
-void FixedLagSmoother::Impl::marginalise_front() {
-  Entry& d = *win[0];
-  Entry& k = *win[1];
-  marginalised.push_back(detail::state_from_blocks(d.x, d.t_s, origin));
-  std::vector<detail::MargTerm> terms;
-  terms.push_back({prior.get(), nullptr, {0, 1}});
-  if (d.pos) terms.push_back({d.pos.get(), loss.get(), {0}});
-  terms.push_back({d.imu.get(), nullptr, {0, 1, 2, 3}});
-  terms.push_back({d.bias.get(), nullptr, {1, 3}});
-  double* blocks[4] = {d.x.pose, d.x.motion, k.x.pose, k.x.motion};
-  prior = detail::marginalise(terms, blocks);
-  win.pop_front();
-}
-
 NavState FixedLagSmoother::latest() const {
-  const auto& e = *impl_->win.back();
+  const auto& e = *impl_->window.nodes().back();
   return detail::state_from_blocks(e.x, e.t_s, impl_->origin);
 }
 
@@ -134,7 +85,7 @@ const std::vector<NavState>& FixedLagSmoother::marginalised() const {
 
 std::vector<NavState> FixedLagSmoother::window() const {
   std::vector<NavState> out;
-  for (const auto& e : impl_->win)
+  for (const auto& e : impl_->window.nodes())
     out.push_back(detail::state_from_blocks(e->x, e->t_s, impl_->origin));
   return out;
 }

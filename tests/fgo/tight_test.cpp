@@ -202,3 +202,28 @@ TEST_F(TightDrive, BadInputIsRefused) {
 
 }  // namespace
 }  // namespace plnav::fgo
+
+namespace plnav::fgo {
+namespace {
+
+TEST_F(TightDrive, FixedLagNoiseFreeCausalAndLagged) {
+  const auto epochs = make_epochs(traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 81, degraded, true);
+  std::vector<NavState> lagged;
+  const TightResult r = run_fixed_lag_tight(imu, epochs, init, opt, tight, &lagged);
+  ASSERT_EQ(r.smoother.states.size(), 81u);
+  ASSERT_EQ(lagged.size(), 81u);
+  const Errors causal = errors(traj, r, t0, 0.0, 80.0);
+  TightResult lag = r;
+  lag.smoother.states = lagged;
+  const Errors smoothed = errors(traj, lag, t0, 0.0, 80.0);
+  std::printf("TC fixed lag noise-free: causal max %.3g m / %.3g deg, lagged max %.3g m\n",
+              causal.max_pos_m, causal.max_att_deg, smoothed.max_pos_m);
+  // Noise-free data and an exact IMU: the causal estimate converges on the truth at every
+  // update, with 2-3 signals too (the bound of the batch test).
+  EXPECT_LT(causal.max_pos_m, 0.01);
+  EXPECT_LT(causal.max_att_deg, 0.01);
+  EXPECT_LT(smoothed.max_pos_m, 0.01);
+}
+
+}  // namespace
+}  // namespace plnav::fgo

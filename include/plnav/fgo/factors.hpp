@@ -100,11 +100,6 @@ class PriorFactor final : public ceres::SizedCostFunction<15, 7, 9> {
  public:
   /// pose0, motion0: prior values in the block layouts above; cov: 15x15 in tangent order.
   PriorFactor(const double* pose0, const double* motion0, const Eigen::Matrix<double, 15, 15>& cov);
-  /// A linear(ised) prior: residual S * Delta + r0 with Delta the tangent difference above,
-  /// e.g. the marginalisation prior of the fixed-lag smoother (S from the Schur complement).
-  static std::unique_ptr<PriorFactor> linearised(const double* pose0, const double* motion0,
-                                                 const Eigen::Matrix<double, 15, 15>& sqrt_info,
-                                                 const Eigen::Matrix<double, 15, 1>& r0);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -112,7 +107,6 @@ class PriorFactor final : public ceres::SizedCostFunction<15, 7, 9> {
   Eigen::Matrix<double, 7, 1> pose0_;
   Eigen::Matrix<double, 9, 1> motion0_;
   Eigen::Matrix<double, 15, 15> sqrt_info_;
-  Eigen::Matrix<double, 15, 1> r0_ = Eigen::Matrix<double, 15, 1>::Zero();
 };
 
 }  // namespace plnav::fgo

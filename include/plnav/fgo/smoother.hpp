@@ -125,7 +125,7 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
 /// Fixed-lag (sliding-window) smoother, fed node by node in time order. The window holds the
 /// last window_nodes nodes; when a node leaves it, its factors (prior, position, IMU and bias
 /// factors to the next node) are linearised at the current estimate and the node is eliminated
-/// by the Schur complement into a linear prior on the next node (PriorFactor::linearised).
+/// by the Schur complement into a linear prior on the next node (LinearPrior, src/fgo/window.hpp).
 class FixedLagSmoother {
  public:
   /// init: prior mean of the first node (its time is ignored: the first node's time is used).

@@ -1,0 +1,150 @@
+// Tightly coupled fixed-lag smoother: the loosely coupled sliding window (window.hpp) with a
+// clock (and optional GPS-PL bias) block per node and the signal factors of each epoch.
+#include <chrono>
+
+#include "plnav/core/error.hpp"
+#include "tc_graph.hpp"
+#include "window.hpp"
+
+namespace plnav::fgo {
+
+using detail::kBiasBlock;
+using detail::kClockBlock;
+using detail::kMotionBlock;
+using detail::kPoseBlock;
+
+namespace {
+
+/// The signal factors of an epoch on node (offset 0).
+int add_epoch_factors(detail::WindowNode& node, const GnssEpoch& e, const Eigen::Vector3d& origin,
+                      const Eigen::Vector3d& omega_b, const FgoOptions& opt,
+                      const TightOptions& tight, const ceres::LossFunction* loss,
+                      TightNodeInfo& info) {
+  detail::EpochFactors f = detail::make_epoch_factors(e, origin, omega_b, opt, tight);
+  for (size_t i = 0; i < f.pseudoranges.size(); ++i) {
+    detail::WindowFactor w{std::move(f.pseudoranges[i]), loss, {{0, kPoseBlock}, {0, kClockBlock}}};
+    if (f.on_bias[i]) w.blocks.push_back({0, kBiasBlock});
+    node.factors.push_back(std::move(w));
+  }
+  for (auto& rr : f.range_rates)
+    node.factors.push_back(
+        {std::move(rr), loss, {{0, kPoseBlock}, {0, kMotionBlock}, {0, kClockBlock}}});
+  info.pseudoranges = static_cast<int>(f.pseudoranges.size());
+  info.range_rates = static_cast<int>(f.range_rates.size());
+  return info.pseudoranges;
+}
+
+}  // namespace
+
+TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
+                                const std::vector<GnssEpoch>& epochs, const NavState& init,
+                                const FgoOptions& opt, const TightOptions& tight,
+                                std::vector<NavState>* lagged) {
+  TightResult out;
+  SmootherResult& res = out.smoother;
+  detail::validate_imu(imu, opt, res.report);
+  tight.validate();
+  detail::validate_epochs(epochs);
+  const std::vector<detail::Node> nodes =
+      detail::make_nodes(imu, detail::epoch_times(epochs), opt, res.report);
+  detail::ImuCursor cursor(imu);
+  NavState x0 = init;
+  if (init.t_s < nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
+    auto p = cursor.integrate(init.t_s, nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
+    x0 = detail::predict(init, *p, opt, nodes[0].t_s);
+  }
+  x0.t_s = nodes[0].t_s;
+  const Eigen::Vector3d origin = x0.p_ecef_m;
+  detail::SlidingWindow sw(opt, {true, tight.estimate_pl_bias});
+  const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
+  auto& win = sw.nodes();
+  std::vector<TightNodeInfo> infos;
+  // Clock start: fitted to the first epoch with signals at the initial antenna position (the
+  // first node's prior is centred on it); no solve runs before a signal arrives.
+  double clock0 = 0.0;
+  for (const GnssEpoch& e : epochs)
+    if (detail::clock_from_signals(e, antenna_position(x0, opt.lever_arm_frd_m), &clock0)) break;
+  bool clock_seen = false;
+  auto state_of = [&](const detail::WindowNode& n) {
+    return detail::state_from_blocks(n.x, n.t_s, origin);
+  };
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const double t = nodes[k].t_s;
+    auto node = std::make_unique<detail::WindowNode>();
+    node->t_s = t;
+    NavState xk = x0;
+    if (k == 0) {
+      detail::add_nav_prior(sw, x0, opt, origin);
+      node->clock[0] = clock0;
+    } else {
+      detail::WindowNode& last = *win.back();
+      const NavState xl = state_of(last);
+      auto pre = cursor.integrate(last.t_s, t, xl.bg_rad_s, xl.ba_m_s2, opt.noise);
+      xk = detail::predict(xl, *pre, opt, t);
+      const double dt = t - last.t_s;
+      node->clock[0] = last.clock[0] + last.clock[1] * dt;
+      node->clock[1] = last.clock[1];
+      node->bias = last.bias;
+      detail::add_imu_link(last, pre, xl, opt);
+      last.factors.push_back(
+          {std::make_unique<ClockFactor>(dt, tight.clock_white_frequency_m_sqrt_s,
+                                         tight.clock_random_walk_frequency_m_s_sqrt_s),
+           nullptr,
+           {{0, kClockBlock}, {1, kClockBlock}}});
+      if (tight.estimate_pl_bias)
+        last.factors.push_back(
+            {std::make_unique<ScalarRandomWalkFactor>(dt, tight.pl_bias_rw_m_sqrt_s),
+             nullptr,
+             {{0, kBiasBlock}, {1, kBiasBlock}}});
+    }
+    node->x = detail::blocks_from_state(xk, origin);
+    TightNodeInfo info;
+    if (nodes[k].fix >= 0) {
+      const GnssEpoch& e = epochs[size_t(nodes[k].fix)];
+      const Eigen::Vector3d omega_b = cursor.at(t).gyro_rad_s - xk.bg_rad_s;
+      add_epoch_factors(*node, e, origin, omega_b, opt, tight, loss.get(), info);
+      out.pseudorange_factors += info.pseudoranges;
+      out.range_rate_factors += info.range_rates;
+      if (info.pseudoranges > 0) {
+        ++res.report.positions_used;
+        clock_seen = true;
+      }
+    }
+    if (k == 0) {
+      sw.add_prior({std::make_unique<VectorPriorFactor<2>>(
+                        Eigen::Vector2d(node->clock[0], node->clock[1]),
+                        Eigen::Vector2d(tight.prior_clock_m, tight.prior_clock_drift_m_s)),
+                    nullptr,
+                    {{0, kClockBlock}}});
+      if (tight.estimate_pl_bias)
+        sw.add_prior({std::make_unique<VectorPriorFactor<1>>(
+                          Eigen::Matrix<double, 1, 1>::Zero(),
+                          Eigen::Matrix<double, 1, 1>::Constant(tight.prior_pl_bias_m)),
+                      nullptr,
+                      {{0, kBiasBlock}}});
+    }
+    win.push_back(std::move(node));
+    if (clock_seen) {
+      sw.solve(res.report);
+    } else {
+      ++res.report.updates_skipped;
+    }
+    if (static_cast<int>(win.size()) > opt.window_nodes) {
+      const std::unique_ptr<detail::WindowNode> d = sw.marginalise_front();
+      if (lagged) lagged->push_back(state_of(*d));
+    }
+    const detail::WindowNode& latest = *win.back();
+    res.states.push_back(state_of(latest));
+    res.has_position.push_back(info.pseudoranges > 0);
+    info.clock_m = latest.clock[0];
+    info.clock_drift_m_s = latest.clock[1];
+    info.pl_bias_m = latest.bias;
+    out.nodes.push_back(info);
+  }
+  if (lagged)
+    for (const auto& n : win)
+      lagged->push_back(state_of(*n));
+  return out;
+}
+
+}  // namespace plnav::fgo
