@@ -47,8 +47,11 @@ TEST(SkySector, WrapsThroughNorthAndIsHalfOpen) {
   EXPECT_FALSE(plain.covers(180 * kD));
   EXPECT_FALSE(plain.covers(270 * kD));
   const SkySector all{0.0, 360 * kD, 20 * kD};  // the whole horizon, 360 deg included
-  for (double az : {0.0, 90.0, 359.999, 360.0})
+  const SkySector all_reversed{360 * kD, 0.0, 20 * kD};
+  for (double az : {0.0, 90.0, 359.999, 360.0}) {
     EXPECT_TRUE(all.covers(az * kD)) << az;
+    EXPECT_TRUE(all_reversed.covers(az * kD)) << az;
+  }
 }
 
 TEST(SkyMask, WindowEdgesSectorsAndGlobalMask) {
@@ -59,6 +62,7 @@ TEST(SkyMask, WindowEdgesSectorsAndGlobalMask) {
                   {SkySector{0.0, 180 * kD, 60 * kD}, SkySector{180 * kD, 360 * kD, 35 * kD},
                    SkySector{200 * kD, 220 * kD, 5 * kD}, SkySector{170 * kD, 190 * kD, 70 * kD}}};
   const SkyMask m(g, {w, SkyMaskWindow{DriveWindow{90.0, 5.0, 0}, {SkySector{0, 360 * kD, 0.5}}}});
+  EXPECT_DOUBLE_EQ(m.elevation_mask_rad(-5.0, 90 * kD), g);    // settling: before the drive
   EXPECT_DOUBLE_EQ(m.elevation_mask_rad(19.999, 90 * kD), g);  // before the window
   EXPECT_DOUBLE_EQ(m.elevation_mask_rad(20.0, 90 * kD), 60 * kD);
   EXPECT_DOUBLE_EQ(m.elevation_mask_rad(79.999, 90 * kD), 60 * kD);

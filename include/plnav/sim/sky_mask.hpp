@@ -30,7 +30,7 @@ struct DriveWindow {
 
 /// One azimuth sector of obstruction: satellites in [az_from_rad, az_to_rad) whose elevation is
 /// below elevation_rad are hidden. az_from_rad > az_to_rad wraps through north (e.g. 300 deg ..
-/// 60 deg); 0 .. 2 pi is the whole horizon.
+/// 60 deg); a span of 2 pi (0 .. 2 pi or 2 pi .. 0) is the whole horizon.
 struct SkySector {
   double az_from_rad = 0.0;    ///< Sector start, [0, 2 pi] (rad, north through east).
   double az_to_rad = 0.0;      ///< Sector end (exclusive), [0, 2 pi], != az_from_rad (rad).
