@@ -18,13 +18,13 @@ max_gps: 4
 seed: 1
 lever_arm_frd_m: [0.0, 0.0, -0.1249]
 
-trajectory:                            # ~340 m; drive times in the comments (s)
+trajectory:                            # ~350 m; drive times in the comments (s)
   heading_deg: 90                      # start heading east on the open lot
   segments:
     - speed_change: {speed_m_s: 3.0, duration_s: 6}     # 0 .. 6
     - cruise: {duration_s: 10}                          # .. 16
     - turn: {turn_deg: -90, radius_m: 8}                # .. 20.2, left, to the north
-    - cruise: {duration_s: 9.8}                         # .. 30: enters the canyon at ENU (47, 37)
+    - cruise: {duration_s: 9.8}                         # .. 30: enters the canyon at ENU (48, 36)
     - speed_change: {speed_m_s: 2.0, duration_s: 4}     # .. 34
     - cruise: {duration_s: 41}                          # .. 75, north through the canyon
     - turn: {turn_deg: 90, radius_m: 6}                 # .. 79.7, right, onto the ramp (east)
@@ -64,7 +64,7 @@ base:
 pseudolites:
   - id: PL01                           # wall across the ramp, at the canyon's north end
     sat: E51
-    position_enu_m: [50.0, 140.0, 5.0]
+    position_enu_m: [50.0, 146.0, 5.0]
     sigma_m: 1.8
     clock: {bias_m: 1.5, drift_m_s: 0.01, bias_rw_m_sqrt_s: 0.02}
   - id: PL02                           # lamp pole at the canyon's south entrance
