@@ -32,3 +32,8 @@ endforeach()
 if(TARGET test_fgo AND TARGET GTest::gmock)
   target_link_libraries(test_fgo PRIVATE GTest::gmock)
 endif()
+
+# The plan acceptance test simulates the default scenario and runs plnav's LS on it.
+if(TARGET test_plan)
+  target_link_libraries(test_plan PRIVATE plnav_sim)
+endif()
