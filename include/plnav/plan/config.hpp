@@ -1,0 +1,79 @@
+#pragma once
+/// @file config.hpp
+/// PLAN.yaml: the site, the area, the time span, the signals, the candidate pseudolite sites,
+/// the objective and the optimiser. Every key, unit and default: docs/plan.md. Unknown or
+/// duplicate keys, values of the wrong type or range, a site outside the local ENU datum of the
+/// area, k larger than the candidates and an empty area are InputErrors naming file and line.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "plnav/core/geodesy.hpp"
+#include "plnav/core/gps_time.hpp"
+#include "plnav/core/sat_id.hpp"
+#include "plnav/plan/evaluator.hpp"
+#include "plnav/plan/geometry.hpp"
+#include "plnav/plan/optimiser.hpp"
+
+namespace plnav::plan {
+
+/// A pseudolite site (fixed or candidate), resolved to ECEF and ENU at the origin.
+struct SiteSpec {
+  std::string id;
+  Eigen::Vector3d ecef_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d enu_m = Eigen::Vector3d::Zero();  ///< ENU w.r.t. the origin (m).
+  double sigma_m = 0.5;                             ///< Undifferenced code sigma (m).
+  std::optional<SatId> sat;                         ///< RINEX id of its signal, when given.
+  long line = 0;                                    ///< Line of its entry.
+};
+
+enum class AreaKind : uint8_t { kGrid, kPoints, kTrajectory };
+
+struct PlanConfig {
+  std::string path;  ///< The PLAN.yaml file (error messages).
+  // site
+  std::string nav_file;  ///< Resolved against the config's folder.
+  long nav_line = 0;
+  Llh origin;  ///< ENU origin (WGS84).
+  Eigen::Vector3d origin_ecef_m = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> base_enu_m;  ///< Base marker on the maps (m).
+  // area
+  AreaKind area = AreaKind::kGrid;
+  long area_line = 0;
+  double east_min_m = 0, east_max_m = 0, north_min_m = 0, north_max_m = 0, spacing_m = 0;
+  double antenna_height_m = 0.0;              ///< Grid plane: ENU up of the rover antenna (m).
+  std::vector<Eigen::Vector3d> points_enu_m;  ///< kPoints.
+  std::string trajectory_file;                ///< kTrajectory: truth.csv (antenna positions).
+  bool use_file_times = false;                ///< kTrajectory: each point only at its own time tag.
+  // time
+  GpsTime start;
+  double duration_s = 0.0, step_s = 60.0;
+  long time_line = 0;
+  // signals
+  GeometryOptions geometry;
+  double pl_sigma_m = 0.5;  ///< Default sigma of pseudolites (m).
+  std::vector<SiteSpec> fixed;
+  // candidates
+  std::vector<SiteSpec> candidates;  ///< Sites, segments and polygons sampled, in file order.
+  double min_distance_m = 0.0;       ///< To every area point (near-far); >= 0.1 always applies.
+  double max_distance_m = 0.0;       ///< 0: no limit.
+  long k_line = 0;
+  // objective, optimiser
+  Objective objective;
+  OptimiserOptions optimiser;
+  int threads = 0;  ///< 0: hardware concurrency.
+
+  /// Epochs of the time span: start, start + step, ... up to start + duration (inclusive).
+  std::vector<GpsTime> epochs() const;
+};
+
+/// Reads PLAN.yaml (throws InputError with file and line).
+PlanConfig load_plan_config(const std::string& path);
+/// Parses PLAN.yaml text; relative paths resolve against base_dir.
+PlanConfig parse_plan_config(const std::string& yaml_text, const std::string& source_name,
+                             const std::string& base_dir);
+
+}  // namespace plnav::plan
