@@ -3,8 +3,11 @@
 // docs/evaluate.md.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -151,7 +154,10 @@ void run_evaluate(const EvaluateArgs& a) {
         "{:.3f} m, 3D p95 {:.3f} m\n",
         e.file, m.epochs, m.outside_truth, e.report.skipped_status, m.rmse_3d_m, m.p95_3d_m);
   }
-  std::cout << results_text(res);
+  std::cout << results_text(res) << std::flush;
+  if (!std::cout)
+    throw std::runtime_error(std::string("cannot write the table to standard output: ") +
+                             std::strerror(errno));
   if (!a.json.empty()) write_text_file(a.json, results_json(res).dump(2) + "\n");
   if (!a.md.empty()) write_text_file(a.md, results_markdown(res));
   if (!a.csv.empty()) write_text_file(a.csv, results_csv(res));

@@ -2,10 +2,13 @@
 // configuration of an experiment, evaluated against the truth (docs/run.md). Without an
 // experiment: the shipped default examples/parking_lot/, simulated on the fly when its data
 // files are absent.
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -100,7 +103,11 @@ void run(const RunArgs& a) {
   exp::write_campaign_outputs(e, c, out);
   std::cout << results_text(c.results);
   print_gaps(c);
-  std::cout << fmt::format("results: {}/results.json, results.md, results.csv\n", out);
+  std::cout << fmt::format("results: {}/results.json, results.md, results.csv\n", out)
+            << std::flush;
+  if (!std::cout)
+    throw std::runtime_error(std::string("cannot write the table to standard output: ") +
+                             std::strerror(errno));
   progress("done");
 }
 

@@ -1,6 +1,8 @@
 #include "plnav/eval/results.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -262,9 +264,12 @@ std::string results_csv(const ExperimentResults& r) {
 
 void write_text_file(const std::string& path, const std::string& text) {
   std::ofstream os(path, std::ios::binary);
-  if (!os) throw InputError(path, 0, "cannot open for writing");
+  if (!os)
+    throw InputError(path, 0, std::string("cannot open for writing: ") + std::strerror(errno));
   os << text;
-  if (!os) throw InputError(path, 0, "write failed");
+  // A short text stays in the stream buffer until close: only close() reports a full disk.
+  os.close();
+  if (!os) throw InputError(path, 0, std::string("write failed: ") + std::strerror(errno));
 }
 
 }  // namespace plnav

@@ -130,5 +130,43 @@ TEST(CliEvaluate, BadInputExitsWithFileAndLine) {
   EXPECT_NE(slurp(log).find("--name"), std::string::npos) << slurp(log);
 }
 
+// A full disk must fail the command with the file named, not exit 0 with a truncated file.
+// Writing to /dev/full fails with ENOSPC; the outputs here are small enough to sit in the stream
+// buffer until close, which is where the failure used to be lost.
+TEST(CliEvaluate, WriteErrorsFailWithThePath) {
+  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const Case c = make_case("cli_eval_full");
+  const fs::path log = c.dir / "log.txt";
+  const std::string in = fmt::format("--truth {} --est {}", c.truth.string(), c.ls.string());
+  for (const char* opt : {"--json", "--md", "--csv", "--kml"}) {
+    EXPECT_NE(run(in + " " + opt + " /dev/full", log), 0) << opt << ": " << slurp(log);
+    EXPECT_NE(slurp(log).find("/dev/full: write failed"), std::string::npos)
+        << opt << ": " << slurp(log);
+  }
+  // The table on standard output.
+  const std::string cmd = cli() + " evaluate " + in + " > /dev/full 2> " + log.string();
+  EXPECT_NE(std::system(cmd.c_str()), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("cannot write the table to standard output"), std::string::npos)
+      << slurp(log);
+  // And what used to work still does.
+  EXPECT_EQ(run(in + " --json " + (c.dir / "ok.json").string(), log), 0) << slurp(log);
+}
+
+// `plnav run` whose table cannot be written to standard output fails (the default scenario,
+// simulated into a temporary folder: ~0.6 s in Release).
+TEST(CliRun, TableToFullStdoutFails) {
+  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const fs::path dir = test::temp_dir("cli_run_full");
+  const fs::path log = dir / "log.txt";
+  const std::string cmd =
+      cli() + " run --quiet --out " + (dir / "out").string() + " > /dev/full 2> " + log.string();
+  EXPECT_NE(std::system(cmd.c_str()), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("plnav run: error: cannot write the table to standard output"),
+            std::string::npos)
+      << slurp(log);
+}
+
 }  // namespace
 }  // namespace plnav

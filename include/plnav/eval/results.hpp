@@ -61,7 +61,8 @@ std::string results_text(const ExperimentResults& r);
 /// One row per configuration x algorithm with every metric (and *_std with seeds > 1).
 std::string results_csv(const ExperimentResults& r);
 
-/// Writes text to a file; plnav::InputError when it cannot.
+/// Writes text to a file; plnav::InputError naming the file (and the system's reason) when it
+/// cannot be opened or written, a full disk included (detected when the file is closed).
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace plnav
