@@ -5,10 +5,14 @@
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/exp/tc_inputs.hpp"
 #include "plnav/fgo/config.hpp"
+#include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/io/positions.hpp"
 #include "plnav/io/trajectory.hpp"
+#include "plnav/rinex/rinex_nav.hpp"
+#include "plnav/rinex/rinex_obs.hpp"
 
 namespace {
 
@@ -33,6 +37,72 @@ std::vector<PositionFix> load_fixes(const FuseConfig& c) {
     out.push_back({p.time.seconds(), p.p_ecef_m, p.cov_ecef_m2});
   }
   return out;
+}
+
+/// The tightly coupled run's measurements: LS over the gnss section's files (its fixes start the
+/// solver and the automatic initialisation), its selected rows as single differences.
+struct TightData {
+  std::vector<GnssEpoch> epochs;
+  std::vector<PositionFix> fixes;
+  exp::TcInputCounts counts;
+};
+
+TightData load_tight(const FuseConfig& c, const std::string& config_file) {
+  const GnssInputs& g = c.gnss;
+  if (g.rover_file.empty()) throw InputError(config_file, 0, "coupling tight: no gnss.rover file");
+  if (g.base_file.empty())
+    throw InputError(config_file, 0,
+                     "coupling tight: no gnss.base file (the tight coupling uses single "
+                     "differences rover - base; an undifferenced mode is not available)");
+  if (g.nav_files.empty()) throw InputError(config_file, 0, "coupling tight: no gnss.nav file");
+  const RinexObs rover = read_rinex_obs(g.rover_file);
+  const RinexObs base = read_rinex_obs(g.base_file);
+  const NavData nav = read_rinex_nav(g.nav_files);
+  const EphemerisStore eph(nav);
+  PlConfig pl;
+  if (!g.pl_config_file.empty()) pl = load_pl_config(g.pl_config_file);
+  LsInputs in;
+  in.rover = &rover;
+  in.base = &base;
+  in.ephemeris = &eph;
+  in.klobuchar = nav.klobuchar;
+  in.pl_config = pl.pseudolites.empty() ? nullptr : &pl;
+  if (g.has_base_llh) {
+    in.base_ecef_m =
+        ecef_from_llh({g.base_llh_deg_m.x(), g.base_llh_deg_m.y(), g.base_llh_deg_m.z()});
+  } else if (base.header.has_approx_position) {
+    in.base_ecef_m = base.header.approx_position_ecef_m;
+    std::cerr << "plnav fuse: no gnss.base_llh_deg_m; using the base header APPROX POSITION XYZ\n";
+  } else {
+    throw InputError(g.base_file, 0,
+                     "no APPROX POSITION XYZ in the header: give gnss.base_llh_deg_m");
+  }
+  LsRunOptions lo;
+  lo.codes = parse_code_list(g.code);
+  lo.selection.max_gps = g.max_gps;
+  lo.selection.elev_mask_rad = g.elevation_mask_deg * kDegToRad;
+  lo.selection.all_pls = g.all_pls;
+  lo.selection.pls = g.pls;
+  if (!g.all_pls && !g.pls.empty() && !in.pl_config)
+    throw InputError(config_file, 0, "gnss.pls names pseudolites but gnss.pl_config is missing");
+  lo.ls.sat_sigma_a_m = g.sat_sigma_a_m;
+  lo.ls.sat_sigma_b_m = g.sat_sigma_b_m;
+  lo.ls.pl_sigma_m = g.pl_sigma_m;
+  lo.estimate_pl_bias = c.tight.estimate_pl_bias;
+  lo.keep_rows = true;
+  const LsRun run = run_least_squares(in, lo);
+  TightData d;
+  d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
+  for (const LsEpochResult& r : run.epochs)
+    if (has_position(r.status))
+      d.fixes.push_back({r.time.seconds(), r.solution.p_ecef_m, r.solution.position_covariance()});
+  std::cerr << "plnav fuse: " << d.epochs.size() << " GNSS epochs, " << d.counts.pseudoranges
+            << " single-differenced pseudoranges, " << d.counts.range_rates << " range rates, "
+            << d.counts.epochs_below_4 << " epochs with fewer than 4 signals, " << d.fixes.size()
+            << " LS fixes (start values)\n";
+  for (const auto& [k, v] : d.counts.skipped)
+    std::cerr << "plnav fuse: skipped " << v << " " << k << "\n";
+  return d;
 }
 
 NavState initial_state(const FuseConfig& c, const std::vector<ImuSample>& imu,
@@ -92,7 +162,8 @@ void run_fuse(const FuseArgs& a) {
   if (c.mode != "batch" && c.mode != "fixed-lag")
     throw InputError("--mode: expected batch or fixed-lag");
   if (c.imu_file.empty()) throw InputError(a.config, 0, "no IMU file (imu.file or --imu)");
-  if (c.positions_file.empty())
+  const bool tight = c.coupling == Coupling::kTight;
+  if (!tight && c.positions_file.empty())
     throw InputError(a.config, 0, "no positions file (positions.file or --positions)");
   std::cerr << "plnav fuse: resolved configuration\n" << describe(c);
 
@@ -102,14 +173,27 @@ void run_fuse(const FuseArgs& a) {
                                           c.imu_mounting_rpy_deg.z());
   io.max_gap_s = c.fgo.max_imu_gap_s;
   const ImuSamples imu = read_imu_csv(c.imu_file, io);
-  const std::vector<PositionFix> fixes = load_fixes(c);
-  if (fixes.size() < 2) throw InputError(c.positions_file, 0, "fewer than two position epochs");
+  TightData td;
+  if (tight) td = load_tight(c, a.config);
+  const std::vector<PositionFix> fixes = tight ? td.fixes : load_fixes(c);
+  if (fixes.size() < 2)
+    throw InputError(tight ? c.gnss.rover_file : c.positions_file, 0,
+                     tight ? "fewer than two LS positions to initialise from"
+                           : "fewer than two position epochs");
   const NavState init = initial_state(c, imu.samples, fixes);
 
-  const SmootherResult r = c.mode == "batch" ? run_batch(imu.samples, fixes, init, c.fgo)
-                                             : run_fixed_lag(imu.samples, fixes, init, c.fgo);
+  SmootherResult r;
+  if (tight) {
+    r = c.mode == "batch"
+            ? run_batch_tight(imu.samples, td.epochs, init, c.fgo, c.tight).smoother
+            : run_fixed_lag_tight(imu.samples, td.epochs, init, c.fgo, c.tight).smoother;
+  } else {
+    r = c.mode == "batch" ? run_batch(imu.samples, fixes, init, c.fgo)
+                          : run_fixed_lag(imu.samples, fixes, init, c.fgo);
+  }
   const SmootherReport& rep = r.report;
-  std::cerr << "plnav fuse: " << rep.positions_used << " position epochs used, "
+  std::cerr << "plnav fuse: " << rep.positions_used
+            << (tight ? " epochs with signals used, " : " position epochs used, ")
             << rep.positions_outside_imu << " outside the IMU span skipped, "
             << rep.positions_duplicate << " duplicates skipped, " << rep.extra_nodes
             << " extra nodes in outages, " << rep.imu_gaps_bridged << " IMU gaps bridged, "
@@ -147,6 +231,6 @@ void setup_fuse(CLI::App& app) {
 }
 
 const bool registered = plnav::cli::register_command(
-    {"fuse", "fuse IMU and GNSS/PL positions (factor graph)", &setup_fuse});
+    {"fuse", "fuse IMU and GNSS/PL positions or pseudoranges (factor graph)", &setup_fuse});
 
 }  // namespace

@@ -13,16 +13,22 @@
 namespace plnav::exp {
 namespace {
 
+using Gaps = std::vector<std::pair<std::string, std::vector<GapReport>>>;
+
+void add_gap(const std::string& name, const FusedRun& f, Gaps& gaps) {
+  if (!f.ran()) return;
+  auto it = std::find_if(gaps.begin(), gaps.end(), [&](const auto& g) { return g.first == name; });
+  if (it == gaps.end()) {
+    gaps.push_back({name, {}});
+    it = std::prev(gaps.end());
+  }
+  it->second.push_back(f.gap);
+}
+
 void add_gaps(const SeedRun& run, CampaignResult& c) {
   for (const ConfigurationRun& r : run.configurations) {
-    if (r.fgo_traj.empty()) continue;
-    auto it = std::find_if(c.gaps.begin(), c.gaps.end(),
-                           [&](const auto& g) { return g.first == r.config.name; });
-    if (it == c.gaps.end()) {
-      c.gaps.push_back({r.config.name, {}});
-      it = std::prev(c.gaps.end());
-    }
-    it->second.push_back(r.fgo_gap);
+    add_gap(r.config.name, r.lc, c.gaps);
+    add_gap(r.config.name, r.tc, c.tc_gaps);
   }
 }
 

@@ -204,7 +204,8 @@ class Loader {
       e_.fgo.enabled = r_.boolean(n, "fgo (true, false or a map)");
       return;
     }
-    r_.check_keys(n, {"init", "noise", "lever_arm_frd_m", "prior", "solver"}, "fgo");
+    r_.check_keys(n, {"init", "tc", "noise", "lever_arm_frd_m", "prior", "solver", "tight"}, "fgo");
+    if (const YAML::Node v = n["tc"]) e_.fgo.tc = r_.boolean(v, "tc (true or false)");
     if (const YAML::Node v = n["init"]) {
       const std::string s = r_.string(v, "init");
       if (s == "truth")
@@ -218,10 +219,12 @@ class Loader {
     // the values are shared nodes, so the fgo parser's errors keep their lines.
     YAML::Node options(YAML::NodeType::Map);
     for (const auto& kv : n)
-      if (kv.first.as<std::string>() != "init") options[kv.first] = kv.second;
+      if (kv.first.as<std::string>() != "init" && kv.first.as<std::string>() != "tc")
+        options[kv.first] = kv.second;
     if (options.size() == 0) return;
     fgo::FuseConfig defaults;
     defaults.fgo = e_.fgo.options;
+    defaults.tight = e_.fgo.tight;
     fgo::FuseConfig c;
     try {
       c = fgo::parse_fuse_config(options, r_.file, defaults);
@@ -235,6 +238,7 @@ class Loader {
     if (c.mode != "batch")
       r_.fail(n["solver"]["mode"], "fgo solver.mode: plnav run uses the batch smoother");
     e_.fgo.options = c.fgo;
+    e_.fgo.tight = c.tight;
   }
 
   void evaluation(const YAML::Node& n) {

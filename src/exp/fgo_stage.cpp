@@ -10,8 +10,10 @@
 #include <fmt/format.h>
 
 #include "plnav/core/error.hpp"
+#include "plnav/exp/tc_inputs.hpp"
 #include "plnav/fgo/init.hpp"
 #include "plnav/fgo/smoother.hpp"
+#include "plnav/fgo/tight.hpp"
 
 namespace plnav::exp {
 namespace {
@@ -29,15 +31,7 @@ fgo::NavState truth_state(const std::vector<TruthPoint>& truth, double t_s) {
   return s;
 }
 
-}  // namespace
-
-bool fgo_available(const Experiment& e, const LoadedRecording& rec) {
-  return e.fgo.enabled && !rec.imu.empty() && !rec.truth.empty();
-}
-
-std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
-                                           const LsRun& ls, std::string& summary) {
-  const fgo::FgoOptions& opt = e.fgo.options;
+std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls) {
   std::vector<fgo::PositionFix> fixes;
   for (const LsEpochResult& r : ls.epochs) {
     if (!has_position(r.status)) continue;
@@ -47,25 +41,28 @@ std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedReco
     f.cov_ecef_m2 = r.solution.position_covariance();
     fixes.push_back(f);
   }
-  if (fixes.size() < 2) {
-    summary = "fgo: fewer than two LS positions, no FGO";
-    return {};
-  }
+  return fixes;
+}
+
+/// The first state: the truth at the first LS fix in the IMU span, or automatic alignment on
+/// the LS fixes (needs two of them).
+fgo::NavState initial_state(const Experiment& e, const LoadedRecording& rec,
+                            const std::vector<fgo::PositionFix>& fixes) {
   const double t_first_imu = rec.imu.front().t_s;
   const auto first_usable =
       std::find_if(fixes.begin(), fixes.end(), [&](const auto& f) { return f.t_s >= t_first_imu; });
   const double t_init = first_usable == fixes.end() ? fixes.front().t_s : first_usable->t_s;
-  const fgo::NavState init =
-      e.fgo.init_from_truth
-          ? truth_state(rec.truth, t_init)
-          : fgo::auto_initial_state(rec.imu, fixes, opt.lever_arm_frd_m, fgo::AutoInitOptions{});
-  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, init, opt);
-  summary = fmt::format("fgo: {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}",
-                        res.states.size(), res.report.positions_used, res.report.extra_nodes,
-                        res.report.iterations, res.report.final_cost);
+  return e.fgo.init_from_truth
+             ? truth_state(rec.truth, t_init)
+             : fgo::auto_initial_state(rec.imu, fixes, e.fgo.options.lever_arm_frd_m,
+                                       fgo::AutoInitOptions{});
+}
+
+std::vector<TrajectoryPoint> to_trajectory(const std::vector<fgo::NavState>& states,
+                                           const fgo::FgoOptions& opt) {
   std::vector<TrajectoryPoint> out;
-  out.reserve(res.states.size());
-  for (const fgo::NavState& s : res.states) {
+  out.reserve(states.size());
+  for (const fgo::NavState& s : states) {
     TrajectoryPoint p;
     p.time = GpsTime::from_seconds(s.t_s);
     p.p_ecef_m = fgo::antenna_position(s, opt.lever_arm_frd_m);
@@ -79,6 +76,67 @@ std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedReco
     out.push_back(p);
   }
   return out;
+}
+
+}  // namespace
+
+bool tc_available(const Experiment& e, const LoadedRecording& rec) {
+  return e.fgo.tc && rec.base != nullptr;
+}
+
+LsInputs ls_inputs(const LoadedRecording& rec) {
+  LsInputs in;
+  in.rover = &rec.rover;
+  in.base = rec.base.get();
+  in.base_ecef_m = rec.base_ecef_m;
+  in.ephemeris = rec.ephemeris.get();
+  in.klobuchar = rec.nav.klobuchar;
+  in.pl_config = rec.pl_config.pseudolites.empty() ? nullptr : &rec.pl_config;
+  return in;
+}
+
+std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecording& rec,
+                                          const LsInputs& in, const LsRunOptions& lo,
+                                          const LsRun& ls, std::string& summary, long* below_4) {
+  const fgo::FgoOptions& opt = e.fgo.options;
+  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls);
+  if (fixes.size() < 2) {
+    summary = "tc: fewer than two LS positions to initialise from, no TC";
+    return {};
+  }
+  fgo::TightOptions tight = e.fgo.tight;
+  tight.estimate_pl_bias = tight.estimate_pl_bias || lo.estimate_pl_bias;  // as the LS does
+  TcInputCounts counts;
+  const std::vector<fgo::GnssEpoch> epochs = tc_epochs(ls, in, lo, tight, &counts);
+  if (below_4) *below_4 = counts.epochs_below_4;
+  const fgo::TightResult res =
+      fgo::run_batch_tight(rec.imu, epochs, initial_state(e, rec, fixes), opt, tight);
+  summary = fmt::format(
+      "tc: {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} range-rate "
+      "factors, {} iterations, cost {:.4g}",
+      res.smoother.states.size(), res.smoother.report.positions_used, counts.epochs_below_4,
+      res.pseudorange_factors, res.range_rate_factors, res.smoother.report.iterations,
+      res.smoother.report.final_cost);
+  return to_trajectory(res.smoother.states, opt);
+}
+
+bool fgo_available(const Experiment& e, const LoadedRecording& rec) {
+  return e.fgo.enabled && !rec.imu.empty() && !rec.truth.empty();
+}
+
+std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
+                                           const LsRun& ls, std::string& summary) {
+  const fgo::FgoOptions& opt = e.fgo.options;
+  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls);
+  if (fixes.size() < 2) {
+    summary = "fgo: fewer than two LS positions, no FGO";
+    return {};
+  }
+  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, initial_state(e, rec, fixes), opt);
+  summary = fmt::format("fgo: {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}",
+                        res.states.size(), res.report.positions_used, res.report.extra_nodes,
+                        res.report.iterations, res.report.final_cost);
+  return to_trajectory(res.states, opt);
 }
 
 }  // namespace plnav::exp

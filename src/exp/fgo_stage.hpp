@@ -18,4 +18,16 @@ bool fgo_available(const Experiment& e, const LoadedRecording& rec);
 std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
                                            const LsRun& ls, std::string& summary);
 
+/// True when the tightly coupled smoother can run too: e.fgo.tc and a base station.
+bool tc_available(const Experiment& e, const LoadedRecording& rec);
+/// The LS inputs of the recording (rover, base, nav, PL config).
+LsInputs ls_inputs(const LoadedRecording& rec);
+/// Runs the tightly coupled batch smoother on the pseudoranges the LS run (made with lo,
+/// keep_rows) selected; same initialisation as run_fgo_stage. Antenna positions at every node.
+/// below_4 (optional) gets the number of epochs with fewer than four signals.
+std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecording& rec,
+                                          const LsInputs& in, const LsRunOptions& lo,
+                                          const LsRun& ls, std::string& summary,
+                                          long* below_4 = nullptr);
+
 }  // namespace plnav::exp

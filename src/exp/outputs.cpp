@@ -49,6 +49,27 @@ std::vector<TrajectoryPoint> in_window(const std::vector<TrajectoryPoint>& pts, 
   return out;
 }
 
+/// The fused estimates of a configuration that ran, with their labels ("FGO", "TC").
+std::vector<std::pair<const FusedRun*, std::string>> fused_of(const ConfigurationRun& r) {
+  std::vector<std::pair<const FusedRun*, std::string>> out;
+  if (r.lc.ran()) out.push_back({&r.lc, "FGO"});
+  if (r.tc.ran()) out.push_back({&r.tc, "TC"});
+  return out;
+}
+
+nlohmann::json gap_json(const std::vector<GapReport>& gaps) {
+  nlohmann::json g;
+  double epochs = 0;
+  for (const GapReport& x : gaps)
+    epochs += static_cast<double>(x.epochs);
+  g["epochs"] = std::lround(epochs / static_cast<double>(gaps.size()));
+  g["mae_2d_m"] = num(mean_finite(gaps, &GapReport::mae_2d_m));
+  g["max_2d_m"] = num(mean_finite(gaps, &GapReport::max_2d_m));
+  g["mae_3d_m"] = num(mean_finite(gaps, &GapReport::mae_3d_m));
+  g["max_3d_m"] = num(mean_finite(gaps, &GapReport::max_3d_m));
+  return g;
+}
+
 void write_plots(const SeedRun& run, const ConfigurationRun& r, const Experiment& e,
                  const std::filesystem::path& dir) {
   const std::vector<TrajectoryPoint> truth =
@@ -57,8 +78,8 @@ void write_plots(const SeedRun& run, const ConfigurationRun& r, const Experiment
   const Eigen::Vector3d origin = truth.front().p_ecef_m;
   std::vector<NamedTrajectory> est = {
       {"LS", in_window(r.ls_traj, run.window_start, run.window_end)}};
-  if (!r.fgo_traj.empty())
-    est.push_back({"FGO", in_window(r.fgo_traj, run.window_start, run.window_end)});
+  for (const auto& [f, label] : fused_of(r))
+    est.push_back({label, in_window(f->traj, run.window_start, run.window_end)});
   const std::string n = r.config.name;
   SvgPlot p = enu_trajectory_plot(truth, est, origin);
   p.title = n + ": " + p.title;
@@ -73,11 +94,11 @@ void write_plots(const SeedRun& run, const ConfigurationRun& r, const Experiment
   }
   std::vector<ErrorSeries> errs = {r.ls_errors};
   errs.back().name = "LS";
-  if (!r.fgo_traj.empty()) {
-    // The FGO curve includes epochs without LS (outages), so it is the full FGO series.
+  for (const auto& [f, label] : fused_of(r)) {
+    // The fused curves include epochs without LS (outages), so they are the full series.
     ErrorOptions eo;
     eo.start = run.window_start - 1e-3, eo.end = run.window_end + 1e-3;
-    errs.push_back(compute_errors(r.fgo_traj, run.truth, eo, "FGO"));
+    errs.push_back(compute_errors(f->traj, run.truth, eo, label));
   }
   SvgPlot ep = error_time_plot(errs, run.window_start, false);
   ep.title = n + ": " + ep.title;
@@ -93,19 +114,10 @@ void write_plots(const SeedRun& run, const ConfigurationRun& r, const Experiment
 std::string campaign_json(const CampaignResult& c) {
   nlohmann::json j = results_json(c.results);
   for (auto& jc : j["configurations"]) {
-    for (const auto& [name, gaps] : c.gaps) {
-      if (name != jc["name"].get<std::string>() || gaps.empty()) continue;
-      nlohmann::json g;
-      double epochs = 0;
-      for (const GapReport& x : gaps)
-        epochs += static_cast<double>(x.epochs);
-      g["epochs"] = std::lround(epochs / static_cast<double>(gaps.size()));
-      g["mae_2d_m"] = num(mean_finite(gaps, &GapReport::mae_2d_m));
-      g["max_2d_m"] = num(mean_finite(gaps, &GapReport::max_2d_m));
-      g["mae_3d_m"] = num(mean_finite(gaps, &GapReport::mae_3d_m));
-      g["max_3d_m"] = num(mean_finite(gaps, &GapReport::max_3d_m));
-      jc["fgo_gap"] = g;
-    }
+    for (const auto& [name, gaps] : c.gaps)
+      if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["fgo_gap"] = gap_json(gaps);
+    for (const auto& [name, gaps] : c.tc_gaps)
+      if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["tc_gap"] = gap_json(gaps);
   }
   return j.dump(2) + "\n";
 }
@@ -128,12 +140,13 @@ void write_campaign_outputs(const Experiment& e, const CampaignResult& c, const 
       std::ofstream os(dir / (n + "_ls.csv"));
       if (!os) throw InputError((dir / (n + "_ls.csv")).string(), 0, "cannot open for writing");
       write_ls_csv(os, r.ls);
-      if (!r.fgo_traj.empty()) write_trajectory_csv((dir / (n + "_fgo.csv")).string(), r.fgo_traj);
+      if (r.lc.ran()) write_trajectory_csv((dir / (n + "_fgo.csv")).string(), r.lc.traj);
+      if (r.tc.ran()) write_trajectory_csv((dir / (n + "_tc.csv")).string(), r.tc.traj);
     }
     if (e.outputs.plots) write_plots(run, r, e, dir);
     kml.push_back({n + " LS", in_window(r.ls_traj, run.window_start, run.window_end)});
-    if (!r.fgo_traj.empty())
-      kml.push_back({n + " FGO", in_window(r.fgo_traj, run.window_start, run.window_end)});
+    for (const auto& [f, label] : fused_of(r))
+      kml.push_back({n + " " + label, in_window(f->traj, run.window_start, run.window_end)});
   }
   if (e.outputs.kml) write_text_file((dir / "trajectories.kml").string(), render_kml(e.name, kml));
 }

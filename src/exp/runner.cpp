@@ -14,18 +14,12 @@
 namespace plnav::exp {
 namespace {
 
-LsRun run_ls(const Experiment& e, const LoadedRecording& rec, const SignalConfiguration& c) {
+LsRunOptions ls_options(const Experiment& e, const SignalConfiguration& c, bool keep_rows) {
   LsRunOptions opt = e.ls;
   opt.selection.all_pls = false;
   opt.selection.pls = c.pls;
-  LsInputs in;
-  in.rover = &rec.rover;
-  in.base = rec.base.get();
-  in.base_ecef_m = rec.base_ecef_m;
-  in.ephemeris = rec.ephemeris.get();
-  in.klobuchar = rec.nav.klobuchar;
-  in.pl_config = rec.pl_config.pseudolites.empty() ? nullptr : &rec.pl_config;
-  return run_least_squares(in, opt);
+  opt.keep_rows = keep_rows;
+  return opt;
 }
 
 /// Statistics of the FGO errors at epochs that have no LS position.
@@ -114,23 +108,35 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
   eo.start = out.window_start - 1e-3;  // rover tags are rounded to the ms or better
   eo.end = out.window_end + 1e-3;
   const bool fgo = fgo_available(e, rec);
+  const bool tc = fgo && tc_available(e, rec);
+  const LsInputs in = ls_inputs(rec);
+  // Errors of a fused trajectory: table metrics on the LS epochs, the gap figures elsewhere.
+  auto evaluate = [&](FusedRun& f, const std::vector<TrajectoryPoint>& ls, const char* name) {
+    if (!f.ran()) return;
+    f.gap = gap_report(compute_errors(f.traj, out.truth, eo, name), ls);
+    f.errors = compute_errors(at_epochs_of(f.traj, ls), out.truth, eo, name);
+    f.metrics = compute_metrics(f.errors);
+  };
   for (const SignalConfiguration& c : e.configurations) {
     if (progress) progress(fmt::format("{}: least squares", c.name));
     ConfigurationRun r;
     r.config = c;
     r.signals = {"GPS"};
     r.signals.insert(r.signals.end(), c.pls.begin(), c.pls.end());
-    r.ls = run_ls(e, rec, c);
+    const LsRunOptions lo = ls_options(e, c, tc);
+    r.ls = run_least_squares(in, lo);
     r.ls_traj = ls_trajectory(r.ls);
     r.ls_errors = compute_errors(r.ls_traj, out.truth, eo, "ls");
     r.ls_metrics = compute_metrics(r.ls_errors);
     if (fgo) {
-      if (progress) progress(fmt::format("{}: factor graph", c.name));
-      r.fgo_traj = run_fgo_stage(e, rec, r.ls, r.fgo_summary);
-      const ErrorSeries all = compute_errors(r.fgo_traj, out.truth, eo, "fgo");
-      r.fgo_gap = gap_report(all, r.ls_traj);
-      r.fgo_errors = compute_errors(at_epochs_of(r.fgo_traj, r.ls_traj), out.truth, eo, "fgo");
-      r.fgo_metrics = compute_metrics(r.fgo_errors);
+      if (progress) progress(fmt::format("{}: factor graph (loosely coupled)", c.name));
+      r.lc.traj = run_fgo_stage(e, rec, r.ls, r.lc.summary);
+      evaluate(r.lc, r.ls_traj, "fgo");
+    }
+    if (tc) {
+      if (progress) progress(fmt::format("{}: factor graph (tightly coupled)", c.name));
+      r.tc.traj = run_tc_stage(e, rec, in, lo, r.ls, r.tc.summary, &r.epochs_below_4_signals);
+      evaluate(r.tc, r.ls_traj, "tc");
     }
     out.configurations.push_back(std::move(r));
   }
@@ -141,7 +147,8 @@ void add_to_results(const SeedRun& run, ExperimentResults& results) {
   for (const ConfigurationRun& r : run.configurations) {
     ConfigurationResult& c = results.configuration(r.config.name, r.signals);
     c.alg("ls").per_seed.push_back(r.ls_metrics);
-    if (!r.fgo_traj.empty()) c.alg("fgo").per_seed.push_back(r.fgo_metrics);
+    if (r.lc.ran()) c.alg("fgo").per_seed.push_back(r.lc.metrics);
+    if (r.tc.ran()) c.alg("tc").per_seed.push_back(r.tc.metrics);
   }
 }
 

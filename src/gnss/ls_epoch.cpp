@@ -150,7 +150,8 @@ class EpochSolver {
              std::map<std::string, long>& lost) const;
   LsSolution select_and_solve(const std::vector<LsMeasurement>& rows,
                               const std::vector<SignalCandidate>& cand, const Eigen::Vector3d* x0,
-                              const SelectionOptions& sel, SelectionCounts& counts) const;
+                              const SelectionOptions& sel, SelectionCounts& counts,
+                              std::vector<LsMeasurement>* used_out = nullptr) const;
 
   const LsInputs& in_;
   const LsRunOptions& opt_;
@@ -221,6 +222,8 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
       m.correction_m = sd_ ? (pr.tropo_m - g.base_atmosphere_m) - g.base_range_m : model_m;
       m.sigma_m = g.pl->sigma_m.value_or(ls.pl_sigma_m) * (sd_ ? kSdSigmaFactor : 1.0);
       m.clock_group = opt_.estimate_pl_bias ? 1 : 0;
+      m.tropo_at_linearisation_m = pr.tropo_m;
+      m.tropo_per_m = pr.geometric_range_m > 0.0 ? pr.tropo_m / pr.geometric_range_m : 0.0;
       c.elevation_rad = m.elevation_rad = pr.elevation_rad;
     } else {
       const RangeModelOptions& mo = sd_ ? sd_models_ : opt_.models;
@@ -257,7 +260,8 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
 LsSolution EpochSolver::select_and_solve(const std::vector<LsMeasurement>& rows,
                                          const std::vector<SignalCandidate>& cand,
                                          const Eigen::Vector3d* x0, const SelectionOptions& sel,
-                                         SelectionCounts& counts) const {
+                                         SelectionCounts& counts,
+                                         std::vector<LsMeasurement>* used_out) const {
   const std::vector<size_t> keep = select_signals(cand, sel, counts);
   std::vector<LsMeasurement> used;
   used.reserve(keep.size());
@@ -265,7 +269,9 @@ LsSolution EpochSolver::select_and_solve(const std::vector<LsMeasurement>& rows,
     used.push_back(rows[i]);
   LsOptions ls = opt_.ls;
   ls.initial_ecef_m = x0 ? *x0 : Eigen::Vector3d::Zero();
-  return solve_least_squares(used, ls);
+  LsSolution sol = solve_least_squares(used, ls);
+  if (used_out) *used_out = std::move(used);
+  return sol;
 }
 
 LsEpochStatus epoch_status(LsStatus s, bool lost_ephemeris) {
@@ -334,7 +340,8 @@ LsEpochResult EpochSolver::solve(const ObsEpoch& rover, const ObsEpoch* base,
     lost.clear();
     counts = {};
     build(sig, rover.time, x0, rows, cand, lost);
-    sol = select_and_solve(rows, cand, have_approx ? &x0 : nullptr, opt_.selection, counts);
+    sol = select_and_solve(rows, cand, have_approx ? &x0 : nullptr, opt_.selection, counts,
+                           opt_.keep_rows ? &res.rows : nullptr);
     if (!has_position(sol.status) || (sol.p_ecef_m - x0).norm() <= opt_.relinearise_m) break;
     x0 = sol.p_ecef_m;
     have_approx = true;
@@ -413,7 +420,9 @@ LsRun run_least_squares(const LsInputs& in, const LsRunOptions& opt) {
     } else {
       r = solver.solve(rover[i], in.base ? &in.base->epochs[base_of[i]] : nullptr, approx,
                        have_approx);
+      r.base_epoch = in.base ? base_of[i] : SIZE_MAX;
     }
+    r.rover_epoch = i;
     ++run.epochs_by_status[to_string(r.status)];
     run.epochs.push_back(std::move(r));
   }

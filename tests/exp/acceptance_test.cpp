@@ -97,23 +97,23 @@ TEST(Acceptance, TotalOutageIsBridgedByFgoOnly) {
     int ls_in_gap = 0, fgo_in_gap = 0;
     for (const TrajectoryPoint& p : r.ls_traj)
       ls_in_gap += p.time >= gap_from - 1e-3 && p.time < gap_to - 1e-3;
-    for (const TrajectoryPoint& p : r.fgo_traj)
+    for (const TrajectoryPoint& p : r.lc.traj)
       fgo_in_gap += p.time >= gap_from - 1e-3 && p.time < gap_to - 1e-3;
     EXPECT_EQ(ls_in_gap, 0);
     // 1 Hz epochs at gap_from, ..., gap_from + 9 s: FGO gives a state at each of them.
     EXPECT_EQ(fgo_in_gap, 10);
     // The gap report counts every evaluated FGO epoch without LS: the outage plus any epoch the
     // LS could not solve elsewhere.
-    EXPECT_GE(r.fgo_gap.epochs, 10);
-    ASSERT_TRUE(std::isfinite(r.fgo_gap.mae_3d_m));
+    EXPECT_GE(r.lc.gap.epochs, 10);
+    ASSERT_TRUE(std::isfinite(r.lc.gap.mae_3d_m));
     // A 10 s inertial bridge between smoothed ends: the error grows like 0.5 b t^2 with the
     // residual accel bias b (< 0.05 m/s^2 for the automotive IMU after estimation) over at
     // most 5 s from the nearer end (0.6 m), on top of the LS-level error at the ends (metres):
     // 15 m would mean the bridge failed, not a noisy end.
-    EXPECT_LT(r.fgo_gap.max_3d_m, 15.0);
-    EXPECT_GT(r.fgo_gap.max_3d_m, 0.0);
-    std::cout << r.config.name << ": FGO in the gap: mean 3D " << r.fgo_gap.mae_3d_m
-              << " m, max 3D " << r.fgo_gap.max_3d_m << " m\n";
+    EXPECT_LT(r.lc.gap.max_3d_m, 15.0);
+    EXPECT_GT(r.lc.gap.max_3d_m, 0.0);
+    std::cout << r.config.name << ": FGO in the gap: mean 3D " << r.lc.gap.mae_3d_m << " m, max 3D "
+              << r.lc.gap.max_3d_m << " m\n";
   }
   const std::string json = exp::campaign_json(c);
   EXPECT_NE(json.find("fgo_gap"), std::string::npos);

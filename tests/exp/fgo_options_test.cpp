@@ -133,10 +133,10 @@ double max_fgo_minus_ls_m(const exp::ConfigurationRun& r) {
   double worst = 0.0;
   size_t j = 0;
   for (const TrajectoryPoint& ls : r.ls_traj) {
-    while (j < r.fgo_traj.size() && r.fgo_traj[j].time - ls.time < -1e-3)
+    while (j < r.lc.traj.size() && r.lc.traj[j].time - ls.time < -1e-3)
       ++j;
-    if (j == r.fgo_traj.size() || std::abs(r.fgo_traj[j].time - ls.time) > 1e-3) continue;
-    worst = std::max(worst, (r.fgo_traj[j].p_ecef_m - ls.p_ecef_m).norm());
+    if (j == r.lc.traj.size() || std::abs(r.lc.traj[j].time - ls.time) > 1e-3) continue;
+    worst = std::max(worst, (r.lc.traj[j].p_ecef_m - ls.p_ecef_m).norm());
   }
   return worst;
 }
@@ -157,15 +157,15 @@ TEST(FgoOptions, CovarianceScaleReachesTheSmoother) {
   // x 1e4 (sigmas x 100): the positions barely constrain the IMU drift over the ~110 s run, and
   // the smoothed error grows (seed 1: 3D MAE 3.6 m -> 5.3 m).
   const exp::ConfigurationRun weak = run_2pl_scaled("1.0e4");
-  ASSERT_FALSE(def.fgo_traj.empty());
-  ASSERT_FALSE(tight.fgo_traj.empty());
-  ASSERT_FALSE(weak.fgo_traj.empty());
+  ASSERT_FALSE(def.lc.traj.empty());
+  ASSERT_FALSE(tight.lc.traj.empty());
+  ASSERT_FALSE(weak.lc.traj.empty());
   const double d_def = max_fgo_minus_ls_m(def), d_tight = max_fgo_minus_ls_m(tight);
   std::cout << "max |FGO - LS|: default " << d_def << " m, position_cov_scale 1e-6 " << d_tight
-            << " m; FGO 3D MAE: default " << def.fgo_metrics.mae_3d_m << " m, scale 1e4 "
-            << weak.fgo_metrics.mae_3d_m << " m\n";
+            << " m; FGO 3D MAE: default " << def.lc.metrics.mae_3d_m << " m, scale 1e4 "
+            << weak.lc.metrics.mae_3d_m << " m\n";
   EXPECT_LT(d_tight, 0.8 * d_def);
-  EXPECT_GT(weak.fgo_metrics.mae_3d_m, def.fgo_metrics.mae_3d_m + 0.5);
+  EXPECT_GT(weak.lc.metrics.mae_3d_m, def.lc.metrics.mae_3d_m + 0.5);
   // LS does not depend on the fgo keys.
   EXPECT_EQ(tight.ls_metrics.mae_3d_m, def.ls_metrics.mae_3d_m);
 }

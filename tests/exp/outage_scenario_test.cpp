@@ -66,29 +66,29 @@ TEST(OutageScenario, FgoBridgesTheGapLsDoesNot) {
   ASSERT_FALSE(run.configurations.empty());
   for (const exp::ConfigurationRun& r : run.configurations) {
     SCOPED_TRACE(r.config.name);
-    ASSERT_FALSE(r.fgo_traj.empty()) << "FGO did not run";
+    ASSERT_FALSE(r.lc.traj.empty()) << "FGO did not run";
     const long ls_in_gap = std::count_if(r.ls_traj.begin(), r.ls_traj.end(),
                                          [&](const TrajectoryPoint& p) { return in_gap(p.time); });
-    const long fgo_in_gap = std::count_if(r.fgo_traj.begin(), r.fgo_traj.end(),
+    const long fgo_in_gap = std::count_if(r.lc.traj.begin(), r.lc.traj.end(),
                                           [&](const TrajectoryPoint& p) { return in_gap(p.time); });
     EXPECT_EQ(ls_in_gap, 0);
     EXPECT_EQ(fgo_in_gap, 10);
     // fgo_gap counts every evaluated FGO epoch without an LS position: the 10 of the outage plus
     // any epoch the LS could not solve elsewhere.
-    EXPECT_GE(r.fgo_gap.epochs, 10);
-    ASSERT_TRUE(std::isfinite(r.fgo_gap.mae_3d_m));
-    ASSERT_TRUE(std::isfinite(r.fgo_gap.max_3d_m));
-    EXPECT_GT(r.fgo_gap.max_3d_m, 0.0);
+    EXPECT_GE(r.lc.gap.epochs, 10);
+    ASSERT_TRUE(std::isfinite(r.lc.gap.mae_3d_m));
+    ASSERT_TRUE(std::isfinite(r.lc.gap.max_3d_m));
+    EXPECT_GT(r.lc.gap.max_3d_m, 0.0);
     // The bridge starts and ends at FGO states whose error is at most the FGO error with GNSS
     // (its max over the evaluated epochs); between them the error can grow by at most the
     // dead-reckoning bound. More means the inertial bridge failed.
-    const double bound_m = r.fgo_metrics.max_3d_m + dr_m;
-    EXPECT_LT(r.fgo_gap.max_3d_m, bound_m);
+    const double bound_m = r.lc.metrics.max_3d_m + dr_m;
+    EXPECT_LT(r.lc.gap.max_3d_m, bound_m);
     std::cout << fmt::format(
         "{}: FGO in the gap ({} epochs): mean 3D {:.2f} m, max 3D {:.2f} m, max 2D {:.2f} m; "
         "FGO with GNSS max 3D {:.2f} m; bound {:.2f} m\n",
-        r.config.name, r.fgo_gap.epochs, r.fgo_gap.mae_3d_m, r.fgo_gap.max_3d_m, r.fgo_gap.max_2d_m,
-        r.fgo_metrics.max_3d_m, bound_m);
+        r.config.name, r.lc.gap.epochs, r.lc.gap.mae_3d_m, r.lc.gap.max_3d_m, r.lc.gap.max_2d_m,
+        r.lc.metrics.max_3d_m, bound_m);
   }
 }
 

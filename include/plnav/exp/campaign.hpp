@@ -27,6 +27,7 @@ struct CampaignResult {
   SeedRun first;  ///< The experiment's own recording, or the first seed.
   /// FGO gap figures (epochs without LS), per configuration name, one entry per seed.
   std::vector<std::pair<std::string, std::vector<GapReport>>> gaps;
+  std::vector<std::pair<std::string, std::vector<GapReport>>> tc_gaps;  ///< The same for TC.
 };
 
 /// Runs e (see CampaignOptions). Throws InputError for --seeds without a scenario.
@@ -35,11 +36,12 @@ CampaignResult run_campaign(const Experiment& e, const CampaignOptions& opt,
 
 /// results.json as written: the eval module's schema plus, per configuration with FGO,
 /// "fgo_gap": {"epochs", "mae_2d_m", "max_2d_m", "mae_3d_m", "max_3d_m"} (means over seeds) —
-/// the FGO error at epochs where the LS has no position (GNSS outages).
+/// the FGO error at epochs where the LS has no position (GNSS outages), and "tc_gap" the same
+/// for the tightly coupled smoother.
 std::string campaign_json(const CampaignResult& c);
 
 /// Writes every output of the campaign into dir (created): results.json, results.md,
-/// results.csv, per configuration <name>_ls.csv and <name>_fgo.csv, SVG figures
+/// results.csv, per configuration <name>_ls.csv, <name>_fgo.csv and <name>_tc.csv, SVG figures
 /// (<name>_enu.svg, <name>_enu_last<S>s.svg, <name>_error.svg, <name>_dop.svg) and
 /// trajectories.kml, as the experiment's outputs settings allow.
 void write_campaign_outputs(const Experiment& e, const CampaignResult& c, const std::string& dir);

@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "plnav/fgo/smoother.hpp"
+#include "plnav/fgo/tight.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 
 namespace plnav::exp {
@@ -77,6 +78,10 @@ struct FgoSettings {
   /// Batch smoother options: default_fgo_options() overridden by the fgo module's run-file keys
   /// noise, lever_arm_frd_m, prior and solver given under 'fgo:' (docs/run.md, docs/fgo.md).
   fgo::FgoOptions options = default_fgo_options();
+  /// Also run the tightly coupled smoother (needs a base station): 'fgo: {tc: false}' turns it
+  /// off. Its options are the fgo run file's 'tight' section (docs/fgo.md).
+  bool tc = true;
+  fgo::TightOptions tight;
   long line = 0;  ///< Line of the 'fgo' key in the experiment file.
 };
 

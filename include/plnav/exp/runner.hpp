@@ -62,17 +62,29 @@ struct GapReport {
   double max_2d_m = 0.0;
 };
 
+/// One factor-graph estimate of a configuration: loosely coupled (LS positions, results key
+/// "fgo", label "FGO") or tightly coupled (pseudoranges, key "tc", label "TC").
+struct FusedRun {
+  std::vector<TrajectoryPoint> traj;  ///< Antenna, every node; empty when it did not run.
+  ErrorSeries errors;                 ///< At the LS epochs inside the evaluation window.
+  Metrics metrics;
+  GapReport gap;        ///< At the epochs without an LS position.
+  std::string summary;  ///< One line from the smoother (iterations, cost), for the log.
+  bool ran() const { return !traj.empty(); }
+};
+
 /// Everything one configuration produced.
 struct ConfigurationRun {
   SignalConfiguration config;
   std::vector<std::string> signals;  ///< For the results table: "GPS" + PL ids.
   LsRun ls;
-  std::vector<TrajectoryPoint> ls_traj;   ///< Antenna, epochs with a position.
-  std::vector<TrajectoryPoint> fgo_traj;  ///< Antenna; empty when FGO is off.
-  ErrorSeries ls_errors, fgo_errors;      ///< Inside the evaluation window.
-  Metrics ls_metrics, fgo_metrics;
-  GapReport fgo_gap;
-  std::string fgo_summary;  ///< One line from the smoother (iterations, cost), for the log.
+  std::vector<TrajectoryPoint> ls_traj;  ///< Antenna, epochs with a position.
+  ErrorSeries ls_errors;                 ///< Inside the evaluation window.
+  Metrics ls_metrics;
+  FusedRun lc;  ///< Loosely coupled FGO on the LS positions.
+  FusedRun tc;  ///< Tightly coupled FGO on the pseudoranges of the same signals.
+  /// Rover epochs whose selected signals number fewer than four (where LS has no fix).
+  long epochs_below_4_signals = 0;
 };
 
 /// One seed's run.
@@ -92,7 +104,7 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
                        const ProgressFn& progress = {});
 
 /// Adds one seed's metrics to results (configuration and algorithm entries created on first
-/// use; "fgo" only when the run has FGO).
+/// use; "fgo" / "tc" only when the run has them).
 void add_to_results(const SeedRun& run, ExperimentResults& results);
 
 }  // namespace plnav::exp

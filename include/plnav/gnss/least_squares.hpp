@@ -49,6 +49,11 @@ struct LsMeasurement {
   /// 0 = the common receiver clock only; k > 0 adds an extra bias unknown shared by all rows of
   /// group k (e.g. 1 = pseudolites with an inter-system bias, 2 = Galileo).
   int clock_group = 0;
+  /// Pseudolites: the rover-side troposphere inside correction_m, T = tropo_per_m · range,
+  /// evaluated at the linearisation point (tropo_at_linearisation_m). A tightly coupled user
+  /// re-evaluates it at its own position. 0 for satellites.
+  double tropo_per_m = 0.0;
+  double tropo_at_linearisation_m = 0.0;
 };
 
 /// What the χ² residual test does when it fails.

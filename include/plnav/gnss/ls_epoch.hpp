@@ -49,6 +49,9 @@ struct LsRunOptions {
   /// The approximate rover position is recomputed and the epoch solved again while the solution
   /// is farther than this (m) from the position the models were evaluated at.
   double relinearise_m = 50.0;
+  /// Keep each epoch's selected rows in LsEpochResult::rows (the tightly coupled smoother's
+  /// measurements), also for epochs without a position.
+  bool keep_rows = false;
 };
 
 /// Why an epoch has no position, or that it has one. The CSV "status" column.
@@ -74,6 +77,11 @@ struct LsEpochResult {
   GpsTime time;  ///< Rover time tag (receiver time, GPS scale).
   LsEpochStatus status = LsEpochStatus::kTooFewSignals;
   LsSolution solution;  ///< Position fields meaningful when has_position(status).
+  /// With LsRunOptions::keep_rows: the rows the selection kept in the final pass (models at
+  /// that pass's approximate position), whatever the status.
+  std::vector<LsMeasurement> rows;
+  /// Rover and base epoch indices of the rows (SIZE_MAX for the base without one).
+  size_t rover_epoch = SIZE_MAX, base_epoch = SIZE_MAX;
 };
 
 /// A whole run: one result per rover epoch, in rover order, and what was left out.
