@@ -29,9 +29,41 @@ std::string utc_now() {
 }
 
 /// Calendar time rounded to the 1e-7 s that RINEX 3 epochs print (so 59.99999999 s becomes
-/// the next minute rather than "60.0000000").
-CalendarTime rounded_calendar(const GpsTime& t) {
-  return GpsTime::from_week_tow(t.week, std::round(t.tow_s * 1e7) / 1e7).to_calendar();
+/// the next minute rather than "60.0000000"). A time that is not finite or outside the years
+/// the readers accept (1980-2200) is an InputError naming what it is.
+CalendarTime rounded_calendar(const GpsTime& t, const std::string& path, const char* what) {
+  if (!std::isfinite(t.tow_s))
+    throw InputError(path, 0, fmt::format("{}: time is not finite (tow {})", what, t.tow_s));
+  const CalendarTime c =
+      GpsTime::from_week_tow(t.week, std::round(t.tow_s * 1e7) / 1e7).to_calendar();
+  if (c.year < 1980 || c.year > 2200)
+    throw InputError(
+        path, 0,
+        fmt::format("{}: GPS week {} (year {}) outside the years 1980-2200", what, t.week, c.year));
+  return c;
+}
+
+/// Appends value as a Fortran F<width>.<decimals> field. fmt would widen a value that does not
+/// fit (1e10 m in F14.4) and shift every later column, and prints inf/nan, which no reader
+/// accepts: both are an InputError naming what.
+void fixed_field(std::string& out, double value, size_t width, int decimals,
+                 const std::string& path, const std::string& what) {
+  if (!std::isfinite(value))
+    throw InputError(path, 0, fmt::format("{}: value {} is not finite", what, value));
+  const size_t before = out.size();
+  fmt::format_to(std::back_inserter(out), "{:{}.{}f}", value, width, decimals);
+  if (out.size() - before != width)
+    throw InputError(
+        path, 0,
+        fmt::format("{}: value {} does not fit RINEX F{}.{}", what, value, width, decimals));
+}
+
+/// Three F14.4 fields of a header line (APPROX POSITION XYZ, ANTENNA: DELTA H/E/N).
+std::string three_f14_4(const Eigen::Vector3d& v, const std::string& path, const char* label) {
+  std::string s;
+  for (int k = 0; k < 3; ++k)
+    fixed_field(s, v[k], 14, 4, path, fmt::format("{} component {}", label, k + 1));
+  return s;
 }
 
 void write_header(std::string& out, const RinexObs& obs, const std::string& path) {
@@ -47,11 +79,9 @@ void write_header(std::string& out, const RinexObs& obs, const std::string& path
   header_line(out, fmt::format("{:<20}{:<20.20}{:<20}", "", h.receiver_type, ""),
               "REC # / TYPE / VERS");
   header_line(out, fmt::format("{:<20}{:<20.20}", "", h.antenna_type), "ANT # / TYPE");
-  const Eigen::Vector3d& p = h.approx_position_ecef_m;
-  header_line(out, fmt::format("{:14.4f}{:14.4f}{:14.4f}", p.x(), p.y(), p.z()),
+  header_line(out, three_f14_4(h.approx_position_ecef_m, path, "APPROX POSITION XYZ"),
               "APPROX POSITION XYZ");
-  const Eigen::Vector3d& d = h.antenna_delta_hen_m;
-  header_line(out, fmt::format("{:14.4f}{:14.4f}{:14.4f}", d.x(), d.y(), d.z()),
+  header_line(out, three_f14_4(h.antenna_delta_hen_m, path, "ANTENNA: DELTA H/E/N"),
               "ANTENNA: DELTA H/E/N");
   for (const auto& [s, codes] : h.obs_types) {
     std::string line = fmt::format("{}  {:3d}", s, codes.size());
@@ -69,9 +99,13 @@ void write_header(std::string& out, const RinexObs& obs, const std::string& path
       if (c[0] == 'L')
         header_line(out, fmt::format("{} {} {:8.5f}", s, to_string(c), 0.0), "SYS / PHASE SHIFT");
   header_line(out, "DBHZ", "SIGNAL STRENGTH UNIT");
-  if (h.interval_s > 0.0) header_line(out, fmt::format("{:10.3f}", h.interval_s), "INTERVAL");
+  if (h.interval_s > 0.0) {
+    std::string interval;
+    fixed_field(interval, h.interval_s, 10, 3, path, "INTERVAL");
+    header_line(out, interval, "INTERVAL");
+  }
   const GpsTime first = obs.epochs.empty() ? h.first_obs : obs.epochs.front().time;
-  const CalendarTime c = rounded_calendar(first);
+  const CalendarTime c = rounded_calendar(first, path, "TIME OF FIRST OBS");
   header_line(out,
               fmt::format("{:6d}{:6d}{:6d}{:6d}{:6d}{:13.7f}     GPS", c.year, c.month, c.day,
                           c.hour, c.minute, c.second),
@@ -86,12 +120,19 @@ char indicator(int v) {
 
 void write_epoch(std::string& out, const RinexObs& obs, const ObsEpoch& e,
                  const std::string& path) {
-  const CalendarTime c = rounded_calendar(e.time);
+  const CalendarTime c = rounded_calendar(e.time, path, "epoch");
+  if (e.flag < 0 || e.flag > 6 || e.sats.size() > 999)  // I1 flag 0-6, I3 satellite count
+    throw InputError(path, 0,
+                     fmt::format("epoch {}: flag {} or {} satellites do not fit RINEX 3",
+                                 e.time.to_string(), e.flag, e.sats.size()));
   fmt::format_to(std::back_inserter(out),
                  "> {:04d} {:02d} {:02d} {:02d} {:02d}{:11.7f}  {:1d}{:3d}", c.year, c.month, c.day,
                  c.hour, c.minute, c.second, e.flag, e.sats.size());
-  if (e.clock_offset_s != 0.0)
-    fmt::format_to(std::back_inserter(out), "{:6}{:15.12f}", "", e.clock_offset_s);
+  if (e.clock_offset_s != 0.0) {
+    out.append(6, ' ');
+    fixed_field(out, e.clock_offset_s, 15, 12, path,
+                "receiver clock offset at " + e.time.to_string());
+  }
   out += '\n';
   for (const SatObservations& s : e.sats) {
     const char sys = system_letter(s.sat.sys);
@@ -108,6 +149,11 @@ void write_epoch(std::string& out, const RinexObs& obs, const ObsEpoch& e,
         out.append(16, ' ');
         continue;
       }
+      // inf prints as 14 characters ("           inf") and would pass a width check alone.
+      if (!std::isfinite(v.value))
+        throw InputError(path, 0,
+                         fmt::format("{} at {}: value {} is not finite", s.sat.to_string(),
+                                     e.time.to_string(), v.value));
       const size_t before = out.size();
       fmt::format_to(std::back_inserter(out), "{:14.3f}", v.value);
       if (out.size() - before != 14)

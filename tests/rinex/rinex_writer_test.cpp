@@ -169,6 +169,77 @@ TEST(RinexWriter, RejectsInconsistentData) {
   EXPECT_THROW(write_rinex_obs("/nonexistent_dir/x.obs", synthetic_obs(1)), InputError);
 }
 
+/// Runs the writer and returns the InputError text ("" and a test failure when none).
+std::string write_error(const std::string& path, const RinexObs& o) {
+  try {
+    write_rinex_obs(path, o);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    return e.what();
+  }
+  ADD_FAILURE() << path << ": written without error";
+  return "";
+}
+
+// What the simulator once wrote and plnav could not read back: inf observations (a PL clock
+// random walk of 1e300) and an APPROX POSITION whose F14.4 fields ran into each other (a lever
+// arm of 1e10 m). The writer refuses every value it cannot represent, naming it.
+TEST(RinexWriter, RefusesNonFiniteAndOutOfRangeValues) {
+  const auto dir = test::temp_dir("rinex_writer_range");
+  auto has = [](const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+  };
+  for (const double bad : {INFINITY, -INFINITY}) {
+    RinexObs o = synthetic_obs(3);
+    o.epochs[1].sats[4].values[0].value = bad;  // E51 C1C
+    const std::string msg = write_error((dir / "inf.obs").string(), o);
+    EXPECT_TRUE(has(msg, "E51 at ") && has(msg, "is not finite")) << msg;
+  }
+  RinexObs o = synthetic_obs(2);
+  o.header.approx_position_ecef_m.y() = 1e10;  // 1e10 needs 16 characters with 4 decimals
+  std::string msg = write_error((dir / "pos.obs").string(), o);
+  EXPECT_TRUE(has(msg, "APPROX POSITION XYZ component 2") && has(msg, "does not fit RINEX F14.4"))
+      << msg;
+  o = synthetic_obs(2);
+  o.header.approx_position_ecef_m.x() = -1e9;  // "-1000000000.0000": 16 characters
+  EXPECT_TRUE(has(write_error((dir / "neg.obs").string(), o), "component 1"));
+  o = synthetic_obs(2);
+  o.header.approx_position_ecef_m.z() = std::nan("");
+  EXPECT_TRUE(has(write_error((dir / "nan.obs").string(), o), "is not finite"));
+  o = synthetic_obs(2);
+  o.header.antenna_delta_hen_m.x() = INFINITY;
+  EXPECT_TRUE(has(write_error((dir / "delta.obs").string(), o), "ANTENNA: DELTA H/E/N"));
+  o = synthetic_obs(2);
+  o.header.interval_s = 1e12;
+  EXPECT_TRUE(has(write_error((dir / "interval.obs").string(), o), "INTERVAL"));
+  o = synthetic_obs(2);
+  o.epochs[1].clock_offset_s = 1e3;  // F15.12 holds -9.999999999999 to 99.999999999999 s
+  EXPECT_TRUE(has(write_error((dir / "clock.obs").string(), o), "receiver clock offset"));
+  o = synthetic_obs(2);
+  o.epochs[0].clock_offset_s = -INFINITY;
+  EXPECT_TRUE(has(write_error((dir / "clock_inf.obs").string(), o), "is not finite"));
+  o = synthetic_obs(2);
+  o.epochs[0].time.tow_s = std::nan("");
+  EXPECT_TRUE(has(write_error((dir / "time_nan.obs").string(), o), "time is not finite"));
+  o = synthetic_obs(2);
+  o.epochs[1].time = GpsTime::from_week_tow(20000, 0.0);  // year 2363
+  EXPECT_TRUE(has(write_error((dir / "year.obs").string(), o), "outside the years"));
+  // The largest values that do fit are written and read back exactly (to the printed digits).
+  o = synthetic_obs(2);
+  o.header.approx_position_ecef_m = {-99999999.9999, 999999999.9999, 0.0};
+  o.epochs[0].sats[0].values[0].value = 9999999999.999;
+  o.epochs[1].sats[0].values[0].value = -999999999.999;
+  o.epochs[1].clock_offset_s = -9.999999999999;
+  const std::string path = (dir / "edge.obs").string();
+  write_rinex_obs(path, o);
+  const RinexObs back = read_rinex_obs(path);
+  EXPECT_DOUBLE_EQ(back.header.approx_position_ecef_m.x(), -99999999.9999);
+  EXPECT_DOUBLE_EQ(back.header.approx_position_ecef_m.y(), 999999999.9999);
+  EXPECT_DOUBLE_EQ(back.epochs[0].sats[0].values[0].value, 9999999999.999);
+  EXPECT_DOUBLE_EQ(back.epochs[1].sats[0].values[0].value, -999999999.999);
+  EXPECT_DOUBLE_EQ(back.epochs[1].clock_offset_s, -9.999999999999);
+}
+
 /// Keeps only GPS (and Galileo) satellites: what the simulator writes.
 RinexObs gps_only(RinexObs o) {
   o.header.obs_types = {{'G', o.header.obs_types.at('G')}};

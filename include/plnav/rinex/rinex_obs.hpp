@@ -43,8 +43,11 @@ std::optional<ObsCode> rinex2_obs_code(char sys, std::string_view type2);
 /// "no observation" and then drops the pseudorange in DGPS mode): keep modelled phases away
 /// from exactly zero.
 /// @throws InputError (with path) if the file cannot be written or the data is inconsistent
-///         (a value that does not fit F14.3, a satellite whose system has no obs types, epochs not
-///         increasing).
+///         or not representable: a value that is not finite or does not fit its field (F14.3
+///         observations, F14.4 APPROX POSITION XYZ and ANTENNA: DELTA H/E/N, F10.3 INTERVAL,
+///         F15.12 receiver clock offset), an epoch time that is not finite or outside the years
+///         1980-2200, an epoch flag outside 0-6 or more than 999 satellites, a satellite whose
+///         system has no obs types, epochs not increasing.
 void write_rinex_obs(const std::string& path, const RinexObs& obs);
 
 /// Pairs (rover epoch index, base epoch index) whose times differ by at most tolerance_s: for
