@@ -90,6 +90,10 @@ ImuIncrements read_imu_increments(const std::string& path, const ImuIncrementOpt
     first = false;
     t_prev = t;
   });
+  if (out.increments.empty())
+    throw InputError(path, 0,
+                     "one data line only: increments need at least 2 (the first line gives only "
+                     "the start time)");
   return out;
 }
 

@@ -85,6 +85,14 @@ ImuReadReport read_table(const std::string& path, const TableFormat& f,
     row(t, values, line_no);
   }
   if (in.bad()) throw InputError(path, line_no, "read error");
+  // Refused here, with the file named, rather than later as a bare "no IMU samples".
+  if (data_lines == 0)
+    throw InputError(path, 0,
+                     line_no == 0 ? std::string("no IMU data: the file is empty")
+                                  : fmt::format("no IMU data lines in {} line(s) ({} header, {} "
+                                                "comment or blank, {} malformed and skipped)",
+                                                line_no, rep.header_lines, rep.comment_lines,
+                                                rep.skipped_lines));
   return rep;
 }
 

@@ -24,6 +24,8 @@ struct TableFormat {
 
 /// Reads every data line of path, parses all its fields as numbers, checks the time column
 /// (strictly increasing, gaps reported) and calls row(t_gps_s, fields, line) for each row.
+/// A file without a single data line (empty, header or comments only, every line skipped) is
+/// an InputError naming the file.
 ImuReadReport read_table(const std::string& path, const TableFormat& fmt,
                          const std::function<void(double, const std::vector<double>&, long)>& row);
 

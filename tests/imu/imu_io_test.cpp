@@ -120,6 +120,40 @@ TEST(ImuIo, CsvBadInputNamesFileAndLine) {
   EXPECT_THROW(read_imu_csv(write_file("cols", ok1), bad_cols), InputError);
 }
 
+// An IMU file without data used to be accepted and failed much later as "no IMU samples",
+// naming no file. Now the reader refuses it with the file named (line 0: the whole file).
+TEST(ImuIo, FileWithoutDataIsRefusedWithItsName) {
+  const std::string header =
+      "t_s,gyro_x_rad_s,gyro_y_rad_s,gyro_z_rad_s,accel_x_m_s2,"
+      "accel_y_m_s2,accel_z_m_s2\n";
+  expect_bad("empty", "", 0, "the file is empty");
+  expect_bad("header_only", header, 0, "no IMU data lines in 1 line(s) (1 header");
+  expect_bad("comments", "# made by hand\n\n" + header + "# nothing\n", 0,
+             "in 4 line(s) (1 header, 3 comment or blank");
+  ImuTableOptions skip;
+  skip.skip_malformed_lines = true;
+  const std::string all_bad = write_file("all_bad", "1.0,0,0\n1.1,0,0\n");
+  try {
+    read_imu_csv(all_bad, skip);
+    ADD_FAILURE() << "all lines malformed: no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), all_bad);
+    EXPECT_NE(std::string(e.what()).find("2 malformed and skipped"), std::string::npos) << e.what();
+  }
+  const std::string one = write_file("inc_one", "100 0 0 0 0 0 -0.049\n");
+  try {
+    read_imu_increments(one);
+    ADD_FAILURE() << "one increment line: no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), one);
+    EXPECT_NE(std::string(e.what()).find("at least 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_imu_increments(write_file("inc_empty", "")), InputError);
+  // One data line after the header is data: still read.
+  EXPECT_EQ(read_imu_csv(write_file("one_row", header + "1.0,0,0,0,0,0,-9.8\n")).samples.size(),
+            1u);
+}
+
 TEST(ImuIo, SkipMalformedLinesIsCounted) {
   const std::string f = write_file("skip",
                                    "1.00,0,0,0,0,0,-9.8\n"

@@ -13,7 +13,8 @@
 ///   `sow dtheta_x dtheta_y dtheta_z dv_x dv_y dv_z` (GPS seconds of week, rad, m/s, FRD).
 ///
 /// Bad input (InputError naming file and line): wrong column count, a field that is not a
-/// number (letters, blank, NaN, Inf), time not increasing (duplicate or backwards). A header is
+/// number (letters, blank, NaN, Inf), time not increasing (duplicate or backwards), a file
+/// without data lines (empty, header or comments only; an increment file needs 2). A header is
 /// accepted only as the first non-comment line. Gaps longer than max_gap_s are not errors: they
 /// are listed in the result so that the caller can bridge or split.
 
