@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "plnav/core/constants.hpp"
 #include "plnav/plan/plan.hpp"
@@ -37,7 +40,7 @@ PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads) {
   std::uniform_real_distribution<double> az(0.0, 2.0 * kPi), r(120.0, 300.0), up(3.0, 30.0);
   for (int i = 0; i < n_cand; ++i) {
     SiteSpec s;
-    s.id = "C" + std::to_string(1000 + i);
+    s.id = fmt::format("C{}", 1000 + i);
     const double a = az(rng), d = r(rng);
     s.enu_m = {d * std::sin(a), d * std::cos(a), up(rng)};
     s.ecef_m = f.ecef_from_enu(s.enu_m);
@@ -50,12 +53,14 @@ PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads) {
 
 void run_case(int n, int epochs, int n_cand, int k, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const PlanRun run = run_plan(bench_config(n, epochs, n_cand, k, threads));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%6zu %6zu %8zu %5zu %2d %-12s %9.2f %9.2f %9.2f %10.3g %8.1f %6.3f -> %6.3f\n",
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;  // all threads
+  std::printf("%6zu %6zu %8zu %5zu %2d %-12s %9.2f %9.2f %9.2f %8.2f %10.3g %8.1f %6.3f -> %6.3f\n",
               run.points_enu_m.size(), run.epochs.size(), run.geometry.n_samples(),
               run.candidates.size(), k, to_string(run.result.method), run.geometry_s,
-              run.optimise_s, wall, double(run.result.evaluations),
+              run.optimise_s, wall, cpu, double(run.result.evaluations),
               run.result.evaluations / run.optimise_s / 1e6, run.none.objective,
               run.chosen.objective);
   std::fflush(stdout);
@@ -72,9 +77,9 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
   }
   std::printf("threads %d; mean PDOP objective; greedy + swap (C(n,2) > 5000)\n", threads);
-  std::printf("%6s %6s %8s %5s %2s %-12s %9s %9s %9s %10s %8s %s\n", "points", "epochs", "samples",
-              "cands", "k", "method", "geom_s", "optim_s", "wall_s", "evals", "Meval/s",
-              "mean PDOP none -> chosen");
+  std::printf("%6s %6s %8s %5s %2s %-12s %9s %9s %9s %8s %10s %8s %s\n", "points", "epochs",
+              "samples", "cands", "k", "method", "geom_s", "optim_s", "wall_s", "cpu_s", "evals",
+              "Meval/s", "mean PDOP none -> chosen");
   using plnav::plan::run_case;
   if (quick) {
     run_case(30, 20, 60, 2, threads);

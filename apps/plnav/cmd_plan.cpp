@@ -38,11 +38,12 @@ void print_summary(const plan::PlanRun& run) {
   };
   line("no new pseudolite", run.none);
   if (run.best_single >= 0)
-    line("best single: " + run.candidates[size_t(run.best_single)].id, run.best_single_stats);
+    line(fmt::format("best single: {}", run.candidates[size_t(run.best_single)].id),
+         run.best_single_stats);
   std::string ids;
   for (int i : r.best.sites)
-    ids += (ids.empty() ? "" : ", ") + run.candidates[size_t(i)].id;
-  if (c.optimiser.k > 0) line("chosen: " + ids, run.chosen);
+    ids += fmt::format("{}{}", ids.empty() ? "" : ", ", run.candidates[size_t(i)].id);
+  if (c.optimiser.k > 0) line(fmt::format("chosen: {}", ids), run.chosen);
   std::cout << fmt::format(
       "method {}: {:g} combinations, {} swaps, {:.3g} sample evaluations; "
       "geometry {:.2f} s, optimiser {:.2f} s\n",

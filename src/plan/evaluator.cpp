@@ -31,6 +31,62 @@ double nearest_rank_p95(std::vector<double>& v) {
   return v[i];
 }
 
+/// Sum and maximum over one point's samples [s0, s1) of the capped metric after adding row g
+/// (1/w = inv_w), writing each value to out when out is not null. The metric is a template
+/// argument so the inner loop has no switch; `base` holds each sample's traces of Q.
+template <Metric M>
+void point_kernel(const SampleState* from, const QTraces* base, size_t n, const double* g, double w,
+                  double inv_w, const Eigen::Vector3d& up, double cap, double& sum, double& mx,
+                  double* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const SampleState& st = from[i];
+    double v = cap;
+    if (st.solvable) [[likely]] {
+      const double* q = st.m;
+      double a[4];
+      sym_times(q, g, a);
+      const double inv = 1.0 / (inv_w + g[0] * a[0] + g[1] * a[1] + g[2] * a[2] + g[3] * a[3]);
+      double t;
+      if constexpr (M == Metric::kPdop || M == Metric::kSigma3d) {
+        t = base[i].pos - (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * inv;
+      } else if constexpr (M == Metric::kGdop) {
+        t = base[i].all - (a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) * inv;
+      } else {
+        const double ua = up[0] * a[0] + up[1] * a[1] + up[2] * a[2];
+        const double vu = base[i].up - ua * ua * inv;
+        t = M == Metric::kVdop ? vu
+                               : base[i].pos - (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * inv - vu;
+      }
+      v = std::min(std::sqrt(std::max(t, 0.0)), cap);
+    } else {
+      QTraces tr;
+      if (traces_after_row(st, g, w, up, tr)) v = std::min(metric_value(tr, M), cap);
+    }
+    sum += v;
+    mx = std::max(mx, v);
+    if (out) out[i] = v;
+  }
+}
+
+using Kernel = void (*)(const SampleState*, const QTraces*, size_t, const double*, double, double,
+                        const Eigen::Vector3d&, double, double&, double&, double*);
+
+Kernel kernel_for(Metric m) {
+  switch (m) {
+    case Metric::kPdop:
+      return &point_kernel<Metric::kPdop>;
+    case Metric::kHdop:
+      return &point_kernel<Metric::kHdop>;
+    case Metric::kVdop:
+      return &point_kernel<Metric::kVdop>;
+    case Metric::kGdop:
+      return &point_kernel<Metric::kGdop>;
+    case Metric::kSigma3d:
+      return &point_kernel<Metric::kSigma3d>;
+  }
+  return &point_kernel<Metric::kPdop>;
+}
+
 }  // namespace
 
 const char* to_string(Metric m) {
@@ -89,11 +145,6 @@ Evaluator::Evaluator(const Geometry& geometry, const std::vector<Transmitter>& c
     weight_.push_back(pseudolite_weight(c, options));
 }
 
-double Evaluator::capped(bool solvable, const QTraces& t) const {
-  if (!solvable) return obj_.unsolvable_value;
-  return std::min(metric_value(t, obj_.metric), obj_.unsolvable_value);
-}
-
 double Evaluator::reduce(std::vector<double>& v) const {
   if (v.empty()) return 0.0;
   switch (obj_.statistic) {
@@ -135,6 +186,14 @@ std::vector<double> Evaluator::objective_with_each(const State& from,
   const size_t batch = p95 ? std::max<size_t>(1, kMaxBufferValues / ns) : nc;
   const int nt = std::max(1, std::min<int>(resolve_threads(threads_), int(g_.n_points())));
   std::vector<double> buffer;
+  // Traces of each sample's Q, the same for every candidate.
+  std::vector<QTraces> base(ns);
+  parallel_chunks(g_.n_points(), nt, g_.point_begin, [&](size_t b, size_t e, int) {
+    for (size_t p = b; p < e; ++p)
+      for (size_t i = g_.point_begin[p]; i < g_.point_begin[p + 1]; ++i)
+        if (from[i].solvable) base[i] = traces(from[i], g_.up_ecef[p]);
+  });
+  const Kernel kernel = kernel_for(obj_.metric);
   for (size_t c0 = 0; c0 < nc; c0 += batch) {
     const size_t nb = std::min(batch, nc - c0);
     // Per thread partial sums and maxima, reduced in thread order (deterministic).
@@ -142,26 +201,15 @@ std::vector<double> Evaluator::objective_with_each(const State& from,
     if (p95) buffer.assign(nb * ns, 0.0);
     parallel_chunks(g_.n_points(), nt, g_.point_begin, [&](size_t b, size_t e, int t) {
       double row[4];
-      QTraces tr;
       double* ts = &sum[size_t(t) * nb];
       double* tm = &mx[size_t(t) * nb];
       for (size_t p = b; p < e; ++p) {
-        const Eigen::Vector3d& up = g_.up_ecef[p];
-        const size_t s0 = g_.point_begin[p], s1 = g_.point_begin[p + 1];
+        const size_t s0 = g_.point_begin[p], n = g_.point_begin[p + 1] - s0;
         for (size_t ci = 0; ci < nb; ++ci) {
           const size_t c = size_t(cands[c0 + ci]);
           row_to(cands_[c].ecef_m, g_.points_ecef_m[p], row);
-          const double w = weight_[c];
-          double acc = 0.0, m = tm[ci];
-          for (size_t s = s0; s < s1; ++s) {
-            const bool ok = traces_after_row(from[s], row, w, up, tr);
-            const double v = capped(ok, tr);
-            acc += v;
-            m = std::max(m, v);
-            if (p95) buffer[ci * ns + s] = v;
-          }
-          ts[ci] += acc;
-          tm[ci] = m;
+          kernel(&from[s0], &base[s0], n, row, weight_[c], 1.0 / weight_[c], g_.up_ecef[p],
+                 obj_.unsolvable_value, ts[ci], tm[ci], p95 ? &buffer[ci * ns + s0] : nullptr);
         }
       }
     });

@@ -117,8 +117,8 @@ void marker(std::string& o, const Frame& f, const MapMarker& m) {
   const double x = f.px(m.en_m.x()), y = f.py(m.en_m.y());
   switch (m.kind) {
     case MapMarker::Kind::kCandidate:
-      o += fmt::format(R"(<circle class="candidate" cx="{:.1f}" cy="{:.1f}" r="3" fill="none" )"
-                       R"(stroke="#ffffff" stroke-width="1"/>)",
+      o += fmt::format(R"(<circle class="candidate" cx="{:.1f}" cy="{:.1f}" r="3" fill="#ffffff" )"
+                       R"(stroke="#222222" stroke-width="1"/>)",
                        x, y);
       return;
     case MapMarker::Kind::kBase:

@@ -1,6 +1,7 @@
 #include "plnav/plan/optimiser.hpp"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 
 #include "plnav/core/error.hpp"
@@ -19,6 +20,38 @@ std::vector<int> complement(int n, const std::vector<int>& set) {
     if (std::find(set.begin(), set.end(), c) == set.end()) out.push_back(c);
   return out;
 }
+
+/// Objectives of (set + one candidate) already computed, by set: greedy rounds, swap passes
+/// and restarts evaluate the same (k-1)-sets again (e.g. greedy's last round is the first swap
+/// pass's removal of the last site).
+class Memo {
+ public:
+  explicit Memo(const Evaluator& ev) : ev_(ev) {}
+  /// Objective of rest + c for each c in cands; st: the state of rest, or null to build it.
+  std::vector<double> values(std::vector<int> rest, const std::vector<int>& cands,
+                             const State* st) {
+    std::sort(rest.begin(), rest.end());
+    auto& known = memo_[rest];
+    std::vector<int> missing;
+    for (int c : cands)
+      if (!known.count(c)) missing.push_back(c);
+    if (!missing.empty()) {
+      State built;
+      if (!st) built = ev_.with(ev_.geometry().base, rest);
+      const std::vector<double> v = ev_.objective_with_each(st ? *st : built, missing);
+      for (size_t i = 0; i < missing.size(); ++i)
+        known[missing[i]] = v[i];
+    }
+    std::vector<double> out;
+    for (int c : cands)
+      out.push_back(known[c]);
+    return out;
+  }
+
+ private:
+  const Evaluator& ev_;
+  std::map<std::vector<int>, std::map<int, double>> memo_;
+};
 
 /// Enumerates sets of size k extending prefix (whose state is st) with indices >= start.
 void enumerate(const Evaluator& ev, int n, int k, int start, const State& st,
@@ -54,13 +87,13 @@ ChosenSet exhaustive(const Evaluator& ev, int n, int k) {
 }
 
 /// Greedy forward selection from the given first site; steps gets the set after each addition.
-ChosenSet greedy(const Evaluator& ev, int n, int k, int first, const std::vector<double>& alone,
-                 std::vector<ChosenSet>& steps) {
+ChosenSet greedy(const Evaluator& ev, Memo& memo, int n, int k, int first,
+                 const std::vector<double>& alone, std::vector<ChosenSet>& steps) {
   ChosenSet cur;
   State st = ev.geometry().base;
   for (int r = 0; r < k; ++r) {
     const std::vector<int> free = complement(n, cur.sites);
-    const std::vector<double> v = r == 0 ? alone : ev.objective_with_each(st, free);
+    const std::vector<double> v = r == 0 ? alone : memo.values(cur.sites, free, &st);
     size_t bi = 0;
     for (size_t i = 1; i < free.size(); ++i)
       if (better(v[i], v[bi])) bi = i;
@@ -77,7 +110,7 @@ ChosenSet greedy(const Evaluator& ev, int n, int k, int first, const std::vector
 }
 
 /// Best-improvement swaps (one site out, one in) until none improves.
-ChosenSet swap_search(const Evaluator& ev, int n, ChosenSet cur, int max_passes, int& swaps) {
+ChosenSet swap_search(Memo& memo, int n, ChosenSet cur, int max_passes, int& swaps) {
   for (int pass = 0; pass < max_passes; ++pass) {
     const std::vector<int> free = complement(n, cur.sites);
     if (free.empty()) break;
@@ -86,8 +119,7 @@ ChosenSet swap_search(const Evaluator& ev, int n, ChosenSet cur, int max_passes,
     for (size_t i = 0; i < cur.sites.size(); ++i) {
       std::vector<int> rest = cur.sites;
       rest.erase(rest.begin() + std::ptrdiff_t(i));
-      const State st = ev.with(ev.geometry().base, rest);
-      const std::vector<double> v = ev.objective_with_each(st, free);
+      const std::vector<double> v = memo.values(rest, free, nullptr);
       for (size_t j = 0; j < free.size(); ++j) {
         if (better(v[j], best_v)) {
           best_v = v[j];
@@ -163,11 +195,12 @@ OptimiserResult optimise(const Evaluator& ev, const OptimiserOptions& opt) {
       return r.value_alone[size_t(a)] < r.value_alone[size_t(b)];
     });
     const int starts = std::clamp(opt.restarts, 1, n);
+    Memo memo(ev);
     for (int s = 0; s < starts; ++s) {
       std::vector<ChosenSet> steps;
       int swaps = 0;
-      const ChosenSet g = greedy(ev, n, k, order[size_t(s)], r.value_alone, steps);
-      const ChosenSet b = swap_search(ev, n, g, opt.max_swap_passes, swaps);
+      const ChosenSet g = greedy(ev, memo, n, k, order[size_t(s)], r.value_alone, steps);
+      const ChosenSet b = swap_search(memo, n, g, opt.max_swap_passes, swaps);
       if (swaps > 0) steps.push_back(b);
       if (s == 0 || better(b.objective, r.best.objective)) {
         r.best = b;

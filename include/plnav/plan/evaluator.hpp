@@ -81,7 +81,6 @@ class Evaluator {
   long evaluations() const { return evaluations_.load(); }
 
  private:
-  double capped(bool solvable, const struct QTraces& t) const;
   double reduce(std::vector<double>& values) const;
 
   const Geometry& g_;
