@@ -70,7 +70,9 @@ struct TightOptions {
   double loss_scale = 3.0;
   /// Use range-rate factors where both receivers recorded D1C for a used signal.
   bool use_doppler = true;
-  double doppler_sigma_m_s = 0.1;  ///< Sigma of a single-differenced range rate (m/s).
+  /// Sigma of a single-differenced range rate (m/s): two receivers tracking with ~0.1 Hz of
+  /// Doppler noise on L1 (0.019 m/s each).
+  double doppler_sigma_m_s = 0.03;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };
