@@ -1,0 +1,108 @@
+// `plnav fuse` with `coupling: tight` on the shipped default's simulated files: the run file's
+// gnss section instead of a positions file, batch and fixed lag, checked against the truth;
+// bad run files fail with the file and line.
+#include <cmath>
+#include <cstdlib>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "exp_fixture.hpp"
+#include "plnav/io/trajectory.hpp"
+#include "plnav/io/truth.hpp"
+
+namespace plnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tight_run_file(const fs::path& data, const std::string& extra) {
+  return fmt::format(
+      "imu: {{file: {0}/imu.csv}}\n"
+      "lever_arm_frd_m: [0, 0, -0.1249]\n"
+      "coupling: tight\n"
+      "gnss:\n"
+      "  rover: {0}/rover.obs\n"
+      "  base: {0}/base.obs\n"
+      "  nav: {0}/brdc0010.22n\n"
+      "  pl_config: {0}/pl.yaml\n"
+      "  max_gps: 4\n"
+      "  elevation_mask_deg: 10\n"
+      "  pls: [PL01, PL02]\n"
+      "  pl_sigma_m: 1.8\n"
+      "{1}",
+      data.string(), extra);
+}
+
+int run_fuse(const fs::path& dir, const std::string& yaml, const std::string& args = "") {
+  test::write_file(dir / "run.yaml", yaml);
+  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
+  const std::string cmd = fmt::format("{} fuse --config {} --out {} {} > {} 2> {}", exe.string(),
+                                      (dir / "run.yaml").string(), (dir / "out.csv").string(), args,
+                                      (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
+  return std::system(cmd.c_str());
+}
+
+/// Mean 3D antenna error of the fused output against the truth, after the settling (s).
+double mean_error_m(const fs::path& out, const fs::path& truth_file, double skip_s) {
+  const std::vector<TrajectoryPoint> est = read_trajectory(out.string());
+  const std::vector<TruthPoint> truth = read_truth_csv(truth_file.string());
+  double sum = 0;
+  long n = 0;
+  const double t0 = truth.front().time.seconds() + skip_s;
+  for (const TrajectoryPoint& p : est) {
+    if (p.time.seconds() < t0) continue;
+    for (const TruthPoint& t : truth)
+      if (std::abs(t.time - p.time) < 1e-3) {
+        sum += (t.p_ant_ecef_m - p.p_ecef_m).norm();
+        ++n;
+      }
+  }
+  return n ? sum / n : 1e9;
+}
+
+TEST(FuseTight, BatchAndFixedLagFromRinex) {
+  const fs::path data = test::simulated_default();
+  const fs::path dir = test::temp_dir("exp_fuse_tight");
+  for (const std::string mode : {"batch", "fixed-lag"}) {
+    ASSERT_EQ(run_fuse(dir, tight_run_file(data, ""), "--mode " + mode), 0)
+        << test::read_file(dir / "stderr.txt");
+    const std::string log = test::read_file(dir / "stderr.txt");
+    EXPECT_NE(log.find("coupling: tight"), std::string::npos) << log;
+    EXPECT_NE(log.find("single-differenced pseudoranges"), std::string::npos) << log;
+    const double err = mean_error_m(dir / "out.csv", data / "truth.csv", 30.0);
+    std::printf("plnav fuse tight %s (GPS+2PL, auto init): mean 3D error %.2f m\n", mode.c_str(),
+                err);
+    // plnav run's TC row for GPS+2PL is 0.8 m (20 seeds, truth start); with the automatic start
+    // and a causal fixed lag, 2 m is the same order and far below LS's 4.5 m.
+    EXPECT_LT(err, 2.0) << mode;
+  }
+}
+
+TEST(FuseTight, BadRunFilesNameTheProblem) {
+  const fs::path data = test::simulated_default();
+  const fs::path dir = test::temp_dir("exp_fuse_tight_bad");
+  struct Case {
+    std::string yaml, expect;
+  };
+  std::string no_base = tight_run_file(data, "");
+  no_base = test::replace_once(no_base, "  base: " + (data / "base.obs").string() + "\n", "");
+  const std::vector<Case> cases = {
+      {tight_run_file(data, "tight: {clock_white_frequency_m_sqrt_s: 0}\n"),
+       "run.yaml:13: clock_white_frequency_m_sqrt_s: must be > 0"},
+      {tight_run_file(data, "tight: {clock_random_walk_frequency_m_s_sqrt_s: -1}\n"),
+       "clock_random_walk_frequency_m_s_sqrt_s: must be > 0"},
+      {tight_run_file(data, "tight: {clock_drift: 1}\n"), "unknown key 'clock_drift' in tight"},
+      {test::replace_once(tight_run_file(data, ""), "pls: [PL01, PL02]", "pls: [PL01, PL09]"),
+       "PL09"},
+      {no_base, "no gnss.base file"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_NE(run_fuse(dir, c.yaml), 0) << c.expect;
+    const std::string err = test::read_file(dir / "stderr.txt");
+    EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in\n" << err;
+  }
+}
+
+}  // namespace
+}  // namespace plnav
