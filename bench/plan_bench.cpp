@@ -1,7 +1,7 @@
 // `plnav plan` wall time: the case (100 x 100 grid, 60 epochs, 200 candidates, k = 2,
 // greedy + swap) and the scaling with grid points and candidates. Plain timings (one run each:
 // a case takes seconds), printed as a table.
-//   bench_plan_bench [--quick] [--threads N]
+//   bench_plan_bench [--quick] [--candidates] [--threads N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,7 +20,7 @@ namespace {
 
 /// The default example's site: an n x n grid at 2 m, `epochs` epochs 60 s apart from 17:30
 /// GPST on 2022-01-01, `n_cand` candidates on a ring 120-300 m out at 3-30 m height.
-PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads) {
+PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads, Method method) {
   PlanConfig c;
   c.path = "bench";
   c.nav_file = std::string(PLNAV_SOURCE_DIR) + "/examples/parking_lot/brdc0010.22n";
@@ -47,14 +47,16 @@ PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads) {
     c.candidates.push_back(s);
   }
   c.optimiser.k = k;
+  c.optimiser.method = method;
   c.threads = threads;
   return c;
 }
 
-void run_case(int n, int epochs, int n_cand, int k, int threads) {
+void run_case(int n, int epochs, int n_cand, int k, int threads,
+              Method method = Method::kGreedySwap) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  const PlanRun run = run_plan(bench_config(n, epochs, n_cand, k, threads));
+  const PlanRun run = run_plan(bench_config(n, epochs, n_cand, k, threads, method));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;  // all threads
   std::printf("%6zu %6zu %8zu %5zu %2d %-12s %9.2f %9.2f %9.2f %8.2f %10.3g %8.1f %6.3f -> %6.3f\n",
@@ -70,13 +72,14 @@ void run_case(int n, int epochs, int n_cand, int k, int threads) {
 }  // namespace plnav::plan
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, candidates_only = false;
   int threads = 2;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
+    if (!std::strcmp(argv[i], "--candidates")) candidates_only = true;
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
   }
-  std::printf("threads %d; mean PDOP objective; greedy + swap (C(n,2) > 5000)\n", threads);
+  std::printf("threads %d; mean PDOP objective; greedy + swap unless marked\n", threads);
   std::printf("%6s %6s %8s %5s %2s %-12s %9s %9s %9s %8s %10s %8s %s\n", "points", "epochs",
               "samples", "cands", "k", "method", "geom_s", "optim_s", "wall_s", "cpu_s", "evals",
               "Meval/s", "mean PDOP none -> chosen");
@@ -85,10 +88,14 @@ int main(int argc, char** argv) {
     run_case(30, 20, 60, 2, threads);
     return 0;
   }
-  run_case(100, 60, 200, 2, threads);  // the case
-  for (int n : {25, 50, 71})           // grid points: 625, 2500, 5041 (then 10000 above)
-    run_case(n, 60, 200, 2, threads);
+  if (!candidates_only) {
+    run_case(100, 60, 200, 2, threads);  // the case
+    for (int n : {25, 50, 71})           // grid points: 625, 2500, 5041 (then 10000 above)
+      run_case(n, 60, 200, 2, threads);
+  }
   for (int c : {50, 100, 400})  // candidates
     run_case(100, 60, c, 2, threads);
+  // What `auto` would do with 50 candidates (C(50, 2) = 1225 <= 5000): enumerate.
+  run_case(100, 60, 50, 2, threads, plnav::plan::Method::kExhaustive);
   return 0;
 }
