@@ -1,0 +1,124 @@
+// Issue 7's benchmark: the tightly coupled batch on 1 h of 200 Hz IMU and 1 Hz GNSS with 8
+// single-differenced pseudoranges per epoch (fixed transmitters, white 0.7 m noise), against the
+// loosely coupled batch on 1 Hz positions of the same drive: build + solve wall time and the
+// ratio; and the TC fixed-lag update latency. Prints figures; not a test.
+// Usage: bench_tc_bench [duration_s]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "plnav/core/constants.hpp"
+#include "plnav/core/geodesy.hpp"
+#include "plnav/fgo/tight.hpp"
+#include "plnav/imu/imu_error_model.hpp"
+#include "plnav/imu/imu_model.hpp"
+#include "plnav/imu/trajectory.hpp"
+
+using namespace plnav;
+using namespace plnav::fgo;
+using Clock = std::chrono::steady_clock;
+
+static double secs(Clock::time_point a) {
+  return std::chrono::duration<double>(Clock::now() - a).count();
+}
+
+int main(int argc, char** argv) {
+  const double duration_s = argc > 1 ? std::atof(argv[1]) : 3600.0;
+  TrajectoryStart st;
+  st.origin = {48.08, 11.64, 520.0};
+  st.t0_s = 1.4e9;
+  using M = ManoeuvreSegment;
+  std::vector<M> seg = {M::hold(5.0), M::speed_change(10.0, 8.0)};
+  double used = 13.0;
+  while (used + 40.0 < duration_s) {
+    seg.insert(seg.end(),
+               {M::cruise(10.0), M::turn_in(90.0, 8.0), M::cruise(6.0), M::turn_in(-90.0, 8.0),
+                M::speed_change(6.0, 4.0), M::speed_change(10.0, 4.0)});
+    used += 40.0;
+  }
+  seg.push_back(M::cruise(duration_s - used + 1.0));
+  const Trajectory traj(st, seg);
+  ImuErrorModel model = ImuErrorModel::automotive();
+  const SimulatedImu sim =
+      simulate_imu(traj, model, traj.start_time_s(), traj.start_time_s() + duration_s);
+  const Eigen::Vector3d o = ecef_from_llh(st.origin);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(st.origin).transpose();
+  const Eigen::Vector3d base = o + R * Eigen::Vector3d(40.0, -25.0, 1.5);
+  std::vector<Eigen::Vector3d> sats;
+  const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
+               az[8] = {0, 70, 140, 200, 250, 300, 20, 110};
+  for (int i = 0; i < 8; ++i) {
+    const double e = el[i] * kDegToRad, a = az[i] * kDegToRad;
+    sats.push_back(
+        o + R * Eigen::Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
+                2.0e7);
+  }
+  std::mt19937 gen(1);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::vector<PositionFix> fixes;
+  std::vector<GnssEpoch> epochs;
+  for (double tf : sample_times(traj.start_time_s(), traj.start_time_s() + duration_s, 1.0)) {
+    const TrajectoryState s = traj.state(tf);
+    fixes.push_back({tf, s.p_ecef_m + 2.0 * Eigen::Vector3d(nd(gen), nd(gen), nd(gen)),
+                     4.0 * Eigen::Matrix3d::Identity()});
+    GnssEpoch e;
+    e.t_s = tf;
+    e.has_fix = true;
+    e.fix_p_ant_ecef_m = fixes.back().p_ant_ecef_m;
+    for (const Eigen::Vector3d& x : sats) {
+      SdPseudorange p;
+      p.tx_ecef_m = x;
+      p.constant_m = -(x - base).norm();
+      p.observed_m =
+          (x - s.p_ecef_m).norm() + p.constant_m + 50.0 + 0.3 * (tf - st.t0_s) + 0.7 * nd(gen);
+      p.sigma_m = 0.7;
+      e.pseudoranges.push_back(p);
+    }
+    epochs.push_back(std::move(e));
+  }
+  FgoOptions opt;
+  opt.noise = model.noise();
+  const TrajectoryState s0 = traj.state(traj.start_time_s());
+  NavState init;
+  init.t_s = s0.t_s;
+  init.q_eb = Eigen::Quaterniond(s0.R_eb);
+  init.p_ecef_m = s0.p_ecef_m;
+  init.v_ecef_m_s = s0.v_ecef_m_s;
+  TightOptions tight;
+
+  auto t = Clock::now();
+  const SmootherResult lc = run_batch(sim.samples, fixes, init, opt);
+  const double lc_s = secs(t);
+  t = Clock::now();
+  const TightResult tc = run_batch_tight(sim.samples, epochs, init, opt, tight);
+  const double tc_s = secs(t);
+  auto err = [&](const std::vector<NavState>& states) {
+    double e = 0.0;
+    for (const NavState& s : states)
+      e += (s.p_ecef_m - traj.state(s.t_s).p_ecef_m).norm();
+    return e / states.size();
+  };
+  std::printf(
+      "LC batch: %zu nodes, build %.3f s, solve %.3f s, %d iterations, total %.3f s, "
+      "3D mean error %.3f m\n",
+      lc.states.size(), lc.report.build_s, lc.report.solve_s, lc.report.iterations, lc_s,
+      err(lc.states));
+  std::printf(
+      "TC batch: %zu nodes, %ld pseudorange factors, build %.3f s, solve %.3f s, %d "
+      "iterations, total %.3f s, 3D mean error %.3f m\n",
+      tc.smoother.states.size(), tc.pseudorange_factors, tc.smoother.report.build_s,
+      tc.smoother.report.solve_s, tc.smoother.report.iterations, tc_s, err(tc.smoother.states));
+  std::printf("TC / LC wall time: %.2f\n", tc_s / lc_s);
+  // TC fixed lag over the first 10 minutes: mean update time.
+  const size_t n_fl = std::min<size_t>(epochs.size(), 600);
+  const std::vector<GnssEpoch> first(epochs.begin(), epochs.begin() + long(n_fl));
+  t = Clock::now();
+  const TightResult fl = run_fixed_lag_tight(sim.samples, first, init, opt, tight);
+  const double fl_s = secs(t);
+  std::printf(
+      "TC fixed lag (%d nodes): %zu updates in %.3f s, %.2f ms per update (incl. "
+      "preintegration), causal 3D mean error %.3f m\n",
+      opt.window_nodes, n_fl, fl_s, 1e3 * fl_s / n_fl, err(fl.smoother.states));
+  return 0;
+}
