@@ -38,7 +38,7 @@ TEST(Seeds, RelationsHoldInNinetyPercentOfTwentySeeds) {
   // Issue 7: the tightly coupled smoother on the same signals, mean 3D MAE over the 20 seeds:
   // at most the loosely coupled one's in every configuration. GPS-only (4 satellites, no
   // redundancy) is where only the clock process and the range rates add information: measured
-  // 0.88 of LC (the issue asked 0.8; the base's slow multipath, tau 60 s, is common to both).
+  // 0.87 of LC (the issue asked 0.8; the base's slow multipath, tau 60 s, is common to both).
   for (const auto& cr : c.results.configurations) {
     const AlgResult* lc = cr.find_alg("fgo");
     const AlgResult* tc = cr.find_alg("tc");

@@ -65,9 +65,12 @@ struct TightOptions {
   bool estimate_pl_bias = false;
   double pl_bias_rw_m_sqrt_s = 0.01;
   double prior_pl_bias_m = 100.0;
-  /// Robust loss on the pseudorange (and range-rate) factors; its threshold in sigma.
+  /// Robust loss on the pseudorange (and range-rate) factors; its threshold in sigma. Huber
+  /// (convex: safe from any start) at 2 sigma: a 6-sigma ranging error in an exactly
+  /// determined epoch then moved the fused trajectory 1.35x its clean error, 1.6x at 3 sigma
+  /// (tests/exp/tc_geometry_test.cpp).
   RobustLoss loss = RobustLoss::kHuber;
-  double loss_scale = 3.0;
+  double loss_scale = 2.0;
   /// Use range-rate factors where both receivers recorded D1C for a used signal.
   bool use_doppler = true;
   /// Sigma of a single-differenced range rate (m/s): two receivers tracking with ~0.1 Hz of
