@@ -51,7 +51,8 @@ exp::Experiment resolve_experiment(const RunArgs& a, std::string& out,
         "in the working directory, next to the executable and in " PLNAV_SOURCE_DIR ")");
   }
   const fs::path shipped = fs::path(dir) / "experiment.yaml";
-  if (fs::is_regular_file(shipped)) {
+  std::error_code ec;
+  if (fs::is_regular_file(shipped, ec)) {
     exp::Experiment e = exp::load_experiment_unchecked_files(shipped.string());
     if (exp::inputs_exist(e)) {
       out = !a.out.empty() ? a.out : "out/" + e.name;

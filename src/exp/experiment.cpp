@@ -89,8 +89,10 @@ class Loader {
     const std::string p = r_.string(n, key);
     if (p.empty()) r_.fail(n, key + " must be a file name");
     const std::string full = resolve(e_.dir, p);
-    if (check_files_ && !fs::is_regular_file(full))
-      r_.fail(n, key + ": file '" + full + "' does not exist");
+    std::error_code ec;  // the throwing overload names no key (e.g. "File name too long")
+    if (check_files_ && !fs::is_regular_file(full, ec))
+      r_.fail(n,
+              key + ": file '" + full + "' does not exist" + (ec ? " (" + ec.message() + ")" : ""));
     return full;
   }
 
@@ -309,7 +311,8 @@ void check_pl_ids(const Experiment& e) {
   if (e.inputs.pl_config.empty())
     throw InputError(e.path, e.inputs_line,
                      "configurations use pseudolites but inputs has no pl_config");
-  if (!std::filesystem::is_regular_file(e.inputs.pl_config)) return;  // unchecked-files mode
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(e.inputs.pl_config, ec)) return;  // unchecked-files mode
   const PlConfig pl = load_pl_config(e.inputs.pl_config);
   for (const auto& c : e.configurations) {
     for (const auto& id : c.pls) {

@@ -115,8 +115,10 @@ void check_timing(const Reader& r, const YAML::Node& root, const Scenario& s) {
 
 void check_against_nav(const Reader& r, const YAML::Node& root, const Scenario& s) {
   const YAML::Node nav_node = root["nav_file"];
-  if (!std::filesystem::is_regular_file(s.nav_file))
-    r.fail(nav_node, "nav_file '" + s.nav_file + "' does not exist");
+  std::error_code ec;  // the throwing overload names no key (e.g. "File name too long")
+  if (!std::filesystem::is_regular_file(s.nav_file, ec))
+    r.fail(nav_node,
+           "nav_file '" + s.nav_file + "' does not exist" + (ec ? " (" + ec.message() + ")" : ""));
   const NavData nav = read_rinex_nav(s.nav_file);  // InputError names the nav file and line
   const EphemerisStore store(nav);
   const std::vector<SatId> sats = store.satellites();

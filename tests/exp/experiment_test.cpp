@@ -120,6 +120,11 @@ TEST(Experiment, MissingFilesAreErrors) {
   expect_load_error("bad_missing.yaml", t, line_of(t, "nothere.obs"), "does not exist");
   const std::string s = replace_once(emitted(), "truth: truth.csv", "truth: truth_missing.csv");
   expect_load_error("bad_missing_truth.yaml", s, line_of(s, "truth_missing"), "does not exist");
+  // A name the file system refuses (longer than NAME_MAX) is the same file:line error, not a
+  // bare std::filesystem exception.
+  const std::string l =
+      replace_once(emitted(), "imu: imu.csv", "imu: " + std::string(300, 'a') + ".csv");
+  expect_load_error("bad_long_name.yaml", l, line_of(l, "aaaa"), "does not exist");
 }
 
 TEST(Experiment, BadValuesAreErrors) {
