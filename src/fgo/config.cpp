@@ -149,11 +149,12 @@ void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
 }
 
 void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
-  r.keys(n,
-         {"clock_white_frequency_m_sqrt_s", "clock_random_walk_frequency_m_s_sqrt_s",
-          "prior_clock_m", "prior_clock_drift_m_s", "estimate_pl_bias", "pl_bias_rw_m_sqrt_s",
-          "prior_pl_bias_m", "robust_loss", "loss_scale", "doppler", "doppler_sigma_m_s"},
-         "tight");
+  r.keys(
+      n,
+      {"clock_white_frequency_m_sqrt_s", "clock_random_walk_frequency_m_s_sqrt_s", "prior_clock_m",
+       "prior_clock_drift_m_s", "estimate_pl_bias", "pl_bias_rw_m_sqrt_s", "prior_pl_bias_m",
+       "robust_loss", "loss_scale", "doppler", "doppler_sigma_m_s", "pseudorange_sigma_scale"},
+      "tight");
   t.clock_white_frequency_m_sqrt_s =
       r.positive(n, "clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s);
   t.clock_random_walk_frequency_m_s_sqrt_s = r.positive(n, "clock_random_walk_frequency_m_s_sqrt_s",
@@ -167,6 +168,7 @@ void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
   t.loss_scale = r.positive(n, "loss_scale", t.loss_scale);
   t.use_doppler = r.flag(n, "doppler", t.use_doppler);
   t.doppler_sigma_m_s = r.positive(n, "doppler_sigma_m_s", t.doppler_sigma_m_s);
+  t.pseudorange_sigma_scale = r.positive(n, "pseudorange_sigma_scale", t.pseudorange_sigma_scale);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ void TightOptions::validate() const {
   positive(prior_pl_bias_m, "prior_pl_bias_m");
   positive(loss_scale, "loss_scale");
   positive(doppler_sigma_m_s, "doppler_sigma_m_s");
+  positive(pseudorange_sigma_scale, "pseudorange_sigma_scale");
 }
 
 namespace detail {
@@ -114,7 +115,7 @@ EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origi
     d.observed_m = s.observed_m;
     d.constant_m = s.constant_m;
     d.range_scale = s.range_scale;
-    d.sigma_m = s.sigma_m;
+    d.sigma_m = s.sigma_m * tight.pseudorange_sigma_scale;
     const bool bias = s.pseudolite && tight.estimate_pl_bias;
     if (bias) {
       f.pseudoranges.push_back(std::make_unique<SdPseudorangeBiasFactor>(d, opt.lever_arm_frd_m));

@@ -36,9 +36,9 @@ TEST(Seeds, RelationsHoldInNinetyPercentOfTwentySeeds) {
   EXPECT_GE(pass, 18);
 
   // Issue 7: the tightly coupled smoother on the same signals, mean 3D MAE over the 20 seeds:
-  // at most the loosely coupled one's in every configuration. GPS-only (4 satellites, no
-  // redundancy) is where only the clock process and the range rates add information: measured
-  // 0.87 of LC (the issue asked 0.8; the base's slow multipath, tau 60 s, is common to both).
+  // at most the loosely coupled one's in every configuration, and at most 0.8 of it with GPS
+  // alone (4 satellites, no redundancy: only the clock process, the range rates and the
+  // sigma inflation for correlated multipath add information). Measured 0.75.
   for (const auto& cr : c.results.configurations) {
     const AlgResult* lc = cr.find_alg("fgo");
     const AlgResult* tc = cr.find_alg("tc");
@@ -48,7 +48,7 @@ TEST(Seeds, RelationsHoldInNinetyPercentOfTwentySeeds) {
     std::cout << cr.name << ": mean 3D MAE LC " << lc_m << " m, TC " << tc_m << " m (ratio "
               << tc_m / lc_m << ")\n";
     EXPECT_LE(tc_m, lc_m) << cr.name;
-    if (cr.name == "GPS") EXPECT_LE(tc_m, 0.9 * lc_m);
+    if (cr.name == "GPS") EXPECT_LE(tc_m, 0.8 * lc_m);
   }
 }
 

@@ -108,6 +108,9 @@ TEST(TightCoupling, ExactlyDeterminedBadFixesDoNotPullTc) {
   fgo::FgoOptions opt = fgo::test::automotive_options();
   const fgo::NavState init = fgo::test::truth_state(traj, t0);
   fgo::TightOptions tight;
+  // The synthetic noise is white with the sigma the factors are given: no inflation for
+  // time-correlated multipath (pseudorange_sigma_scale is for that).
+  tight.pseudorange_sigma_scale = 1.0;
   const double lc_with = error_m(fgo::run_batch(imu, fixes_with, init, opt).states, traj);
   const double lc_without = error_m(fgo::run_batch(imu, fixes_without, init, opt).states, traj);
   const double tc_with =

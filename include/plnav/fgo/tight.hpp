@@ -71,6 +71,13 @@ struct TightOptions {
   /// (tests/exp/tc_geometry_test.cpp).
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.0;
+  /// Multiplies every pseudorange sigma (the LS weighting), as FgoOptions::position_cov_scale
+  /// does for the LS covariance: white weights understate multipath that is correlated over
+  /// seconds (a process with correlation time tau seen at 1 Hz carries about sqrt(1 + 2 tau)
+  /// times fewer independent samples). Chosen on the default scenario's seeds 21-40 (GPS-only
+  /// TC/FGO 3D MAE 0.76, 0.69, 0.63, 0.53 for 1, 1.5, 2, 3), not on the seeds the README
+  /// reports; 2 rather than the best 3 so that the pseudoranges, not a MEMS IMU, still lead.
+  double pseudorange_sigma_scale = 2.0;
   /// Use range-rate factors where both receivers recorded D1C for a used signal.
   bool use_doppler = true;
   /// Sigma of a single-differenced range rate (m/s): two receivers tracking with ~0.1 Hz of
