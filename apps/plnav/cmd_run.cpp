@@ -68,19 +68,23 @@ exp::Experiment resolve_experiment(const RunArgs& a, std::string& out,
 }
 
 void print_gaps(const exp::CampaignResult& c) {
-  for (const auto& [name, gaps] : c.gaps) {
-    long n = 0;
-    double mae = 0, mx = 0;
-    for (const exp::GapReport& g : gaps) {
-      if (g.epochs == 0) continue;
-      n += g.epochs, mae += g.mae_3d_m * g.epochs, mx = std::max(mx, g.max_3d_m);
+  auto print = [](const auto& all, const char* label) {
+    for (const auto& [name, gaps] : all) {
+      long n = 0;
+      double mae = 0, mx = 0;
+      for (const exp::GapReport& g : gaps) {
+        if (g.epochs == 0) continue;
+        n += g.epochs, mae += g.mae_3d_m * g.epochs, mx = std::max(mx, g.max_3d_m);
+      }
+      if (n == 0) continue;
+      std::cout << fmt::format(
+          "{}: {} evaluated epoch(s) without an LS position; {} 3D error there: mean {:.2f} m, "
+          "max {:.2f} m\n",
+          name, n, label, mae / n, mx);
     }
-    if (n == 0) continue;
-    std::cout << fmt::format(
-        "{}: {} evaluated epoch(s) without an LS position; FGO 3D error there: mean {:.2f} m, "
-        "max {:.2f} m\n",
-        name, n, mae / n, mx);
-  }
+  };
+  print(c.gaps, "FGO");
+  print(c.tc_gaps, "TC");
 }
 
 void run(const RunArgs& a) {
