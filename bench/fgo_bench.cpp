@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 
+#include "bench_drive.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/imu/imu_error_model.hpp"
@@ -22,20 +23,7 @@ static double secs(Clock::time_point a) {
 
 int main(int argc, char** argv) {
   const double duration_s = argc > 1 ? std::atof(argv[1]) : 3600.0;
-  TrajectoryStart st;
-  st.origin = {48.08, 11.64, 520.0};
-  st.t0_s = 1.4e9;
-  using M = ManoeuvreSegment;
-  std::vector<M> seg = {M::hold(5.0), M::speed_change(10.0, 8.0)};
-  double used = 13.0;
-  while (used + 40.0 < duration_s) {
-    seg.insert(seg.end(),
-               {M::cruise(10.0), M::turn_in(90.0, 8.0), M::cruise(6.0), M::turn_in(-90.0, 8.0),
-                M::speed_change(6.0, 4.0), M::speed_change(10.0, 4.0)});
-    used += 40.0;
-  }
-  seg.push_back(M::cruise(duration_s - used + 1.0));
-  const Trajectory traj(st, seg);
+  const Trajectory traj = bench::make_drive(duration_s);
   ImuErrorModel model = ImuErrorModel::automotive();
   auto t = Clock::now();
   const SimulatedImu sim =

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 
+#include "bench_drive.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/fgo/tight.hpp"
@@ -25,25 +26,12 @@ static double secs(Clock::time_point a) {
 
 int main(int argc, char** argv) {
   const double duration_s = argc > 1 ? std::atof(argv[1]) : 3600.0;
-  TrajectoryStart st;
-  st.origin = {48.08, 11.64, 520.0};
-  st.t0_s = 1.4e9;
-  using M = ManoeuvreSegment;
-  std::vector<M> seg = {M::hold(5.0), M::speed_change(10.0, 8.0)};
-  double used = 13.0;
-  while (used + 40.0 < duration_s) {
-    seg.insert(seg.end(),
-               {M::cruise(10.0), M::turn_in(90.0, 8.0), M::cruise(6.0), M::turn_in(-90.0, 8.0),
-                M::speed_change(6.0, 4.0), M::speed_change(10.0, 4.0)});
-    used += 40.0;
-  }
-  seg.push_back(M::cruise(duration_s - used + 1.0));
-  const Trajectory traj(st, seg);
+  const Trajectory traj = bench::make_drive(duration_s);
   ImuErrorModel model = ImuErrorModel::automotive();
   const SimulatedImu sim =
       simulate_imu(traj, model, traj.start_time_s(), traj.start_time_s() + duration_s);
-  const Eigen::Vector3d o = ecef_from_llh(st.origin);
-  const Eigen::Matrix3d R = rot_enu_from_ecef(st.origin).transpose();
+  const Eigen::Vector3d o = ecef_from_llh(traj.start().origin);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(traj.start().origin).transpose();
   const Eigen::Vector3d base = o + R * Eigen::Vector3d(40.0, -25.0, 1.5);
   std::vector<Eigen::Vector3d> sats;
   const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
@@ -70,8 +58,8 @@ int main(int argc, char** argv) {
       SdPseudorange p;
       p.tx_ecef_m = x;
       p.constant_m = -(x - base).norm();
-      p.observed_m =
-          (x - s.p_ecef_m).norm() + p.constant_m + 50.0 + 0.3 * (tf - st.t0_s) + 0.7 * nd(gen);
+      p.observed_m = (x - s.p_ecef_m).norm() + p.constant_m + 50.0 +
+                     0.3 * (tf - traj.start_time_s()) + 0.7 * nd(gen);
       p.sigma_m = 0.7;
       e.pseudoranges.push_back(p);
     }

@@ -61,11 +61,7 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
   // Preintegrate between nodes about the initial bias; the initial state is propagated to the
   // first node when it refers to an earlier time.
   ImuCursor cursor(imu);
-  c.x0 = init;
-  if (init.t_s < c.nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
-    auto p = cursor.integrate(init.t_s, c.nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
-    c.x0 = predict(init, *p, opt, c.nodes[0].t_s);
-  }
+  c.x0 = state_at_first_node(init, c.nodes[0].t_s, cursor, imu, opt);
   c.pre.resize(n - 1);
   for (size_t k = 0; k + 1 < n; ++k)
     c.pre[k] = cursor.integrate(c.nodes[k].t_s, c.nodes[k + 1].t_s, c.x0.bg_rad_s, c.x0.ba_m_s2,

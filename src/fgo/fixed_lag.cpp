@@ -105,12 +105,7 @@ SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
   const std::vector<detail::Node> nodes =
       detail::make_nodes(imu, detail::fix_times(fixes), opt, res.report);
   detail::ImuCursor cursor(imu);
-  NavState x0 = init;
-  if (init.t_s < nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
-    auto p = cursor.integrate(init.t_s, nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
-    x0 = detail::predict(init, *p, opt, nodes[0].t_s);
-  }
-  FixedLagSmoother fl(opt, x0);
+  FixedLagSmoother fl(opt, detail::state_at_first_node(init, nodes[0].t_s, cursor, imu, opt));
   for (size_t k = 0; k < nodes.size(); ++k) {
     std::shared_ptr<Preintegration> pre;
     if (k > 0) {

@@ -48,12 +48,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   const std::vector<detail::Node> nodes =
       detail::make_nodes(imu, detail::epoch_times(epochs), opt, res.report);
   detail::ImuCursor cursor(imu);
-  NavState x0 = init;
-  if (init.t_s < nodes[0].t_s - 1e-6 && init.t_s >= imu.front().t_s) {
-    auto p = cursor.integrate(init.t_s, nodes[0].t_s, init.bg_rad_s, init.ba_m_s2, opt.noise);
-    x0 = detail::predict(init, *p, opt, nodes[0].t_s);
-  }
-  x0.t_s = nodes[0].t_s;
+  const NavState x0 = detail::state_at_first_node(init, nodes[0].t_s, cursor, imu, opt);
   const Eigen::Vector3d origin = x0.p_ecef_m;
   detail::SlidingWindow sw(opt, {true, tight.estimate_pl_bias});
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);

@@ -187,6 +187,17 @@ std::shared_ptr<Preintegration> ImuCursor::integrate(double t0, double t1, const
   return p;
 }
 
+NavState state_at_first_node(const NavState& init, double t0, ImuCursor& cursor,
+                             const std::vector<ImuSample>& imu, const FgoOptions& opt) {
+  NavState x0 = init;
+  if (init.t_s < t0 - 1e-6 && init.t_s >= imu.front().t_s) {
+    auto p = cursor.integrate(init.t_s, t0, init.bg_rad_s, init.ba_m_s2, opt.noise);
+    x0 = predict(init, *p, opt, t0);
+  }
+  x0.t_s = t0;
+  return x0;
+}
+
 Vector3d earth_rate(const FgoOptions& opt) {
   return opt.earth_rotation ? Vector3d(0.0, 0.0, kOmegaEarth_rad_s) : Vector3d::Zero();
 }

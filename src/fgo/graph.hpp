@@ -61,6 +61,10 @@ class ImuCursor {
 };
 
 Eigen::Vector3d earth_rate(const FgoOptions& opt);
+/// The initial state at the first node's time t0: propagated forwards with the IMU when it
+/// refers to an earlier time inside the IMU span, else taken as it is (time set to t0).
+NavState state_at_first_node(const NavState& init, double t0_s, ImuCursor& cursor,
+                             const std::vector<ImuSample>& imu, const FgoOptions& opt);
 NavState predict(const NavState& s, const Preintegration& p, const FgoOptions& opt, double t_j);
 
 /// Factors of the graph (the caller owns them; the Problem must not take ownership).

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "exp/fgo_stage.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/eval/metrics.hpp"
@@ -132,13 +133,7 @@ TEST(TightCoupling, GarageFixedLagTcBeatsLcDeadReckoning) {
   lo.selection.all_pls = false;
   lo.selection.pls = {"PL01", "PL02"};
   lo.keep_rows = true;
-  LsInputs in;
-  in.rover = &rec.rover;
-  in.base = rec.base.get();
-  in.base_ecef_m = rec.base_ecef_m;
-  in.ephemeris = rec.ephemeris.get();
-  in.klobuchar = rec.nav.klobuchar;
-  in.pl_config = &rec.pl_config;
+  const LsInputs in = exp::ls_inputs(rec);
   const LsRun ls = run_least_squares(in, lo);
   std::vector<fgo::PositionFix> fixes;
   std::vector<double> no_fix_s;  // rover epochs without an LS position, after the settling
