@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "exp/fgo_stage.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -93,9 +94,7 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   const LsRun run = run_least_squares(in, lo);
   TightData d;
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
-  for (const LsEpochResult& r : run.epochs)
-    if (has_position(r.status))
-      d.fixes.push_back({r.time.seconds(), r.solution.p_ecef_m, r.solution.position_covariance()});
+  d.fixes = exp::ls_fixes(run);
   std::cerr << "plnav fuse: " << d.epochs.size() << " GNSS epochs, " << d.counts.pseudoranges
             << " single-differenced pseudoranges, " << d.counts.range_rates << " range rates, "
             << d.counts.epochs_below_4 << " epochs with fewer than 4 signals, " << d.fixes.size()

@@ -31,19 +31,6 @@ fgo::NavState truth_state(const std::vector<TruthPoint>& truth, double t_s) {
   return s;
 }
 
-std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls) {
-  std::vector<fgo::PositionFix> fixes;
-  for (const LsEpochResult& r : ls.epochs) {
-    if (!has_position(r.status)) continue;
-    fgo::PositionFix f;
-    f.t_s = r.time.seconds();
-    f.p_ant_ecef_m = r.solution.p_ecef_m;
-    f.cov_ecef_m2 = r.solution.position_covariance();
-    fixes.push_back(f);
-  }
-  return fixes;
-}
-
 /// The first state: the truth at the first LS fix in the IMU span, or automatic alignment on
 /// the LS fixes (needs two of them).
 fgo::NavState initial_state(const Experiment& e, const LoadedRecording& rec,
@@ -79,6 +66,19 @@ std::vector<TrajectoryPoint> to_trajectory(const std::vector<fgo::NavState>& sta
 }
 
 }  // namespace
+
+std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls) {
+  std::vector<fgo::PositionFix> fixes;
+  for (const LsEpochResult& r : ls.epochs) {
+    if (!has_position(r.status)) continue;
+    fgo::PositionFix f;
+    f.t_s = r.time.seconds();
+    f.p_ant_ecef_m = r.solution.p_ecef_m;
+    f.cov_ecef_m2 = r.solution.position_covariance();
+    fixes.push_back(f);
+  }
+  return fixes;
+}
 
 bool tc_available(const Experiment& e, const LoadedRecording& rec) {
   return e.fgo.tc && rec.base != nullptr;

@@ -18,6 +18,9 @@ bool fgo_available(const Experiment& e, const LoadedRecording& rec);
 std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
                                            const LsRun& ls, std::string& summary);
 
+/// The LS epochs with a position as position fixes (antenna, LS covariance).
+std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls);
+
 /// True when the tightly coupled smoother can run too: e.fgo.tc and a base station.
 bool tc_available(const Experiment& e, const LoadedRecording& rec);
 /// The LS inputs of the recording (rover, base, nav, PL config).
