@@ -15,8 +15,17 @@ option(PLNAV_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(PLNAV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # UBSan's alignment, null, vptr and object-size checks instrument every Eigen member access and
+  # made the sanitizer build five times slower to compile (src/fgo/factors.cpp: 110 s against 20 s
+  # at -O1). They are left out: ASan itself reports a null dereference, Eigen's alignment is fixed
+  # by EIGEN_MALLOC_ALREADY_ALIGNED below, and plnav has no dynamic_cast-dependent code. The
+  # checks that find plnav's kind of bug stay on: signed overflow, shifts, bounds, division by
+  # zero, float-to-int overflow, bool/enum loads, missing returns, unreachable.
+  set(PLNAV_SANITIZERS address,undefined,float-cast-overflow)
+  set(PLNAV_NO_SANITIZERS alignment,null,vptr,object-size)
+  add_compile_options(-fsanitize=${PLNAV_SANITIZERS} -fno-sanitize=${PLNAV_NO_SANITIZERS}
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=${PLNAV_SANITIZERS})
   # Eigen turns off its "malloc is already aligned" path when __SANITIZE_ADDRESS__ is defined and
   # uses its own aligned allocator instead, while Debian's libceres was built without ASan and
   # uses malloc/free. Eigen objects that cross the boundary (e.g. the Jacobians held in

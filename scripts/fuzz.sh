@@ -20,6 +20,7 @@ if [ -z "${FUZZ_BUILD:-}" ]; then
   LAUNCHER=()
   if command -v ccache >/dev/null; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
   cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLNAV_SANITIZE=ON \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DPLNAV_BUILD_FUZZ=ON -DPLNAV_BUILD_TESTS=OFF -DPLNAV_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 fi
 TARGETS="${FUZZ_TARGETS:-fuzz_rinex fuzz_io fuzz_config fuzz_scenario}"

@@ -18,7 +18,9 @@ stage configure cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 stage build cmake --build build -j"$JOBS"
 stage test ctest --test-dir build --output-on-failure -j"$JOBS"
 if [ "${1:-}" != "--no-sanitize" ]; then
+  # -O1 -g1: half the compile time of RelWithDebInfo's -O2 -g, with line numbers in reports.
   stage asan-configure cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DPLNAV_SANITIZE=ON -DPLNAV_BUILD_BENCH=OFF -DPLNAV_BUILD_FUZZ=ON
   stage asan-build cmake --build build-asan -j"$JOBS"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
