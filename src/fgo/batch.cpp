@@ -1,8 +1,11 @@
 // Batch smoother: one Ceres problem over all nodes. The IMU chain (nodes, preintegration,
 // prior, IMU and bias factors) is shared with the tightly coupled smoother (batch_tight.cpp).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <sstream>
+#include <thread>
 
 #include <ceres/ceres.h>
 
@@ -82,12 +85,59 @@ void FgoOptions::validate() const {
         "fuse: lever arm component " + std::to_string(lever_arm_frd_m.cwiseAbs().maxCoeff()) +
         " m is above the limit " + std::to_string(limits::kMaxLeverArm_m) + " m (limits.hpp)");
   if (max_iterations < 1) throw InputError("fuse: max_iterations must be >= 1");
+  if (!(warm_start_chunk_s >= 0.0) || !(warm_start_chunk_s <= limits::kMaxDuration_s))
+    throw InputError("fuse: warm_start_chunk_s must be in [0, " +
+                     std::to_string(limits::kMaxDuration_s) + "] s (0: off)");
   if (window_nodes < 2) throw InputError("fuse: window length must be >= 2 nodes");
   if (window_iterations < 1) throw InputError("fuse: window_iterations must be >= 1");
   if (num_threads < 1) throw InputError("fuse: num_threads must be >= 1");
+  if (build_threads < 0 || build_threads > 1024)
+    throw InputError("fuse: build_threads must be in [0, 1024] (0: the hardware's)");
 }
 
 namespace detail {
+
+namespace {
+
+/// Threads of the batch build: opt.build_threads (0 = the hardware's), at most one per 64
+/// intervals (below that a thread costs more than it saves).
+int build_thread_count(const FgoOptions& opt, size_t intervals) {
+  int t = opt.build_threads > 0 ? opt.build_threads
+                                : static_cast<int>(std::thread::hardware_concurrency());
+  t = std::max(t, 1);
+  return static_cast<int>(
+      std::min<size_t>(static_cast<size_t>(t), std::max<size_t>(1, intervals / 64)));
+}
+
+/// Runs fn(begin, end) over [0, n) split into `threads` contiguous chunks, one per thread (the
+/// calling thread takes the first). An exception in a chunk is rethrown here after all joined.
+template <typename Fn>
+void parallel_chunks(size_t n, int threads, const Fn& fn) {
+  if (threads <= 1 || n == 0) {
+    fn(0, n);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  auto run = [&](int i) {
+    const size_t begin = n * static_cast<size_t>(i) / static_cast<size_t>(threads);
+    const size_t end = n * static_cast<size_t>(i + 1) / static_cast<size_t>(threads);
+    try {
+      fn(begin, end);
+    } catch (...) {
+      errors[static_cast<size_t>(i)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i)
+    pool.emplace_back(run, i);
+  run(0);
+  for (std::thread& th : pool)
+    th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
 
 BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times,
                              const std::vector<Anchor>& anchors, const NavState& init,
@@ -103,11 +153,24 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
   if (anchors[c.nodes[0].fix].valid)
     check_init_offset(c.x0, anchors[c.nodes[0].fix].p_ant_ecef_m, opt);
   c.pre.resize(n - 1);
-  for (size_t k = 0; k + 1 < n; ++k)
-    c.pre[k] = cursor.integrate(c.nodes[k].t_s, c.nodes[k + 1].t_s, c.x0.bg_rad_s, c.x0.ba_m_s2,
-                                opt.noise);
-  c.x_init = initial_values(c.nodes, anchors, c.pre, c.x0, opt);
+  const int threads = build_thread_count(opt, n - 1);
+  // Each chunk of consecutive intervals gets its own cursor; an interval's preintegration
+  // depends only on its samples, so the result does not depend on the split.
+  parallel_chunks(n - 1, threads, [&](size_t begin, size_t end) {
+    ImuCursor chunk_cursor(imu);
+    for (size_t k = begin; k < end; ++k)
+      c.pre[k] = chunk_cursor.integrate(c.nodes[k].t_s, c.nodes[k + 1].t_s, c.x0.bg_rad_s,
+                                        c.x0.ba_m_s2, opt.noise, opt.keep_imu_samples);
+  });
+  c.x_init = initial_values(c.nodes, anchors, c.pre, c.x0, opt, &c.anchored);
   c.origin_ecef_m = c.x0.p_ecef_m;
+  // The IMU factors (normal gravity at the initial p_i, square-root information of the
+  // increment covariance) in parallel too; the problem is filled serially below.
+  std::vector<std::unique_ptr<ImuFactor>> imu_factors(n - 1);
+  parallel_chunks(n - 1, threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k)
+      imu_factors[k] = make_imu_factor(c.pre[k], c.x_init[k], opt);
+  });
 
   c.blocks.resize(n);
   for (size_t k = 0; k < n; ++k) {
@@ -118,9 +181,8 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
   problem.AddResidualBlock(make_prior_factor(c.x0, opt, c.origin_ecef_m).release(), nullptr,
                            c.blocks[0].pose, c.blocks[0].motion);
   for (size_t k = 0; k + 1 < n; ++k) {
-    problem.AddResidualBlock(make_imu_factor(c.pre[k], c.x_init[k], opt).release(), nullptr,
-                             c.blocks[k].pose, c.blocks[k].motion, c.blocks[k + 1].pose,
-                             c.blocks[k + 1].motion);
+    problem.AddResidualBlock(imu_factors[k].release(), nullptr, c.blocks[k].pose,
+                             c.blocks[k].motion, c.blocks[k + 1].pose, c.blocks[k + 1].motion);
     problem.AddResidualBlock(make_bias_factor(c.pre[k]->dt_s(), opt).release(), nullptr,
                              c.blocks[k].motion, c.blocks[k + 1].motion);
   }
@@ -133,9 +195,12 @@ void solve_batch(ceres::Problem& problem, const BatchChain& c, const FgoOptions&
   ceres::Solver::Summary summary;
   const auto t_solve = std::chrono::steady_clock::now();
   ceres::Solve(so, &problem, &summary);
-  res.report.build_s = std::chrono::duration<double>(t_solve - t_start).count();
+  // A warm start (run before this call) is part of the solve, not of the build.
+  res.report.build_s =
+      std::chrono::duration<double>(t_solve - t_start).count() - res.report.warm_start_s;
   res.report.solve_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_solve).count() +
+      res.report.warm_start_s;
   res.report.iterations = static_cast<int>(summary.iterations.size()) - 1;
   res.report.final_cost = summary.final_cost;
   res.report.solver_summary = summary.BriefReport();
@@ -233,6 +298,7 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
         detail::make_position_factor(fixes[c.nodes[k].fix], opt, c.origin_ecef_m).release(),
         loss.get(), c.blocks[k].pose);
   }
+  detail::warm_start(problem, c, opt, res.report);
   detail::solve_batch(problem, c, opt, t_start, res);
   for (size_t k = 0; k < c.nodes.size(); ++k)
     if (c.nodes[k].fix >= 0 && rejected[c.nodes[k].fix]) res.has_position[k] = false;

@@ -1,5 +1,6 @@
 #include "graph.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -157,7 +158,18 @@ std::vector<Node> make_nodes(const std::vector<ImuSample>& imu, const std::vecto
 }
 
 size_t ImuCursor::seek(double t) {
-  if (idx_ >= imu_.size() || imu_[idx_].t_s > t) idx_ = 0;
+  // Walk forwards for a short step (the common case: consecutive node intervals); otherwise a
+  // binary search, so that a cursor started in the middle of a long stream (one per build
+  // thread) does not scan it from the beginning. Both give the same index.
+  constexpr size_t kWalk = 64;
+  const bool walk = idx_ < imu_.size() && imu_[idx_].t_s <= t &&
+                    (idx_ + kWalk >= imu_.size() || imu_[idx_ + kWalk].t_s > t);
+  if (!walk) {
+    const auto it = std::upper_bound(imu_.begin(), imu_.end(), t,
+                                     [](double v, const ImuSample& s) { return v < s.t_s; });
+    idx_ = it == imu_.begin() ? 0 : static_cast<size_t>(it - imu_.begin()) - 1;
+    return idx_;
+  }
   while (idx_ + 1 < imu_.size() && imu_[idx_ + 1].t_s <= t)
     ++idx_;
   return idx_;
@@ -180,8 +192,9 @@ ImuSample ImuCursor::at(double t) {
 }
 
 std::shared_ptr<Preintegration> ImuCursor::integrate(double t0, double t1, const Vector3d& bg,
-                                                     const Vector3d& ba, const ImuNoise& noise) {
-  auto p = std::make_shared<Preintegration>(noise, bg, ba);
+                                                     const Vector3d& ba, const ImuNoise& noise,
+                                                     bool keep_samples) {
+  auto p = std::make_shared<Preintegration>(noise, bg, ba, keep_samples);
   ImuSample prev = at(t0);
   size_t i = seek(t0) + 1;
   for (; i < imu_.size() && imu_[i].t_s < t1; ++i) {
@@ -351,8 +364,10 @@ std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
 std::vector<NavState> initial_values(const std::vector<Node>& nodes,
                                      const std::vector<Anchor>& fixes,
                                      const std::vector<std::shared_ptr<Preintegration>>& pre,
-                                     const NavState& init, const FgoOptions& opt) {
+                                     const NavState& init, const FgoOptions& opt,
+                                     std::vector<unsigned char>* anchored) {
   std::vector<NavState> x(nodes.size());
+  if (anchored) anchored->assign(nodes.size(), 0);
   x[0] = init;
   x[0].t_s = nodes[0].t_s;
   for (size_t k = 1; k < nodes.size(); ++k) {
@@ -367,11 +382,14 @@ std::vector<NavState> initial_values(const std::vector<Node>& nodes,
     // position drift quickly with a MEMS IMU; the attitude is kept from the gyros).
     const Anchor& f = fixes[nodes[k].fix];
     x[k].p_ecef_m = f.p_ant_ecef_m - x[k].q_eb.toRotationMatrix() * opt.lever_arm_frd_m;
+    if (anchored) (*anchored)[k] |= 1;
     const int a = nodes[k].fix - 1, b = nodes[k].fix + 1;
     if (a >= 0 && b < static_cast<int>(fixes.size()) && fixes[a].valid && fixes[b].valid &&
-        fixes[b].t_s - fixes[a].t_s < 3.0)
+        fixes[b].t_s - fixes[a].t_s < 3.0) {
       x[k].v_ecef_m_s =
           (fixes[b].p_ant_ecef_m - fixes[a].p_ant_ecef_m) / (fixes[b].t_s - fixes[a].t_s);
+      if (anchored) (*anchored)[k] |= 2;
+    }
   }
   return x;
 }

@@ -48,14 +48,17 @@ std::vector<double> fix_times(const std::vector<PositionFix>& fixes);
 class ImuCursor {
  public:
   explicit ImuCursor(const std::vector<ImuSample>& imu) : imu_(imu) {}
-  /// Preintegration over [t0, t1] (t0 >= the previous call's t1 is not required, but calls
-  /// must be in increasing t0 for the cursor to be fast).
+  /// Preintegration over [t0, t1] (t0 >= the previous call's t1 is not required; calls in
+  /// increasing t0 walk the stream, a jump is a binary search). keep_samples: store the samples
+  /// in the result so that Preintegration::repropagate can run (FgoOptions::keep_imu_samples);
+  /// the increments are the same either way.
   std::shared_ptr<Preintegration> integrate(double t0, double t1, const Eigen::Vector3d& bg,
-                                            const Eigen::Vector3d& ba, const ImuNoise& noise);
+                                            const Eigen::Vector3d& ba, const ImuNoise& noise,
+                                            bool keep_samples = false);
   ImuSample at(double t);
 
  private:
-  size_t seek(double t);  // last index with imu[i].t_s <= t
+  size_t seek(double t);  // last index with imu[i].t_s <= t (0 when t is before the stream)
   const std::vector<ImuSample>& imu_;
   size_t idx_ = 0;
 };
@@ -111,10 +114,12 @@ std::vector<Anchor> anchors_of(const std::vector<PositionFix>& fixes);
 /// Initial values of all node states: attitude by dead reckoning (gyro) from init, positions
 /// from the anchors (lever arm removed) where valid, else IMU-predicted; velocities from the
 /// anchors' central differences where possible. anchors: one per measurement epoch (Node::fix).
+/// anchored (optional): per node, bit 1 = position from an anchor, bit 2 = velocity from them.
 std::vector<NavState> initial_values(const std::vector<Node>& nodes,
                                      const std::vector<Anchor>& anchors,
                                      const std::vector<std::shared_ptr<Preintegration>>& pre,
-                                     const NavState& init, const FgoOptions& opt);
+                                     const NavState& init, const FgoOptions& opt,
+                                     std::vector<unsigned char>* anchored = nullptr);
 
 /// Ceres options shared by the smoothers; window = true for a fixed-lag update.
 ceres::Solver::Options solver_options(const FgoOptions& opt, bool window);
@@ -128,6 +133,9 @@ struct BatchChain {
   Eigen::Vector3d origin_ecef_m = Eigen::Vector3d::Zero();  ///< Local origin of the positions.
   std::vector<std::shared_ptr<Preintegration>> pre;
   std::vector<NavState> x_init;
+  /// Per node: the starting position (bit 1) / velocity (bit 2) came from the anchors, not
+  /// from dead reckoning (initial_values).
+  std::vector<unsigned char> anchored;
   std::vector<StateBlocks> blocks;
 };
 /// Builds the chain over the measurement epochs at times_s (anchors: one per epoch, to start the
@@ -140,6 +148,14 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
 /// std::runtime_error when Ceres has no usable solution.
 void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
                  std::chrono::steady_clock::time_point t_start, SmootherResult& res);
+/// Batch warm start (FgoOptions::warm_start_chunk_s, src/fgo/batch_warm_start.cpp): solves
+/// consecutive chunks of the chain's nodes in their own problems (the residual blocks of
+/// `problem` whose node blocks all lie in the chunk and the node before it, which is held
+/// constant), re-predicting each chunk's attitudes and biases from the solved node before it.
+/// Leaves the solved values in chain.blocks; counts in report.warm_start_*. Residual blocks
+/// that touch no node block are left to the full solve.
+void warm_start(ceres::Problem& problem, BatchChain& chain, const FgoOptions& opt,
+                SmootherReport& report);
 /// Trust warnings of a solve (docs/fgo.md "Warnings"), each counted in report.trust_warnings:
 /// iteration cap hit (NO_CONVERGENCE), normalised chi-square 2 * cost / (residuals -
 /// parameters) above kMaxNormalisedChi2, horizontal motion below kMinHeadingMotion_m.

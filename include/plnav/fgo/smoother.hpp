@@ -111,6 +111,23 @@ struct FgoOptions {
   int window_nodes = 10;            ///< Fixed-lag window length (nodes, >= 2).
   int window_iterations = 4;        ///< LM iterations per fixed-lag update.
   int num_threads = 1;
+  /// Keep the raw IMU samples inside each preintegrated increment (Preintegration::repropagate
+  /// needs them). No smoother re-integrates today (a bias update uses the first-order bias
+  /// Jacobians), so the default drops them: ~11 kB per 1 s node at 200 Hz (docs/fgo.md "Batch
+  /// scale"). The increments, Jacobians and covariance are the same either way.
+  bool keep_imu_samples = false;
+  /// Threads of the batch preintegration build (chunks of consecutive node intervals, each its
+  /// own IMU cursor); 0 = std::thread::hardware_concurrency(). The result is the same bytes as
+  /// one thread (each interval is integrated by the same code from the same samples).
+  int build_threads = 1;
+  /// Batch warm start (docs/fgo.md "Batch scale"): before the full solve, the recording is
+  /// solved in consecutive chunks of this length (s), each started from the previous chunk's
+  /// solution (its last state held fixed, the chunk's attitudes and biases re-predicted from
+  /// it). Without it the starting attitudes are gyro dead reckoning from the initial state,
+  /// whose heading drifts by (gyro bias x duration): tens of degrees per hour on MEMS, beyond
+  /// Levenberg-Marquardt's reach on runs of hours. 0 = off; recordings no longer than one chunk
+  /// are solved directly.
+  double warm_start_chunk_s = 600.0;
   /// Batch linear solver (bench/fgo_bench.cpp measures the choices; sparse Cholesky wins).
   ceres::LinearSolverType batch_linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   /// Throws InputError naming the offending option (zero/negative/non-finite sigmas, ...).
@@ -136,8 +153,12 @@ struct SmootherReport {
   double longest_imu_gap_s = 0.0;
   long updates_skipped = 0;  ///< Fixed lag: updates before two position epochs were in.
   int iterations = 0;        ///< Batch: LM iterations; fixed lag: total.
-  double build_s = 0.0;      ///< Batch: wall time of preintegration + graph construction (s).
-  double solve_s = 0.0;      ///< Batch: wall time of the Ceres solve (s).
+  /// Batch warm start (FgoOptions::warm_start_chunk_s): chunks solved, their LM iterations.
+  int warm_start_chunks = 0;
+  int warm_start_iterations = 0;
+  double warm_start_s = 0.0;  ///< Wall time of the warm start (s), included in solve_s.
+  double build_s = 0.0;       ///< Batch: wall time of preintegration + graph construction (s).
+  double solve_s = 0.0;       ///< Batch: wall time of the Ceres solve (s).
   double final_cost = 0.0;
   std::string solver_summary;  ///< Ceres' brief report (batch).
   std::vector<std::string> warnings;

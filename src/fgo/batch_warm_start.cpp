@@ -1,0 +1,128 @@
+// Batch warm start (FgoOptions::warm_start_chunk_s, docs/fgo.md "Batch scale"). The starting
+// attitudes of the batch are gyro dead reckoning from the initial state, about the initial
+// biases: on a MEMS IMU the heading drifts by the gyro bias times the elapsed time (50 deg/h
+// turn-on bias: ~200 deg after 4 h), and Levenberg-Marquardt does not recover from that on a
+// run of hours (it stopped at the iteration cap, 78 m off, on bench_batch_scale 4). Solving
+// the recording chunk by chunk, each chunk started from the solved state before it (estimated
+// biases, corrected attitude), keeps every start within a chunk's drift of the solution; the
+// full solve then only polishes. The work is linear in the nodes: each residual block is in
+// exactly one chunk.
+#include <algorithm>
+#include <chrono>
+#include <unordered_map>
+
+#include <ceres/ceres.h>
+
+#include "graph.hpp"
+
+namespace plnav::fgo::detail {
+
+namespace {
+
+/// Node index of each node parameter block of the chain.
+std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c) {
+  std::unordered_map<const double*, int> m;
+  m.reserve(2 * c.blocks.size());
+  for (size_t k = 0; k < c.blocks.size(); ++k) {
+    m[c.blocks[k].pose] = static_cast<int>(k);
+    m[c.blocks[k].motion] = static_cast<int>(k);
+  }
+  return m;
+}
+
+/// Re-predicts nodes [a, b) from the (solved) node a - 1: attitude and biases always, position
+/// and velocity where they did not come from the anchors.
+void repredict(BatchChain& c, size_t a, size_t b, const FgoOptions& opt) {
+  for (size_t k = a; k < b; ++k) {
+    const NavState prev = state_from_blocks(c.blocks[k - 1], c.nodes[k - 1].t_s, c.origin_ecef_m);
+    const NavState pred = predict(prev, *c.pre[k - 1], opt, c.nodes[k].t_s);
+    NavState x = state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m);
+    x.q_eb = pred.q_eb;
+    x.bg_rad_s = pred.bg_rad_s;
+    x.ba_m_s2 = pred.ba_m_s2;
+    if (!(c.anchored[k] & 1)) x.p_ecef_m = pred.p_ecef_m;
+    if (!(c.anchored[k] & 2)) x.v_ecef_m_s = pred.v_ecef_m_s;
+    // A non-finite prediction (it was finite from the initial values) keeps the old start.
+    if (x.p_ecef_m.allFinite() && x.v_ecef_m_s.allFinite() && x.q_eb.coeffs().allFinite())
+      c.blocks[k] = blocks_from_state(x, c.origin_ecef_m);
+  }
+}
+
+}  // namespace
+
+void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
+                SmootherReport& report) {
+  const size_t n = c.nodes.size();
+  if (!(opt.warm_start_chunk_s > 0.0) || n < 2 ||
+      c.nodes.back().t_s - c.nodes.front().t_s <= opt.warm_start_chunk_s)
+    return;
+  const auto t0 = std::chrono::steady_clock::now();
+  // Chunk boundaries: node indices where a new chunk starts.
+  std::vector<size_t> starts = {0};
+  for (size_t k = 1; k < n; ++k)
+    if (c.nodes[k].t_s - c.nodes[starts.back()].t_s >= opt.warm_start_chunk_s) starts.push_back(k);
+  starts.push_back(n);
+  const size_t chunks = starts.size() - 1;
+  std::vector<int> chunk_of_node(n);
+  for (size_t i = 0; i < chunks; ++i)
+    std::fill(chunk_of_node.begin() + static_cast<long>(starts[i]),
+              chunk_of_node.begin() + static_cast<long>(starts[i + 1]), static_cast<int>(i));
+
+  // Each residual block goes to the chunk of its newest node, if its oldest node is at most
+  // one before that chunk (the IMU and bias factors into the chunk's first node).
+  const std::unordered_map<const double*, int> node_of = node_of_blocks(c);
+  std::vector<ceres::ResidualBlockId> all;
+  problem.GetResidualBlocks(&all);
+  std::vector<std::vector<ceres::ResidualBlockId>> members(chunks);
+  std::vector<double*> params;
+  for (ceres::ResidualBlockId id : all) {
+    problem.GetParameterBlocksForResidualBlock(id, &params);
+    int lo = static_cast<int>(n), hi = -1;
+    for (double* p : params) {
+      const auto it = node_of.find(p);
+      if (it == node_of.end()) continue;
+      lo = std::min(lo, it->second);
+      hi = std::max(hi, it->second);
+    }
+    if (hi < 0) continue;
+    const int ch = chunk_of_node[static_cast<size_t>(hi)];
+    if (lo + 1 < static_cast<int>(starts[static_cast<size_t>(ch)])) continue;
+    members[static_cast<size_t>(ch)].push_back(id);
+  }
+
+  ceres::Solver::Options so = solver_options(opt, false);
+  for (size_t i = 0; i < chunks; ++i) {
+    const size_t a = starts[i], b = starts[i + 1];
+    if (a > 0) repredict(c, a, b, opt);
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem sub(po);
+    for (ceres::ResidualBlockId id : members[i]) {
+      problem.GetParameterBlocksForResidualBlock(id, &params);
+      for (double* p : params)
+        if (!sub.HasParameterBlock(p)) {
+          sub.AddParameterBlock(p, problem.ParameterBlockSize(p),
+                                const_cast<ceres::Manifold*>(problem.GetManifold(p)));
+          if (problem.IsParameterBlockConstant(p)) sub.SetParameterBlockConstant(p);
+        }
+      sub.AddResidualBlock(
+          const_cast<ceres::CostFunction*>(problem.GetCostFunctionForResidualBlock(id)),
+          const_cast<ceres::LossFunction*>(problem.GetLossFunctionForResidualBlock(id)), params);
+    }
+    if (a > 0) {
+      for (double* p : {c.blocks[a - 1].pose, c.blocks[a - 1].motion})
+        if (sub.HasParameterBlock(p)) sub.SetParameterBlockConstant(p);
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &sub, &summary);
+    ++report.warm_start_chunks;
+    report.warm_start_iterations += static_cast<int>(summary.iterations.size()) - 1;
+    // An unusable chunk solve leaves garbage only in a start value; the full solve decides.
+  }
+  report.warm_start_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace plnav::fgo::detail
