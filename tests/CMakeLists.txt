@@ -23,7 +23,12 @@ foreach(dir ${test_dirs})
           PLNAV_DATA_DIR="${PLNAV_DATA_DIR}"
           PLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
           PLNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
-      gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+      # Suites named *Slow (long simulated runs, Release only) get the ctest label `slow`,
+      # which CI's sanitizer stage excludes (scripts/test.sh: ctest -LE slow).
+      gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST TEST_FILTER "-*Slow.*"
+                           PROPERTIES TIMEOUT 600)
+      gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST TEST_FILTER "*Slow.*"
+                           PROPERTIES TIMEOUT 600 LABELS slow)
     endif()
   endif()
 endforeach()

@@ -45,6 +45,14 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
       opt.prior.velocity_m_s * opt.prior.velocity_m_s;
   const double q = opt.gate_accel_sigma_m_s2 * opt.gate_accel_sigma_m_s2;
   bool started = false;
+  // The two last accepted fixes, for the constant-velocity check below.
+  struct Accepted {
+    double t_s;
+    Vector3d p_m;
+    double var_m2;
+  };
+  std::vector<Accepted> last;
+  long reanchored = 0;
   for (size_t k = k0; k < fixes.size() && fixes[k].t_s <= imu.back().t_s; ++k) {
     const PositionFix& f = fixes[k];
     const double h = llh_from_ecef(f.p_ant_ecef_m).h_m;
@@ -74,7 +82,32 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     const Vector3d r = f.p_ant_ecef_m - antenna_position(s, opt.lever_arm_frd_m);
     const Matrix3d S = P(0, 0) * Matrix3d::Identity() + C;
     const double d = std::sqrt(r.dot(S.ldlt().solve(r)));
-    if (!(d <= opt.gate_sigma)) {
+    const double var_f = C.trace() / 3.0;
+    // The IMU-carried mean drifts without bound over hours: its attitude is dead reckoned about
+    // the initial biases and never corrected (50 deg/h of heading on a MEMS gyro), and once a
+    // fix is rejected every later one was (a 1 h drive lost its last 873 fixes). So a fix the
+    // IMU prediction rejects is kept when it agrees with a constant-velocity prediction from
+    // the last two accepted fixes (covariance from theirs and a white acceleration of
+    // gate_accel_sigma_m_s2 over the span since their midpoint), and the IMU prediction is
+    // re-anchored at it. A gross outlier fails both.
+    bool cv_ok = false;
+    if (!(d <= opt.gate_sigma) && last.size() == 2 && last[1].t_s > last[0].t_s) {
+      const double dt_a = last[1].t_s - last[0].t_s, T = f.t_s - last[1].t_s;
+      const double u = T / dt_a, span = T + 0.5 * dt_a;
+      const double acc = 0.5 * opt.gate_accel_sigma_m_s2 * span * span;
+      const double var_cv =
+          last[1].var_m2 * (1.0 + u) * (1.0 + u) + last[0].var_m2 * u * u + acc * acc + var_f;
+      const Vector3d pred = last[1].p_m + (last[1].p_m - last[0].p_m) * u;
+      cv_ok = (f.p_ant_ecef_m - pred).norm() / std::sqrt(var_cv) <= opt.gate_sigma;
+      if (cv_ok) {
+        ++reanchored;
+        const Vector3d v = (f.p_ant_ecef_m - last[1].p_m) / T;
+        s.p_ecef_m += r;  // the antenna onto the fix (same attitude, so the same lever)
+        s.v_ecef_m_s = v;
+        P << var_f, 0.0, 0.0, 2.0 * var_f / (T * T);
+      }
+    }
+    if (!(d <= opt.gate_sigma) && !cv_ok) {
       std::ostringstream os;
       os.precision(4);
       os << r.norm() << " m from the IMU prediction, " << d << " sigma (gate " << opt.gate_sigma
@@ -82,8 +115,10 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
       reject(k, os.str());
       continue;
     }
+    if (last.size() == 2) last.erase(last.begin());
+    last.push_back({f.t_s, f.p_ant_ecef_m, var_f});
+    if (cv_ok) continue;
     // Kalman update of position and velocity (scalar per axis with the mean fix variance).
-    const double var_f = C.trace() / 3.0;
     const double g_p = P(0, 0) / (P(0, 0) + var_f), g_v = P(1, 0) / (P(0, 0) + var_f);
     s.p_ecef_m += g_p * r;
     s.v_ecef_m_s += g_v * r;
@@ -91,6 +126,11 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     IKH << 1.0 - g_p, 0.0, -g_v, 1.0;
     P = IKH * P;
   }
+  if (reanchored > 0)
+    report.warnings.push_back(
+        "outlier gate: the IMU prediction drifted from the fixes and was re-anchored " +
+        std::to_string(reanchored) +
+        " time(s) (those fixes agreed with a constant-velocity prediction and were kept)");
   const size_t shown = std::min<size_t>(named.size(), 10);
   for (size_t i = 0; i < shown; ++i)
     report.warnings.push_back(named[i]);
