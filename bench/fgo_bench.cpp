@@ -1,10 +1,12 @@
 // Figures for the factor graph (issue 3): preintegration throughput, batch solve on 1 h of
 // 200 Hz IMU + 1 Hz positions (build and solve wall time, iterations) per linear solver, and
 // fixed-lag update latency (median, p99, max) per window length. Prints figures; not a test.
-// Usage: bench_fgo_bench [duration_s=3600] [fixed_lag: skip the batch]
+// Usage: bench_fgo_bench [duration_s=3600] [fixed_lag: skip the batch] [window: only this
+// fixed-lag window, on the whole run (for profiling one window)]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <string>
 
@@ -90,15 +92,22 @@ int main(int argc, char** argv) {
     FgoOptions o = opt;
     o.window_nodes = window;
     t = Clock::now();
+    const std::clock_t c0 = std::clock();
     const SmootherResult r = run_fixed_lag(sim.samples, fx, init, o);
+    const double cpu_s = double(std::clock() - c0) / CLOCKS_PER_SEC;
     std::printf(
-        "fixed lag %s, window %d: %zu nodes, total %.3f s, update median %.3f ms, p99 %.3f ms, "
-        "max %.3f ms, %d iterations, unusable %ld; 3D mean error causal %.3f m, lagged %.3f m "
-        "(delay %.0f s)\n",
-        label, window, r.states.size(), secs(t), 1e3 * r.report.update_median_s,
+        "fixed lag %s, window %d: %zu nodes, total %.3f s (CPU %.3f s), update median %.3f ms, "
+        "p99 %.3f ms, max %.3f ms, %d iterations, unusable %ld, rejected fixes %ld; 3D mean "
+        "error causal %.3f m, lagged %.3f m (delay %.0f s)\n",
+        label, window, r.states.size(), secs(t), cpu_s, 1e3 * r.report.update_median_s,
         1e3 * r.report.update_p99_s, 1e3 * r.report.update_max_s, r.report.iterations,
-        r.report.updates_unusable, mean_err(r.states), mean_err(r.lagged), r.lagged_delay_s);
+        r.report.updates_unusable, r.report.positions_rejected, mean_err(r.states),
+        mean_err(r.lagged), r.lagged_delay_s);
   };
+  if (argc > 3) {
+    fixed_lag(fixes, std::atoi(argv[3]), "whole run");
+    return 0;
+  }
   const std::vector<PositionFix> first(fixes.begin(),
                                        fixes.begin() + std::min<size_t>(fixes.size(), 101));
   for (int w : {5, 10, 20, 50})

@@ -87,69 +87,7 @@ double* SlidingWindow::block_of(size_t node, const std::pair<int, int>& b) {
 
 SlidingWindow::SlidingWindow(const FgoOptions& opt, WindowLayout layout)
     : opt_(opt), layout_(layout) {
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.enable_fast_removal = true;  // the front node's blocks leave at every marginalisation
-  problem_ = std::make_unique<ceres::Problem>(po);
-}
-
-void SlidingWindow::sync_problem() {
-  for (auto& n : win_) {
-    if (n->in_problem) continue;
-    for (int k = 0; k < kBlockKinds; ++k)
-      if (layout_.has(k))
-        problem_->AddParameterBlock(n->block(k), kBlockSize[k],
-                                    k == kPoseBlock ? &manifold_ : nullptr);
-    n->in_problem = true;
-  }
-  auto add = [&](WindowFactor& f, size_t node) {
-    if (f.id) return;
-    std::vector<double*> ptr;
-    for (const auto& b : f.blocks)
-      ptr.push_back(block_of(node, b));
-    f.id = problem_->AddResidualBlock(f.cost.get(), const_cast<ceres::LossFunction*>(f.loss), ptr);
-  };
-  for (WindowFactor& f : prior_)
-    add(f, 0);
-  // A link factor of the newest node waits for the node after it.
-  for (size_t i = 0; i < win_.size(); ++i)
-    for (WindowFactor& f : win_[i]->factors) {
-      bool present = true;
-      for (const auto& b : f.blocks)
-        present = present && i + static_cast<size_t>(b.first) < win_.size();
-      if (present) add(f, i);
-    }
-}
-
-bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
-  sync_problem();
-  ceres::Solver::Options so = solver_options(opt_, true);
-  // The window's normal equations are block tridiagonal: a sparse Cholesky costs O(window)
-  // where the dense one costs O(window^3) (bench_fgo_bench, 101 epochs, median per update:
-  // window 10 1.5 ms sparse / 7.0 ms dense, window 50 7 / 362 ms; window 5 about equal).
-  if (win_.size() > 8) so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  so.logging_type = ceres::SILENT;
-  // Ceres documents the parameters only for a usable solution: keep a copy to restore.
-  std::vector<WindowNode> before;
-  before.reserve(win_.size());
-  for (const auto& n : win_)
-    before.push_back({n->t_s, n->x, {n->clock[0], n->clock[1]}, n->bias, {}, false});
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, problem_.get(), &summary);
-  report.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-  if (!summary.IsSolutionUsable()) {
-    for (size_t i = 0; i < win_.size(); ++i) {
-      win_[i]->x = before[i].x;
-      std::copy_n(before[i].clock, 2, win_[i]->clock);
-      win_[i]->bias = before[i].bias;
-    }
-    if (message) *message = summary.message;
-    return false;
-  }
-  report.final_cost = summary.final_cost;
-  return true;
+  init_layout();
 }
 
 void count_unusable(double t_s, const std::string& msg, SmootherReport& report) {
@@ -271,13 +209,6 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
     prior.blocks.push_back({0, v.second});  // the next node becomes the front
   }
   prior.cost = std::make_unique<LinearPrior>(kinds, x0, std::move(Js), std::move(rs));
-  // Removing the front node's blocks removes every factor on them (its own and the old prior).
-  if (win_[0]->in_problem)
-    for (int k = 0; k < kBlockKinds; ++k)
-      if (layout_.has(k)) problem_->RemoveParameterBlock(win_[0]->block(k));
-  win_[0]->in_problem = false;
-  for (WindowFactor& f : win_[0]->factors)
-    f.id = nullptr;
   prior_.clear();
   prior_.push_back(std::move(prior));
   std::unique_ptr<WindowNode> out = std::move(win_.front());

@@ -11,7 +11,7 @@
 
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
-#include <ceres/problem.h>
+#include <Eigen/Cholesky>
 
 #include "graph.hpp"
 
@@ -28,7 +28,6 @@ struct WindowFactor {
   std::unique_ptr<ceres::CostFunction> cost;
   const ceres::LossFunction* loss = nullptr;
   std::vector<std::pair<int, int>> blocks;
-  ceres::ResidualBlockId id = nullptr;  ///< Set while the factor is in the window's problem.
 };
 
 struct WindowNode {
@@ -37,7 +36,6 @@ struct WindowNode {
   double clock[2] = {0.0, 0.0};  // c·dt_rb (m), drift (m/s)
   double bias = 0.0;             // GPS–PL bias (m)
   std::vector<WindowFactor> factors;
-  bool in_problem = false;  ///< Its parameter blocks are in the window's problem.
   double* block(int kind);
 };
 
@@ -66,37 +64,67 @@ class LinearPrior final : public ceres::CostFunction {
   Eigen::VectorXd r0_;
 };
 
-/// The window keeps one ceres::Problem across updates: a solve adds the blocks and factors that
-/// are new since the last one, a marginalisation removes the front node's blocks (and with them
-/// every factor on them) and adds nothing until the next solve. Per update the work is then the
-/// new node's factors, a sparse solve on the band-structured window, and a Schur complement on
-/// the front node's factors only.
+/// The window's nodes, their factors and prior, and a Levenberg-Marquardt solve on the band
+/// structure (src/fgo/window_solve.cpp): every factor touches one node or two consecutive ones,
+/// so the normal equations are block tridiagonal (one dim() x dim() block per node) and a block
+/// Cholesky solves them in O(window) with no per-update setup. The marginalisation linearises
+/// the front node's factors only (a Schur complement of two nodes' blocks), so an update costs
+/// O(window) in all.
 class SlidingWindow {
  public:
   SlidingWindow(const FgoOptions& opt, WindowLayout layout);
   std::deque<std::unique_ptr<WindowNode>>& nodes() { return win_; }
   const std::deque<std::unique_ptr<WindowNode>>& nodes() const { return win_; }
   const WindowLayout& layout() const { return layout_; }
+  /// Tangent dimension of one node (15 loosely coupled; + 2 clock, + 1 GPS-PL bias).
+  int dim() const { return dim_; }
   /// Prior terms on the front node (offset 0).
   void add_prior(WindowFactor f) { prior_.push_back(std::move(f)); }
   /// The prior terms on the front node (after a marginalisation: one LinearPrior).
   const std::vector<WindowFactor>& prior() const { return prior_; }
-  /// One Levenberg-Marquardt solve of the window; adds iterations, sets final_cost. Returns
-  /// false (and leaves the states at their values before the solve) when Ceres reports no usable
-  /// solution; the caller counts and reports it.
+  /// At most opt.window_iterations Levenberg-Marquardt steps from the current states (the new
+  /// node starts at its IMU prediction); stops early when a step lowers the cost by less than
+  /// window_function_tolerance (relative), the gradient's max-norm is below gradient_tolerance
+  /// or the step is below parameter_tolerance. Adds the steps to report.iterations, sets
+  /// final_cost. Returns false (states unchanged, *message says why) when a factor cannot be
+  /// evaluated or is not finite at the start; the caller counts and reports it.
   bool solve(SmootherReport& report, std::string* message = nullptr);
   /// Eliminates the front node into a LinearPrior on the next; returns the removed node.
   std::unique_ptr<WindowNode> marginalise_front();
 
  private:
+  struct Snapshot {
+    StateBlocks x;
+    double clock[2];
+    double bias;
+  };
   double* block_of(size_t node, const std::pair<int, int>& b);
-  void sync_problem();
+  void init_layout();
+  /// Cost (0.5 sum of robust-corrected squares) at the current states; with_jacobians also the
+  /// block-tridiagonal normal equations (diag_, off_, grad_). False when a factor fails.
+  bool linearise(bool with_jacobians, double* cost);
+  /// LM step (tangent, per node) for the trust-region radius; false when not positive definite.
+  bool banded_step(double radius, std::vector<Eigen::VectorXd>& step);
+  double model_decrease(const std::vector<Eigen::VectorXd>& step) const;
+  void apply_step(const std::vector<Eigen::VectorXd>& step);
+
   FgoOptions opt_;
-  std::unique_ptr<ceres::Problem> problem_;
   WindowLayout layout_;
   PoseManifold manifold_;
   std::deque<std::unique_ptr<WindowNode>> win_;
   std::vector<WindowFactor> prior_;
+  int dim_ = 0;
+  int kind_offset_[kBlockKinds] = {};
+  // Normal equations of the window: diag_[i] = H_ii, off_[i] = H_i,i+1, grad_[i] = g_i; and
+  // scratch reused across factors, iterations and updates.
+  std::vector<Eigen::MatrixXd> diag_, off_, w_;
+  std::vector<Eigen::VectorXd> grad_, scale_, step_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> schur_;
+  std::vector<const double*> params_;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac_;
+  std::vector<double*> jac_ptr_;
+  Eigen::VectorXd res_;
+  Eigen::MatrixXd jt_;
 };
 
 /// Counts a fixed-lag update without a usable solution (report.updates_unusable) and warns:

@@ -210,8 +210,8 @@ TEST(FixedLagExact, LinearChainMarginalsEqualBatch) {
   FgoOptions opt;
   opt.window_nodes = kWindow;
   // A linear problem: Gauss-Newton is exact in one step; LM's damping (1 / radius) leaves a
-  // relative error ~1e-10 that a second iteration removes. Tolerances tight enough that Ceres
-  // stops only at the exact solution.
+  // relative error ~1e-10 that a second iteration removes. Tolerances tight enough that the
+  // window's LM (src/fgo/window_solve.cpp) stops only at the exact solution.
   opt.window_iterations = 20;
   opt.window_function_tolerance = 1e-16;
   opt.gradient_tolerance = 1e-16;
@@ -250,7 +250,7 @@ TEST(FixedLagExact, LinearChainMarginalsEqualBatch) {
     const MatrixXd cov = ldlt.solve(MatrixXd::Identity(n, n));
     window_normal_equations(w, true, Hw, gw);
     const MatrixXd cov_w = Hw.inverse();
-    // The window's own Gauss-Newton solution (exact for linear factors) and Ceres' answer.
+    // The window's own Gauss-Newton solution (exact for linear factors) and the LM answer.
     const VectorXd mean_w = Hw.ldlt().solve(gw);
     for (size_t i = 0; i < w.nodes().size(); ++i) {
       const VectorXd batch_i = mean.segment((first + int(i)) * kDim, kDim);
@@ -292,12 +292,13 @@ TEST(FixedLagExact, LinearChainMarginalsEqualBatch) {
     worst_prior = std::max(worst_prior, max_rel(prior_info, schur));
   }
   std::printf(
-      "fixed lag exact: worst relative error mean %.2e (Ceres' solve %.2e), marginal cov %.2e, "
+      "fixed lag exact: worst relative error mean %.2e (window solve %.2e), marginal cov %.2e, "
       "prior information %.2e; without the prior the newest mean is off by >= %.2e\n",
       worst_mean, worst_solved, worst_cov, worst_prior, lost_prior_min);
   EXPECT_LT(worst_mean, kTol);
-  // Ceres' LM answer on the same window stops at its step tolerance after roundoff-rejected
-  // steps (measured <= 4e-8 here): a check that the smoother solves what was marginalised.
+  // The window's LM answer stops at its step tolerance after roundoff-rejected steps (measured
+  // <= 4e-8 with ceres::Solve, 4.8e-9 with the banded solve): a check that the smoother solves what
+  // was marginalised.
   EXPECT_LT(worst_solved, 1e-6);
   EXPECT_LT(worst_cov, kTol);
   EXPECT_LT(worst_prior, kTol);

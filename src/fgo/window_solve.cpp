@@ -1,0 +1,276 @@
+// The sliding window's Levenberg-Marquardt solve on its band structure. Every factor of the
+// window touches one node or two consecutive ones (the prior: the front node), so the normal
+// equations are block tridiagonal with one block per node (15 tangent dimensions loosely coupled,
+// 17-18 tightly). A block Cholesky (Schur elimination node by node) then costs
+// O(window * dim^3) with no symbolic analysis, no program preparation and no allocation per
+// solve; ceres::Solve spent ~1 ms per update on those at window 10 (docs/fgo.md "Fixed lag").
+// The step control follows Ceres' LM (Jacobi scaling, diagonal damping 1/radius, radius update
+// from the step quality) so that the answers match the Ceres solve it replaces.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "window.hpp"
+
+namespace plnav::fgo::detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+namespace {
+
+// Ceres' LM constants (solver.h defaults): min_relative_decrease, min/max_lm_diagonal,
+// min_trust_region_radius.
+constexpr double kMinRelativeDecrease = 1e-3;
+constexpr double kMinDiagonal = 1e-6;
+constexpr double kMaxDiagonal = 1e32;
+constexpr double kMinRadius = 1e-32;
+
+/// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
+/// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
+/// Returns the block's cost contribution (0.5 rho(s), or 0.5 s without a loss).
+double correct(const ceres::LossFunction* loss, Eigen::Ref<VectorXd> r, Eigen::Ref<MatrixXd> J) {
+  const double s = r.squaredNorm();
+  if (!loss) return 0.5 * s;
+  double rho[3];
+  loss->Evaluate(s, rho);
+  const double sqrt_rho1 = std::sqrt(std::max(rho[1], 0.0));
+  double alpha = 0.0;
+  if (s > 0.0 && rho[2] > 0.0 && rho[1] > 0.0) {
+    const double d = 1.0 + 2.0 * s * rho[2] / rho[1];
+    alpha = 1.0 - std::sqrt(d);
+  }
+  if (J.size() > 0) {
+    if (alpha != 0.0) {
+      const VectorXd rJ = r.transpose() * J;
+      J = sqrt_rho1 * (J - (alpha / s) * r * rJ.transpose());
+    } else {
+      J *= sqrt_rho1;
+    }
+  }
+  r *= sqrt_rho1 / (1.0 - alpha);
+  return 0.5 * rho[0];
+}
+
+}  // namespace
+
+void SlidingWindow::init_layout() {
+  dim_ = 0;
+  for (int k = 0; k < kBlockKinds; ++k) {
+    kind_offset_[k] = dim_;
+    if (layout_.has(k)) dim_ += kBlockTangent[k];
+  }
+}
+
+bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
+  const size_t n = win_.size();
+  const int d = dim_;
+  if (with_jacobians) {
+    diag_.resize(n);
+    off_.resize(n);
+    grad_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      diag_[i].setZero(d, d);
+      off_[i].setZero(d, d);
+      grad_[i].setZero(d);
+    }
+  }
+  double total = 0.0;
+  auto add = [&](const WindowFactor& f, size_t node) {
+    const int nr = f.cost->num_residuals();
+    const size_t nb = f.blocks.size();
+    params_.resize(nb);
+    jac_.resize(nb);
+    jac_ptr_.resize(nb);
+    bool two = false;
+    for (size_t b = 0; b < nb; ++b) {
+      params_[b] = block_of(node, f.blocks[b]);
+      two = two || f.blocks[b].first == 1;
+      if (with_jacobians) {
+        jac_[b].resize(nr, kBlockSize[f.blocks[b].second]);
+        jac_ptr_[b] = jac_[b].data();
+      }
+    }
+    res_.resize(nr);
+    if (!f.cost->Evaluate(params_.data(), res_.data(), with_jacobians ? jac_ptr_.data() : nullptr))
+      return false;
+    if (!res_.allFinite()) return false;
+    // Tangent Jacobian over the (one or two) nodes: columns [node 0 | node 1].
+    const int cols = two ? 2 * d : d;
+    jt_.setZero(nr, with_jacobians ? cols : 0);
+    if (with_jacobians) {
+      for (size_t b = 0; b < nb; ++b) {
+        const int k = f.blocks[b].second;
+        const int c = f.blocks[b].first * d + kind_offset_[k];
+        if (!jac_[b].allFinite()) return false;
+        if (k == kPoseBlock) {
+          Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
+          manifold_.PlusJacobian(params_[b], P.data());
+          jt_.middleCols(c, 6) += jac_[b] * P;
+        } else {
+          jt_.middleCols(c, kBlockTangent[k]) += jac_[b];
+        }
+      }
+    }
+    total += correct(f.loss, res_, jt_);
+    if (!with_jacobians) return true;
+    diag_[node].noalias() += jt_.leftCols(d).transpose() * jt_.leftCols(d);
+    grad_[node].noalias() += jt_.leftCols(d).transpose() * res_;
+    if (two) {
+      diag_[node + 1].noalias() += jt_.rightCols(d).transpose() * jt_.rightCols(d);
+      off_[node].noalias() += jt_.leftCols(d).transpose() * jt_.rightCols(d);
+      grad_[node + 1].noalias() += jt_.rightCols(d).transpose() * res_;
+    }
+    return true;
+  };
+  for (const WindowFactor& f : prior_)
+    if (!add(f, 0)) return false;
+  for (size_t i = 0; i < n; ++i)
+    for (const WindowFactor& f : win_[i]->factors) {
+      bool present = true;  // a link factor of the newest node waits for the node after it
+      for (const auto& b : f.blocks)
+        present = present && i + static_cast<size_t>(b.first) < n;
+      if (present && !add(f, i)) return false;
+    }
+  *cost = total;
+  return std::isfinite(total);
+}
+
+bool SlidingWindow::banded_step(double radius, std::vector<VectorXd>& step) {
+  // Solves (S H S + diag(S H S)/radius) y = -S g, step = S y, with the Jacobi scaling
+  // S = 1 / (1 + sqrt(diag H)) as Ceres applies to the Jacobian's columns.
+  const size_t n = diag_.size();
+  const int d = dim_;
+  scale_.resize(n);
+  schur_.resize(n);
+  w_.resize(n);
+  step.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    scale_[i] = (1.0 + diag_[i].diagonal().array().sqrt()).inverse().matrix();
+  for (size_t i = 0; i < n; ++i) {
+    MatrixXd A = scale_[i].asDiagonal() * diag_[i] * scale_[i].asDiagonal();
+    A.diagonal() += A.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+    step[i] = -scale_[i].cwiseProduct(grad_[i]);
+    if (i > 0) {
+      // S_i = A_i - B^T W_{i-1}, z_i = b_i - W_{i-1}^T z_{i-1} (B the scaled coupling block).
+      const MatrixXd B = scale_[i - 1].asDiagonal() * off_[i - 1] * scale_[i].asDiagonal();
+      A.noalias() -= B.transpose() * w_[i - 1];
+      step[i].noalias() -= w_[i - 1].transpose() * step[i - 1];
+    }
+    schur_[i].compute(A);
+    if (schur_[i].info() != Eigen::Success) return false;
+    if (i + 1 < n)
+      w_[i] = schur_[i].solve(scale_[i].asDiagonal() * off_[i] * scale_[i + 1].asDiagonal());
+  }
+  for (size_t i = n; i-- > 0;) {
+    step[i] = schur_[i].solve(step[i]);
+    if (i + 1 < n) step[i].noalias() -= w_[i] * step[i + 1];
+  }
+  for (size_t i = 0; i < n; ++i) {
+    step[i] = step[i].cwiseProduct(scale_[i]);
+    if (!step[i].allFinite()) return false;
+  }
+  (void)d;
+  return true;
+}
+
+double SlidingWindow::model_decrease(const std::vector<VectorXd>& step) const {
+  // -(g^T dx + 0.5 dx^T H dx) with the undamped H.
+  double m = 0.0;
+  for (size_t i = 0; i < step.size(); ++i) {
+    m -= grad_[i].dot(step[i]) + 0.5 * step[i].dot(diag_[i] * step[i]);
+    if (i + 1 < step.size()) m -= step[i].dot(off_[i] * step[i + 1]);
+  }
+  return m;
+}
+
+void SlidingWindow::apply_step(const std::vector<VectorXd>& step) {
+  for (size_t i = 0; i < win_.size(); ++i) {
+    WindowNode& node = *win_[i];
+    for (int k = 0; k < kBlockKinds; ++k) {
+      if (!layout_.has(k)) continue;
+      const double* dx = step[i].data() + kind_offset_[k];
+      double* x = node.block(k);
+      if (k == kPoseBlock) {
+        double out[7];
+        manifold_.Plus(x, dx, out);
+        std::copy_n(out, 7, x);
+      } else {
+        for (int j = 0; j < kBlockSize[k]; ++j)
+          x[j] += dx[j];
+      }
+    }
+  }
+}
+
+bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
+  auto fail = [&](const char* why) {
+    if (message) *message = why;
+    return false;
+  };
+  double cost = 0.0;
+  if (!linearise(true, &cost))
+    return fail("a residual or Jacobian could not be evaluated (or is not finite) at the start");
+  std::vector<Snapshot> saved(win_.size());
+  auto save = [&] {
+    for (size_t i = 0; i < win_.size(); ++i)
+      saved[i] = {win_[i]->x, {win_[i]->clock[0], win_[i]->clock[1]}, win_[i]->bias};
+  };
+  auto restore = [&] {
+    for (size_t i = 0; i < win_.size(); ++i) {
+      win_[i]->x = saved[i].x;
+      std::copy_n(saved[i].clock, 2, win_[i]->clock);
+      win_[i]->bias = saved[i].bias;
+    }
+  };
+  double radius = opt_.initial_trust_region_radius, decrease_factor = 2.0;
+  for (int it = 0; it < opt_.window_iterations; ++it) {
+    double g_max = 0.0;
+    for (const VectorXd& g : grad_)
+      g_max = std::max(g_max, g.cwiseAbs().maxCoeff());
+    if (g_max <= opt_.gradient_tolerance) break;
+    ++report.iterations;
+    bool ok = banded_step(radius, step_);
+    double new_cost = 0.0, step_norm2 = 0.0, x_norm2 = 0.0;
+    if (ok) {
+      for (size_t i = 0; i < step_.size(); ++i) {
+        step_norm2 += step_[i].squaredNorm();
+        for (int k = 0; k < kBlockKinds; ++k)
+          if (layout_.has(k))
+            x_norm2 += Eigen::Map<const VectorXd>(win_[i]->block(k), kBlockSize[k]).squaredNorm();
+      }
+      const double x_norm = std::sqrt(x_norm2);
+      if (std::sqrt(step_norm2) <= opt_.parameter_tolerance * (x_norm + opt_.parameter_tolerance))
+        break;
+      const double model = model_decrease(step_);
+      save();
+      apply_step(step_);
+      ok = model > 0.0 && linearise(false, &new_cost);
+      const double rho = ok ? (cost - new_cost) / model : -1.0;
+      if (ok && rho > kMinRelativeDecrease) {
+        const double relative = (cost - new_cost) / cost;
+        radius /= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        decrease_factor = 2.0;
+        cost = new_cost;
+        if (!linearise(true, &cost)) {
+          restore();
+          linearise(true, &cost);
+          break;
+        }
+        if (relative <= opt_.window_function_tolerance) break;
+        continue;
+      }
+      restore();
+    }
+    // Unsuccessful step (no decrease, or the damped system was not positive definite).
+    radius /= decrease_factor;
+    decrease_factor *= 2.0;
+    if (radius < kMinRadius) break;
+  }
+  report.final_cost = cost;
+  return true;
+}
+
+}  // namespace plnav::fgo::detail
