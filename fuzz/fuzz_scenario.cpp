@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
        [](const std::string& p) { (void)plnav::sim::load_scenario(p); }},
       {"experiment",
        "experiment.yaml",
-       {source_path(c + "experiment.yaml")},
+       {source_path(c + "experiment.yaml"), source_path(c + "experiment_fgo.yaml")},
        [](const std::string& p) { (void)plnav::exp::load_experiment_unchecked_files(p); }},
       {"plan_config",
        "plan.yaml",
