@@ -36,7 +36,7 @@ struct EvaluateArgs {
   std::string origin;    ///< "LAT,LON,H" of local ENU/NED plain CSV files.
   double window_s = 0.0, max_gap_s = 0.0;
   bool common_epochs = false;
-  std::vector<std::string> ls_keep_status = {"ok"};
+  std::string chi2_flagged = to_string(kDefaultFlaggedEpochs);
 };
 
 struct Estimate {
@@ -58,7 +58,7 @@ std::string alg_of(TrajectoryFormat f) {
 
 TrajectoryReadOptions read_options(const EvaluateArgs& a) {
   TrajectoryReadOptions o;
-  o.ls_keep_status = a.ls_keep_status;
+  o.chi2_flagged = parse_flagged_epochs(a.chi2_flagged, "--chi2-flagged");
   if (!a.origin.empty()) {
     const std::vector<std::string_view> f = split_fields(a.origin, Separator::kComma);
     double v[3];
@@ -202,9 +202,13 @@ void run_evaluate(const EvaluateArgs& a) {
     const Metrics m = compute_metrics(err.back());
     res.configuration(e.name, {e.name}).alg(e.alg).per_seed.push_back(m);
     std::cerr << fmt::format(
-        "{}: {} epochs evaluated, {} outside the truth, {} failed (status) skipped; 3D RMSE "
-        "{:.3f} m, 3D p95 {:.3f} m\n",
-        e.file, m.epochs, m.outside_truth, e.report.skipped_status, m.rmse_3d_m, m.p95_3d_m);
+        "{}: {} epochs evaluated, {} outside the truth, {} without an LS position skipped{}; "
+        "3D RMSE {:.3f} m, 3D p95 {:.3f} m\n",
+        e.file, m.epochs, m.outside_truth, e.report.skipped_status,
+        e.report.format == TrajectoryFormat::kPlnavLs
+            ? "; " + e.report.flagged.describe(read_options(a).chi2_flagged)
+            : std::string(),
+        m.rmse_3d_m, m.p95_3d_m);
   }
   std::cout << results_text(res) << std::flush;
   if (!std::cout)
@@ -246,9 +250,11 @@ void setup_evaluate(CLI::App& app) {
       ->check(CLI::IsMember({"antenna", "imu"}));
   app.add_flag("--common-epochs", a->common_epochs,
                "Evaluate only epochs present in every estimate (within 1 ms)");
-  app.add_option(
-      "--ls-status", a->ls_keep_status,
-      "Statuses of a plnav ls CSV that are evaluated (default ok; e.g. ok chi2_flagged)");
+  app.add_option("--chi2-flagged", a->chi2_flagged,
+                 "plnav ls CSV epochs flagged by the chi2 test: use | skip | downweight (use and "
+                 "downweight evaluate them; as positions.chi2_flagged of fuse; docs/io.md)")
+      ->check(CLI::IsMember({"use", "skip", "downweight"}))
+      ->capture_default_str();
   app.add_option("--experiment", a->experiment, "Experiment name in results.json");
   app.add_option("--from", a->from,
                  "Evaluate epochs from this time on: WEEK:TOW (GPS) or seconds after the "

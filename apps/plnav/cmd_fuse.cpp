@@ -43,10 +43,14 @@ Fixes load_fixes(const FuseConfig& c) {
   PositionReadReport report;
   const std::vector<PositionMeasurement> m =
       read_positions(c.positions_file, c.positions_read, &report);
-  if (report.skipped_status + report.skipped_quality > 0)
+  if (report.skipped_status + report.skipped_quality + report.skipped_pdop > 0)
     std::cerr << "plnav fuse: " << c.positions_file << ": " << report.kept << " of "
-              << report.data_lines << " epochs kept (" << report.skipped_status << " by LS status, "
-              << report.skipped_quality << " by quality)\n";
+              << report.data_lines << " epochs kept (" << report.skipped_status
+              << " without an LS position, " << report.skipped_quality << " by quality, "
+              << report.skipped_pdop << " above positions.max_pdop " << c.positions_read.max_pdop
+              << ", " << report.flagged.skipped << " chi2_flagged skipped)\n";
+  if (report.format == PositionFormat::kPlnavLs)
+    std::cerr << "plnav fuse: " << report.flagged.describe(c.positions_read.chi2_flagged) << "\n";
   Fixes out;
   if (m.empty()) return out;
   const double t0 = m.front().time.seconds();
@@ -168,13 +172,16 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   const LsRun run = run_least_squares(in, lo);
   TightData d;
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
-  d.fixes = exp::ls_fixes(run);
+  FlaggedEpochCounts flagged;
+  d.fixes = exp::ls_fixes(run, c.positions_read.chi2_flagged, &flagged);
   std::cerr << "plnav fuse: " << d.epochs.size() << " GNSS epochs, " << d.counts.pseudoranges
             << " single-differenced pseudoranges, " << d.counts.range_rates << " range rates, "
             << d.counts.epochs_below_4 << " epochs with fewer than 4 signals, " << d.fixes.size()
             << " LS fixes (start values)\n";
   for (const auto& [k, v] : d.counts.skipped)
     std::cerr << "plnav fuse: skipped " << v << " " << k << "\n";
+  std::cerr << "plnav fuse: LS start values: " << flagged.describe(c.positions_read.chi2_flagged)
+            << "\n";
   return d;
 }
 

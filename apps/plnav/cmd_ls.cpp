@@ -11,6 +11,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
 #include "plnav/core/text.hpp"
+#include "plnav/gnss/atmosphere.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/ls_output.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
@@ -21,7 +22,8 @@ namespace {
 
 struct LsArgs {
   std::string rover, base, base_llh, base_xyz, pl_config, out;
-  double max_pdop = 0.0;  ///< > 0: epochs with a larger PDOP keep no position.
+  std::string iono_coeffs;  ///< "a0,a1,a2,a3,b0,b1,b2,b3" (IS-GPS-200 units) or empty.
+  double max_pdop = 0.0;    ///< > 0: epochs with a larger PDOP keep no position.
   std::vector<std::string> nav;
   std::string systems = "G", pls = "all", code = "C1C", format = "csv", chi2 = "flag";
   int max_gps = 0, smooth = 0;
@@ -99,6 +101,10 @@ LsRunOptions run_options(const LsArgs& a) {
   if (a.smooth < 0) throw InputError("--smooth: must be >= 0");
   o.smoothing_epochs = a.smooth;
   o.models.ionosphere = !a.no_iono;
+  if (!a.iono_coeffs.empty()) {
+    if (a.no_iono) throw InputError("--iono-coeffs and --no-iono: give one of them");
+    o.klobuchar_override = parse_klobuchar(a.iono_coeffs, "--iono-coeffs");
+  }
   o.models.troposphere = !a.no_tropo;
   o.estimate_pl_bias = a.pl_bias;
   o.sd_model_atmosphere = a.sd_atmosphere;
@@ -150,11 +156,11 @@ void run_ls(const LsArgs& a) {
                        "no APPROX POSITION XYZ in the header: give --base-llh or --base-xyz");
     }
   }
-  if (!nav.klobuchar.valid && !base && opt.models.ionosphere) {
-    std::cerr << "plnav ls: warning: no Klobuchar coefficients in the nav file(s): SPP without "
-                 "ionosphere correction\n";
-  }
   const LsRun run = run_least_squares(in, opt);
+  if (run.epochs_without_iono > 0)  // also in the summary below, with the count
+    std::cerr << "plnav ls: warning: no Klobuchar coefficients in the nav file(s) and no "
+                 "--iono-coeffs: "
+              << run.epochs_without_iono << " epochs without ionosphere correction\n";
 
   std::ofstream file;
   if (!a.out.empty()) {
@@ -228,6 +234,9 @@ void setup_ls(CLI::App& app) {
   app.add_option("--smooth", a->smooth, "Carrier-smooth the code over N epochs (0 = off)")
       ->capture_default_str();
   app.add_flag("--no-iono", a->no_iono, "SPP: no Klobuchar ionosphere");
+  app.add_option("--iono-coeffs", a->iono_coeffs,
+                 "Klobuchar a0,a1,a2,a3,b0,b1,b2,b3 (IS-GPS-200 units: s, s/semicircle, ...), "
+                 "used instead of the nav header's ION ALPHA/BETA (for a nav file without them)");
   app.add_flag("--no-tropo", a->no_tropo, "SPP: no Saastamoinen troposphere");
   app.add_flag("--pl-bias", a->pl_bias, "Estimate a GPS-PL inter-system bias (unsynchronised PLs)");
   app.add_flag("--sd-atmosphere", a->sd_atmosphere,

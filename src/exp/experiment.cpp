@@ -15,6 +15,7 @@
 #include "plnav/core/limits.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/fgo/config.hpp"
+#include "plnav/gnss/atmosphere.hpp"
 #include "plnav/gnss/pl_config.hpp"
 #include "plnav/imu/imu_error_model.hpp"
 
@@ -125,11 +126,20 @@ class Loader {
     o.selection.max_gps = 4;
     o.selection.all_pls = false;
     if (!n) return;
-    r_.check_keys(
-        n,
-        {"max_gps", "elevation_mask_deg", "code", "systems", "sat_sigma_a_m", "sat_sigma_b_m",
-         "pl_sigma_m", "chi2", "chi2_false_alarm", "estimate_pl_bias", "smoothing_epochs"},
-        "ls");
+    r_.check_keys(n,
+                  {"max_gps", "elevation_mask_deg", "code", "systems", "sat_sigma_a_m",
+                   "sat_sigma_b_m", "pl_sigma_m", "chi2", "chi2_false_alarm", "estimate_pl_bias",
+                   "smoothing_epochs", "chi2_flagged", "iono_coeffs"},
+                  "ls");
+    e_.chi2_flagged = read_flagged_epochs_key(r_.at("ls"), n, "chi2_flagged", e_.chi2_flagged);
+    if (const YAML::Node v = n["iono_coeffs"]) {  // Klobuchar a0..a3, b0..b3 (IS-GPS-200 units)
+      const Eigen::VectorXd c = r_.numbers(v, 8, "iono_coeffs");
+      try {
+        o.klobuchar_override = klobuchar_from_values({c.data(), c.data() + c.size()});
+      } catch (const InputError& ex) {
+        r_.fail(v, std::string("ls.iono_coeffs: ") + ex.what());
+      }
+    }
     if (const YAML::Node v = n["max_gps"]) {
       const long m = r_.integer(v, "max_gps");
       if (m < 0 || m > 32) r_.fail(v, "max_gps must be in 0..32 (0 = all)");

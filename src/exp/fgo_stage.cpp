@@ -86,16 +86,21 @@ std::vector<TrajectoryPoint> to_trajectory(const std::vector<fgo::NavState>& sta
 
 }  // namespace
 
-std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls) {
+std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls, FlaggedEpochs flagged,
+                                       FlaggedEpochCounts* counts) {
   std::vector<fgo::PositionFix> fixes;
+  FlaggedEpochCounts n;
   for (const LsEpochResult& r : ls.epochs) {
     if (!has_position(r.status)) continue;
+    const double scale = r.status == LsEpochStatus::kChi2Flagged ? n.take(flagged) : 1.0;
+    if (scale == 0.0) continue;
     fgo::PositionFix f;
     f.t_s = r.time.seconds();
     f.p_ant_ecef_m = r.solution.p_ecef_m;
-    f.cov_ecef_m2 = r.solution.position_covariance();
+    f.cov_ecef_m2 = scale * r.solution.position_covariance();
     fixes.push_back(f);
   }
+  if (counts) *counts = n;
   return fixes;
 }
 
@@ -118,7 +123,7 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
                                           const LsInputs& in, const LsRunOptions& lo,
                                           const LsRun& ls, std::string& summary, long* below_4) {
   const fgo::FgoOptions& opt = e.fgo.options;
-  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls);
+  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls, e.chi2_flagged);
   if (fixes.size() < 2) {
     summary = "tc: fewer than two LS positions to initialise from, no TC";
     return {};
@@ -147,17 +152,18 @@ bool fgo_available(const Experiment& e, const LoadedRecording& rec) {
 std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
                                            const LsRun& ls, std::string& summary) {
   const fgo::FgoOptions& opt = e.fgo.options;
-  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls);
+  FlaggedEpochCounts flagged;
+  const std::vector<fgo::PositionFix> fixes = ls_fixes(ls, e.chi2_flagged, &flagged);
   if (fixes.size() < 2) {
     summary = "fgo: fewer than two LS positions, no FGO";
     return {};
   }
   const Start start = initial_state(e, rec, fixes);
   const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, start.state, start.options);
-  summary =
-      fmt::format("fgo: {}; {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}",
-                  start.description, res.states.size(), res.report.positions_used,
-                  res.report.extra_nodes, res.report.iterations, res.report.final_cost);
+  summary = fmt::format(
+      "fgo: {}; {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}; {}",
+      start.description, res.states.size(), res.report.positions_used, res.report.extra_nodes,
+      res.report.iterations, res.report.final_cost, flagged.describe(e.chi2_flagged));
   return to_trajectory(res.states, opt);
 }
 

@@ -76,14 +76,20 @@ std::vector<TrajectoryPoint> truth_reference(const std::vector<TruthPoint>& trut
   return out;
 }
 
-std::vector<TrajectoryPoint> ls_trajectory(const LsRun& run) {
+std::vector<TrajectoryPoint> ls_trajectory(const LsRun& run, FlaggedEpochs flagged,
+                                           FlaggedEpochCounts* counts) {
   std::vector<TrajectoryPoint> out;
+  FlaggedEpochCounts n;
   for (const LsEpochResult& r : run.epochs) {
     if (!has_position(r.status)) continue;
+    // The same rule as read_trajectory on the run's `plnav ls` CSV (plnav evaluate).
+    const double scale = r.status == LsEpochStatus::kChi2Flagged ? n.take(flagged) : 1.0;
+    if (scale == 0.0) continue;
     TrajectoryPoint p;
     p.time = r.time;
     p.p_ecef_m = r.solution.p_ecef_m;
-    const Eigen::Matrix3d c = cov_enu_from_ecef(r.solution.position_covariance(), p.p_ecef_m);
+    const Eigen::Matrix3d c =
+        cov_enu_from_ecef(scale * r.solution.position_covariance(), p.p_ecef_m);
     p.p_std_m = c.diagonal().cwiseMax(0.0).cwiseSqrt();
     p.has_std = true;
     if (r.solution.dop.valid()) {
@@ -92,6 +98,7 @@ std::vector<TrajectoryPoint> ls_trajectory(const LsRun& run) {
     }
     out.push_back(p);
   }
+  if (counts) *counts = n;
   return out;
 }
 
@@ -125,7 +132,9 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
     r.signals.insert(r.signals.end(), c.pls.begin(), c.pls.end());
     const LsRunOptions lo = ls_options(e, c, tc);
     r.ls = run_least_squares(in, lo);
-    r.ls_traj = ls_trajectory(r.ls);
+    FlaggedEpochCounts flagged;
+    r.ls_traj = ls_trajectory(r.ls, e.chi2_flagged, &flagged);
+    if (progress) progress(fmt::format("{}: LS: {}", c.name, flagged.describe(e.chi2_flagged)));
     r.ls_errors = compute_errors(r.ls_traj, out.truth, eo, "ls");
     r.ls_metrics = compute_metrics(r.ls_errors);
     if (fgo) {

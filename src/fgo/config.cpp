@@ -189,7 +189,7 @@ std::vector<WithholdSpan> withhold_key(const Reader& r, const YAML::Node& map) {
 
 void parse_positions(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   r.check_keys(n, {"file", "sigma_h_m", "sigma_u_m", "format", "keep_quality", "skip_quality",
-                   "origin_llh", "ls_keep_status", "withhold", "start_s", "end_s"});
+                   "origin_llh", "chi2_flagged", "max_pdop", "withhold", "start_s", "end_s"});
   c.positions_file = path_key(r, n, "file");
   PositionReadOptions& po = c.positions_read;
   const std::string f =
@@ -204,13 +204,9 @@ void parse_positions(const Reader& r, const YAML::Node& n, FuseConfig& c) {
     const Eigen::Vector3d o = llh_key(r, n, "origin_llh", Eigen::Vector3d::Zero());
     po.local_origin = Llh{o.x(), o.y(), o.z()};
   }
-  if (const YAML::Node ks = n["ls_keep_status"]) {
-    if (!ks.IsSequence())
-      r.fail_key(ks, "ls_keep_status", "must be a list, e.g. [ok, chi2_flagged]");
-    po.ls_keep_status.clear();
-    for (const YAML::Node& v : ks)
-      po.ls_keep_status.push_back(r.choice(v, "ls_keep_status", {"ok", "chi2_flagged"}));
-  }
+  // The one meaning of a chi2-flagged LS epoch (plnav/io/flagged_epochs.hpp, docs/io.md).
+  po.chi2_flagged = read_flagged_epochs_key(r, n, "chi2_flagged", po.chi2_flagged);
+  po.max_pdop = r.number(n, "max_pdop", po.max_pdop, nonneg(), "");  // 0: no limit
   c.withhold = withhold_key(r, n);
   c.positions_start_s =
       r.number(n, "start_s", c.positions_start_s, nonneg(limits::kMaxDuration_s), "s");
@@ -472,7 +468,9 @@ std::string describe(const FuseConfig& c) {
      << o.noise.accel_bias_rw_m_s3_sqrt_hz << " m/s^3/sqrt(Hz)\n"
      << "lever_arm_frd_m: [" << o.lever_arm_frd_m.transpose() << "]\n"
      << "positions: {file: " << c.positions_file << ", sigma_h_m: " << c.positions_sigma_h_m
-     << ", sigma_u_m: " << c.positions_sigma_u_m << "}\n"
+     << ", sigma_u_m: " << c.positions_sigma_u_m
+     << ", chi2_flagged: " << to_string(c.positions_read.chi2_flagged)
+     << ", max_pdop: " << c.positions_read.max_pdop << "}\n"
      << "prior: {position_m: " << o.prior.position_m << ", velocity_m_s: " << o.prior.velocity_m_s
      << ", roll_pitch_deg: " << o.prior.roll_pitch_rad * kRadToDeg
      << ", yaw_deg: " << o.prior.yaw_rad * kRadToDeg

@@ -400,7 +400,16 @@ LsRun run_least_squares(const LsInputs& in, const LsRunOptions& opt) {
       base_of[r] = b;
     }
   }
-  EpochSolver solver(in, opt, run);
+  // The coefficients: the override, else the nav header's. A run that models the ionosphere
+  // without any counts the epochs it solved uncorrected (a warning, never silent).
+  LsInputs with_iono = in;
+  if (opt.klobuchar_override.valid) with_iono.klobuchar = opt.klobuchar_override;
+  const bool iono_wanted = in.base ? opt.sd_model_atmosphere : opt.models.ionosphere;
+  run.iono_source = !iono_wanted                   ? "not_used"
+                    : opt.klobuchar_override.valid ? "option"
+                    : with_iono.klobuchar.valid    ? "nav"
+                                                   : "none";
+  EpochSolver solver(with_iono, opt, run);
   Eigen::Vector3d approx = Eigen::Vector3d::Zero();
   bool have_approx = false;
   const RinexObsHeader& rh = in.rover->header;
@@ -424,6 +433,7 @@ LsRun run_least_squares(const LsInputs& in, const LsRunOptions& opt) {
     }
     r.rover_epoch = i;
     ++run.epochs_by_status[to_string(r.status)];
+    if (run.iono_source == "none" && has_position(r.status)) ++run.epochs_without_iono;
     run.epochs.push_back(std::move(r));
   }
   return run;

@@ -103,6 +103,14 @@ void write_ls_summary(std::ostream& os, const LsRun& run,
     os << fmt::format("  signals skipped {:<24} {}\n", k, v);
   for (const auto& [k, v] : reader_skips)
     os << fmt::format("  reader skipped {:<25} {}\n", k, v);
+  os << fmt::format("  ionosphere (Klobuchar) coefficients: {}\n",
+                    run.iono_source.empty() ? "not_used" : run.iono_source);
+  if (run.epochs_without_iono > 0)
+    os << fmt::format(
+        "  warning: {} epochs solved WITHOUT the ionosphere correction (no ION ALPHA/BETA or "
+        "GPSA/GPSB in the nav file(s); give --iono-coeffs a0,a1,a2,a3,b0,b1,b2,b3, or --no-iono "
+        "to say so)\n",
+        run.epochs_without_iono);
 }
 
 }  // namespace plnav

@@ -5,10 +5,47 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "plnav/core/constants.hpp"
+#include "plnav/core/error.hpp"
+#include "plnav/core/text.hpp"
 #include "plnav/gnss/atmosphere.hpp"
 
 namespace plnav {
+
+KlobucharCoefficients klobuchar_from_values(const std::vector<double>& v) {
+  if (v.size() != 8)
+    throw InputError(fmt::format(
+        "Klobuchar coefficients: expected 8 numbers a0,a1,a2,a3,b0,b1,b2,b3, got {}", v.size()));
+  KlobucharCoefficients k;
+  for (size_t i = 0; i < 8; ++i) {
+    const bool alpha = i < 4;
+    const double bound = alpha ? kMaxKlobucharAlpha : kMaxKlobucharBeta;
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > bound)
+      throw InputError(
+          fmt::format("Klobuchar {}{} = {:g} is outside +-{:g} (IS-GPS-200 units: s/semicircle^n)",
+                      alpha ? 'a' : 'b', i % 4, v[i], bound));
+    (alpha ? k.alpha : k.beta)[i % 4] = v[i];
+  }
+  k.valid = true;
+  return k;
+}
+
+KlobucharCoefficients parse_klobuchar(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  for (std::string_view f : split(trim(text), ",", false)) {
+    double x = 0.0;
+    if (parse_double(trim(f), x) != FieldStatus::kOk)
+      throw InputError(fmt::format("{}: '{}' is not a number", what, f));
+    v.push_back(x);
+  }
+  try {
+    return klobuchar_from_values(v);
+  } catch (const InputError& e) {
+    throw InputError(what + ": " + e.what());
+  }
+}
 
 double klobuchar_delay_m(const KlobucharCoefficients& coef, const Llh& rx, double elevation_rad,
                          double azimuth_rad, const GpsTime& t) {

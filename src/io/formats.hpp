@@ -13,6 +13,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/table.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav::io_detail {
 
@@ -37,7 +38,9 @@ struct FileEpoch {
 
 struct ParseStats {
   long data_lines = 0;
-  long skipped_status = 0;
+  long skipped_status = 0;  ///< LS rows whose status is neither ok nor chi2_flagged.
+  long skipped_pdop = 0;    ///< LS rows with a position whose PDOP is above max_pdop.
+  FlaggedEpochCounts flagged;
 };
 
 /// Index of the first line that is neither blank nor a '#' comment; InputError when none.
@@ -46,9 +49,12 @@ size_t first_content_line(const TextLines& t);
 FileKind detect_kind(const TextLines& t);
 
 std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st);
-/// Rows whose status (lower-cased) is not in keep_status are skipped and counted.
-std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st,
-                                    const std::vector<std::string>& keep_status);
+/// Rows whose status (lower-cased) is neither "ok" nor "chi2_flagged" are skipped and counted
+/// (st.skipped_status); then, when max_pdop > 0, rows whose pdop is above it
+/// (st.skipped_pdop); then chi2_flagged rows are used, skipped or down-weighted (covariance and
+/// std scaled) by `flagged` and counted in st.flagged.
+std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedEpochs flagged,
+                                    double max_pdop = 0.0);
 std::vector<FileEpoch> parse_trajectory_csv(const TextLines& t, ParseStats& st);
 /// local_origin: origin of e_m,n_m,u_m / n_m,e_m,d_m columns (required for them).
 std::vector<FileEpoch> parse_plain_csv(const TextLines& t, ParseStats& st,

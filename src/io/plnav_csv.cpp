@@ -137,8 +137,8 @@ FileKind detect_kind(const TextLines& t) {
                    "with gps_s or week,tow columns, or an RTKLIB .pos");
 }
 
-std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st,
-                                    const std::vector<std::string>& keep_status) {
+std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedEpochs flagged,
+                                    double max_pdop) {
   const size_t hi = first_content_line(t);
   const TableHeader h(t.path, static_cast<long>(hi) + 1, t.lines[hi]);
   const int cw = h.require("gps_week"), ct = h.require("gps_tow_s"), cs = h.require("status");
@@ -154,8 +154,9 @@ std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st,
     ++st.data_lines;
     const TableRow r = h.row(static_cast<long>(i) + 1, t.lines[i]);
     const std::string status = lower(r.text(cs));
-    if (std::find(keep_status.begin(), keep_status.end(), status) == keep_status.end()) {
-      // A failed (or unwanted) epoch: its numbers may be NaN or empty. Counted skip.
+    const bool is_flagged = status == "chi2_flagged";
+    if (status != "ok" && !is_flagged) {
+      // A failed epoch: its numbers may be NaN or empty. Counted skip.
       ++st.skipped_status;
       continue;
     }
@@ -178,6 +179,20 @@ std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st,
     if (all_found(cd) && group(r, cd, d, "dop")) {
       e.pdop = d[0], e.hdop = d[1], e.vdop = d[2];
       e.has_dop = true;
+    }
+    if (max_pdop > 0.0) {
+      if (!e.has_dop)
+        throw InputError(t.path, r.line(), "a PDOP limit is set but the row has no pdop");
+      if (e.pdop > max_pdop) {
+        ++st.skipped_pdop;
+        continue;
+      }
+    }
+    if (is_flagged) {
+      const double scale = st.flagged.take(flagged);
+      if (scale == 0.0) continue;
+      e.cov_ecef_m2 *= scale;
+      e.std_enu_m *= std::sqrt(scale);
     }
     out.push_back(e);
   }

@@ -78,6 +78,9 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
   if ((opt.sigma_override_h_m > 0.0) != (opt.sigma_override_u_m > 0.0) ||
       opt.sigma_override_h_m < 0.0 || opt.sigma_override_u_m < 0.0)
     throw InputError("sigma override: give both horizontal and vertical sigma > 0, or neither");
+  if (!(opt.max_pdop >= 0.0) || !std::isfinite(opt.max_pdop))
+    throw InputError(path, 0,
+                     fmt::format("max PDOP must be >= 0 (0: no limit; got {})", opt.max_pdop));
   const TextLines t = read_lines(path);
   FileKind kind = io_detail::detect_kind(t);
   switch (opt.format) {  // an explicit format must agree with the content
@@ -94,11 +97,13 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
       kind = FileKind::kPlainCsv;
       break;
   }
+  if (opt.max_pdop > 0.0 && kind != FileKind::kLsCsv)
+    throw InputError(path, 0, "a PDOP limit needs a plnav ls CSV (this file has no pdop column)");
   io_detail::ParseStats st;
   std::vector<FileEpoch> ep;
   switch (kind) {
     case FileKind::kLsCsv:
-      ep = io_detail::parse_ls_csv(t, st, opt.ls_keep_status);
+      ep = io_detail::parse_ls_csv(t, st, opt.chi2_flagged, opt.max_pdop);
       break;
     case FileKind::kRtklibPos:
       ep = io_detail::parse_rtklib_pos(t, st);
@@ -117,6 +122,8 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
   rep.format = format_of(kind);
   rep.data_lines = st.data_lines;
   rep.skipped_status = st.skipped_status;
+  rep.skipped_pdop = st.skipped_pdop;
+  rep.flagged = st.flagged;
   std::vector<PositionMeasurement> out;
   out.reserve(ep.size());
   for (const FileEpoch& e : ep) {

@@ -128,9 +128,9 @@ TrajectoryPoint from_epoch(const io_detail::FileEpoch& e) {
 }  // namespace
 
 std::vector<TrajectoryPoint> read_trajectory(const std::string& path, TrajectoryReadReport* report,
-                                             const std::vector<std::string>& ls_keep_status) {
+                                             FlaggedEpochs chi2_flagged) {
   TrajectoryReadOptions o;
-  o.ls_keep_status = ls_keep_status;
+  o.chi2_flagged = chi2_flagged;
   return read_trajectory(path, o, report);
 }
 
@@ -160,7 +160,7 @@ std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
   std::vector<io_detail::FileEpoch> ep;
   switch (kind) {
     case io_detail::FileKind::kLsCsv:
-      ep = io_detail::parse_ls_csv(t, st, opt.ls_keep_status);
+      ep = io_detail::parse_ls_csv(t, st, opt.chi2_flagged);
       rep.format = TrajectoryFormat::kPlnavLs;
       break;
     case io_detail::FileKind::kRtklibPos:
@@ -185,6 +185,7 @@ std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
     out.push_back(from_epoch(e));
   rep.data_lines = st.data_lines;
   rep.skipped_status = st.skipped_status;
+  rep.flagged = st.flagged;
   rep.kept = static_cast<long>(out.size());
   if (report) *report = rep;
   return out;

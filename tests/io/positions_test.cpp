@@ -1,6 +1,8 @@
 // read_positions on hand-written files of every format, the RTKLIB covariance convention
 // against a hand computation, and the real RTKLIB .pos files in ../shared/data.
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "io/io_test_util.hpp"
@@ -49,22 +51,87 @@ TEST(Positions, LsCsvSkipsFailedEpochsAndCountsThem) {
 
 // At lat 0, lon 0 the ENU axes are east = +Y, north = +Z, up = +X (ECEF), so the ECEF covariance
 // is a permutation of the ENU one: a hand computation without rotation matrices.
-TEST(Positions, LsCsvKeepsChosenStatuses) {
+// chi2_flagged rows: the one option (flagged_epochs.hpp) uses, skips or down-weights them; the
+// down-weighted covariance is the file's times kFlaggedCovScale (10, exact in binary: the factor
+// multiplies small integers), the evaluated std times sqrt(10).
+TEST(Positions, LsCsvFlaggedRowsFollowTheOneOption) {
   const auto dir = test::temp_dir("pos_ls_status").string();
   const std::string row =
       ",4000000,1000000,4850090,49.821642799,14.036243468,99.9199,4,9,16,1,0.5,-2,3,4,0,3,2.5,1.5,"
       "2,";
-  const auto f = write_file(dir, "ls.csv",
-                            std::string(kLsHeader) + "2320,1.0" + row + "ok\n2320,2.0" + row +
-                                "chi2_flagged\n2320,3.0" + row + "OK\n");
+  const auto f =
+      write_file(dir, "ls.csv",
+                 std::string(kLsHeader) + "2320,1.0" + row + "ok\n2320,2.0" + row +
+                     "chi2_flagged\n2320,3.0" + row + "OK\n2320,4.0" + row + "not_converged\n");
   PositionReadReport rep;
-  EXPECT_EQ(read_positions(f, {}, &rep).size(), 2u);  // "OK" compares lower-cased
+  const auto def = read_positions(f, {}, &rep);  // default: downweight; "OK" lower-cased
+  ASSERT_EQ(def.size(), 3u);
   EXPECT_EQ(rep.skipped_status, 1);
+  EXPECT_EQ(rep.flagged, (FlaggedEpochCounts{1, 0, 0, 1}));
+  EXPECT_DOUBLE_EQ(def[1].cov_ecef_m2(0, 0), 40.0);
+  EXPECT_DOUBLE_EQ(def[1].cov_ecef_m2(2, 1), -20.0);
+  EXPECT_DOUBLE_EQ(def[0].cov_ecef_m2(0, 0), 4.0);
   PositionReadOptions o;
-  o.ls_keep_status = {"ok", "chi2_flagged"};
-  EXPECT_EQ(read_positions(f, o, &rep).size(), 3u);
-  EXPECT_EQ(rep.skipped_status, 0);
-  EXPECT_EQ(read_trajectory(f, nullptr, {"chi2_flagged"}).size(), 1u);
+  o.chi2_flagged = FlaggedEpochs::kSkip;
+  EXPECT_EQ(read_positions(f, o, &rep).size(), 2u);
+  EXPECT_EQ(rep.flagged, (FlaggedEpochCounts{1, 0, 1, 0}));
+  o.chi2_flagged = FlaggedEpochs::kUse;
+  const auto used = read_positions(f, o, &rep);
+  ASSERT_EQ(used.size(), 3u);
+  EXPECT_EQ(rep.flagged, (FlaggedEpochCounts{1, 1, 0, 0}));
+  EXPECT_DOUBLE_EQ(used[1].cov_ecef_m2(0, 0), 4.0);
+
+  TrajectoryReadReport tr;
+  const auto t = read_trajectory(f, &tr);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(tr.flagged, (FlaggedEpochCounts{1, 0, 0, 1}));
+  EXPECT_EQ(tr.skipped_status, 1);
+  EXPECT_NEAR(t[1].p_std_m.x(), t[0].p_std_m.x() * std::sqrt(10.0), 1e-12);
+  EXPECT_EQ(read_trajectory(f, &tr, FlaggedEpochs::kSkip).size(), 2u);
+  EXPECT_EQ(tr.flagged, (FlaggedEpochCounts{1, 0, 1, 0}));
+  try {  // an option, not a file: the message names the option
+    (void)parse_flagged_epochs("down", "--chi2-flagged");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--chi2-flagged: expected use, skip or downweight"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// positions.max_pdop: rows above the cap are skipped and counted before the chi2_flagged rule
+// (a skipped row is neither used nor down-weighted), as `plnav ls --max-pdop` leaves them out.
+TEST(Positions, LsCsvMaxPdopSkipsAndCounts) {
+  const auto dir = test::temp_dir("pos_ls_pdop").string();
+  const std::string pos =
+      ",4000000,1000000,4850090,49.821642799,14.036243468,99.9199,4,9,16,1,0.5,-2,3,4,0,";
+  const auto f = write_file(dir, "ls.csv",
+                            std::string(kLsHeader) + "2320,1.0" + pos + "3,2.5,1.5,2,ok\n" +
+                                "2320,2.0" + pos + "9,8.0,5,6,ok\n" + "2320,3.0" + pos +
+                                "9,6.0,5,3,chi2_flagged\n" + "2320,4.0" + pos + "3,6.0,1.5,2,ok\n");
+  PositionReadOptions o;
+  o.max_pdop = 6.0;  // the cap is inclusive: 6.0 is kept, 8.0 is not
+  PositionReadReport rep;
+  const auto m = read_positions(f, o, &rep);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_EQ(rep.skipped_pdop, 1);
+  EXPECT_EQ(rep.flagged.downweighted, 1);
+  o.max_pdop = 5.0;
+  EXPECT_EQ(read_positions(f, o, &rep).size(), 1u);
+  EXPECT_EQ(rep.skipped_pdop, 3);
+  EXPECT_EQ(rep.flagged.flagged, 0);  // the flagged row went by its PDOP first
+  o.max_pdop = 0.0;                   // off
+  EXPECT_EQ(read_positions(f, o, &rep).size(), 4u);
+  EXPECT_EQ(rep.skipped_pdop, 0);
+  o.max_pdop = -1.0;
+  expect_input_error([&] { (void)read_positions(f, o); }, 0, "max PDOP must be >= 0");
+  o.max_pdop = 5.0;
+  const auto pos_file = write_file(dir, "a.pos",
+                                   "%  GPST  latitude(deg) longitude(deg)  height(m)   Q  ns   "
+                                   "sdn(m) sde(m) sdu(m) sdne(m) sdeu(m) sdun(m) age(s) ratio\n"
+                                   "2024/06/24 08:20:00.000 0.0 0.0 0.0 1 10 2.0 1.0 3.0 -0.5 "
+                                   "0.3 0.4 0.00 9.9\n");
+  expect_input_error([&] { (void)read_positions(pos_file, o); }, 0, "needs a plnav ls CSV");
 }
 
 TEST(Positions, RtklibSdColumnsToEcefCovarianceByHand) {

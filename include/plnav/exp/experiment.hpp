@@ -32,6 +32,7 @@
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav::exp {
 
@@ -115,6 +116,9 @@ struct Experiment {
   /// LS options (codes, selection without PLs, sigmas, chi2). selection.pls is set per
   /// configuration by the runner.
   LsRunOptions ls;
+  /// ls.chi2_flagged: LS epochs flagged by the χ² test in the FGO and the LS evaluation (used,
+  /// skipped or down-weighted, as `plnav fuse` positions.chi2_flagged; docs/io.md).
+  FlaggedEpochs chi2_flagged = kDefaultFlaggedEpochs;
   FgoSettings fgo;
   EvaluationSettings evaluation;
   std::vector<SignalConfiguration> configurations;

@@ -7,19 +7,25 @@
 #include <vector>
 
 #include "plnav/exp/runner.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav::exp {
 
 /// True when e asks for FGO and the recording has what it needs (IMU samples).
 bool fgo_available(const Experiment& e, const LoadedRecording& rec);
 
-/// Runs the batch smoother on the LS positions; returns antenna positions at every state epoch
-/// (including epochs without an LS position, e.g. in a GNSS outage). summary gets one log line.
+/// Runs the batch smoother on the LS positions (chi2_flagged epochs as e.chi2_flagged says);
+/// returns antenna positions at every state epoch (including epochs without an LS position,
+/// e.g. in a GNSS outage). summary gets one log line.
 std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
                                            const LsRun& ls, std::string& summary);
 
-/// The LS epochs with a position as position fixes (antenna, LS covariance).
-std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls);
+/// The LS epochs with a position as position fixes (antenna, LS covariance); epochs flagged by
+/// the χ² test used, skipped or down-weighted by `flagged` (counted into *counts when given),
+/// exactly as read_positions treats the chi2_flagged rows of the same run's `plnav ls` CSV.
+std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls,
+                                       FlaggedEpochs flagged = kDefaultFlaggedEpochs,
+                                       FlaggedEpochCounts* counts = nullptr);
 
 /// True when the tightly coupled smoother can run too: e.fgo.tc and a base station.
 bool tc_available(const Experiment& e, const LoadedRecording& rec);

@@ -16,6 +16,7 @@
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/pl_config.hpp"
 #include "plnav/imu/imu_data.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/io/truth.hpp"
 #include "plnav/rinex/nav_types.hpp"
@@ -49,8 +50,13 @@ void check_experiment_data(const Experiment& e, const LoadedRecording& rec);
 std::vector<TrajectoryPoint> truth_reference(const std::vector<TruthPoint>& truth,
                                              TruthReference ref);
 
-/// LS epochs with a position as trajectory points (antenna, ECEF std and DOPs).
-std::vector<TrajectoryPoint> ls_trajectory(const LsRun& run);
+/// LS epochs with a position as trajectory points (antenna, ENU std and DOPs); epochs flagged
+/// by the χ² test evaluated or skipped by `flagged` (a down-weighted one with its std times
+/// sqrt(kFlaggedCovScale)), counted into *counts when given: as read_trajectory does with the
+/// chi2_flagged rows of the same run's `plnav ls` CSV (plnav evaluate).
+std::vector<TrajectoryPoint> ls_trajectory(const LsRun& run,
+                                           FlaggedEpochs flagged = kDefaultFlaggedEpochs,
+                                           FlaggedEpochCounts* counts = nullptr);
 
 /// Error statistics of FGO epochs where the LS has no position (a GNSS outage), inside the
 /// evaluation window.

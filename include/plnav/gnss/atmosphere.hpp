@@ -5,6 +5,9 @@
 /// standard atmosphere, and a short-path troposphere for ground transmitters (pseudolites).
 /// Equations, constants and validity limits: docs/models.md.
 
+#include <string>
+#include <vector>
+
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/rinex/nav_types.hpp"
@@ -18,6 +21,20 @@ namespace plnav {
 /// Other carriers: multiply by (f_L1 / f)^2 (iono_scale_to()).
 double klobuchar_delay_m(const KlobucharCoefficients& coef, const Llh& rx, double elevation_rad,
                          double azimuth_rad, const GpsTime& t);
+
+/// Plausibility bounds of user-given Klobuchar coefficients: |alpha_n| <= 1e-4 s/semicircle^n
+/// (broadcast values are ~1e-8 s; 1e-4 s is 30 km of delay) and |beta_n| <= 1e7 s/semicircle^n
+/// (broadcast ~1e5 s). A value outside is a unit mistake (e.g. the 2^-30 scaling not applied).
+inline constexpr double kMaxKlobucharAlpha = 1e-4;
+inline constexpr double kMaxKlobucharBeta = 1e7;
+
+/// Klobuchar coefficients from 8 numbers a0,a1,a2,a3,b0,b1,b2,b3 in IS-GPS-200 units (alpha in
+/// s, s/semicircle, s/semicircle^2, s/semicircle^3; beta likewise), as RINEX ION ALPHA/BETA
+/// writes them. Throws InputError for a count other than 8, a non-finite value or one outside
+/// the bounds above.
+KlobucharCoefficients klobuchar_from_values(const std::vector<double>& values);
+/// The same from the text "a0,a1,a2,a3,b0,b1,b2,b3" (what names the option in errors).
+KlobucharCoefficients parse_klobuchar(const std::string& text, const std::string& what);
 
 /// Factor (f_L1 / f)^2 that scales an L1 group delay to carrier frequency f (Hz).
 double iono_scale_to(double freq_hz);

@@ -52,6 +52,10 @@ struct LsRunOptions {
   /// Keep each epoch's selected rows in LsEpochResult::rows (the tightly coupled smoother's
   /// measurements), also for epochs without a position.
   bool keep_rows = false;
+  /// When valid: Klobuchar coefficients used instead of LsInputs::klobuchar (the nav header's),
+  /// for a nav file without ION ALPHA/BETA or GPSA/GPSB (`plnav ls --iono-coeffs`,
+  /// experiment key ls.iono_coeffs; klobuchar_from_values()).
+  KlobucharCoefficients klobuchar_override;
 };
 
 /// Why an epoch has no position, or that it has one. The CSV "status" column.
@@ -92,6 +96,13 @@ struct LsRun {
   std::map<std::string, long> skipped_signals;
   std::map<std::string, long> epochs_by_status;  ///< Count per LsEpochStatus word.
   bool single_difference = false;
+  /// Where the Klobuchar coefficients came from: "nav" (the nav header), "option"
+  /// (LsRunOptions::klobuchar_override), "none" (neither had them), or "not_used" (the run
+  /// models no ionosphere: single differences without sd_model_atmosphere, or ionosphere off).
+  std::string iono_source;
+  /// Epochs with a position solved without the ionosphere correction the run asked for (no
+  /// coefficients in the nav file and no override): the counted warning of docs/ls.md.
+  long epochs_without_iono = 0;
 };
 
 /// The inputs of a run. base may be null (SPP); then base_ecef_m is ignored.

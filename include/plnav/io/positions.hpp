@@ -15,6 +15,7 @@
 
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav {
 
@@ -52,10 +53,14 @@ struct PositionReadOptions {
   double sigma_override_u_m = 0.0;
   /// When > 0: multiply every file covariance by scale^2 (sigma scale factor, DESIGN.md §4).
   double sigma_scale = 1.0;
-  /// `plnav ls` CSV rows are kept when their status is one of these (lower case); others are
-  /// skipped and counted. "chi2_flagged" rows also carry a position (kept in the LS engine's flag
-  /// mode); add it here to use them.
-  std::vector<std::string> ls_keep_status = {"ok"};
+  /// `plnav ls` CSV rows with status "ok" are kept, rows with no position (any other status)
+  /// skipped and counted; rows with status "chi2_flagged" are used, skipped or down-weighted
+  /// (covariance x kFlaggedCovScale) as this says (positions.chi2_flagged; flagged_epochs.hpp).
+  FlaggedEpochs chi2_flagged = kDefaultFlaggedEpochs;
+  /// > 0: `plnav ls` CSV rows whose pdop column is above this are skipped and counted
+  /// (positions.max_pdop; as `plnav ls --max-pdop`). 0: no limit. A limit with a file that has
+  /// no pdop (not a plnav LS CSV) is an InputError.
+  double max_pdop = 0.0;
   /// Origin (geodetic lat/lon in degrees, ellipsoidal height in m) of a plain CSV whose positions
   /// are local ENU (columns e_m,n_m,u_m) or NED (n_m,e_m,d_m) metres; required for those, unused
   /// otherwise.
@@ -67,15 +72,18 @@ struct PositionReadReport {
   PositionFormat format = PositionFormat::kAuto;  ///< The format actually read.
   long data_lines = 0;                            ///< Non-comment, non-header lines seen.
   long kept = 0;                                  ///< Measurements returned.
-  long skipped_status = 0;                        ///< plnav ls rows whose status is not kept.
-  long skipped_quality = 0;                       ///< Rows dropped by keep_quality / skip_quality.
+  long skipped_status = 0;     ///< plnav ls rows without a position (status not ok/chi2_flagged).
+  long skipped_quality = 0;    ///< Rows dropped by keep_quality / skip_quality.
+  long skipped_pdop = 0;       ///< plnav ls rows with a PDOP above max_pdop.
+  FlaggedEpochCounts flagged;  ///< chi2_flagged rows and what chi2_flagged did with them.
 };
 
 /// Reads positions, sorted by time as in the file. Throws plnav::InputError naming the file and
 /// line for: an unreadable or empty file, a missing header, a wrong column count, a field that is
 /// not a number (letters, NaN, Inf) in a kept row, non-positive sigmas, time that does not strictly
-/// increase. Rows of a `plnav ls` CSV whose status is not "ok" are skipped and counted (their
-/// numbers may be NaN or empty) — that is the only skip besides the quality filter.
+/// increase. Rows of a `plnav ls` CSV without a position are skipped and counted (their numbers
+/// may be NaN or empty); rows above max_pdop and skipped chi2_flagged rows likewise — those and
+/// the quality filter are the only skips.
 std::vector<PositionMeasurement> read_positions(const std::string& path,
                                                 const PositionReadOptions& opt = {},
                                                 PositionReadReport* report = nullptr);

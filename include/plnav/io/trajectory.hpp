@@ -13,6 +13,7 @@
 
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
+#include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav {
 
@@ -69,8 +70,9 @@ enum class TrajectoryFormat {
 
 /// Options of read_trajectory (the defaults read every format as before).
 struct TrajectoryReadOptions {
-  /// `plnav ls` statuses kept (as PositionReadOptions::ls_keep_status).
-  std::vector<std::string> ls_keep_status = {"ok"};
+  /// `plnav ls` rows with status chi2_flagged: evaluated (use, downweight: std x
+  /// sqrt(kFlaggedCovScale)) or skipped, as PositionReadOptions::chi2_flagged.
+  FlaggedEpochs chi2_flagged = kDefaultFlaggedEpochs;
   /// Origin of a plain CSV in local ENU/NED metres (as PositionReadOptions::local_origin).
   std::optional<Llh> local_origin;
   /// truth.csv: the antenna columns (default) or the IMU columns.
@@ -82,17 +84,17 @@ struct TrajectoryReadReport {
   TrajectoryFormat format = TrajectoryFormat::kAuto;
   long data_lines = 0;
   long kept = 0;
-  long skipped_status = 0;  ///< `plnav ls` rows whose status is not kept.
+  long skipped_status = 0;     ///< `plnav ls` rows without a position.
+  FlaggedEpochCounts flagged;  ///< `plnav ls` chi2_flagged rows and what was done with them.
 };
 
 /// Reads a plnav trajectory CSV, a `plnav ls` CSV, an RTKLIB .pos or a plnav truth.csv
 /// (antenna position and IMU velocity) into points, in file order (strictly increasing time).
 /// Throws plnav::InputError (file and line) for malformed input, as read_positions does.
-/// ls_keep_status: the `plnav ls` statuses kept (as PositionReadOptions::ls_keep_status).
+/// chi2_flagged: what is done with `plnav ls` rows flagged by the χ² test (flagged_epochs.hpp).
 std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
                                              TrajectoryReadReport* report = nullptr,
-                                             const std::vector<std::string>& ls_keep_status = {
-                                                 "ok"});
+                                             FlaggedEpochs chi2_flagged = kDefaultFlaggedEpochs);
 /// The same with all options; also reads plain CSV files (docs/io.md), with attitude when they
 /// have roll_deg,pitch_deg,yaw_deg columns.
 std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
