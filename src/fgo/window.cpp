@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
+
+#include "plnav/core/error.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -31,7 +34,8 @@ LinearPrior::LinearPrior(std::vector<int> kinds, const std::vector<const double*
                          VectorXd r0)
     : kinds_(std::move(kinds)), S_(std::move(S)), r0_(std::move(r0)) {
   if (!S_.allFinite() || !r0_.allFinite())
-    throw std::runtime_error("fixed lag: the marginalisation prior is not finite");
+    // marginalise_front checks first and names the node and the keys (marginalisation_error).
+    throw std::invalid_argument("LinearPrior: S or r0 is not finite");
   set_num_residuals(static_cast<int>(S_.rows()));
   for (size_t b = 0; b < kinds_.size(); ++b) {
     const int n = kBlockSize[kinds_[b]];
@@ -114,6 +118,18 @@ void latency_stats(std::vector<double> d, SmootherReport& report) {
   report.update_max_s = d.back();
 }
 
+InputError marginalisation_error(double t_s, const std::string& what) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.3f", t_s);
+  return InputError(
+      "fixed lag: the marginalisation prior is not finite: at the node t = " + std::string(t) +
+      " s leaving the window, " + what +
+      ". Its information comes from noise.* (IMU densities), prior.* (first-node sigmas), the "
+      "position covariances (positions.sigma_h_m / sigma_u_m, solver.position_cov_scale) and "
+      "the states the window reached there (solver.window_nodes, solver.window_iterations); "
+      "check those keys and the inputs near that time");
+}
+
 std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
   // Variables: the front node's blocks (eliminated), then the next node's (kept).
   std::vector<std::pair<int, int>> vars;
@@ -134,7 +150,7 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
   };
   MatrixXd H = MatrixXd::Zero(n, n);
   VectorXd g = VectorXd::Zero(n);
-  auto accumulate = [&](const WindowFactor& f) {
+  auto accumulate = [&](const WindowFactor& f, const std::string& which) {
     const int nr = f.cost->num_residuals();
     const size_t nb = f.blocks.size();
     std::vector<const double*> params(nb);
@@ -147,7 +163,13 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
     }
     VectorXd r(nr);
     if (!f.cost->Evaluate(params.data(), r.data(), jptr.data()))
-      throw std::runtime_error("fixed lag: a factor could not be evaluated for marginalisation");
+      throw marginalisation_error(win_[0]->t_s, which + " could not be evaluated");
+    bool finite = r.allFinite();
+    for (const RowMat& j : Ja)
+      finite = finite && j.allFinite();
+    if (!finite)
+      throw marginalisation_error(win_[0]->t_s,
+                                  which + " has a residual or Jacobian that is not finite");
     // Robust loss: scale residual and Jacobian by sqrt(rho') (first-order IRLS weight).
     double w = 1.0;
     if (f.loss) {
@@ -170,10 +192,12 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
     H += w * w * J.transpose() * J;
     g += w * w * J.transpose() * r;
   };
-  for (const WindowFactor& f : prior_)
-    accumulate(f);
-  for (const WindowFactor& f : win_[0]->factors)
-    accumulate(f);
+  for (size_t i = 0; i < prior_.size(); ++i)
+    accumulate(prior_[i], "prior term " + std::to_string(i) + " of the node");
+  for (size_t i = 0; i < win_[0]->factors.size(); ++i)
+    accumulate(win_[0]->factors[i], "factor " + std::to_string(i) + " of the node (" +
+                                        std::to_string(win_[0]->factors[i].cost->num_residuals()) +
+                                        " residuals)");
 
   // Schur complement on the Jacobi-scaled matrices: the information spans ~13 decades (bias
   // random walk ~1e12, position ~0.1), so thresholds are relative to 1 after D H D.
@@ -208,6 +232,8 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
     x0.push_back(win_[1]->block(v.second));
     prior.blocks.push_back({0, v.second});  // the next node becomes the front
   }
+  if (!Js.allFinite() || !rs.allFinite())
+    throw marginalisation_error(win_[0]->t_s, "its Schur complement is not finite");
   prior.cost = std::make_unique<LinearPrior>(kinds, x0, std::move(Js), std::move(rs));
   prior_.clear();
   prior_.push_back(std::move(prior));

@@ -14,6 +14,7 @@
 #include <Eigen/Cholesky>
 
 #include "graph.hpp"
+#include "plnav/core/error.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -90,6 +91,8 @@ class SlidingWindow {
   /// evaluated or is not finite at the start; the caller counts and reports it.
   bool solve(SmootherReport& report, std::string* message = nullptr);
   /// Eliminates the front node into a LinearPrior on the next; returns the removed node.
+  /// InputError (marginalisation_error) when a factor on it cannot be evaluated or is not
+  /// finite, or the prior would not be finite.
   std::unique_ptr<WindowNode> marginalise_front();
 
  private:
@@ -126,6 +129,10 @@ class SlidingWindow {
   Eigen::VectorXd res_;
   Eigen::MatrixXd jt_;
 };
+
+/// The error of a marginalisation that would give a non-finite prior: names the node time t_s,
+/// what failed, and the config keys that govern the prior's information.
+InputError marginalisation_error(double t_s, const std::string& what);
 
 /// Counts a fixed-lag update without a usable solution (report.updates_unusable) and warns:
 /// one warning each for the first kUnusableWarnings, then one saying the rest are only counted.
