@@ -127,7 +127,7 @@ class SlidingWindow {
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac_;
   std::vector<double*> jac_ptr_;
   Eigen::VectorXd res_;
-  Eigen::MatrixXd jt_;
+  Eigen::MatrixXd jt_, a_, b_;
 };
 
 /// The error of a marginalisation that would give a non-finite prior: names the node time t_s,

@@ -116,12 +116,16 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
     }
     total += correct(f.loss, res_, jt_);
     if (!with_jacobians) return true;
-    diag_[node].noalias() += jt_.leftCols(d).transpose() * jt_.leftCols(d);
-    grad_[node].noalias() += jt_.leftCols(d).transpose() * res_;
+    // Coefficient-based products: the blocks are at most 36 wide, where Eigen's blocked GEMM
+    // spends more on packing than on arithmetic (the profile's largest item before).
+    const auto j0 = jt_.leftCols(d);
+    diag_[node].noalias() += j0.transpose().lazyProduct(j0);
+    grad_[node].noalias() += j0.transpose() * res_;
     if (two) {
-      diag_[node + 1].noalias() += jt_.rightCols(d).transpose() * jt_.rightCols(d);
-      off_[node].noalias() += jt_.leftCols(d).transpose() * jt_.rightCols(d);
-      grad_[node + 1].noalias() += jt_.rightCols(d).transpose() * res_;
+      const auto j1 = jt_.rightCols(d);
+      diag_[node + 1].noalias() += j1.transpose().lazyProduct(j1);
+      off_[node].noalias() += j0.transpose().lazyProduct(j1);
+      grad_[node + 1].noalias() += j1.transpose() * res_;
     }
     return true;
   };
@@ -142,7 +146,6 @@ bool SlidingWindow::banded_step(double radius, std::vector<VectorXd>& step) {
   // Solves (S H S + diag(S H S)/radius) y = -S g, step = S y, with the Jacobi scaling
   // S = 1 / (1 + sqrt(diag H)) as Ceres applies to the Jacobian's columns.
   const size_t n = diag_.size();
-  const int d = dim_;
   scale_.resize(n);
   schur_.resize(n);
   w_.resize(n);
@@ -150,19 +153,21 @@ bool SlidingWindow::banded_step(double radius, std::vector<VectorXd>& step) {
   for (size_t i = 0; i < n; ++i)
     scale_[i] = (1.0 + diag_[i].diagonal().array().sqrt()).inverse().matrix();
   for (size_t i = 0; i < n; ++i) {
-    MatrixXd A = scale_[i].asDiagonal() * diag_[i] * scale_[i].asDiagonal();
-    A.diagonal() += A.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
-    step[i] = -scale_[i].cwiseProduct(grad_[i]);
+    const VectorXd& si = scale_[i];
+    a_ = diag_[i].cwiseProduct(si * si.transpose());
+    a_.diagonal() += a_.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+    step[i] = -si.cwiseProduct(grad_[i]);
     if (i > 0) {
       // S_i = A_i - B^T W_{i-1}, z_i = b_i - W_{i-1}^T z_{i-1} (B the scaled coupling block).
-      const MatrixXd B = scale_[i - 1].asDiagonal() * off_[i - 1] * scale_[i].asDiagonal();
-      A.noalias() -= B.transpose() * w_[i - 1];
+      a_.noalias() -= b_.transpose().lazyProduct(w_[i - 1]);
       step[i].noalias() -= w_[i - 1].transpose() * step[i - 1];
     }
-    schur_[i].compute(A);
+    schur_[i].compute(a_);
     if (schur_[i].info() != Eigen::Success) return false;
-    if (i + 1 < n)
-      w_[i] = schur_[i].solve(scale_[i].asDiagonal() * off_[i] * scale_[i + 1].asDiagonal());
+    if (i + 1 < n) {
+      b_ = off_[i].cwiseProduct(si * scale_[i + 1].transpose());
+      w_[i] = schur_[i].solve(b_);
+    }
   }
   for (size_t i = n; i-- > 0;) {
     step[i] = schur_[i].solve(step[i]);
@@ -172,7 +177,6 @@ bool SlidingWindow::banded_step(double radius, std::vector<VectorXd>& step) {
     step[i] = step[i].cwiseProduct(scale_[i]);
     if (!step[i].allFinite()) return false;
   }
-  (void)d;
   return true;
 }
 
@@ -249,18 +253,25 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
       apply_step(step_);
       ok = model > 0.0 && linearise(false, &new_cost);
       const double rho = ok ? (cost - new_cost) / model : -1.0;
+      // Converged when the cost changes by less than window_function_tolerance (relative),
+      // checked before the Jacobians are evaluated again (as Ceres does, on |change|).
+      const bool converged =
+          ok && std::abs(cost - new_cost) <= opt_.window_function_tolerance * cost;
       if (ok && rho > kMinRelativeDecrease) {
-        const double relative = (cost - new_cost) / cost;
         radius /= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
         decrease_factor = 2.0;
         cost = new_cost;
+        if (converged) break;
         if (!linearise(true, &cost)) {
           restore();
           linearise(true, &cost);
           break;
         }
-        if (relative <= opt_.window_function_tolerance) break;
         continue;
+      }
+      if (converged) {
+        restore();
+        break;
       }
       restore();
     }
