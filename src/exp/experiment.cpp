@@ -334,8 +334,12 @@ fgo::FgoOptions default_fgo_options() {
   o.noise = ImuErrorModel::automotive().noise();
   o.prior = fgo::documented_prior_sigmas();  // docs/fgo.md values, converted once
   o.lever_arm_frd_m = Eigen::Vector3d(0.0, 0.0, -0.1249);
-  o.position_cov_scale = kDefaultPositionCovScale;  // docs/run.md "Choosing position_cov_scale"
+  o.position_cov_scale = default_position_cov_scale();  // docs/run.md "Position weighting"
   return o;
+}
+
+double default_position_cov_scale() {
+  return fgo::position_whitening_scale(kDefaultPositionErrorTau_s, kDefaultPositionFixInterval_s);
 }
 
 std::vector<SignalConfiguration> default_configurations() {

@@ -22,6 +22,9 @@ using yaml::positive;
 using yaml::Range;
 using yaml::Reader;
 
+/// Upper end of solver.position_cov_scale (FgoOptions::validate's limit).
+constexpr double kMaxPositionCovScale = 1e6;
+
 /// A file key: relative names are taken relative to the YAML file.
 std::string path_key(const Reader& r, const YAML::Node& map, const std::string& key) {
   const std::string p = r.string(map, key, "");
@@ -365,9 +368,32 @@ void parse_init(const Reader& r, const YAML::Node& n, FuseConfig& c) {
     r.fail(n, "init.mode reference needs init.reference_file");
 }
 
+/// solver.position_whitening: {tau_s, interval_s}. The fixes' errors as a first-order
+/// Gauss-Markov process (correlation time tau_s, fixes every interval_s): consecutive errors are
+/// AR(1) with rho = exp(-interval_s / tau_s), and the mean of N >> tau/interval of them has the
+/// variance sigma^2 / N * (1 + rho) / (1 - rho). White position factors claim sigma^2 / N, so the
+/// covariances are inflated by that factor (position_whitening_scale): as if only
+/// N (1 - rho) / (1 + rho) fixes were independent. Returns the effective position_cov_scale.
+double whitening_scale(const Reader& r, const YAML::Node& n) {
+  if (!n.IsMap()) r.fail_key(n, "position_whitening", "must be a map {tau_s, interval_s}");
+  const Reader w = r.at("position_whitening");
+  w.check_keys(n, {"tau_s", "interval_s"});
+  const double tau_s =
+      w.number(w.require(n, "tau_s"), "tau_s", positive(limits::kMaxDuration_s), "s");
+  const double dt_s = w.number(w.require(n, "interval_s"), "interval_s",
+                               {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s");
+  const double scale = position_whitening_scale(tau_s, dt_s);
+  if (!(scale <= kMaxPositionCovScale))
+    w.fail_key(n, "tau_s",
+               fmt::format("tau_s / interval_s = {:g} inflates the covariances by {:g}, above "
+                           "the {:g} position_cov_scale allows",
+                           tau_s / dt_s, scale, kMaxPositionCovScale));
+  return scale;
+}
+
 void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
-  r.check_keys(n, {"mode", "robust_loss", "loss_scale", "position_cov_scale", "window_nodes",
-                   "window_iterations", "max_node_interval_s", "max_imu_gap_s",
+  r.check_keys(n, {"mode", "robust_loss", "loss_scale", "position_cov_scale", "position_whitening",
+                   "window_nodes", "window_iterations", "max_node_interval_s", "max_imu_gap_s",
                    "max_imu_gap_error_s", "earth_rotation", "max_iterations", "compute_covariance",
                    "gate_sigma", "gate_accel_sigma_m_s2"});
   FgoOptions& o = c.fgo;
@@ -377,7 +403,16 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   c.mode = r.choice(n, "mode", c.mode, {"batch", "fixed-lag"});
   o.loss = loss_of(r, n, "robust_loss", o.loss);
   o.loss_scale = r.number(n, "loss_scale", o.loss_scale, positive(1e6), "sigma");
-  o.position_cov_scale = r.number(n, "position_cov_scale", o.position_cov_scale, positive(1e6), "");
+  o.position_cov_scale =
+      r.number(n, "position_cov_scale", o.position_cov_scale, positive(kMaxPositionCovScale), "");
+  // The whitening model sets the scale itself: both keys in one section would be ambiguous.
+  if (const YAML::Node w = n["position_whitening"]) {
+    if (n["position_cov_scale"])
+      r.fail_key(w, "position_whitening",
+                 "sets position_cov_scale itself: give position_cov_scale or "
+                 "position_whitening, not both");
+    o.position_cov_scale = whitening_scale(r, w);
+  }
   o.window_nodes = static_cast<int>(r.integer(n, "window_nodes", o.window_nodes, 2, 100000));
   o.window_iterations =
       static_cast<int>(r.integer(n, "window_iterations", o.window_iterations, 1, 10000));
@@ -394,6 +429,12 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
 }
 
 }  // namespace
+
+double position_whitening_scale(double tau_s, double interval_s) {
+  const double rho = std::exp(-interval_s / tau_s);
+  // 1 - rho as -expm1(-dt/tau): no cancellation when tau >> dt.
+  return (1.0 + rho) / -std::expm1(-interval_s / tau_s);
+}
 
 PriorSigmas documented_prior_sigmas() {
   PriorSigmas p;

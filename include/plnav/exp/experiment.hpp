@@ -65,18 +65,23 @@ struct EvaluationSettings {
   long line = 0;                ///< Line of the 'evaluation' key (0 when defaulted).
 };
 
-/// plnav run's default fgo.solver.position_cov_scale: the LS position covariances x 8. Chosen
-/// by bench/cov_scale_sweep.sh on seeds 21-40 of the default scenario (not the README's 1-20),
-/// lowest mean FGO 3D MAE over GPS+2PL, GPS+PL01 and GPS+PL02 among {0.5, 1, 2, 4, 8}; the LS
-/// fixes' errors are time-correlated (multipath), which white position factors over-weight.
-/// Table and rule: docs/run.md "Choosing position_cov_scale".
-inline constexpr double kDefaultPositionCovScale = 8.0;
+/// plnav run's default weighting of the position factors: the AR(1) whitening model
+/// (fgo.solver.position_whitening, fgo::position_whitening_scale) with the default scenario's
+/// rover satellite-multipath correlation time, 5 s, and its fix interval, 1 s: the LS position
+/// covariances x coth(0.1) = 10.03. Chosen by bench/whitening_sweep.sh on seeds 21-40 of the
+/// default scenario (not the README's 1-20) against position_cov_scale 1-32: the FGO 3D MAE is
+/// flat from 8 to 20 (within 0.004 m over GPS+2PL, GPS+PL01, GPS+PL02) and the derived model is
+/// preferred to a fitted number there. Table and rule: docs/run.md "Position weighting".
+inline constexpr double kDefaultPositionErrorTau_s = 5.0;
+inline constexpr double kDefaultPositionFixInterval_s = 1.0;
+/// fgo::position_whitening_scale(kDefaultPositionErrorTau_s, kDefaultPositionFixInterval_s).
+double default_position_cov_scale();
 
 /// The runner's default smoother options: the fgo module's defaults with the automotive MEMS
 /// noise densities of the simulator's default IMU (ImuErrorModel::automotive, the data-sheet
 /// densities, without the scenario's unmodelled errors), the paper's lever arm, antenna 0.1249 m
 /// above the IMU centre ([0, 0, -0.1249] m FRD), and position_cov_scale
-/// kDefaultPositionCovScale.
+/// default_position_cov_scale().
 fgo::FgoOptions default_fgo_options();
 
 /// Factor-graph settings ('fgo: true | false | {init: auto | truth, <fgo run-file keys>}').

@@ -94,6 +94,11 @@ FuseConfig load_fuse_config(const std::string& path);
 /// load_fuse_config = this with documented_fuse_defaults().
 FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
                              const FuseConfig& defaults, const std::string& key_prefix = {});
+/// The covariance inflation of solver.position_whitening (docs/run.md "Position weighting"):
+/// position errors as first-order Gauss-Markov with correlation time tau_s (s), fixes every
+/// interval_s (s), so rho = exp(-interval_s / tau_s) and the mean of many fixes has
+/// (1 + rho) / (1 - rho) times the variance that white fixes would give. Both arguments > 0.
+double position_whitening_scale(double tau_s, double interval_s);
 /// The resolved configuration as YAML-like text (printed at the start of a run).
 std::string describe(const FuseConfig& c);
 
