@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -133,6 +135,47 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
     EXPECT_EQ(run[0], want);
     EXPECT_EQ(run[1], want);
   }
+
+  // positions.max_pdop in plnav fuse: the rows whose pdop column is above the cap (counted here
+  // from the text) are skipped and counted, the others used.
+  const double cap = 3.5;
+  long above = 0, below = 0;
+  {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    const auto cols = [](const std::string& l) {
+      std::vector<std::string> f;
+      std::stringstream ss(l);
+      for (std::string x; std::getline(ss, x, ',');)
+        f.push_back(x);
+      return f;
+    };
+    const std::vector<std::string> head = cols(line);
+    const size_t ip = std::find(head.begin(), head.end(), "pdop") - head.begin();
+    ASSERT_LT(ip, head.size());
+    while (std::getline(in, line)) {
+      if (line.find(",ok,") == std::string::npos &&
+          line.find(",chi2_flagged,") == std::string::npos)
+        continue;
+      (std::stod(cols(line)[ip]) > cap ? above : below) += 1;
+    }
+  }
+  ASSERT_GT(above, 0);  // GPS+PL01's PDOP is 3.5-4.5 (docs/run.md table): both sides occur
+  ASSERT_GT(below, 0);
+  test::write_file(dir / "fuse.yaml",
+                   fmt::format("imu: {{file: {}}}\npositions: {{file: {}, chi2_flagged: use, "
+                               "max_pdop: {}}}\nlever_arm_frd_m: [0, 0, -0.1249]\n",
+                               (sim / "imu.csv").string(), ls.string(), cap));
+  ASSERT_EQ(plnav(fmt::format("fuse --config {} --out {}", (dir / "fuse.yaml").string(),
+                              (dir / "fused.csv").string()),
+                  dir / "fuse.log"),
+            0)
+      << test::read_file(dir / "fuse.log");
+  const std::string log = test::read_file(dir / "fuse.log");
+  EXPECT_NE(log.find(fmt::format("{} above positions.max_pdop {}", above, cap)), std::string::npos)
+      << log;
+  EXPECT_NE(log.find(fmt::format("{} position epochs used", below)), std::string::npos) << log;
 }
 
 }  // namespace
