@@ -323,7 +323,7 @@ std::vector<NavState> propagate_to_times(const std::vector<ImuSample>& imu,
       out.push_back(s);
       continue;
     }
-    auto p = cursor.integrate(s.t_s, t, s.bg_rad_s, s.ba_m_s2, opt.noise);
+    auto p = cursor.integrate(s.t_s, t, s.bg_rad_s, s.ba_m_s2, opt.noise, false, false);
     out.push_back(detail::predict(s, *p, opt, t));
   }
   return out;

@@ -70,8 +70,10 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
       started = true;
     } else if (f.t_s > t_prev + 1e-9) {
       const double T = f.t_s - t_prev;
-      s = predict(s, *cursor.integrate(t_prev, f.t_s, s.bg_rad_s, s.ba_m_s2, opt.noise), opt,
-                  f.t_s);
+      // Only the increments are used: no covariance (a third of the preintegration work).
+      s = predict(s,
+                  *cursor.integrate(t_prev, f.t_s, s.bg_rad_s, s.ba_m_s2, opt.noise, false, false),
+                  opt, f.t_s);
       Matrix2d F, Q;
       F << 1.0, T, 0.0, 1.0;
       Q << T * T * T / 3.0, T * T / 2.0, T * T / 2.0, T;

@@ -193,8 +193,8 @@ ImuSample ImuCursor::at(double t) {
 
 std::shared_ptr<Preintegration> ImuCursor::integrate(double t0, double t1, const Vector3d& bg,
                                                      const Vector3d& ba, const ImuNoise& noise,
-                                                     bool keep_samples) {
-  auto p = std::make_shared<Preintegration>(noise, bg, ba, keep_samples);
+                                                     bool keep_samples, bool with_covariance) {
+  auto p = std::make_shared<Preintegration>(noise, bg, ba, keep_samples, with_covariance);
   ImuSample prev = at(t0);
   size_t i = seek(t0) + 1;
   for (; i < imu_.size() && imu_[i].t_s < t1; ++i) {

@@ -51,10 +51,11 @@ class ImuCursor {
   /// Preintegration over [t0, t1] (t0 >= the previous call's t1 is not required; calls in
   /// increasing t0 walk the stream, a jump is a binary search). keep_samples: store the samples
   /// in the result so that Preintegration::repropagate can run (FgoOptions::keep_imu_samples);
-  /// the increments are the same either way.
+  /// the increments are the same either way. with_covariance: false for a caller that only
+  /// predicts (Preintegration's constructor).
   std::shared_ptr<Preintegration> integrate(double t0, double t1, const Eigen::Vector3d& bg,
                                             const Eigen::Vector3d& ba, const ImuNoise& noise,
-                                            bool keep_samples = false);
+                                            bool keep_samples = false, bool with_covariance = true);
   ImuSample at(double t);
 
  private:

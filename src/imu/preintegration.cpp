@@ -77,10 +77,12 @@ StepRotations step_rotations(const Eigen::Vector3d& phi) {
 }  // namespace
 
 Preintegration::Preintegration(const ImuNoise& noise, const Eigen::Vector3d& bg_lin_rad_s,
-                               const Eigen::Vector3d& ba_lin_m_s2, bool keep_samples)
+                               const Eigen::Vector3d& ba_lin_m_s2, bool keep_samples,
+                               bool with_covariance)
     : gyro_var_(noise.gyro_noise_rad_s_sqrt_hz * noise.gyro_noise_rad_s_sqrt_hz),
       accel_var_(noise.accel_noise_m_s2_sqrt_hz * noise.accel_noise_m_s2_sqrt_hz),
       keep_samples_(keep_samples),
+      with_covariance_(with_covariance),
       bg_lin_(bg_lin_rad_s),
       ba_lin_(ba_lin_m_s2) {
   reset();
@@ -134,16 +136,18 @@ void Preintegration::step(double h, const Eigen::Vector3d& w_raw, const Eigen::V
 
   // Covariance (Forster eq. 62), right-perturbation error state (dphi, dv, dp); the rotation
   // error at mid-step is Eh^T dphi.
-  propagate_covariance(cov_, dRk.transpose(), -h * (Ra_hat * Eh.transpose()), h);
-  // Discrete noise of one sample: variance = density^2 / h, times h^2 (h^3/2, h^4/4) from the
-  // noise input matrix. dR is orthonormal, so the accel noise is isotropic in b_i.
-  cov_.block<3, 3>(0, 0).noalias() += (gyro_var_ * h) * (Jr * Jr.transpose());
-  const double qv = accel_var_ * h, qvp = 0.5 * h * qv, qp = 0.25 * h * h * qv;
-  for (int i = 0; i < 3; ++i) {
-    cov_(3 + i, 3 + i) += qv;
-    cov_(3 + i, 6 + i) += qvp;
-    cov_(6 + i, 3 + i) += qvp;
-    cov_(6 + i, 6 + i) += qp;
+  if (with_covariance_) {
+    propagate_covariance(cov_, dRk.transpose(), -h * (Ra_hat * Eh.transpose()), h);
+    // Discrete noise of one sample: variance = density^2 / h, times h^2 (h^3/2, h^4/4) from
+    // the noise input matrix. dR is orthonormal, so the accel noise is isotropic in b_i.
+    cov_.block<3, 3>(0, 0).noalias() += (gyro_var_ * h) * (Jr * Jr.transpose());
+    const double qv = accel_var_ * h, qvp = 0.5 * h * qv, qp = 0.25 * h * h * qv;
+    for (int i = 0; i < 3; ++i) {
+      cov_(3 + i, 3 + i) += qv;
+      cov_(3 + i, 6 + i) += qvp;
+      cov_(6 + i, 3 + i) += qvp;
+      cov_(6 + i, 6 + i) += qp;
+    }
   }
 
   // Bias Jacobians (Forster appendix B, with the mid-step attitude), all from the previous step.

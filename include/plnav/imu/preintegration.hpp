@@ -59,8 +59,11 @@ class Preintegration {
   /// noise: continuous-time white-noise densities (only gyro/accel noise are used here; the bias
   /// random walk belongs to the bias factor). bg_lin_rad_s, ba_lin_m_s2: bias linearisation
   /// point (FRD body). keep_samples: store the samples so repropagate() can run.
+  /// with_covariance: propagate the 9x9 covariance (false: covariance() stays zero, for a caller
+  /// that only predicts with the increments; a third less work per sample).
   Preintegration(const ImuNoise& noise, const Eigen::Vector3d& bg_lin_rad_s,
-                 const Eigen::Vector3d& ba_lin_m_s2, bool keep_samples = true);
+                 const Eigen::Vector3d& ba_lin_m_s2, bool keep_samples = true,
+                 bool with_covariance = true);
 
   /// Adds one interval of dt_s (> 0) seconds over which angular rate gyro_rad_s (omega_ib^b)
   /// and specific force accel_m_s2 (FRD body) are held constant.
@@ -111,6 +114,7 @@ class Preintegration {
 
   double gyro_var_, accel_var_;  // continuous densities squared
   bool keep_samples_;
+  bool with_covariance_;
   std::vector<Sample> samples_;
   Eigen::Vector3d bg_lin_, ba_lin_;
   double dt_ = 0.0;
