@@ -1,11 +1,12 @@
 // Issue 7's benchmark: the tightly coupled batch on 1 h of 200 Hz IMU and 1 Hz GNSS with 8
 // single-differenced pseudoranges per epoch (fixed transmitters, white 0.7 m noise), against the
 // loosely coupled batch on 1 Hz positions of the same drive: build + solve wall time and the
-// ratio; and the TC fixed-lag update latency. Prints figures; not a test.
-// Usage: bench_tc_bench [duration_s]
+// ratio; and the TC fixed-lag update latency (median, p99, max from its SmootherReport). Prints
+// figures; not a test. Usage: bench_tc_bench [duration_s]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 #include "bench_drive.hpp"
@@ -102,11 +103,15 @@ int main(int argc, char** argv) {
   const size_t n_fl = std::min<size_t>(epochs.size(), 600);
   const std::vector<GnssEpoch> first(epochs.begin(), epochs.begin() + long(n_fl));
   t = Clock::now();
+  const std::clock_t c0 = std::clock();
   const TightResult fl = run_fixed_lag_tight(sim.samples, first, init, opt, tight);
-  const double fl_s = secs(t);
+  const double fl_s = secs(t), fl_cpu_s = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  const SmootherReport& r = fl.smoother.report;
   std::printf(
-      "TC fixed lag (%d nodes): %zu updates in %.3f s, %.2f ms per update (incl. "
-      "preintegration), causal 3D mean error %.3f m\n",
-      opt.window_nodes, n_fl, fl_s, 1e3 * fl_s / n_fl, err(fl.smoother.states));
+      "TC fixed lag (%d nodes): %zu updates in %.3f s (CPU %.3f s), %.2f ms per update (incl. "
+      "preintegration); update (solve + marginalisation) median %.3f ms, p99 %.3f ms, max %.3f "
+      "ms, %d iterations; causal 3D mean error %.3f m\n",
+      opt.window_nodes, n_fl, fl_s, fl_cpu_s, 1e3 * fl_s / n_fl, 1e3 * r.update_median_s,
+      1e3 * r.update_p99_s, 1e3 * r.update_max_s, r.iterations, err(fl.smoother.states));
   return 0;
 }
