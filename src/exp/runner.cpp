@@ -135,6 +135,11 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
     FlaggedEpochCounts flagged;
     r.ls_traj = ls_trajectory(r.ls, e.chi2_flagged, &flagged);
     if (progress) progress(fmt::format("{}: LS: {}", c.name, flagged.describe(e.chi2_flagged)));
+    if (progress && r.ls.epochs_without_iono > 0)  // SPP on a nav file without Klobuchar lines
+      progress(fmt::format(
+          "{}: LS: warning: {} epochs solved without the ionosphere correction (no ION ALPHA/BETA "
+          "in the nav file(s); give ls.iono_coeffs)",
+          c.name, r.ls.epochs_without_iono));
     r.ls_errors = compute_errors(r.ls_traj, out.truth, eo, "ls");
     r.ls_metrics = compute_metrics(r.ls_errors);
     if (fgo) {
