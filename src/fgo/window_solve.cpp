@@ -235,8 +235,8 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
     for (const VectorXd& g : grad_)
       g_max = std::max(g_max, g.cwiseAbs().maxCoeff());
     if (g_max <= opt_.gradient_tolerance) break;
-    ++report.iterations;
-    bool ok = banded_step(radius, step_);
+    const bool solved = banded_step(radius, step_);
+    bool ok = solved;
     double new_cost = 0.0, step_norm2 = 0.0, x_norm2 = 0.0;
     if (ok) {
       for (size_t i = 0; i < step_.size(); ++i) {
@@ -248,6 +248,7 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
       const double x_norm = std::sqrt(x_norm2);
       if (std::sqrt(step_norm2) <= opt_.parameter_tolerance * (x_norm + opt_.parameter_tolerance))
         break;
+      ++report.iterations;  // a step that is tried (Ceres' count: not one below the tolerance)
       const double model = model_decrease(step_);
       save();
       apply_step(step_);
@@ -276,6 +277,7 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
       restore();
     }
     // Unsuccessful step (no decrease, or the damped system was not positive definite).
+    if (!solved) ++report.iterations;
     radius /= decrease_factor;
     decrease_factor *= 2.0;
     if (radius < kMinRadius) break;
