@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <string>
@@ -119,8 +120,11 @@ int main(int argc, char** argv) {
   const double rss_inputs_mib = status_mib("VmRSS");
   const bool peak_reset = reset_peak_rss();
   t = Clock::now();
+  const std::clock_t cpu0 = std::clock();
   const SmootherResult r = run_batch(imu, fixes, init, opt);
   const double total_s = secs(t);
+  // Process CPU time of run_batch (all threads): on a loaded machine wall time is not the cost.
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double hwm_mib = status_mib("VmHWM");
   double err = 0.0;
   for (const NavState& s : r.states)
@@ -138,6 +142,7 @@ int main(int argc, char** argv) {
       r.report.iterations, termination.c_str(), r.report.trust_warnings, rss_inputs_mib, hwm_mib,
       peak_reset ? "during run_batch" : "whole process: clear_refs failed",
       hwm_mib - rss_inputs_mib, err / r.states.size());
+  std::printf("run_batch CPU time %.3f s (wall %.3f s)\n", cpu_s, total_s);
   std::printf("warm start: %d chunks, %d iterations, %.3f s (in the solve time)\n",
               r.report.warm_start_chunks, r.report.warm_start_iterations, r.report.warm_start_s);
   std::printf("positions used %ld, rejected %ld; %s\n", r.report.positions_used,
