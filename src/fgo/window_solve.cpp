@@ -108,7 +108,7 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
         if (k == kPoseBlock) {
           Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
           manifold_.PlusJacobian(params_[b], P.data());
-          jt_.middleCols(c, 6) += jac_[b] * P;
+          jt_.middleCols(c, 6) += jac_[b].lazyProduct(P);
         } else {
           jt_.middleCols(c, kBlockTangent[k]) += jac_[b];
         }
@@ -116,16 +116,23 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
     }
     total += correct(f.loss, res_, jt_);
     if (!with_jacobians) return true;
-    // Coefficient-based products: the blocks are at most 36 wide, where Eigen's blocked GEMM
-    // spends more on packing than on arithmetic (the profile's largest item before).
-    const auto j0 = jt_.leftCols(d);
-    diag_[node].noalias() += j0.transpose().lazyProduct(j0);
-    grad_[node].noalias() += j0.transpose() * res_;
-    if (two) {
-      const auto j1 = jt_.rightCols(d);
-      diag_[node + 1].noalias() += j1.transpose().lazyProduct(j1);
-      off_[node].noalias() += j0.transpose().lazyProduct(j1);
-      grad_[node + 1].noalias() += j1.transpose() * res_;
+    // Products over the factor's own blocks only (a bias link touches 9 of 30 columns, a
+    // position 6 of 15), coefficient-based: the blocks are at most 9 wide, where Eigen's blocked
+    // GEMM spends more on packing than on arithmetic.
+    for (size_t b1 = 0; b1 < nb; ++b1) {
+      const auto [o1, k1] = f.blocks[b1];
+      const int t1 = kBlockTangent[k1];
+      const auto J1 = jt_.middleCols(o1 * d + kind_offset_[k1], t1);
+      grad_[node + size_t(o1)].segment(kind_offset_[k1], t1).noalias() += J1.transpose() * res_;
+      for (size_t b2 = 0; b2 < nb; ++b2) {
+        const auto [o2, k2] = f.blocks[b2];
+        if (o1 > o2) continue;  // the lower off-diagonal block is the transpose of off_
+        const int t2 = kBlockTangent[k2];
+        const auto J2 = jt_.middleCols(o2 * d + kind_offset_[k2], t2);
+        MatrixXd& H = o1 == o2 ? diag_[node + size_t(o1)] : off_[node];
+        H.block(kind_offset_[k1], kind_offset_[k2], t1, t2).noalias() +=
+            J1.transpose().lazyProduct(J2);
+      }
     }
     return true;
   };
