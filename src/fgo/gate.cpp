@@ -90,15 +90,17 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     // fix is rejected every later one was (a 1 h drive lost its last 873 fixes). So a fix the
     // IMU prediction rejects is kept when it agrees with a constant-velocity prediction from
     // the last two accepted fixes (covariance from theirs and a white acceleration of
-    // gate_accel_sigma_m_s2 over the span since their midpoint), and the IMU prediction is
-    // re-anchored at it. A gross outlier fails both.
+    // gate_accel_sigma_m_s2 over the span since their midpoint: q span^3 / 3, the same growth as
+    // the IMU prediction's P, so after an outage this check is no wider than the IMU gate), and
+    // the IMU prediction is re-anchored at it. A gross outlier fails both.
     bool cv_ok = false;
-    if (!(d <= opt.gate_sigma) && last.size() == 2 && last[1].t_s > last[0].t_s) {
+    if (!(d <= opt.gate_sigma) && last.size() == 2 && last[1].t_s > last[0].t_s &&
+        f.t_s > last[1].t_s + 1e-9) {
       const double dt_a = last[1].t_s - last[0].t_s, T = f.t_s - last[1].t_s;
       const double u = T / dt_a, span = T + 0.5 * dt_a;
-      const double acc = 0.5 * opt.gate_accel_sigma_m_s2 * span * span;
+      const double var_acc = q * span * span * span / 3.0;
       const double var_cv =
-          last[1].var_m2 * (1.0 + u) * (1.0 + u) + last[0].var_m2 * u * u + acc * acc + var_f;
+          last[1].var_m2 * (1.0 + u) * (1.0 + u) + last[0].var_m2 * u * u + var_acc + var_f;
       const Vector3d pred = last[1].p_m + (last[1].p_m - last[0].p_m) * u;
       cv_ok = (f.p_ant_ecef_m - pred).norm() / std::sqrt(var_cv) <= opt.gate_sigma;
       if (cv_ok) {

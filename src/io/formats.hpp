@@ -32,6 +32,9 @@ struct FileEpoch {
   Eigen::Vector3d std_enu_m = Eigen::Vector3d::Zero();
   double pdop = 0.0, hdop = 0.0, vdop = 0.0;
   int quality = 0;
+  /// The chi2_flagged down-weight already applied to cov_ecef_m2 (1 = none); a sigma override
+  /// replaces the covariance and must apply it again.
+  double cov_scale = 1.0;
   bool has_cov = false, has_velocity = false, has_attitude = false, has_bias = false,
        has_std = false, has_dop = false;
 };

@@ -192,6 +192,7 @@ std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedE
       const double scale = st.flagged.take(flagged);
       if (scale == 0.0) continue;
       e.cov_ecef_m2 *= scale;
+      e.cov_scale = scale;
       e.std_enu_m *= std::sqrt(scale);
     }
     out.push_back(e);

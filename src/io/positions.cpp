@@ -136,7 +136,8 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
     if (opt.sigma_override_h_m > 0.0) {
       const double sh2 = opt.sigma_override_h_m * opt.sigma_override_h_m;
       const Eigen::Vector3d d(sh2, sh2, opt.sigma_override_u_m * opt.sigma_override_u_m);
-      m.cov_ecef_m2 = cov_ecef_from_enu(d.asDiagonal(), m.p_ecef_m);
+      // The chi2_flagged down-weight holds for the overriding sigmas too.
+      m.cov_ecef_m2 = e.cov_scale * cov_ecef_from_enu(d.asDiagonal(), m.p_ecef_m);
       m.has_cov = true;
     } else if (m.has_cov) {
       m.cov_ecef_m2 *= opt.sigma_scale * opt.sigma_scale;

@@ -89,5 +89,29 @@ TEST(Outliers, NothingRejectedAfterATenSecondOutage) {
   EXPECT_EQ(run_batch(c.sim.samples, g, c.init, c.opt).report.positions_rejected, 0);
 }
 
+TEST(Outliers, AGrossFixRightAfterALongOutageIsRejected) {
+  // The first fix after a 45 s outage, 10 km off. The IMU gate's sigma is then about
+  // sqrt(45^3 / 3) = 174 m at 1 m/s^2 (10 sigma: 1.7 km); the constant-velocity check that keeps
+  // fixes a drifting IMU prediction rejects must be no wider (its accel term grew as span^2
+  // and let this fix in at 9.7 sigma).
+  const OutlierCase& c = outlier_case();
+  const double t0 = c.traj.start_time_s();
+  std::vector<PositionFix> f;
+  for (const PositionFix& x : c.fixes)
+    if (x.t_s < t0 + 10.0 || x.t_s > t0 + 55.0) f.push_back(x);
+  size_t first_after = 0;
+  while (f[first_after].t_s < t0 + 55.0)
+    ++first_after;
+  const SmootherResult clean = run_batch(c.sim.samples, f, c.init, c.opt);
+  ASSERT_EQ(clean.report.positions_rejected, 0);
+  f[first_after].p_ant_ecef_m.x() += 1e4;
+  const SmootherResult r = run_batch(c.sim.samples, f, c.init, c.opt);
+  EXPECT_EQ(r.report.positions_rejected, 1);
+  bool named = false;
+  for (const std::string& w : r.report.warnings)
+    named |= w.find("position " + std::to_string(first_after) + " at t = ") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
 }  // namespace
 }  // namespace plnav::fgo

@@ -80,6 +80,16 @@ TEST(Positions, LsCsvFlaggedRowsFollowTheOneOption) {
   ASSERT_EQ(used.size(), 3u);
   EXPECT_EQ(rep.flagged, (FlaggedEpochCounts{1, 1, 0, 0}));
   EXPECT_DOUBLE_EQ(used[1].cov_ecef_m2(0, 0), 4.0);
+  // positions.sigma_h_m/sigma_u_m replace the file's covariance; a down-weighted row keeps its
+  // factor 10 relative to an ok row (the summary says "covariance x 10").
+  PositionReadOptions ov;
+  ov.sigma_override_h_m = 1.0;
+  ov.sigma_override_u_m = 2.0;
+  const auto over = read_positions(f, ov, &rep);
+  ASSERT_EQ(over.size(), 3u);
+  EXPECT_EQ(rep.flagged, (FlaggedEpochCounts{1, 0, 0, 1}));
+  EXPECT_NEAR(over[1].cov_ecef_m2.trace(), 10.0 * over[0].cov_ecef_m2.trace(), 1e-9);
+  EXPECT_NEAR(over[0].cov_ecef_m2.trace(), 1.0 + 1.0 + 4.0, 1e-9);  // a rotation keeps the trace
 
   TrajectoryReadReport tr;
   const auto t = read_trajectory(f, &tr);
