@@ -26,9 +26,9 @@ if(PLNAV_SANITIZE)
   add_compile_options(-fsanitize=${PLNAV_SANITIZERS} -fno-sanitize=${PLNAV_NO_SANITIZERS}
                       -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow)
   add_link_options(-fsanitize=${PLNAV_SANITIZERS})
-  # GCC 12 at -O1 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s
-  # <regex> (std::function in _NFA::_M_insert_*), a false positive in library code that the Release build
-  # does not show; the Release build keeps the warning.
+  # GCC 12 at -O1 with the sanitizers reports -Wmaybe-uninitialized inside libstdc++'s <regex>
+  # (std::function in _NFA::_M_insert_*), a false positive in library code that the Release
+  # build does not show; the Release build keeps the warning.
   add_compile_options(-Wno-maybe-uninitialized)
   # Eigen turns off its "malloc is already aligned" path when __SANITIZE_ADDRESS__ is defined and
   # uses its own aligned allocator instead, while Debian's libceres was built without ASan and
