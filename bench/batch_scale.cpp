@@ -101,21 +101,9 @@ int main(int argc, char** argv) {
     imu = std::move(sim.samples);
   }  // the truth and bias series are freed here
   const double sim_s = secs(t);
-  std::mt19937 gen(1);
-  std::normal_distribution<double> nd(0.0, 2.0);
-  std::vector<PositionFix> fixes;
-  for (double tf : sample_times(traj.start_time_s(), traj.start_time_s() + duration_s, 1.0)) {
-    const TrajectoryState s = traj.state(tf);
-    fixes.push_back({tf, s.p_ecef_m + Eigen::Vector3d(nd(gen), nd(gen), nd(gen)),
-                     4.0 * Eigen::Matrix3d::Identity()});
-  }
+  const std::vector<PositionFix> fixes = bench::noisy_fixes(traj, duration_s);
   opt.noise = model.noise();
-  const TrajectoryState s0 = traj.state(traj.start_time_s());
-  NavState init;
-  init.t_s = s0.t_s;
-  init.q_eb = Eigen::Quaterniond(s0.R_eb);
-  init.p_ecef_m = s0.p_ecef_m;
-  init.v_ecef_m_s = s0.v_ecef_m_s;
+  const NavState init = bench::truth_state(traj, traj.start_time_s());
 
   const double rss_inputs_mib = status_mib("VmRSS");
   const bool peak_reset = reset_peak_rss();

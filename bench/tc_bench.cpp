@@ -68,12 +68,7 @@ int main(int argc, char** argv) {
   }
   FgoOptions opt;
   opt.noise = model.noise();
-  const TrajectoryState s0 = traj.state(traj.start_time_s());
-  NavState init;
-  init.t_s = s0.t_s;
-  init.q_eb = Eigen::Quaterniond(s0.R_eb);
-  init.p_ecef_m = s0.p_ecef_m;
-  init.v_ecef_m_s = s0.v_ecef_m_s;
+  const NavState init = bench::truth_state(traj, traj.start_time_s());
   TightOptions tight;
 
   auto t = Clock::now();
