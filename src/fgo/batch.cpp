@@ -91,8 +91,9 @@ void FgoOptions::validate() const {
   if (window_nodes < 2) throw InputError("fuse: window length must be >= 2 nodes");
   if (window_iterations < 1) throw InputError("fuse: window_iterations must be >= 1");
   if (num_threads < 1) throw InputError("fuse: num_threads must be >= 1");
-  if (build_threads < 0 || build_threads > 1024)
-    throw InputError("fuse: build_threads must be in [0, 1024] (0: the hardware's)");
+  if (build_threads < 0 || build_threads > kMaxBuildThreads)
+    throw InputError("fuse: build_threads must be in [0, " + std::to_string(kMaxBuildThreads) +
+                     "] (0: the hardware's)");
 }
 
 namespace detail {

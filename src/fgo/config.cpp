@@ -395,7 +395,8 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   r.check_keys(n, {"mode", "robust_loss", "loss_scale", "position_cov_scale", "position_whitening",
                    "window_nodes", "window_iterations", "max_node_interval_s", "max_imu_gap_s",
                    "max_imu_gap_error_s", "earth_rotation", "max_iterations", "compute_covariance",
-                   "gate_sigma", "gate_accel_sigma_m_s2"});
+                   "gate_sigma", "gate_accel_sigma_m_s2", "warm_start_chunk_s", "keep_imu_samples",
+                   "build_threads"});
   FgoOptions& o = c.fgo;
   o.gate_sigma = r.number(n, "gate_sigma", o.gate_sigma, nonneg(1e6), "sigma");
   o.gate_accel_sigma_m_s2 = r.number(n, "gate_accel_sigma_m_s2", o.gate_accel_sigma_m_s2,
@@ -426,6 +427,12 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   o.earth_rotation = r.boolean(n, "earth_rotation", o.earth_rotation);
   o.max_iterations = static_cast<int>(r.integer(n, "max_iterations", o.max_iterations, 1, 100000));
   o.compute_covariance = r.boolean(n, "compute_covariance", o.compute_covariance);
+  // Batch scale (docs/fgo.md "Batch scale"); the defaults are FgoOptions'.
+  o.warm_start_chunk_s = r.number(n, "warm_start_chunk_s", o.warm_start_chunk_s,
+                                  nonneg(limits::kMaxDuration_s), "s");  // 0: off
+  o.keep_imu_samples = r.boolean(n, "keep_imu_samples", o.keep_imu_samples);
+  o.build_threads = static_cast<int>(
+      r.integer(n, "build_threads", o.build_threads, 0, FgoOptions::kMaxBuildThreads));  // 0: all
 }
 
 }  // namespace
@@ -529,7 +536,10 @@ std::string describe(const FuseConfig& c) {
      << ", window_nodes: " << o.window_nodes << ", max_node_interval_s: " << o.max_node_interval_s
      << ", max_imu_gap_s: " << o.max_imu_gap_s
      << ", earth_rotation: " << (o.earth_rotation ? "true" : "false")
-     << ", compute_covariance: " << (o.compute_covariance ? "true" : "false") << "}\n";
+     << ", compute_covariance: " << (o.compute_covariance ? "true" : "false")
+     << ", warm_start_chunk_s: " << o.warm_start_chunk_s
+     << ", keep_imu_samples: " << (o.keep_imu_samples ? "true" : "false")
+     << ", build_threads: " << o.build_threads << "}\n";
   os << "coupling: " << (c.coupling == Coupling::kTight ? "tight" : "loose") << "\n";
   if (c.coupling == Coupling::kTight) {
     const TightOptions& t = c.tight;

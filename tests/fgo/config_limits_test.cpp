@@ -102,6 +102,54 @@ TEST(FuseConfigDefaults, DocumentedValuesAreExactWithOrWithoutASection) {
               1e-18);
 }
 
+TEST(FuseConfigBatchScale, KeysReadWithFgoOptionsDefaults) {
+  // Absent keys keep FgoOptions' defaults (the one copy): compare with a default FgoOptions.
+  const FgoOptions def;
+  const FuseConfig d = parse("solver:\n  mode: batch\n");
+  EXPECT_EQ(d.fgo.warm_start_chunk_s, def.warm_start_chunk_s);
+  EXPECT_EQ(d.fgo.keep_imu_samples, def.keep_imu_samples);
+  EXPECT_EQ(d.fgo.build_threads, def.build_threads);
+  const FuseConfig c =
+      parse("solver:\n  warm_start_chunk_s: 120.5\n  keep_imu_samples: true\n  build_threads: 2\n");
+  EXPECT_EQ(c.fgo.warm_start_chunk_s, 120.5);
+  EXPECT_TRUE(c.fgo.keep_imu_samples);
+  EXPECT_EQ(c.fgo.build_threads, 2);
+  // 0 is documented: warm start off, build threads = the hardware's; the caps are inclusive.
+  const FuseConfig z = parse("solver:\n  warm_start_chunk_s: 0\n  build_threads: 0\n");
+  EXPECT_EQ(z.fgo.warm_start_chunk_s, 0.0);
+  EXPECT_EQ(z.fgo.build_threads, 0);
+  const FuseConfig m = parse("solver:\n  warm_start_chunk_s: 604800\n  build_threads: 1024\n");
+  EXPECT_EQ(m.fgo.warm_start_chunk_s, limits::kMaxDuration_s);
+  EXPECT_EQ(m.fgo.build_threads, FgoOptions::kMaxBuildThreads);
+  // The resolved configuration prints them.
+  const std::string text = describe(c);
+  EXPECT_NE(text.find("warm_start_chunk_s: 120.5, keep_imu_samples: true, build_threads: 2}"),
+            std::string::npos)
+      << text;
+}
+
+TEST(FuseConfigBatchScale, BadValuesNameLineAndKey) {
+  expect_error("solver:\n  mode: batch\n  build_threads: 2.7\n", 3, "solver.build_threads");
+  expect_error("solver:\n  build_threads: -1\n", 2, "solver.build_threads");
+  expect_error("solver:\n  build_threads: 1025\n", 2, "solver.build_threads");
+  expect_error("solver:\n  warm_start_chunk_s: -60\n", 2, "solver.warm_start_chunk_s");
+  expect_error("solver:\n  warm_start_chunk_s: .inf\n", 2, "solver.warm_start_chunk_s");
+  expect_error("solver:\n  warm_start_chunk_s: 1e9\n", 2, "solver.warm_start_chunk_s");
+  expect_error("solver:\n  warm_start_chunk_s: ten\n", 2, "solver.warm_start_chunk_s");
+  expect_error("solver:\n  keep_imu_samples: 1\n", 2, "true or false");
+  expect_error("solver:\n  keep_imu_sample: true\n", 2, "allowed:");
+  // An experiment's fgo.solver section is read by the same function.
+  try {
+    parse_fuse_config(YAML::Load("solver:\n  build_threads: 2.7\n"), "exp.yaml",
+                      documented_fuse_defaults(), "fgo");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find("fgo.solver.build_threads"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FuseConfigLimits, ExperimentPrefixNamesTheFullPath) {
   try {
     parse_fuse_config(YAML::Load("solver:\n  max_node_interval_s: 0\n"), "exp.yaml",

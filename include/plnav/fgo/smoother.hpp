@@ -120,6 +120,9 @@ struct FgoOptions {
   /// own IMU cursor); 0 = std::thread::hardware_concurrency(). The result is the same bytes as
   /// one thread (each interval is integrated by the same code from the same samples).
   int build_threads = 1;
+  /// Upper end of build_threads (validate(), run-file key solver.build_threads): far above any
+  /// core count; a larger value is a typing error.
+  static constexpr int kMaxBuildThreads = 1024;
   /// Batch warm start (docs/fgo.md "Batch scale"): before the full solve, the recording is
   /// solved in consecutive chunks of this length (s), each started from the previous chunk's
   /// solution (its last state held fixed, the chunk's attitudes and biases re-predicted from
