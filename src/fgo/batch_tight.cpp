@@ -95,6 +95,14 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     out.range_rate_factors += out.nodes[k].range_rates;
   }
 
+  // The chunked warm start of the loosely coupled batch, with each node's clock (and PL bias)
+  // chunked and held with it: a long TC run starts its full solve near the solution too.
+  detail::NodeExtraBlocks extras(n);
+  for (size_t k = 0; k < n; ++k) {
+    extras[k].push_back(clock[k].data());
+    if (tight.estimate_pl_bias) extras[k].push_back(&bias[k]);
+  }
+  detail::warm_start(problem, c, opt, res.report, extras);
   detail::solve_batch(problem, c, opt, t_start, res);
   for (size_t k = 0; k < n; ++k) {
     res.has_position[k] = out.nodes[k].pseudoranges > 0;

@@ -9,6 +9,8 @@
 // exactly one chunk.
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <string>
 #include <unordered_map>
 
 #include <ceres/ceres.h>
@@ -19,15 +21,30 @@ namespace plnav::fgo::detail {
 
 namespace {
 
-/// Node index of each node parameter block of the chain.
-std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c) {
+/// Node index of each node parameter block of the chain and of the caller's extra blocks.
+std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c,
+                                                      const NodeExtraBlocks& extras) {
   std::unordered_map<const double*, int> m;
-  m.reserve(2 * c.blocks.size());
+  m.reserve(4 * c.blocks.size());
   for (size_t k = 0; k < c.blocks.size(); ++k) {
     m[c.blocks[k].pose] = static_cast<int>(k);
     m[c.blocks[k].motion] = static_cast<int>(k);
   }
+  for (size_t k = 0; k < extras.size() && k < c.blocks.size(); ++k)
+    for (const double* p : extras[k])
+      m[p] = static_cast<int>(k);
   return m;
+}
+
+/// The trust warning of chunks whose solve Ceres reported not usable (counted once).
+void warn_failed_chunks(int failed, int chunks, const std::string& first, SmootherReport& report) {
+  if (failed == 0) return;
+  report.warnings.push_back("not trustworthy: " + std::to_string(failed) + " of " +
+                            std::to_string(chunks) +
+                            " warm-start chunks had no usable solve (first: " + first +
+                            "); their nodes started the full solve from the IMU prediction "
+                            "(solver.warm_start_chunk_s; 0 turns the warm start off)");
+  ++report.trust_warnings;
 }
 
 /// Re-predicts nodes [a, b) from the (solved) node a - 1: attitude and biases always, position
@@ -51,7 +68,7 @@ void repredict(BatchChain& c, size_t a, size_t b, const FgoOptions& opt) {
 }  // namespace
 
 void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
-                SmootherReport& report) {
+                SmootherReport& report, const NodeExtraBlocks& extras) {
   const size_t n = c.nodes.size();
   if (!(opt.warm_start_chunk_s > 0.0) || n < 2 ||
       c.nodes.back().t_s - c.nodes.front().t_s <= opt.warm_start_chunk_s)
@@ -70,7 +87,7 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
 
   // Each residual block goes to the chunk of its newest node, if its oldest node is at most
   // one before that chunk (the IMU and bias factors into the chunk's first node).
-  const std::unordered_map<const double*, int> node_of = node_of_blocks(c);
+  const std::unordered_map<const double*, int> node_of = node_of_blocks(c, extras);
   std::vector<ceres::ResidualBlockId> all;
   problem.GetResidualBlocks(&all);
   std::vector<std::vector<ceres::ResidualBlockId>> members(chunks);
@@ -91,6 +108,7 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
   }
 
   ceres::Solver::Options so = solver_options(opt, false);
+  std::string first_failure;
   for (size_t i = 0; i < chunks; ++i) {
     const size_t a = starts[i], b = starts[i + 1];
     if (a > 0) repredict(c, a, b, opt);
@@ -112,15 +130,27 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
           const_cast<ceres::LossFunction*>(problem.GetLossFunctionForResidualBlock(id)), params);
     }
     if (a > 0) {
-      for (double* p : {c.blocks[a - 1].pose, c.blocks[a - 1].motion})
+      std::vector<double*> before = {c.blocks[a - 1].pose, c.blocks[a - 1].motion};
+      if (a - 1 < extras.size())
+        before.insert(before.end(), extras[a - 1].begin(), extras[a - 1].end());
+      for (double* p : before)
         if (sub.HasParameterBlock(p)) sub.SetParameterBlockConstant(p);
     }
     ceres::Solver::Summary summary;
     ceres::Solve(so, &sub, &summary);
     ++report.warm_start_chunks;
     report.warm_start_iterations += static_cast<int>(summary.iterations.size()) - 1;
-    // An unusable chunk solve leaves garbage only in a start value; the full solve decides.
+    // Ceres copies a solution back only when it is usable: the chunk then keeps its predicted
+    // start values, and the full solve decides; counted and warned about.
+    if (!summary.IsSolutionUsable() && report.warm_start_chunks_failed++ == 0) {
+      char span[96];
+      std::snprintf(span, sizeof span, "nodes at t = %.3f .. %.3f s", c.nodes[a].t_s,
+                    c.nodes[b - 1].t_s);
+      first_failure = std::string(span) + ": " + summary.message;
+    }
   }
+  warn_failed_chunks(report.warm_start_chunks_failed, static_cast<int>(chunks), first_failure,
+                     report);
   report.warm_start_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

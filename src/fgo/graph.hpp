@@ -153,10 +153,14 @@ void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOpti
 /// consecutive chunks of the chain's nodes in their own problems (the residual blocks of
 /// `problem` whose node blocks all lie in the chunk and the node before it, which is held
 /// constant), re-predicting each chunk's attitudes and biases from the solved node before it.
-/// Leaves the solved values in chain.blocks; counts in report.warm_start_*. Residual blocks
-/// that touch no node block are left to the full solve.
+/// Leaves the solved values in chain.blocks; counts in report.warm_start_*. A chunk whose solve
+/// Ceres reports not usable keeps its predicted start values, is counted in
+/// report.warm_start_chunks_failed and makes one trust warning. extras[k]: parameter blocks of
+/// node k besides chain.blocks[k] (the TC clock and PL bias), chunked and held constant with
+/// the node; residual blocks that touch no node or extra block are left to the full solve.
+using NodeExtraBlocks = std::vector<std::vector<double*>>;
 void warm_start(ceres::Problem& problem, BatchChain& chain, const FgoOptions& opt,
-                SmootherReport& report);
+                SmootherReport& report, const NodeExtraBlocks& extras = {});
 /// Trust warnings of a solve (docs/fgo.md "Warnings"), each counted in report.trust_warnings:
 /// iteration cap hit (NO_CONVERGENCE), normalised chi-square 2 * cost / (residuals -
 /// parameters) above kMaxNormalisedChi2, horizontal motion below kMinHeadingMotion_m.

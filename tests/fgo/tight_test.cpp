@@ -3,6 +3,8 @@
 // transmitters, and a known relative receiver clock.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
@@ -223,6 +225,70 @@ TEST_F(TightDrive, FixedLagNoiseFreeCausalAndLagged) {
   EXPECT_LT(causal.max_pos_m, 0.01);
   EXPECT_LT(causal.max_att_deg, 0.01);
   EXPECT_LT(smoothed.max_pos_m, 0.01);
+}
+
+}  // namespace
+}  // namespace plnav::fgo
+
+namespace plnav::fgo {
+namespace {
+
+/// Mean 3D antenna error (m) of a TC run against the drive's truth.
+double mean_error_m(const Trajectory& traj, const TightResult& r) {
+  return test::mean_antenna_error_m(traj, r.smoother.states);
+}
+
+TEST(TightWarmStart, ChunkedRunConvergesAsWellAsTheDirectSolve) {
+  // A 300 s drive with a MEMS IMU (turn-on biases, noise) and 0.5-0.7 m white pseudorange
+  // noise, solved with 60 s warm-start chunks (five chunks) and without a warm start.
+  const double span_s = 300.0;
+  const Trajectory traj = test::make_drive(span_s + 5.0);
+  const double t0 = traj.start_time_s();
+  ImuErrorModel m = ImuErrorModel::automotive();
+  m.rate_hz = 100.0;
+  m.seed = 5;
+  const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
+  std::vector<GnssEpoch> epochs = make_epochs(
+      traj, Sky(Llh{48.08, 11.64, 520.0}), t0, static_cast<int>(span_s),
+      [](int) { return std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}; }, false);
+  std::mt19937 gen(11);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  for (GnssEpoch& e : epochs)
+    for (SdPseudorange& p : e.pseudoranges)
+      p.observed_m += p.sigma_m * nd(gen);
+  FgoOptions opt = test::automotive_options();
+  opt.noise = m.noise();
+  TightOptions tight;
+  tight.loss = RobustLoss::kNone;
+  const NavState init = test::truth_state(traj, t0);
+
+  opt.warm_start_chunk_s = 0.0;
+  const TightResult direct = run_batch_tight(imu, epochs, init, opt, tight);
+  opt.warm_start_chunk_s = 60.0;
+  const TightResult chunked = run_batch_tight(imu, epochs, init, opt, tight);
+  const SmootherReport& rep = chunked.smoother.report;
+  const double e_direct = mean_error_m(traj, direct), e_chunked = mean_error_m(traj, chunked);
+  std::printf("TC warm start: %d chunks (%d it) + %d it, MAE %.4f m; direct %d it, MAE %.4f m\n",
+              rep.warm_start_chunks, rep.warm_start_iterations, rep.iterations, e_chunked,
+              direct.smoother.report.iterations, e_direct);
+  EXPECT_EQ(direct.smoother.report.warm_start_chunks, 0);
+  EXPECT_EQ(rep.warm_start_chunks, 5);  // chunks start at nodes 0, 60, 120, 180, 240
+  EXPECT_EQ(rep.warm_start_chunks_failed, 0);
+  EXPECT_EQ(rep.solver_summary.find("NO_CONVERGENCE"), std::string::npos) << rep.solver_summary;
+  EXPECT_EQ(rep.trust_warnings, 0);
+  // The same cost function solved to convergence from two starts: the same minimum, so the
+  // errors agree to the solver's tolerance; 1 mm on a ~0.1 m error leaves room for LM's stop.
+  EXPECT_LE(e_chunked, e_direct + 1e-3);
+  double max_diff_m = 0.0;
+  for (size_t k = 0; k < chunked.smoother.states.size(); ++k)
+    max_diff_m =
+        std::max(max_diff_m,
+                 (chunked.smoother.states[k].p_ecef_m - direct.smoother.states[k].p_ecef_m).norm());
+  EXPECT_LT(max_diff_m, 0.01);
+  // A warm start that solved the chunks leaves the full solve little to do.
+  EXPECT_LE(rep.iterations, direct.smoother.report.iterations);
+  // 10 signals with 0.5-0.7 m noise, IMU-smoothed: well under a metre.
+  EXPECT_LT(e_chunked, 0.5);
 }
 
 }  // namespace

@@ -159,6 +159,9 @@ struct SmootherReport {
   /// Batch warm start (FgoOptions::warm_start_chunk_s): chunks solved, their LM iterations.
   int warm_start_chunks = 0;
   int warm_start_iterations = 0;
+  /// Warm-start chunks whose solve Ceres reported not usable (they keep their predicted start
+  /// values); any makes one trust warning, so `plnav fuse --strict` fails.
+  int warm_start_chunks_failed = 0;
   double warm_start_s = 0.0;  ///< Wall time of the warm start (s), included in solve_s.
   double build_s = 0.0;       ///< Batch: wall time of preintegration + graph construction (s).
   double solve_s = 0.0;       ///< Batch: wall time of the Ceres solve (s).
