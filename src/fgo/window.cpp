@@ -101,7 +101,7 @@ void count_unusable(double t_s, const std::string& msg, SmootherReport& report) 
     char t[32];
     std::snprintf(t, sizeof t, "%.3f", t_s);
     report.warnings.push_back("fixed lag: the update at t = " + std::string(t) +
-                              " s has no usable solution (Ceres: " + msg +
+                              " s has no usable solution (" + msg +
                               "); the window keeps its states from before that solve");
   } else if (report.updates_unusable == kUnusableWarnings + 1) {
     report.warnings.push_back(

@@ -84,11 +84,13 @@ class SlidingWindow {
   /// The prior terms on the front node (after a marginalisation: one LinearPrior).
   const std::vector<WindowFactor>& prior() const { return prior_; }
   /// At most opt.window_iterations Levenberg-Marquardt steps from the current states (the new
-  /// node starts at its IMU prediction); stops early when a step lowers the cost by less than
-  /// window_function_tolerance (relative), the gradient's max-norm is below gradient_tolerance
-  /// or the step is below parameter_tolerance. Adds the steps to report.iterations, sets
-  /// final_cost. Returns false (states unchanged, *message says why) when a factor cannot be
-  /// evaluated or is not finite at the start; the caller counts and reports it.
+  /// node starts at its IMU prediction), plus up to 8 rejected ones while none has been
+  /// accepted; the trust-region radius starts where the previous solve left it. Stops early
+  /// when a step lowers the cost by less than window_function_tolerance (relative), the
+  /// gradient's max-norm is below gradient_tolerance or the step is below parameter_tolerance.
+  /// Adds the steps to report.iterations, sets final_cost. Returns false (states unchanged,
+  /// *message says why) when a factor cannot be evaluated or is not finite at the start, or
+  /// when every step was rejected; the caller counts and reports it (count_unusable).
   bool solve(SmootherReport& report, std::string* message = nullptr);
   /// Eliminates the front node into a LinearPrior on the next; returns the removed node.
   /// InputError (marginalisation_error) when a factor on it cannot be evaluated or is not
@@ -117,6 +119,7 @@ class SlidingWindow {
   std::deque<std::unique_ptr<WindowNode>> win_;
   std::vector<WindowFactor> prior_;
   int dim_ = 0;
+  double radius_ = 0.0;  // trust-region radius carried from the previous solve (0 = none yet)
   int kind_offset_[kBlockKinds] = {};
   // Normal equations of the window: diag_[i] = H_ii, off_[i] = H_i,i+1, grad_[i] = g_i; and
   // scratch reused across factors, iterations and updates.

@@ -5,7 +5,25 @@
 // O(window * dim^3) with no symbolic analysis, no program preparation and no allocation per
 // solve; ceres::Solve spent ~1 ms per update on those at window 10 (docs/fgo.md "Fixed lag").
 // The step control follows Ceres' LM (Jacobi scaling, diagonal damping 1/radius, radius update
-// from the step quality) so that the answers match the Ceres solve it replaces.
+// from the step quality) so that the answers match the Ceres solve it replaces, with these
+// differences:
+//  - the Jacobi scale is recomputed from the current Jacobian at every step (Ceres: once);
+//  - the radius has no upper cap within an update (Ceres: max_trust_region_radius 1e16); the
+//    next update starts from the radius this one ended with, clipped at
+//    initial_trust_region_radius (Ceres starts every solve at initial_trust_region_radius);
+//  - an accepted step that meets the function tolerance is kept (Ceres returns the point before
+//    it);
+//  - rejected steps before the first accepted one do not use up window_iterations (up to
+//    kMaxExtraRejected more), and an update in which every step is rejected is reported as
+//    having no usable solution (solve() returns false).
+// Why the radius carries over: with the IMU factors' millimetre position sigmas, a heading step
+// of a few degrees is far outside the Gauss-Newton model (the additive position and velocity
+// steps rotate the window's displacements only to first order: 0.5 * (3.7 deg)^2 * 8 m = 1.7
+// cm per 1 s node). On the moving-start test (tests/fgo/init_test.cpp) the step of one update,
+// a 3.7 deg heading turn of the whole window, predicted a cost decrease of 3.4 and raised the
+// cost by 42 (~7.5 per IMU factor); only a radius of ~1e7 or less gives an accepted step there.
+// Started afresh at 1e10, four rejections shrink it to 1.6e8: every step of 14 of the 60 updates
+// was rejected and the lagged heading stayed 6.8 deg off (docs/fgo.md "Fixed lag").
 #include <algorithm>
 #include <cmath>
 
@@ -27,6 +45,10 @@ constexpr double kMinRelativeDecrease = 1e-3;
 constexpr double kMinDiagonal = 1e-6;
 constexpr double kMaxDiagonal = 1e32;
 constexpr double kMinRadius = 1e-32;
+// Rejected steps an update may take beyond window_iterations while none has been accepted: the
+// radius falls by 2^(k(k+1)/2) over k rejections in a row, so 8 take 1e10 to ~1e-1, where the
+// step is a short gradient step.
+constexpr int kMaxExtraRejected = 8;
 
 /// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
 /// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
@@ -236,12 +258,19 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
       win_[i]->bias = saved[i].bias;
     }
   };
-  double radius = opt_.initial_trust_region_radius, decrease_factor = 2.0;
+  double radius = radius_ > 0.0 ? std::min(radius_, opt_.initial_trust_region_radius)
+                                : opt_.initial_trust_region_radius;
+  double decrease_factor = 2.0;
+  int accepted = 0, rejected = 0;
+  bool converged = false;  // a stopping rule (not the step budget) ended the update
   for (int it = 0; it < opt_.window_iterations; ++it) {
     double g_max = 0.0;
     for (const VectorXd& g : grad_)
       g_max = std::max(g_max, g.cwiseAbs().maxCoeff());
-    if (g_max <= opt_.gradient_tolerance) break;
+    if (g_max <= opt_.gradient_tolerance) {
+      converged = true;
+      break;
+    }
     const bool solved = banded_step(radius, step_);
     bool ok = solved;
     double new_cost = 0.0, step_norm2 = 0.0, x_norm2 = 0.0;
@@ -253,8 +282,10 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
             x_norm2 += Eigen::Map<const VectorXd>(win_[i]->block(k), kBlockSize[k]).squaredNorm();
       }
       const double x_norm = std::sqrt(x_norm2);
-      if (std::sqrt(step_norm2) <= opt_.parameter_tolerance * (x_norm + opt_.parameter_tolerance))
+      if (std::sqrt(step_norm2) <= opt_.parameter_tolerance * (x_norm + opt_.parameter_tolerance)) {
+        converged = true;
         break;
+      }
       ++report.iterations;  // a step that is tried (Ceres' count: not one below the tolerance)
       const double model = model_decrease(step_);
       save();
@@ -263,13 +294,17 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
       const double rho = ok ? (cost - new_cost) / model : -1.0;
       // Converged when the cost changes by less than window_function_tolerance (relative),
       // checked before the Jacobians are evaluated again (as Ceres does, on |change|).
-      const bool converged =
+      const bool small_change =
           ok && std::abs(cost - new_cost) <= opt_.window_function_tolerance * cost;
       if (ok && rho > kMinRelativeDecrease) {
+        ++accepted;
         radius /= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
         decrease_factor = 2.0;
         cost = new_cost;
-        if (converged) break;
+        if (small_change) {
+          converged = true;
+          break;
+        }
         if (!linearise(true, &cost)) {
           restore();
           linearise(true, &cost);
@@ -277,19 +312,28 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
         }
         continue;
       }
-      if (converged) {
-        restore();
+      restore();
+      if (small_change) {
+        converged = true;
         break;
       }
-      restore();
     }
     // Unsuccessful step (no decrease, or the damped system was not positive definite).
     if (!solved) ++report.iterations;
     radius /= decrease_factor;
     decrease_factor *= 2.0;
     if (radius < kMinRadius) break;
+    if (accepted == 0 && rejected++ < kMaxExtraRejected) --it;  // this one is not counted
   }
+  // The radius carries over from an update that found its scale; after one that found none
+  // (every step rejected, the radius driven down by ~2^78) the next starts afresh.
+  const bool unusable = accepted == 0 && !converged;
+  radius_ = unusable ? 0.0 : radius;
   report.final_cost = cost;
+  if (unusable)
+    return fail(
+        "every Levenberg-Marquardt step was rejected (the cost rose at every trust-region "
+        "radius tried)");
   return true;
 }
 

@@ -46,6 +46,71 @@ TEST(FixedLagUnusable, UpdateIsCountedWarnedAndStatesKept) {
   EXPECT_NE(report.warnings.back().find("updates_unusable"), std::string::npos);
 }
 
+/// Residual x[0] - 1000 (whitened) on the motion block at the state it was made for; at any
+/// other state it cannot be evaluated (as a factor beyond its valid range): every LM step fails.
+class OnlyAtStart final : public ceres::SizedCostFunction<1, 9> {
+ public:
+  explicit OnlyAtStart(double x0) : x0_(x0) {}
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    if (x[0][0] != x0_) return false;
+    r[0] = x[0][0] - 1000.0;
+    if (jac && jac[0])
+      for (int i = 0; i < 9; ++i)
+        jac[0][i] = i == 0 ? 1.0 : 0.0;
+    return true;
+  }
+
+ private:
+  double x0_;
+};
+
+/// The same residual, evaluable at every state.
+class Linear final : public ceres::SizedCostFunction<1, 9> {
+ public:
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    r[0] = x[0][0] - 1000.0;
+    if (jac && jac[0])
+      for (int i = 0; i < 9; ++i)
+        jac[0][i] = i == 0 ? 1.0 : 0.0;
+    return true;
+  }
+};
+
+TEST(FixedLagUnusable, UpdateWhoseEveryStepIsRejectedIsCountedAndStatesKept) {
+  FgoOptions opt;
+  opt.window_iterations = 4;
+  detail::SlidingWindow w(opt, detail::WindowLayout{});
+  auto node = std::make_unique<detail::WindowNode>();
+  node->x.pose[6] = 1.0;
+  node->x.motion[0] = 2.0;
+  node->factors.push_back(
+      {std::make_unique<OnlyAtStart>(2.0), nullptr, {{0, detail::kMotionBlock}}});
+  w.nodes().push_back(std::move(node));
+  SmootherReport report;
+  std::string message;
+  // The start evaluates, so this is not the "cannot be evaluated at the start" path: the solve
+  // tries steps, every one fails, and the update must not pass as a solution.
+  ASSERT_FALSE(w.solve(report, &message));
+  EXPECT_NE(message.find("every Levenberg-Marquardt step was rejected"), std::string::npos)
+      << message;
+  // window_iterations steps plus the 8 extra rejected ones the solver allows before giving up
+  // (window_solve.cpp kMaxExtraRejected; the 12th radius, 1e10 / 2^66 ~ 1e-10, still gives a
+  // step of ~1e-7 here, above parameter_tolerance, so no tolerance stop ends it earlier).
+  EXPECT_EQ(report.iterations, 4 + 8);
+  EXPECT_EQ(w.nodes().front()->x.motion[0], 2.0);
+  detail::count_unusable(20.0, message, report);
+  EXPECT_EQ(report.updates_unusable, 1);
+  EXPECT_EQ(report.trust_warnings, 1);  // what --strict turns into an error
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings.front().find("t = 20.000 s has no usable solution"), std::string::npos);
+  // The next update starts afresh, not from the radius the failed one shrank to ~1e-14 (from
+  // which a step would be ~1e-11): the same residual, now evaluable everywhere, is linear, so
+  // Gauss-Newton (radius 1e10: damping 1e-10 relative) reaches its minimum to ~1e-7 in one step.
+  w.nodes().front()->factors.front().cost = std::make_unique<Linear>();
+  ASSERT_TRUE(w.solve(report, &message));
+  EXPECT_NEAR(w.nodes().front()->x.motion[0], 1000.0, 1e-6);
+}
+
 /// A factor whose residual is NaN (as a diverged state's would be).
 class NanResidual final : public ceres::SizedCostFunction<1, 9> {
  public:

@@ -103,13 +103,17 @@ TEST(AutoInit, MovingStartBatchAndFixedLagMatchTruthInitialisedRuns) {
       eba, ebt, eba / ebt, efa, eft, efa / eft, c.mean_error(fa.states), c.mean_error(ft.states),
       hba, hbt, hfa, hft);
   // Issue 8 acceptance: within 1.2x of the truth-initialised run's 3D MAE (the fixed lag's
-  // smoothed output, as in noisy_test.cpp), heading < 3 deg after 20 s. The fixed lag's heading
-  // stays above 3 deg even from the true initial state (a 10-node window sees too little of the
-  // turns; measured 6.8 deg): there the bound is 1.2x the truth-initialised run's.
+  // smoothed output, as in noisy_test.cpp), heading < 3 deg after 20 s. Measured: batch 1.65,
+  // fixed lag (window 10, lagged) 2.45 deg; MAE ratios 1.12 / 1.06. The fixed lag was at 7.4
+  // deg (6.8 from the truth) while its window solve stopped with every step rejected in 14 of
+  // 60 updates (src/fgo/window_solve.cpp: the trust radius now carries over between updates).
   EXPECT_LE(eba, 1.2 * ebt);
   EXPECT_LE(efa, 1.2 * eft);
   EXPECT_LT(hba, 3.0);
-  EXPECT_LE(hfa, 1.2 * hft);
+  EXPECT_LT(hfa, 3.0);
+  // No update may have been left unsolved on the way (each would be a trust warning).
+  EXPECT_EQ(fa.report.updates_unusable, 0);
+  EXPECT_EQ(ft.report.updates_unusable, 0);
 }
 
 TEST(AutoInit, StandstillStartLevelsAndTakesTheDisplacementHeading) {
