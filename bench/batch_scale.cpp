@@ -10,6 +10,7 @@
 //   threads=N               FgoOptions::num_threads (Ceres)
 //   max_iterations=N        FgoOptions::max_iterations
 //   warm_start_chunk_s=S    FgoOptions::warm_start_chunk_s (0: off)
+//   warm_start_iterations=N FgoOptions::warm_start_max_iterations
 //   gate_sigma=S            FgoOptions::gate_sigma (0: no innovation gate)
 //   imu_rate_hz=R           IMU rate (default 200)
 // One run per process, so that the peak RSS is that run's.
@@ -80,6 +81,8 @@ int main(int argc, char** argv) {
       opt.max_iterations = std::atoi(value.c_str());
     } else if (key == "warm_start_chunk_s") {
       opt.warm_start_chunk_s = std::atof(value.c_str());
+    } else if (key == "warm_start_iterations") {
+      opt.warm_start_max_iterations = std::atoi(value.c_str());
     } else if (key == "gate_sigma") {
       opt.gate_sigma = std::atof(value.c_str());
     } else if (key == "imu_rate_hz") {

@@ -88,6 +88,8 @@ void FgoOptions::validate() const {
   if (!(warm_start_chunk_s >= 0.0) || !(warm_start_chunk_s <= limits::kMaxDuration_s))
     throw InputError("fuse: warm_start_chunk_s must be in [0, " +
                      std::to_string(limits::kMaxDuration_s) + "] s (0: off)");
+  if (warm_start_max_iterations < 1)
+    throw InputError("fuse: warm_start_max_iterations must be >= 1");
   if (window_nodes < 2) throw InputError("fuse: window length must be >= 2 nodes");
   if (window_iterations < 1) throw InputError("fuse: window_iterations must be >= 1");
   if (num_threads < 1) throw InputError("fuse: num_threads must be >= 1");

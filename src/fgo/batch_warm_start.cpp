@@ -107,7 +107,11 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
     members[static_cast<size_t>(ch)].push_back(id);
   }
 
+  // Each chunk only starts the full solve, which converges from there in the same 2 iterations
+  // whether a chunk was solved to the tolerance or for warm_start_max_iterations steps
+  // (bench_batch_scale 1/4/10 h: warm-start iterations 20/74/181 -> 13/49/121, same MAE).
   ceres::Solver::Options so = solver_options(opt, false);
+  so.max_num_iterations = opt.warm_start_max_iterations;
   std::string first_failure;
   for (size_t i = 0; i < chunks; ++i) {
     const size_t a = starts[i], b = starts[i + 1];

@@ -396,7 +396,7 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
                    "window_nodes", "window_iterations", "max_node_interval_s", "max_imu_gap_s",
                    "max_imu_gap_error_s", "earth_rotation", "max_iterations", "compute_covariance",
                    "gate_sigma", "gate_accel_sigma_m_s2", "warm_start_chunk_s", "keep_imu_samples",
-                   "build_threads"});
+                   "build_threads", "warm_start_max_iterations"});
   FgoOptions& o = c.fgo;
   o.gate_sigma = r.number(n, "gate_sigma", o.gate_sigma, nonneg(1e6), "sigma");
   o.gate_accel_sigma_m_s2 = r.number(n, "gate_accel_sigma_m_s2", o.gate_accel_sigma_m_s2,
@@ -430,6 +430,8 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   // Batch scale (docs/fgo.md "Batch scale"); the defaults are FgoOptions'.
   o.warm_start_chunk_s = r.number(n, "warm_start_chunk_s", o.warm_start_chunk_s,
                                   nonneg(limits::kMaxDuration_s), "s");  // 0: off
+  o.warm_start_max_iterations = static_cast<int>(
+      r.integer(n, "warm_start_max_iterations", o.warm_start_max_iterations, 1, 100000));
   o.keep_imu_samples = r.boolean(n, "keep_imu_samples", o.keep_imu_samples);
   o.build_threads = static_cast<int>(
       r.integer(n, "build_threads", o.build_threads, 0, FgoOptions::kMaxBuildThreads));  // 0: all

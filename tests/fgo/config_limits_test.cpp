@@ -109,6 +109,8 @@ TEST(FuseConfigBatchScale, KeysReadWithFgoOptionsDefaults) {
   EXPECT_EQ(d.fgo.warm_start_chunk_s, def.warm_start_chunk_s);
   EXPECT_EQ(d.fgo.keep_imu_samples, def.keep_imu_samples);
   EXPECT_EQ(d.fgo.build_threads, def.build_threads);
+  EXPECT_EQ(d.fgo.warm_start_max_iterations, def.warm_start_max_iterations);
+  EXPECT_EQ(parse("solver:\n  warm_start_max_iterations: 7\n").fgo.warm_start_max_iterations, 7);
   const FuseConfig c =
       parse("solver:\n  warm_start_chunk_s: 120.5\n  keep_imu_samples: true\n  build_threads: 2\n");
   EXPECT_EQ(c.fgo.warm_start_chunk_s, 120.5);
@@ -137,6 +139,9 @@ TEST(FuseConfigBatchScale, BadValuesNameLineAndKey) {
   expect_error("solver:\n  warm_start_chunk_s: 1e9\n", 2, "solver.warm_start_chunk_s");
   expect_error("solver:\n  warm_start_chunk_s: ten\n", 2, "solver.warm_start_chunk_s");
   expect_error("solver:\n  keep_imu_samples: 1\n", 2, "true or false");
+  expect_error("solver:\n  warm_start_max_iterations: 0\n", 2, "solver.warm_start_max_iterations");
+  expect_error("solver:\n  warm_start_max_iterations: 1.5\n", 2,
+               "solver.warm_start_max_iterations");
   expect_error("solver:\n  keep_imu_sample: true\n", 2, "allowed:");
   // An experiment's fgo.solver section is read by the same function.
   try {

@@ -131,6 +131,9 @@ struct FgoOptions {
   /// Levenberg-Marquardt's reach on runs of hours. 0 = off; recordings no longer than one chunk
   /// are solved directly.
   double warm_start_chunk_s = 600.0;
+  /// LM iterations per warm-start chunk (>= 1): a chunk only starts the full solve, which then
+  /// converges in the same 2 iterations as after fully solved chunks (docs/fgo.md "Batch scale").
+  int warm_start_max_iterations = 2;
   /// Batch linear solver (bench/fgo_bench.cpp measures the choices; sparse Cholesky wins).
   ceres::LinearSolverType batch_linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   /// Throws InputError naming the offending option (zero/negative/non-finite sigmas, ...).
