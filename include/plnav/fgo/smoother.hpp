@@ -109,7 +109,9 @@ struct FgoOptions {
   double initial_trust_region_radius = 1e10;
   bool compute_covariance = false;  ///< Position std via ceres::Covariance.
   int window_nodes = 10;            ///< Fixed-lag window length (nodes, >= 2).
-  int window_iterations = 4;        ///< LM iterations per fixed-lag update.
+  /// LM iterations per fixed-lag update (rejected steps before the first accepted one do not
+  /// count, up to 8 more; docs/fgo.md "Fixed lag").
+  int window_iterations = 4;
   int num_threads = 1;
   /// Keep the raw IMU samples inside each preintegrated increment (Preintegration::repropagate
   /// needs them). No smoother re-integrates today (a bias update uses the first-order bias
@@ -171,8 +173,9 @@ struct SmootherReport {
   double final_cost = 0.0;
   std::string solver_summary;  ///< Ceres' brief report (batch).
   std::vector<std::string> warnings;
-  /// Fixed lag: updates whose solve Ceres reported not usable (the states keep their values
-  /// from before that solve; each one is also a warning, the first few with Ceres' message).
+  /// Fixed lag: updates without a usable solution (a factor not evaluable or not finite at the
+  /// start, or every LM step rejected): the states keep their values from before that solve;
+  /// each one is also a trust warning, the first few with the reason.
   long updates_unusable = 0;
   /// Fixed lag: wall time per update (solve + marginalisation, s): median, 99th percentile, max.
   double update_median_s = 0.0;
@@ -242,7 +245,7 @@ class FixedLagSmoother {
 /// (using data up to t_k only); result.lagged[k] the estimate of node k when it left the window
 /// (smoothed with the window_nodes later nodes; the last window smoothed at the end), with
 /// result.lagged_delay_s its latency. lagged (optional, kept for old callers) gets a copy of
-/// result.lagged. Updates Ceres reports unusable are counted (report.updates_unusable) and
+/// result.lagged. Updates without a usable solution are counted (report.updates_unusable) and
 /// warned about.
 SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
                              const std::vector<PositionFix>& fixes, const NavState& init,
