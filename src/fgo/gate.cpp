@@ -4,7 +4,9 @@
 // error), so that a fix millions of metres off never reaches Ceres, while the covariance after a
 // long outage is wide enough to accept the first honest fix after it.
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -53,6 +55,14 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
   };
   std::vector<Accepted> last;
   long reanchored = 0;
+  // A fix that only the constant-velocity check accepts waits here for the next fix: the gate
+  // re-anchors only on two consecutive such fixes (one alone would let a single wrong fix, or
+  // each step of a slow ramp of them, move the prediction onto it).
+  struct Pending {
+    size_t k;
+    std::string why;  // its IMU-gate distance, for the rejection message
+  };
+  std::optional<Pending> pending;
   for (size_t k = k0; k < fixes.size() && fixes[k].t_s <= imu.back().t_s; ++k) {
     const PositionFix& f = fixes[k];
     const double h = llh_from_ecef(f.p_ant_ecef_m).h_m;
@@ -94,6 +104,10 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     // the IMU prediction's P, so after an outage this check is no wider than the IMU gate), and
     // the IMU prediction is re-anchored at it. A gross outlier fails both.
     bool cv_ok = false;
+    std::ostringstream why;
+    why.precision(4);
+    why << r.norm() << " m from the IMU prediction, " << d << " sigma (gate " << opt.gate_sigma
+        << " sigma)";
     if (!(d <= opt.gate_sigma) && last.size() == 2 && last[1].t_s > last[0].t_s &&
         f.t_s > last[1].t_s + 1e-9) {
       const double dt_a = last[1].t_s - last[0].t_s, T = f.t_s - last[1].t_s;
@@ -103,20 +117,30 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
           last[1].var_m2 * (1.0 + u) * (1.0 + u) + last[0].var_m2 * u * u + var_acc + var_f;
       const Vector3d pred = last[1].p_m + (last[1].p_m - last[0].p_m) * u;
       cv_ok = (f.p_ant_ecef_m - pred).norm() / std::sqrt(var_cv) <= opt.gate_sigma;
+      if (cv_ok && !pending) {
+        pending = Pending{k, why.str() + "; only a constant-velocity prediction agreed"};
+        continue;
+      }
       if (cv_ok) {
+        // The second consecutive fix the drifted IMU prediction rejects and the
+        // constant-velocity prediction accepts: both are kept, the prediction re-anchored here.
         ++reanchored;
-        const Vector3d v = (f.p_ant_ecef_m - last[1].p_m) / T;
+        last.erase(last.begin());
+        last.push_back({fixes[pending->k].t_s, fixes[pending->k].p_ant_ecef_m,
+                        fixes[pending->k].cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale});
+        pending.reset();
+        const double T1 = f.t_s - last[1].t_s;
         s.p_ecef_m += r;  // the antenna onto the fix (same attitude, so the same lever)
-        s.v_ecef_m_s = v;
-        P << var_f, 0.0, 0.0, 2.0 * var_f / (T * T);
+        s.v_ecef_m_s = (f.p_ant_ecef_m - last[1].p_m) / T1;
+        P << var_f, 0.0, 0.0, 2.0 * var_f / (T1 * T1);
       }
     }
+    if (pending) {  // not followed by a second agreeing fix: it was a wrong one
+      reject(pending->k, pending->why);
+      pending.reset();
+    }
     if (!(d <= opt.gate_sigma) && !cv_ok) {
-      std::ostringstream os;
-      os.precision(4);
-      os << r.norm() << " m from the IMU prediction, " << d << " sigma (gate " << opt.gate_sigma
-         << " sigma)";
-      reject(k, os.str());
+      reject(k, why.str());
       continue;
     }
     if (last.size() == 2) last.erase(last.begin());
@@ -130,6 +154,7 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     IKH << 1.0 - g_p, 0.0, -g_v, 1.0;
     P = IKH * P;
   }
+  if (pending) reject(pending->k, pending->why);  // the last fix: no second one to agree
   if (reanchored > 0)
     report.warnings.push_back(
         "outlier gate: the IMU prediction drifted from the fixes and was re-anchored " +

@@ -113,5 +113,48 @@ TEST(Outliers, AGrossFixRightAfterALongOutageIsRejected) {
   EXPECT_TRUE(named);
 }
 
+TEST(Outliers, OneFixOnlyTheConstantVelocityCheckAcceptsIsRejected) {
+  // A fix 46 m off (48 m from the prediction with its noise): 14.6 sigma from the IMU prediction
+  // (3.3 m sigma: P 6.9 m^2 + 4 m^2 of the fix), but within 10 sigma of the constant-velocity
+  // prediction of the two fixes before it (5 m sigma: sqrt(4 * 2^2 + 4 + 1.5^3 / 3 + 4), both
+  // fixes' noise extrapolated plus the white-acceleration term). The gate re-anchors only on two
+  // consecutive such fixes; on this one alone it moved the prediction onto the wrong fix, kept
+  // it, and then rejected the next 30 honest fixes (the old code fails here with 30 rejected).
+  const OutlierCase& c = outlier_case();
+  const double e_clean = c.mean_error(run_batch(c.sim.samples, c.fixes, c.init, c.opt).states);
+  std::vector<PositionFix> f = c.fixes;
+  f[30].p_ant_ecef_m.x() += 46.0;
+  const SmootherResult r = run_batch(c.sim.samples, f, c.init, c.opt);
+  EXPECT_EQ(r.report.positions_rejected, 1);
+  EXPECT_FALSE(r.has_position[30]);
+  bool named = false, reanchored = false;
+  for (const std::string& w : r.report.warnings) {
+    named |= w.find("position 30 at t = ") != std::string::npos &&
+             w.find("only a constant-velocity prediction agreed") != std::string::npos;
+    reanchored |= w.find("re-anchored") != std::string::npos;
+  }
+  EXPECT_TRUE(named);
+  EXPECT_FALSE(reanchored);
+  EXPECT_LE(c.mean_error(r.states), 1.1 * e_clean);  // one fix of 59 missing
+}
+
+TEST(Outliers, TwoConsecutiveFixesTheConstantVelocityCheckAcceptsReanchor) {
+  // The same 46 m offset on every fix from 30 on (as honest fixes look to an IMU prediction
+  // that drifted): fix 31 is still 10.7 sigma from the IMU prediction (its covariance grew over
+  // 2 s without an update) and agrees with the constant-velocity one, so it re-anchors the
+  // prediction, and fix 30 is kept with it. (At 38 m fix 31 passes the IMU gate at 8.9 sigma
+  // and fix 30 alone is rejected: a step the filter absorbs.)
+  const OutlierCase& c = outlier_case();
+  std::vector<PositionFix> f = c.fixes;
+  for (size_t k = 30; k < f.size(); ++k)
+    f[k].p_ant_ecef_m.x() += 46.0;
+  const SmootherResult r = run_batch(c.sim.samples, f, c.init, c.opt);
+  EXPECT_EQ(r.report.positions_rejected, 0);
+  bool reanchored = false;
+  for (const std::string& w : r.report.warnings)
+    reanchored |= w.find("re-anchored 1 time(s)") != std::string::npos;
+  EXPECT_TRUE(reanchored);
+}
+
 }  // namespace
 }  // namespace plnav::fgo
