@@ -540,6 +540,7 @@ std::string describe(const FuseConfig& c) {
      << ", earth_rotation: " << (o.earth_rotation ? "true" : "false")
      << ", compute_covariance: " << (o.compute_covariance ? "true" : "false")
      << ", warm_start_chunk_s: " << o.warm_start_chunk_s
+     << ", warm_start_max_iterations: " << o.warm_start_max_iterations
      << ", keep_imu_samples: " << (o.keep_imu_samples ? "true" : "false")
      << ", build_threads: " << o.build_threads << "}\n";
   os << "coupling: " << (c.coupling == Coupling::kTight ? "tight" : "loose") << "\n";

@@ -125,7 +125,8 @@ TEST(FuseConfigBatchScale, KeysReadWithFgoOptionsDefaults) {
   EXPECT_EQ(m.fgo.build_threads, FgoOptions::kMaxBuildThreads);
   // The resolved configuration prints them.
   const std::string text = describe(c);
-  EXPECT_NE(text.find("warm_start_chunk_s: 120.5, keep_imu_samples: true, build_threads: 2}"),
+  EXPECT_NE(text.find("warm_start_chunk_s: 120.5, warm_start_max_iterations: 2, "
+                      "keep_imu_samples: true, build_threads: 2}"),
             std::string::npos)
       << text;
 }
