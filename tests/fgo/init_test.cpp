@@ -116,6 +116,47 @@ TEST(AutoInit, MovingStartBatchAndFixedLagMatchTruthInitialisedRuns) {
   EXPECT_EQ(ft.report.updates_unusable, 0);
 }
 
+TEST(AutoInit, MovingStartFixedLagCausalMatchesBatchOverTheSameData) {
+  // The fixed lag's causal estimate at t uses the data up to t (the window plus its
+  // marginalisation prior): converged, it must equal a batch over the same data, also where the
+  // problem is far from linear (a heading several degrees off before and in the turns). A
+  // marginal prior that lost or distorted information shows here (fixed_lag_exact_test.cpp
+  // checks the linear case). window_iterations 20 lets every update converge; at the default 4
+  // the causal estimate of the hardest updates is still moving (13 s: 2.0 deg, 0.63 m from the
+  // batch; 25 s: 1.1 deg, 1.1 m), and the old solver's (radius restarted at 1e10) was 6.8 deg
+  // off at 25 s against the batch's 3.0.
+  const MovingCase& c = moving_case();
+  const NavState truth0 = test::truth_state(c.traj, c.fixes.front().t_s);
+  FgoOptions opt = c.opt;
+  opt.window_iterations = 20;
+  const SmootherResult f = run_fixed_lag(c.sim.samples, c.fixes, truth0, opt);
+  const double t0 = c.traj.start_time_s();
+  for (double t_rel : {13.0, 23.0, 25.0, 40.0}) {
+    std::vector<PositionFix> fx;
+    for (const PositionFix& p : c.fixes)
+      if (p.t_s <= t0 + t_rel + 1e-6) fx.push_back(p);
+    std::vector<ImuSample> imu;
+    for (const ImuSample& s : c.sim.samples)
+      if (s.t_s <= t0 + t_rel + 0.05) imu.push_back(s);
+    const NavState b = run_batch(imu, fx, truth0, c.opt).states.back();
+    const NavState* fl = nullptr;
+    for (const NavState& s : f.states)
+      if (std::abs(s.t_s - b.t_s) < 1e-6) fl = &s;
+    ASSERT_NE(fl, nullptr);
+    const double dyaw = std::remainder(
+        rpy_deg_from_q_eb(fl->q_eb, b.p_ecef_m).z() - rpy_deg_from_q_eb(b.q_eb, b.p_ecef_m).z(),
+        360.0);
+    const double dp = (fl->p_ecef_m - b.p_ecef_m).norm();
+    std::printf("t0 + %.0f s: causal fixed lag - batch to t: heading %.3f deg, position %.3f m\n",
+                t_rel, dyaw, dp);
+    // Measured 0.02-0.18 deg and 0.3-3.8 cm (the prior is linearised where each node left the
+    // window; the updates stop at window_function_tolerance). Bounds: 0.5 deg, a sixth of
+    // issue 8's 3 deg and ~3x the largest measured; 0.2 m, a tenth of the 2 m fix noise.
+    EXPECT_LT(std::abs(dyaw), 0.5) << "t0 + " << t_rel << " s";
+    EXPECT_LT(dp, 0.2) << "t0 + " << t_rel << " s";
+  }
+}
+
 TEST(AutoInit, StandstillStartLevelsAndTakesTheDisplacementHeading) {
   const Trajectory traj = test::make_drive(60.0);  // 3 s at rest, then off at 30 deg
   ImuErrorModel m = ImuErrorModel::automotive();
