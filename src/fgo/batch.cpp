@@ -142,10 +142,8 @@ void parallel_chunks(size_t n, int threads, const Fn& fn) {
 
 }  // namespace
 
-BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times,
-                             const std::vector<Anchor>& anchors, const NavState& init,
-                             const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,
-                             PoseManifold& manifold) {
+BatchChain preintegrate_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times,
+                              const NavState& init, const FgoOptions& opt, SmootherReport& report) {
   BatchChain c;
   c.nodes = make_nodes(imu, times, opt, report);
   const size_t n = c.nodes.size();
@@ -153,8 +151,6 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
   // first node when it refers to an earlier time.
   ImuCursor cursor(imu);
   c.x0 = state_at_first_node(init, c.nodes[0].t_s, cursor, imu, opt);
-  if (anchors[c.nodes[0].fix].valid)
-    check_init_offset(c.x0, anchors[c.nodes[0].fix].p_ant_ecef_m, opt);
   c.pre.resize(n - 1);
   const int threads = build_thread_count(opt, n - 1);
   // Each chunk of consecutive intervals gets its own cursor; an interval's preintegration
@@ -165,6 +161,15 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
       c.pre[k] = chunk_cursor.integrate(c.nodes[k].t_s, c.nodes[k + 1].t_s, c.x0.bg_rad_s,
                                         c.x0.ba_m_s2, opt.noise, opt.keep_imu_samples);
   });
+  return c;
+}
+
+void complete_chain(BatchChain& c, const std::vector<Anchor>& anchors, const FgoOptions& opt,
+                    ceres::Problem& problem, PoseManifold& manifold) {
+  const size_t n = c.nodes.size();
+  const int threads = build_thread_count(opt, n - 1);
+  if (anchors[c.nodes[0].fix].valid)
+    check_init_offset(c.x0, anchors[c.nodes[0].fix].p_ant_ecef_m, opt);
   c.x_init = initial_values(c.nodes, anchors, c.pre, c.x0, opt, &c.anchored);
   c.origin_ecef_m = c.x0.p_ecef_m;
   // The IMU factors (normal gravity at the initial p_i, square-root information of the
@@ -189,6 +194,14 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
     problem.AddResidualBlock(make_bias_factor(c.pre[k]->dt_s(), opt).release(), nullptr,
                              c.blocks[k].motion, c.blocks[k + 1].motion);
   }
+}
+
+BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times,
+                             const std::vector<Anchor>& anchors, const NavState& init,
+                             const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,
+                             PoseManifold& manifold) {
+  BatchChain c = preintegrate_chain(imu, times, init, opt, report);
+  complete_chain(c, anchors, opt, problem, manifold);
   return c;
 }
 
@@ -288,12 +301,14 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
   ceres::Problem problem(po);  // takes the cost functions
   PoseManifold manifold;
   // Gross outliers neither start the solver nor get a factor (their nodes stay, IMU-bridged).
-  const std::vector<bool> rejected = detail::gate_fixes(imu, fixes, init, opt, res.report);
+  // The gate predicts with the chain's own preintegrations (no second pass over the IMU).
+  detail::BatchChain c =
+      detail::preintegrate_chain(imu, detail::fix_times(fixes), init, opt, res.report);
+  const std::vector<bool> rejected = detail::gate_fixes(c, fixes, opt, res.report);
   std::vector<detail::Anchor> anchors = detail::anchors_of(fixes);
   for (size_t k = 0; k < fixes.size(); ++k)
     if (rejected[k]) anchors[k].valid = false;
-  detail::BatchChain c = detail::build_batch_chain(imu, detail::fix_times(fixes), anchors, init,
-                                                   opt, res.report, problem, manifold);
+  detail::complete_chain(c, anchors, opt, problem, manifold);
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     if (c.nodes[k].fix < 0 || rejected[c.nodes[k].fix]) continue;

@@ -4,6 +4,7 @@
 // error), so that a fix millions of metres off never reaches Ceres, while the covariance after a
 // long outage is wide enough to accept the first honest fix after it.
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -21,9 +22,15 @@ using Eigen::Matrix2d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
-                             const std::vector<PositionFix>& fixes, const NavState& init,
-                             const FgoOptions& opt, SmootherReport& report) {
+namespace {
+
+/// The gate over fixes[order[0]], fixes[order[1]], ... (increasing times): start(k) is the
+/// prediction's state at fix k's time (the first judged fix), advance(s, j, k) carries it from
+/// fix j's time to fix k's with the IMU about the initial biases.
+std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::vector<size_t>& order,
+                            const std::function<NavState(size_t)>& start,
+                            const std::function<NavState(const NavState&, size_t, size_t)>& advance,
+                            const FgoOptions& opt, SmootherReport& report) {
   std::vector<bool> rejected(fixes.size(), false);
   std::vector<std::string> named;
   auto reject = [&](size_t k, const std::string& why) {
@@ -35,12 +42,9 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
        << " s rejected as a gross outlier: " << why;
     named.push_back(os.str());
   };
-  size_t k0 = 0;
-  while (k0 < fixes.size() && fixes[k0].t_s < imu.front().t_s)
-    ++k0;
-  ImuCursor cursor(imu);
   NavState s;
   double t_prev = 0.0;
+  size_t k_prev = 0;
   // Per-axis (isotropic) position/velocity covariance of the prediction.
   Matrix2d P;
   P << opt.prior.position_m * opt.prior.position_m, 0.0, 0.0,
@@ -63,7 +67,7 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     std::string why;  // its IMU-gate distance, for the rejection message
   };
   std::optional<Pending> pending;
-  for (size_t k = k0; k < fixes.size() && fixes[k].t_s <= imu.back().t_s; ++k) {
+  for (size_t k : order) {
     const PositionFix& f = fixes[k];
     const double h = llh_from_ecef(f.p_ant_ecef_m).h_m;
     if (!(h >= limits::kMinHeight_m && h <= limits::kMaxHeight_m)) {
@@ -74,21 +78,20 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     }
     if (opt.gate_sigma <= 0.0) continue;
     if (!started) {
-      s = state_at_first_node(init, f.t_s, cursor, imu, opt);
+      s = start(k);
       check_init_offset(s, f.p_ant_ecef_m, opt);  // a wrong init would reject every fix
       t_prev = f.t_s;
+      k_prev = k;
       started = true;
     } else if (f.t_s > t_prev + 1e-9) {
       const double T = f.t_s - t_prev;
-      // Only the increments are used: no covariance (a third of the preintegration work).
-      s = predict(s,
-                  *cursor.integrate(t_prev, f.t_s, s.bg_rad_s, s.ba_m_s2, opt.noise, false, false),
-                  opt, f.t_s);
+      s = advance(s, k_prev, k);
       Matrix2d F, Q;
       F << 1.0, T, 0.0, 1.0;
       Q << T * T * T / 3.0, T * T / 2.0, T * T / 2.0, T;
       P = F * P * F.transpose() + q * Q;
       t_prev = f.t_s;
+      k_prev = k;
     }
     const Matrix3d C = f.cov_ecef_m2 * opt.position_cov_scale;
     const Vector3d r = f.p_ant_ecef_m - antenna_position(s, opt.lever_arm_frd_m);
@@ -167,6 +170,47 @@ std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
     report.warnings.push_back("... and " + std::to_string(named.size() - shown) +
                               " more positions rejected as gross outliers");
   return rejected;
+}
+
+}  // namespace
+
+std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
+                             const std::vector<PositionFix>& fixes, const NavState& init,
+                             const FgoOptions& opt, SmootherReport& report) {
+  std::vector<size_t> order;
+  for (size_t k = 0; k < fixes.size() && fixes[k].t_s <= imu.back().t_s; ++k)
+    if (fixes[k].t_s >= imu.front().t_s) order.push_back(k);
+  ImuCursor cursor(imu);
+  auto start = [&](size_t k) { return state_at_first_node(init, fixes[k].t_s, cursor, imu, opt); };
+  // Only the increments are used: no covariance (a third of the preintegration work).
+  auto advance = [&](const NavState& s, size_t j, size_t k) {
+    return predict(s,
+                   *cursor.integrate(fixes[j].t_s, fixes[k].t_s, s.bg_rad_s, s.ba_m_s2, opt.noise,
+                                     false, false),
+                   opt, fixes[k].t_s);
+  };
+  return gate_core(fixes, order, start, advance, opt, report);
+}
+
+std::vector<bool> gate_fixes(const BatchChain& c, const std::vector<PositionFix>& fixes,
+                             const FgoOptions& opt, SmootherReport& report) {
+  // The chain's intervals were integrated about x0's biases, the biases the gate predicts with.
+  std::vector<size_t> order, node_of_fix(fixes.size(), 0);
+  for (size_t n = 0; n < c.nodes.size(); ++n)
+    if (c.nodes[n].fix >= 0) {
+      order.push_back(static_cast<size_t>(c.nodes[n].fix));
+      node_of_fix[static_cast<size_t>(c.nodes[n].fix)] = n;
+    }
+  auto carry = [&](NavState s, size_t from_node, size_t to_node) {
+    for (size_t n = from_node; n < to_node; ++n)
+      s = predict(s, *c.pre[n], opt, c.nodes[n + 1].t_s);
+    return s;
+  };
+  auto start = [&](size_t k) { return carry(c.x0, 0, node_of_fix[k]); };
+  auto advance = [&](const NavState& s, size_t j, size_t k) {
+    return carry(s, node_of_fix[j], node_of_fix[k]);
+  };
+  return gate_core(fixes, order, start, advance, opt, report);
 }
 
 }  // namespace plnav::fgo::detail

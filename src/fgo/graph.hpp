@@ -139,6 +139,18 @@ struct BatchChain {
   std::vector<unsigned char> anchored;
   std::vector<StateBlocks> blocks;
 };
+/// The first half of build_batch_chain: nodes, x0 and the preintegrations (about x0's biases).
+BatchChain preintegrate_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times_s,
+                              const NavState& init, const FgoOptions& opt, SmootherReport& report);
+/// The second half: initial values from the anchors, parameter blocks, prior, IMU and bias
+/// factors in problem.
+void complete_chain(BatchChain& chain, const std::vector<Anchor>& anchors, const FgoOptions& opt,
+                    ceres::Problem& problem, PoseManifold& manifold);
+/// gate_fixes predicting with a chain's preintegrations (preintegrate_chain over the fixes'
+/// times) instead of its own IMU pass; only the fixes at nodes are judged (the others are not
+/// used by the batch: outside the IMU span or duplicates).
+std::vector<bool> gate_fixes(const BatchChain& chain, const std::vector<PositionFix>& fixes,
+                             const FgoOptions& opt, SmootherReport& report);
 /// Builds the chain over the measurement epochs at times_s (anchors: one per epoch, to start the
 /// solver). problem must not own its manifolds (manifold outlives it).
 BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times_s,
