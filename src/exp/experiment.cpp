@@ -125,6 +125,8 @@ class Loader {
     LsRunOptions& o = e_.ls;
     o.selection.max_gps = 4;
     o.selection.all_pls = false;
+    // The paper's and the simulator's mask (issue 8 item 7); `plnav ls` keeps rnx2rtkp's 15 deg.
+    o.selection.elev_mask_rad = kExperimentElevationMaskDeg * kDegToRad;
     if (!n) return;
     r_.check_keys(n,
                   {"max_gps", "elevation_mask_deg", "code", "systems", "sat_sigma_a_m",

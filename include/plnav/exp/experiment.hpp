@@ -65,6 +65,10 @@ struct EvaluationSettings {
   long line = 0;                ///< Line of the 'evaluation' key (0 when defaulted).
 };
 
+/// The experiments' satellite elevation mask when ls.elevation_mask_deg is absent (deg): the
+/// paper's and the simulator's 10 deg. `plnav ls` alone keeps rnx2rtkp's 15 deg (docs/ls.md).
+inline constexpr double kExperimentElevationMaskDeg = 10.0;
+
 /// plnav run's default weighting of the position factors: the AR(1) whitening model
 /// (fgo.solver.position_whitening, fgo::position_whitening_scale) with the default scenario's
 /// rover satellite-multipath correlation time, 5 s, and its fix interval, 1 s: the LS position
