@@ -9,8 +9,9 @@
 // differences:
 //  - the Jacobi scale is recomputed from the current Jacobian at every step (Ceres: once);
 //  - the radius has no upper cap within an update (Ceres: max_trust_region_radius 1e16); the
-//    next update starts from the radius this one ended with, clipped at
-//    initial_trust_region_radius (Ceres starts every solve at initial_trust_region_radius);
+//    next update starts from the radius this one ended with, clipped to
+//    [1e-6, 1] x initial_trust_region_radius, if it accepted a step (Ceres starts every solve at
+//    initial_trust_region_radius);
 //  - an accepted step that meets the function tolerance is kept (Ceres returns the point before
 //    it);
 //  - rejected steps before the first accepted one do not use up window_iterations (up to
@@ -49,6 +50,12 @@ constexpr double kMinRadius = 1e-32;
 // radius falls by 2^(k(k+1)/2) over k rejections in a row, so 8 take 1e10 to ~1e-1, where the
 // step is a short gradient step.
 constexpr int kMaxExtraRejected = 8;
+// The radius an update hands to the next is at least this fraction of
+// initial_trust_region_radius (1e4 at the default 1e10). Without a floor, an update that ended
+// on a run of rejected steps (radius ~1e-11) made the next update's first step shorter than
+// parameter_tolerance: it stopped as "converged" without trying a step, and so did every later
+// one, silently.
+constexpr double kMinCarriedRadiusFraction = 1e-6;
 
 /// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
 /// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
@@ -305,9 +312,10 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
           converged = true;
           break;
         }
-        if (!linearise(true, &cost)) {
+        if (!linearise(true, &cost)) {  // the step's Jacobians do not evaluate: undo it
           restore();
           linearise(true, &cost);
+          --accepted;
           break;
         }
         continue;
@@ -325,10 +333,13 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
     if (radius < kMinRadius) break;
     if (accepted == 0 && rejected++ < kMaxExtraRejected) --it;  // this one is not counted
   }
-  // The radius carries over from an update that found its scale; after one that found none
-  // (every step rejected, the radius driven down by ~2^78) the next starts afresh.
+  // The radius carries over from an update that accepted a step (floored, see
+  // kMinCarriedRadiusFraction); after one that accepted none (every step rejected, the radius
+  // driven down by ~2^78, or converged where it started) the next starts afresh.
   const bool unusable = accepted == 0 && !converged;
-  radius_ = unusable ? 0.0 : radius;
+  radius_ = accepted > 0
+                ? std::max(radius, kMinCarriedRadiusFraction * opt_.initial_trust_region_radius)
+                : 0.0;
   report.final_cost = cost;
   if (unusable)
     return fail(

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <ceres/sized_cost_function.h>
@@ -109,6 +110,56 @@ TEST(FixedLagUnusable, UpdateWhoseEveryStepIsRejectedIsCountedAndStatesKept) {
   w.nodes().front()->factors.front().cost = std::make_unique<Linear>();
   ASSERT_TRUE(w.solve(report, &message));
   EXPECT_NEAR(w.nodes().front()->x.motion[0], 1000.0, 1e-6);
+}
+
+/// Residual x[0] - 1000 that evaluates anywhere until its Jacobian has been taken at a state
+/// other than the start (an accepted step); from then on only at that state: every later step
+/// of the update is rejected and the radius is driven down to where a step is below
+/// parameter_tolerance.
+class FreezesAfterFirstStep final : public ceres::SizedCostFunction<1, 9> {
+ public:
+  explicit FreezesAfterFirstStep(double x0) : x0_(x0) {}
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    const double xi = x[0][0];
+    if (frozen_at_ && xi != *frozen_at_) return false;
+    r[0] = xi - 1000.0;
+    if (jac && jac[0]) {
+      if (xi != x0_) frozen_at_ = xi;
+      for (int i = 0; i < 9; ++i)
+        jac[0][i] = i == 0 ? 1.0 : 0.0;
+    }
+    return true;
+  }
+
+ private:
+  double x0_;
+  mutable std::optional<double> frozen_at_;
+};
+
+TEST(FixedLagUnusable, TinyRadiusFromARejectedRunDoesNotFreezeLaterUpdates) {
+  FgoOptions opt;
+  opt.window_iterations = 30;
+  // Radius 1 halves the Gauss-Newton step of this linear residual (damping = Jacobi diagonal):
+  // the first step goes from 2 to 501 and is accepted; every later step of the update fails.
+  opt.initial_trust_region_radius = 1.0;
+  detail::SlidingWindow w(opt, detail::WindowLayout{});
+  auto node = std::make_unique<detail::WindowNode>();
+  node->x.pose[6] = 1.0;
+  node->x.motion[0] = 2.0;
+  node->factors.push_back(
+      {std::make_unique<FreezesAfterFirstStep>(2.0), nullptr, {{0, detail::kMotionBlock}}});
+  w.nodes().push_back(std::move(node));
+  SmootherReport report;
+  std::string message;
+  ASSERT_TRUE(w.solve(report, &message)) << message;  // one accepted step: a usable update
+  EXPECT_NEAR(w.nodes().front()->x.motion[0], 501.0, 1e-6);
+  // The rejected run ended at radius ~4e-11, whose step (~2e-8) is below parameter_tolerance
+  // (1e-8 x |x| ~ 5e-6). Carried as is, the next update stopped at once as converged and
+  // stayed at 501 for ever (the reviewer's probe); floored at 1e-6 x the initial radius, it
+  // grows x3 per accepted step and reaches the minimum of the now evaluable residual.
+  w.nodes().front()->factors.front().cost = std::make_unique<Linear>();
+  ASSERT_TRUE(w.solve(report, &message)) << message;
+  EXPECT_NEAR(w.nodes().front()->x.motion[0], 1000.0, 1e-3);
 }
 
 /// A factor whose residual is NaN (as a diverged state's would be).
