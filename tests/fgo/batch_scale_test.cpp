@@ -1,9 +1,10 @@
-// Batch scale (issue 10 item 4). BatchScaleSlow: ctest label `slow` (tests/CMakeLists.txt; Release
-// only, CI's ASan stage excludes it):
-// a 2.5 h drive converges without hitting the iteration cap and its error matches the 1 h run's
-// of the same drive; dropping the stored IMU samples (keep_imu_samples) and building the
-// preintegrations on two threads give the same answer. The IMU runs at 50 Hz to keep it cheap
-// (the batch cost is per node, 1 Hz here; the rate only scales the preintegration).
+// Batch scale (issue 10 item 4). BatchScaleSlow: ctest label `slow` (tests/CMakeLists.txt;
+// Release only, CI's ASan stage excludes it): a 10 h drive converges without hitting the
+// iteration cap and its error matches the 1 h run's of the same drive, and without the warm
+// start a 2.5 h one stalls at the cap. Dropping the stored IMU samples (keep_imu_samples) and
+// building the preintegrations on two threads give the same answer. The IMU runs at 10-50 Hz
+// to keep the tests cheap (the batch cost is per node, 1 Hz here; the rate only scales the
+// preintegration).
 #include <gtest/gtest.h>
 
 #include "sim_drive.hpp"
@@ -17,9 +18,10 @@ struct LongDrive {
   FgoOptions opt = test::automotive_options();
   NavState init;
 
-  explicit LongDrive(double duration_s) : traj(test::make_drive(duration_s + 5.0)) {
+  explicit LongDrive(double duration_s, double imu_rate_hz = 50.0)
+      : traj(test::make_drive(duration_s + 5.0)) {
     ImuErrorModel m = ImuErrorModel::automotive();  // turn-on gyro bias 50 deg/h (1 sigma)
-    m.rate_hz = 50.0;
+    m.rate_hz = imu_rate_hz;
     m.seed = 3;
     SimulatedImu sim = simulate_imu(traj, m, traj.start_time_s(), traj.start_time_s() + duration_s);
     imu = std::move(sim.samples);
@@ -43,18 +45,21 @@ bool hit_cap(const SmootherResult& r) {
   return r.report.solver_summary.find("NO_CONVERGENCE") != std::string::npos;
 }
 
-TEST(BatchScaleSlow, LongRunConvergesAndMatchesOneHour) {
+TEST(BatchScaleSlow, TenHourRunConvergesAndMatchesOneHour) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "Release only (label slow)";
 #endif
-  const double long_s = 2.5 * 3600.0, short_s = 3600.0;
-  const LongDrive d(long_s);
+  // Issue 10's acceptance case: 10 h at 1 Hz (36,000 nodes). The IMU runs at 10 Hz so that the
+  // test stays ~15 s: the solve's cost is per node, the IMU rate only scales the preintegration
+  // (bench_batch_scale 10 runs the same length at 200 Hz).
+  const double long_s = 10.0 * 3600.0, short_s = 3600.0;
+  const LongDrive d(long_s, 10.0);
   const SmootherResult one_hour = run_batch(d.imu, d.fixes(short_s), d.init, d.opt);
   const SmootherResult long_run = run_batch(d.imu, d.fixes(long_s - 1.0), d.init, d.opt);
   const double e1 = test::mean_antenna_error_m(d.traj, one_hour.states);
   const double e2 = test::mean_antenna_error_m(d.traj, long_run.states);
   std::printf(
-      "batch scale: 1 h %zu nodes MAE %.3f m, %d+%d it, build %.2f s solve %.2f s; 2.5 h %zu "
+      "batch scale: 1 h %zu nodes MAE %.3f m, %d+%d it, build %.2f s solve %.2f s; 10 h %zu "
       "nodes MAE %.3f m, %d+%d it, build %.2f s solve %.2f s\n",
       one_hour.states.size(), e1, one_hour.report.warm_start_iterations, one_hour.report.iterations,
       one_hour.report.build_s, one_hour.report.solve_s, long_run.states.size(), e2,
