@@ -112,8 +112,9 @@ SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
                              const FgoOptions& opt, std::vector<NavState>* lagged) {
   SmootherResult res;
   detail::validate_inputs(imu, fixes, opt, res.report);
-  // The gate predicts causally from init, so it keeps the smoother real-time: a fix is judged
-  // only on what came before it.
+  // The gate predicts from init and judges a fix on what came before it, except a fix only the
+  // constant-velocity check accepts: that one waits for the next fix (one epoch of look-ahead,
+  // docs/fgo.md "Outlier gate"); a real-time gate would add it when the next one confirms it.
   const std::vector<bool> rejected = detail::gate_fixes(imu, fixes, init, opt, res.report);
   const std::vector<detail::Node> nodes =
       detail::make_nodes(imu, detail::fix_times(fixes), opt, res.report);

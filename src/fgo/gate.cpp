@@ -1,8 +1,9 @@
 // Gross-outlier gate for position fixes (docs/fgo.md "Outlier gate"): height plausibility, then
-// the Mahalanobis distance of each fix from a causal IMU prediction (a position/velocity Kalman
-// filter whose mean is carried by the IMU and whose covariance grows with a white acceleration
-// error), so that a fix millions of metres off never reaches Ceres, while the covariance after a
-// long outage is wide enough to accept the first honest fix after it.
+// the Mahalanobis distance of each fix from an IMU prediction (a position/velocity Kalman filter
+// whose mean is carried by the IMU and whose covariance grows with a white acceleration error;
+// causal except that a fix only a constant-velocity check accepts waits for the next fix), so that
+// a fix millions of metres off never reaches Ceres, while the covariance after a long outage is
+// wide enough to accept the first honest fix after it.
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -23,6 +24,27 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 namespace {
+
+/// Per-axis position/velocity transition and white-acceleration process noise (per unit q)
+/// over T_s.
+Matrix2d F_of(double T_s) {
+  Matrix2d F;
+  F << 1.0, T_s, 0.0, 1.0;
+  return F;
+}
+Matrix2d Q_of(double T_s) {
+  Matrix2d Q;
+  Q << T_s * T_s * T_s / 3.0, T_s * T_s / 2.0, T_s * T_s / 2.0, T_s;
+  return Q;
+}
+
+/// P after a per-axis position update with a fix of variance var_m2.
+Matrix2d kalman_gain_update(const Matrix2d& P, double var_m2) {
+  const double g_p = P(0, 0) / (P(0, 0) + var_m2), g_v = P(1, 0) / (P(0, 0) + var_m2);
+  Matrix2d IKH;
+  IKH << 1.0 - g_p, 0.0, -g_v, 1.0;
+  return IKH * P;
+}
 
 /// The gate over fixes[order[0]], fixes[order[1]], ... (increasing times): start(k) is the
 /// prediction's state at fix k's time (the first judged fix), advance(s, j, k) carries it from
@@ -64,7 +86,8 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
   // each step of a slow ramp of them, move the prediction onto it).
   struct Pending {
     size_t k;
-    std::string why;  // its IMU-gate distance, for the rejection message
+    std::string why;     // its IMU-gate distance, for the rejection message
+    Matrix2d P_updated;  // P after a Kalman update with it, had it been accepted
   };
   std::optional<Pending> pending;
   for (size_t k : order) {
@@ -86,18 +109,24 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
     } else if (f.t_s > t_prev + 1e-9) {
       const double T = f.t_s - t_prev;
       s = advance(s, k_prev, k);
-      Matrix2d F, Q;
-      F << 1.0, T, 0.0, 1.0;
-      Q << T * T * T / 3.0, T * T / 2.0, T * T / 2.0, T;
-      P = F * P * F.transpose() + q * Q;
+      P = F_of(T) * P * F_of(T).transpose() + q * Q_of(T);
       t_prev = f.t_s;
       k_prev = k;
     }
     const Matrix3d C = f.cov_ecef_m2 * opt.position_cov_scale;
     const Vector3d r = f.p_ant_ecef_m - antenna_position(s, opt.lever_arm_frd_m);
-    const Matrix3d S = P(0, 0) * Matrix3d::Identity() + C;
-    const double d = std::sqrt(r.dot(S.ldlt().solve(r)));
     const double var_f = C.trace() / 3.0;
+    // While a fix waits, the next one is judged with P as one interval after that fix (as if
+    // it had updated the prediction): the wait is a suspect fix, not missing data, and must not
+    // widen the gate (with P after two intervals a second wrong fix, 46 m the other way, passed
+    // at < 10 sigma and pulled the prediction off, rejecting the next 6 honest fixes).
+    const double T_wait_s = pending ? f.t_s - fixes[pending->k].t_s : 0.0;
+    const Matrix2d P_gate =
+        pending ? Matrix2d(F_of(T_wait_s) * pending->P_updated * F_of(T_wait_s).transpose() +
+                           q * Q_of(T_wait_s))
+                : P;
+    const Matrix3d S = P_gate(0, 0) * Matrix3d::Identity() + C;
+    const double d = std::sqrt(r.dot(S.ldlt().solve(r)));
     // The IMU-carried mean drifts without bound over hours: its attitude is dead reckoned about
     // the initial biases and never corrected (50 deg/h of heading on a MEMS gyro), and once a
     // fix is rejected every later one was (a 1 h drive lost its last 873 fixes). So a fix the
@@ -118,24 +147,53 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
       const double var_acc = q * span * span * span / 3.0;
       const double var_cv =
           last[1].var_m2 * (1.0 + u) * (1.0 + u) + last[0].var_m2 * u * u + var_acc + var_f;
-      const Vector3d pred = last[1].p_m + (last[1].p_m - last[0].p_m) * u;
+      const Vector3d v_cv_m_s = (last[1].p_m - last[0].p_m) / dt_a;
+      const Vector3d pred = last[1].p_m + v_cv_m_s * T;
       cv_ok = (f.p_ant_ecef_m - pred).norm() / std::sqrt(var_cv) <= opt.gate_sigma;
+      if (cv_ok && pending) {
+        // The second consecutive fix the IMU prediction rejects and the constant-velocity one
+        // accepts confirms the waiting fix only if the two agree with each other: their
+        // displacement against the constant velocity over T1_s (variance built as var_cv:
+        // both fixes', the velocity's times T1_s^2, q T1_s^3 / 3). Two wrong fixes each within
+        // the constant-velocity check (46 m +x then 46 m -x) are not a step. T1_s must be at
+        // least the duplicate interval of make_nodes: the re-anchored velocity divides by it.
+        const PositionFix& f1 = fixes[pending->k];
+        const double T1_s = f.t_s - f1.t_s;
+        const double var_1 = f1.cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale;
+        const double var_v = (last[0].var_m2 + last[1].var_m2) / (dt_a * dt_a);
+        const double var_12 = var_f + var_1 + var_v * T1_s * T1_s + q * T1_s * T1_s * T1_s / 3.0;
+        const double d_12 =
+            (f.p_ant_ecef_m - f1.p_ant_ecef_m - v_cv_m_s * T1_s).norm() / std::sqrt(var_12);
+        if (!(T1_s >= limits::kMinNodeInterval_s)) {
+          reject(pending->k, pending->why + "; the next fix, " + std::to_string(T1_s) +
+                                 " s after it, is too close to confirm it");
+          pending.reset();
+        } else if (!(d_12 <= opt.gate_sigma)) {
+          std::ostringstream os;
+          os.precision(4);
+          os << pending->why << "; the next fix disagreed with it by " << d_12 << " sigma";
+          reject(pending->k, os.str());
+          pending.reset();
+        }
+      }
       if (cv_ok && !pending) {
-        pending = Pending{k, why.str() + "; only a constant-velocity prediction agreed"};
+        // Judged on its own; P_gate after the rejection above was P as one interval after
+        // the rejected fix, so a second wrong fix does not pass the widened IMU gate either.
+        pending = Pending{k, why.str() + "; only a constant-velocity prediction agreed",
+                          kalman_gain_update(P, var_f)};
         continue;
       }
       if (cv_ok) {
-        // The second consecutive fix the drifted IMU prediction rejects and the
-        // constant-velocity prediction accepts: both are kept, the prediction re-anchored here.
+        // Confirmed: both are kept, the prediction re-anchored here.
         ++reanchored;
         last.erase(last.begin());
         last.push_back({fixes[pending->k].t_s, fixes[pending->k].p_ant_ecef_m,
                         fixes[pending->k].cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale});
         pending.reset();
-        const double T1 = f.t_s - last[1].t_s;
+        const double T1_s = f.t_s - last[1].t_s;
         s.p_ecef_m += r;  // the antenna onto the fix (same attitude, so the same lever)
-        s.v_ecef_m_s = (f.p_ant_ecef_m - last[1].p_m) / T1;
-        P << var_f, 0.0, 0.0, 2.0 * var_f / (T1 * T1);
+        s.v_ecef_m_s = (f.p_ant_ecef_m - last[1].p_m) / T1_s;
+        P << var_f, 0.0, 0.0, 2.0 * var_f / (T1_s * T1_s);
       }
     }
     if (pending) {  // not followed by a second agreeing fix: it was a wrong one
@@ -153,9 +211,7 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
     const double g_p = P(0, 0) / (P(0, 0) + var_f), g_v = P(1, 0) / (P(0, 0) + var_f);
     s.p_ecef_m += g_p * r;
     s.v_ecef_m_s += g_v * r;
-    Matrix2d IKH;
-    IKH << 1.0 - g_p, 0.0, -g_v, 1.0;
-    P = IKH * P;
+    P = kalman_gain_update(P, var_f);
   }
   if (pending) reject(pending->k, pending->why);  // the last fix: no second one to agree
   if (reanchored > 0)

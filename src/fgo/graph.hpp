@@ -84,9 +84,11 @@ NavState state_at_first_node(const NavState& init, double t0_s, ImuCursor& curso
 NavState predict(const NavState& s, const Preintegration& p, const FgoOptions& opt, double t_j);
 
 /// Gross-outlier gate (src/fgo/gate.cpp, docs/fgo.md "Outlier gate"): per fix, true when it is
-/// rejected (height outside limits.hpp, or farther than opt.gate_sigma Mahalanobis sigma from a
-/// causal IMU prediction started at init); counts them in report.positions_rejected and names
-/// them in report.warnings. Fixes outside the IMU span are left to make_nodes.
+/// rejected (height outside limits.hpp, or farther than opt.gate_sigma Mahalanobis sigma from an
+/// IMU prediction started at init, unless two consecutive fixes agree with a constant-velocity
+/// prediction and with each other; such a first fix is decided by the next one: one epoch of
+/// look-ahead for those fixes only, the rest is causal); counts them in report.positions_rejected
+/// and names them in report.warnings. Fixes outside the IMU span are left to make_nodes.
 std::vector<bool> gate_fixes(const std::vector<ImuSample>& imu,
                              const std::vector<PositionFix>& fixes, const NavState& init,
                              const FgoOptions& opt, SmootherReport& report);

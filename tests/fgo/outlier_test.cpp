@@ -138,12 +138,68 @@ TEST(Outliers, OneFixOnlyTheConstantVelocityCheckAcceptsIsRejected) {
   EXPECT_LE(c.mean_error(r.states), 1.1 * e_clean);  // one fix of 59 missing
 }
 
+/// Runs the batch with fixes 30 and 31 moved by d30_m and d31_m (ECEF); expects both rejected,
+/// every other fix kept and the MAE near the clean run's.
+void expect_two_wrong_fixes_rejected(const Eigen::Vector3d& d30_m, const Eigen::Vector3d& d31_m) {
+  const OutlierCase& c = outlier_case();
+  const double e_clean = c.mean_error(run_batch(c.sim.samples, c.fixes, c.init, c.opt).states);
+  std::vector<PositionFix> f = c.fixes;
+  f[30].p_ant_ecef_m += d30_m;
+  f[31].p_ant_ecef_m += d31_m;
+  const SmootherResult r = run_batch(c.sim.samples, f, c.init, c.opt);
+  const double e = c.mean_error(r.states);
+  std::printf(
+      "fixes 30, 31 off by (%.0f %.0f %.0f), (%.0f %.0f %.0f) m: 3D MAE %.3f m vs clean "
+      "%.3f m, %ld rejected\n",
+      d30_m.x(), d30_m.y(), d30_m.z(), d31_m.x(), d31_m.y(), d31_m.z(), e, e_clean,
+      r.report.positions_rejected);
+  ASSERT_EQ(r.has_position.size(), f.size());  // one node per fix (1 s fixes)
+  for (size_t k = 0; k < f.size(); ++k)
+    EXPECT_EQ(r.has_position[k], k != 30 && k != 31) << "fix " << k;
+  EXPECT_EQ(r.report.positions_rejected, 2);
+  // Two of 59 fixes missing, next to each other: the one-missing bound (10 %) doubled. The
+  // defect kept one of them and rejected 5-6 honest fixes after it (MAE 1.61 / 2.33 m vs 0.83).
+  EXPECT_LE(e, 1.2 * e_clean);
+}
+
+TEST(Outliers, TwoConsecutiveWrongFixesInOppositeDirectionsAreBothRejected) {
+  // 46 m +x then 46 m -x: each alone within 10 sigma of the constant-velocity prediction from
+  // fixes 28, 29, but 92 m from each other over 1 s (~23 sigma): not a step. Fix 31 was judged
+  // against the constant-velocity prediction only, and with P after two intervals (fix 30
+  // waited) it passed the IMU gate and pulled the prediction off: honest fixes 32-37 rejected.
+  expect_two_wrong_fixes_rejected({46.0, 0.0, 0.0}, {-46.0, 0.0, 0.0});
+}
+
+TEST(Outliers, TwoConsecutiveWrongFixesInDifferentDirectionsAreBothRejected) {
+  // 46 m +x then 46 m +y: 65 m apart over 1 s (before: honest fixes 32-36 rejected).
+  expect_two_wrong_fixes_rejected({46.0, 0.0, 0.0}, {0.0, 46.0, 0.0});
+}
+
+TEST(Outliers, AFixWithinOneMillisecondDoesNotConfirmAWaitingFix) {
+  // The fixed lag gates every fix, duplicates included (make_nodes drops them afterwards): a
+  // copy of the wrong fix 30, 0.5 ms later, agreed with it and re-anchored the prediction with a
+  // velocity divided by 5e-4 s, keeping fix 30. It must not confirm (limits::kMinNodeInterval_s).
+  const OutlierCase& c = outlier_case();
+  std::vector<PositionFix> f = c.fixes;
+  f[30].p_ant_ecef_m.x() += 46.0;
+  PositionFix dup = f[30];
+  dup.t_s += 5e-4;
+  f.insert(f.begin() + 31, dup);
+  const SmootherResult r = run_fixed_lag(c.sim.samples, f, c.init, c.opt);
+  bool reanchored = false;
+  for (const std::string& w : r.report.warnings)
+    reanchored |= w.find("re-anchored") != std::string::npos;
+  EXPECT_FALSE(reanchored);
+  EXPECT_EQ(r.report.positions_rejected, 2);  // fix 30 and its copy
+  EXPECT_FALSE(r.has_position[30]);
+}
+
 TEST(Outliers, TwoConsecutiveFixesTheConstantVelocityCheckAcceptsReanchor) {
   // The same 46 m offset on every fix from 30 on (as honest fixes look to an IMU prediction
-  // that drifted): fix 31 is still 10.7 sigma from the IMU prediction (its covariance grew over
-  // 2 s without an update) and agrees with the constant-velocity one, so it re-anchors the
-  // prediction, and fix 30 is kept with it. (At 38 m fix 31 passes the IMU gate at 8.9 sigma
-  // and fix 30 alone is rejected: a step the filter absorbs.)
+  // that drifted): fix 31 fails the IMU gate (judged with P as one interval after the waiting
+  // fix 30; with P after 2 s without an update it was 10.7 sigma), agrees with the
+  // constant-velocity prediction and with fix 30 (the same step), so it re-anchors the
+  // prediction, and fix 30 is kept with it.
   const OutlierCase& c = outlier_case();
   std::vector<PositionFix> f = c.fixes;
   for (size_t k = 30; k < f.size(); ++k)
