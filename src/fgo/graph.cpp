@@ -128,7 +128,7 @@ std::vector<Node> make_nodes(const std::vector<ImuSample>& imu, const std::vecto
       ++report.positions_outside_imu;
       continue;
     }
-    if (!nodes.empty() && t - nodes.back().t_s < 1e-3) {
+    if (!nodes.empty() && t - nodes.back().t_s < limits::kMinNodeInterval_s) {
       ++report.positions_duplicate;
       continue;
     }
