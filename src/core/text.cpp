@@ -52,7 +52,10 @@ std::vector<std::string_view> split(std::string_view s, std::string_view delims,
   std::vector<std::string_view> out;
   size_t start = 0;
   while (start <= s.size()) {
-    const size_t end = s.find_first_of(delims, start);
+    // One delimiter: one memchr over the rest of s. libstdc++'s find_first_of calls memchr on
+    // `delims` once per character of s, which was a fifth of a 1 h plnav fuse (IMU CSV).
+    const size_t end =
+        delims.size() == 1 ? s.find(delims.front(), start) : s.find_first_of(delims, start);
     const size_t stop = end == std::string_view::npos ? s.size() : end;
     if (!(merge && stop == start)) out.push_back(s.substr(start, stop - start));
     if (end == std::string_view::npos) break;
