@@ -295,10 +295,7 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
   const auto t_start = std::chrono::steady_clock::now();
   detail::validate_inputs(imu, fixes, opt, res.report);
 
-  ceres::Problem::Options po;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);  // takes the cost functions
+  ceres::Problem problem(detail::chain_problem_options());  // takes the cost functions
   PoseManifold manifold;
   // Gross outliers neither start the solver nor get a factor (their nodes stay, IMU-bridged).
   // The gate predicts with the chain's own preintegrations (no second pass over the IMU).

@@ -20,10 +20,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   tight.validate();
   detail::validate_epochs(epochs);
 
-  ceres::Problem::Options po;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
+  ceres::Problem problem(detail::chain_problem_options());
   PoseManifold manifold;
   detail::BatchChain c =
       detail::build_batch_chain(imu, detail::epoch_times(epochs), detail::anchors_of(epochs), init,

@@ -418,4 +418,11 @@ Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& c
   return C.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
+ceres::Problem::Options chain_problem_options() {
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return po;
+}
+
 }  // namespace plnav::fgo::detail

@@ -153,8 +153,11 @@ void complete_chain(BatchChain& chain, const std::vector<Anchor>& anchors, const
 /// used by the batch: outside the IMU span or duplicates).
 std::vector<bool> gate_fixes(const BatchChain& chain, const std::vector<PositionFix>& fixes,
                              const FgoOptions& opt, SmootherReport& report);
+/// Options of a batch chain's problem: it owns the cost functions, not the one shared manifold
+/// and loss (which outlive it).
+ceres::Problem::Options chain_problem_options();
 /// Builds the chain over the measurement epochs at times_s (anchors: one per epoch, to start the
-/// solver). problem must not own its manifolds (manifold outlives it).
+/// solver). problem must not own its manifolds (manifold outlives it): chain_problem_options().
 BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vector<double>& times_s,
                              const std::vector<Anchor>& anchors, const NavState& init,
                              const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,

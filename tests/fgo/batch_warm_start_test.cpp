@@ -28,10 +28,7 @@ TEST(BatchWarmStart, UnusableChunkIsCountedWarnedAndTheOthersSolved) {
   const NavState init = test::truth_state(traj, t0);
 
   SmootherReport report;
-  ceres::Problem::Options po;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
+  ceres::Problem problem(detail::chain_problem_options());
   PoseManifold manifold;
   detail::BatchChain c =
       detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes), init, opt,
