@@ -55,6 +55,10 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
                             const FgoOptions& opt, SmootherReport& report) {
   std::vector<bool> rejected(fixes.size(), false);
   std::vector<std::string> named;
+  // Mean per-axis variance of a fix as the position factors weight it (m^2).
+  auto var_m2_of = [&](const PositionFix& fx) {
+    return fx.cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale;
+  };
   auto reject = [&](size_t k, const std::string& why) {
     rejected[k] = true;
     ++report.positions_rejected;
@@ -115,7 +119,7 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
     }
     const Matrix3d C = f.cov_ecef_m2 * opt.position_cov_scale;
     const Vector3d r = f.p_ant_ecef_m - antenna_position(s, opt.lever_arm_frd_m);
-    const double var_f = C.trace() / 3.0;
+    const double var_f = var_m2_of(f);
     // While a fix waits, the next one is judged with P as one interval after that fix (as if
     // it had updated the prediction): the wait is a suspect fix, not missing data, and must not
     // widen the gate (with P after two intervals a second wrong fix, 46 m the other way, passed
@@ -136,10 +140,14 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
     // the IMU prediction's P, so after an outage this check is no wider than the IMU gate), and
     // the IMU prediction is re-anchored at it. A gross outlier fails both.
     bool cv_ok = false;
-    std::ostringstream why;
-    why.precision(4);
-    why << r.norm() << " m from the IMU prediction, " << d << " sigma (gate " << opt.gate_sigma
-        << " sigma)";
+    // Formatted only for a fix that is held or rejected.
+    auto why = [&] {
+      std::ostringstream os;
+      os.precision(4);
+      os << r.norm() << " m from the IMU prediction, " << d << " sigma (gate " << opt.gate_sigma
+         << " sigma)";
+      return os.str();
+    };
     if (!(d <= opt.gate_sigma) && last.size() == 2 && last[1].t_s > last[0].t_s &&
         f.t_s > last[1].t_s + 1e-9) {
       const double dt_a = last[1].t_s - last[0].t_s, T = f.t_s - last[1].t_s;
@@ -159,7 +167,7 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
         // least the duplicate interval of make_nodes: the re-anchored velocity divides by it.
         const PositionFix& f1 = fixes[pending->k];
         const double T1_s = f.t_s - f1.t_s;
-        const double var_1 = f1.cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale;
+        const double var_1 = var_m2_of(f1);
         const double var_v = (last[0].var_m2 + last[1].var_m2) / (dt_a * dt_a);
         const double var_12 = var_f + var_1 + var_v * T1_s * T1_s + q * T1_s * T1_s * T1_s / 3.0;
         const double d_12 =
@@ -179,7 +187,7 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
       if (cv_ok && !pending) {
         // Judged on its own; P_gate after the rejection above was P as one interval after
         // the rejected fix, so a second wrong fix does not pass the widened IMU gate either.
-        pending = Pending{k, why.str() + "; only a constant-velocity prediction agreed",
+        pending = Pending{k, why() + "; only a constant-velocity prediction agreed",
                           kalman_gain_update(P, var_f)};
         continue;
       }
@@ -187,8 +195,8 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
         // Confirmed: both are kept, the prediction re-anchored here.
         ++reanchored;
         last.erase(last.begin());
-        last.push_back({fixes[pending->k].t_s, fixes[pending->k].p_ant_ecef_m,
-                        fixes[pending->k].cov_ecef_m2.trace() / 3.0 * opt.position_cov_scale});
+        last.push_back(
+            {fixes[pending->k].t_s, fixes[pending->k].p_ant_ecef_m, var_m2_of(fixes[pending->k])});
         pending.reset();
         const double T1_s = f.t_s - last[1].t_s;
         s.p_ecef_m += r;  // the antenna onto the fix (same attitude, so the same lever)
@@ -201,7 +209,7 @@ std::vector<bool> gate_core(const std::vector<PositionFix>& fixes, const std::ve
       pending.reset();
     }
     if (!(d <= opt.gate_sigma) && !cv_ok) {
-      reject(k, why.str());
+      reject(k, why());
       continue;
     }
     if (last.size() == 2) last.erase(last.begin());
