@@ -77,16 +77,20 @@ class Linear final : public ceres::SizedCostFunction<1, 9> {
   }
 };
 
+/// One node at motion[0] = 2 (identity attitude) whose only factor is cost, on the motion block.
+void add_node_at_2(detail::SlidingWindow& w, std::unique_ptr<ceres::CostFunction> cost) {
+  auto node = std::make_unique<detail::WindowNode>();
+  node->x.pose[6] = 1.0;
+  node->x.motion[0] = 2.0;
+  node->factors.push_back({std::move(cost), nullptr, {{0, detail::kMotionBlock}}});
+  w.nodes().push_back(std::move(node));
+}
+
 TEST(FixedLagUnusable, UpdateWhoseEveryStepIsRejectedIsCountedAndStatesKept) {
   FgoOptions opt;
   opt.window_iterations = 4;
   detail::SlidingWindow w(opt, detail::WindowLayout{});
-  auto node = std::make_unique<detail::WindowNode>();
-  node->x.pose[6] = 1.0;
-  node->x.motion[0] = 2.0;
-  node->factors.push_back(
-      {std::make_unique<OnlyAtStart>(2.0), nullptr, {{0, detail::kMotionBlock}}});
-  w.nodes().push_back(std::move(node));
+  add_node_at_2(w, std::make_unique<OnlyAtStart>(2.0));
   SmootherReport report;
   std::string message;
   // The start evaluates, so this is not the "cannot be evaluated at the start" path: the solve
@@ -143,12 +147,7 @@ TEST(FixedLagUnusable, TinyRadiusFromARejectedRunDoesNotFreezeLaterUpdates) {
   // the first step goes from 2 to 501 and is accepted; every later step of the update fails.
   opt.initial_trust_region_radius = 1.0;
   detail::SlidingWindow w(opt, detail::WindowLayout{});
-  auto node = std::make_unique<detail::WindowNode>();
-  node->x.pose[6] = 1.0;
-  node->x.motion[0] = 2.0;
-  node->factors.push_back(
-      {std::make_unique<FreezesAfterFirstStep>(2.0), nullptr, {{0, detail::kMotionBlock}}});
-  w.nodes().push_back(std::move(node));
+  add_node_at_2(w, std::make_unique<FreezesAfterFirstStep>(2.0));
   SmootherReport report;
   std::string message;
   ASSERT_TRUE(w.solve(report, &message)) << message;  // one accepted step: a usable update
