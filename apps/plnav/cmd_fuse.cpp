@@ -1,7 +1,9 @@
 // plnav fuse: IMU + GNSS/PL positions -> fused trajectory (factor graph, docs/fgo.md).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -31,6 +33,44 @@ using namespace plnav::fgo;
 struct FuseArgs {
   std::string config, imu, positions, mode, out, format = "csv";
   bool strict = false;
+  bool timing = false;
+};
+
+/// --timing: wall and process CPU time (user + sys, all threads) of each stage of a run, so the
+/// I/O around the solver can be told apart from the solve on a machine shared with other jobs
+/// (wall alone then measures the other jobs too).
+class StageClock {
+ public:
+  explicit StageClock(bool on) : on_(on) { restart(); }
+  /// Prints the time since the previous stage ended and starts the next one.
+  void stage(const char* name) {
+    if (!on_) return;
+    const auto wall = std::chrono::steady_clock::now();
+    const std::clock_t cpu = std::clock();
+    const double wall_s = std::chrono::duration<double>(wall - wall_).count();
+    const double cpu_s = static_cast<double>(cpu - cpu_) / CLOCKS_PER_SEC;
+    total_wall_s_ += wall_s;
+    total_cpu_s_ += cpu_s;
+    std::cerr << fmt::format("plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s\n", name,
+                             wall_s, cpu_s);
+    wall_ = wall;
+    cpu_ = cpu;
+  }
+  void total() const {
+    if (on_)
+      std::cerr << fmt::format("plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s\n",
+                               "total (after start)", total_wall_s_, total_cpu_s_);
+  }
+
+ private:
+  void restart() {
+    wall_ = std::chrono::steady_clock::now();
+    cpu_ = std::clock();
+  }
+  bool on_;
+  std::chrono::steady_clock::time_point wall_;
+  std::clock_t cpu_ = 0;
+  double total_wall_s_ = 0.0, total_cpu_s_ = 0.0;
 };
 
 /// The position fixes of a loosely coupled run, split into those the smoother uses and those
@@ -335,6 +375,7 @@ void write_states(const FuseArgs& a, const FuseConfig& c, const std::vector<ImuS
 }
 
 void run_fuse(const FuseArgs& a) {
+  StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
   if (!a.positions.empty()) c.positions_file = a.positions;
@@ -347,13 +388,16 @@ void run_fuse(const FuseArgs& a) {
     throw InputError(a.config, 0, "no positions file (positions.file or --positions)");
   std::cerr << "plnav fuse: resolved configuration\n" << describe(c);
 
+  clock.stage("run file");
   const ImuSamples imu = load_imu(c);
+  clock.stage("read IMU");
   TightData td;
   Fixes lc;
   if (tight)
     td = load_tight(c, a.config);
   else
     lc = load_fixes(c);
+  clock.stage(tight ? "read GNSS + LS" : "read positions");
   const std::vector<PositionFix>& fixes = tight ? td.fixes : lc.used;
   if (fixes.size() < 2)
     throw InputError(tight ? c.gnss.rover_file : c.positions_file, 0,
@@ -363,6 +407,7 @@ void run_fuse(const FuseArgs& a) {
   std::vector<std::string> init_warnings;
   const NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);
   std::cerr << "plnav fuse: initialisation: " << init_path << "\n";
+  clock.stage("initialisation");
 
   if (c.mode != "fixed-lag" && c.output_fixed_lag != FixedLagOutput::kCausal)
     throw InputError(a.config, 0, "output.fixed_lag lagged/both needs solver.mode fixed-lag");
@@ -375,6 +420,7 @@ void run_fuse(const FuseArgs& a) {
     r = c.mode == "batch" ? run_batch(imu.samples, fixes, init, c.fgo)
                           : run_fixed_lag(imu.samples, fixes, init, c.fgo);
   }
+  clock.stage(c.mode == "batch" ? "batch solve" : "fixed-lag solve");
   r.report.init_path = init_path;
   r.report.warnings.insert(r.report.warnings.begin(), init_warnings.begin(), init_warnings.end());
   const SmootherReport& rep = r.report;
@@ -402,6 +448,8 @@ void run_fuse(const FuseArgs& a) {
     if (c.output_fixed_lag == FixedLagOutput::kBoth)
       write_states(a, c, imu.samples, r.states, &r.p_ant_std_enu_m, lc, a.out);
   }
+  clock.stage("write output");
+  clock.total();
 }
 
 void setup_fuse(CLI::App& app) {
@@ -416,6 +464,9 @@ void setup_fuse(CLI::App& app) {
   app.add_flag("--strict", a->strict,
                "fail (no output) when a warning says the result may not be trustworthy "
                "(no convergence, cost far above its expectation, heading not observable)");
+  app.add_flag("--timing", a->timing,
+               "print the wall and CPU time of each stage (run file, reading, initialisation, "
+               "solve, writing) to stderr");
   app.callback([a] { run_fuse(*a); });
 }
 
