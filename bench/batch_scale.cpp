@@ -13,6 +13,9 @@
 //   warm_start_iterations=N FgoOptions::warm_start_max_iterations
 //   gate_sigma=S            FgoOptions::gate_sigma (0: no innovation gate)
 //   imu_rate_hz=R           IMU rate (default 200)
+//   band=0|1                FgoOptions::batch_band_solver (0: ceres::Solve)
+//   states_out=FILE         writes t_s and the ECEF position (m) of every node, %.17g, so that
+//                           two runs can be compared
 // One run per process, so that the peak RSS is that run's.
 #include <chrono>
 #include <cstdio>
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
   const double duration_s = 3600.0 * std::atof(argv[1]);
   FgoOptions opt;
   double imu_rate_hz = 200.0;
+  std::string states_out;
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
     const size_t eq = arg.find('=');
@@ -85,6 +89,10 @@ int main(int argc, char** argv) {
       opt.warm_start_max_iterations = std::atoi(value.c_str());
     } else if (key == "gate_sigma") {
       opt.gate_sigma = std::atof(value.c_str());
+    } else if (key == "band") {
+      opt.batch_band_solver = value == "1";
+    } else if (key == "states_out") {
+      states_out = value;
     } else if (key == "imu_rate_hz") {
       imu_rate_hz = std::atof(value.c_str());
     } else {
@@ -138,6 +146,18 @@ int main(int argc, char** argv) {
               r.report.warm_start_chunks, r.report.warm_start_iterations, r.report.warm_start_s);
   std::printf("positions used %ld, rejected %ld; %s\n", r.report.positions_used,
               r.report.positions_rejected, r.report.solver_summary.c_str());
+  std::printf("final cost %.15e\n", r.report.final_cost);
+  if (!states_out.empty()) {
+    std::FILE* f = std::fopen(states_out.c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "cannot write %s\n", states_out.c_str());
+      return 1;
+    }
+    for (const NavState& s : r.states)
+      std::fprintf(f, "%.17g %.17g %.17g %.17g\n", s.t_s, s.p_ecef_m.x(), s.p_ecef_m.y(),
+                   s.p_ecef_m.z());
+    std::fclose(f);
+  }
   for (size_t k = 0; k < r.report.warnings.size() && k < 5; ++k)
     std::printf("warning: %s\n", r.report.warnings[k].c_str());
   return 0;

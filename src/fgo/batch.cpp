@@ -9,6 +9,7 @@
 
 #include <ceres/ceres.h>
 
+#include "batch_band.hpp"
 #include "graph.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
@@ -205,12 +206,43 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
   return c;
 }
 
+std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c,
+                                                      const NodeExtraBlocks& extras) {
+  std::unordered_map<const double*, int> m;
+  m.reserve(4 * c.blocks.size());
+  for (size_t k = 0; k < c.blocks.size(); ++k) {
+    m[c.blocks[k].pose] = static_cast<int>(k);
+    m[c.blocks[k].motion] = static_cast<int>(k);
+  }
+  for (size_t k = 0; k < extras.size() && k < c.blocks.size(); ++k)
+    for (const double* p : extras[k])
+      m[p] = static_cast<int>(k);
+  return m;
+}
+
+bool band_solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                const std::unordered_map<const double*, int>& node_of, int first, int end,
+                const FgoOptions& opt, const ceres::Solver::Options& so,
+                ceres::Solver::Summary* summary) {
+  if (!opt.batch_band_solver || opt.batch_linear_solver != ceres::SPARSE_NORMAL_CHOLESKY)
+    return false;
+  BandLm lm;
+  if (!lm.build(problem, ids, node_of, first, end)) return false;
+  lm.solve(so, summary);
+  return true;
+}
+
 void solve_batch(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
-                 std::chrono::steady_clock::time_point t_start, SmootherResult& res) {
+                 std::chrono::steady_clock::time_point t_start, SmootherResult& res,
+                 const NodeExtraBlocks& extras) {
   const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
   const auto t_solve = std::chrono::steady_clock::now();
-  ceres::Solve(so, &problem, &summary);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  if (!band_solve(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), opt,
+                  so, &summary))
+    ceres::Solve(so, &problem, &summary);
   // A warm start (run before this call) is part of the solve, not of the build.
   res.report.build_s =
       std::chrono::duration<double>(t_solve - t_start).count() - res.report.warm_start_s;

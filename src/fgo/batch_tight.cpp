@@ -100,7 +100,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     if (tight.estimate_pl_bias) extras[k].push_back(&bias[k]);
   }
   detail::warm_start(problem, c, opt, res.report, extras);
-  detail::solve_batch(problem, c, opt, t_start, res);
+  detail::solve_batch(problem, c, opt, t_start, res, extras);
   for (size_t k = 0; k < n; ++k) {
     res.has_position[k] = out.nodes[k].pseudoranges > 0;
     out.nodes[k].clock_m = clock[k][0];

@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
-#include <unordered_map>
 
 #include <ceres/ceres.h>
 
@@ -20,21 +19,6 @@
 namespace plnav::fgo::detail {
 
 namespace {
-
-/// Node index of each node parameter block of the chain and of the caller's extra blocks.
-std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c,
-                                                      const NodeExtraBlocks& extras) {
-  std::unordered_map<const double*, int> m;
-  m.reserve(4 * c.blocks.size());
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    m[c.blocks[k].pose] = static_cast<int>(k);
-    m[c.blocks[k].motion] = static_cast<int>(k);
-  }
-  for (size_t k = 0; k < extras.size() && k < c.blocks.size(); ++k)
-    for (const double* p : extras[k])
-      m[p] = static_cast<int>(k);
-  return m;
-}
 
 /// The trust warning of chunks whose solve Ceres reported not usable (counted once).
 void warn_failed_chunks(int failed, int chunks, const std::string& first, SmootherReport& report) {
@@ -113,9 +97,28 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
   ceres::Solver::Options so = solver_options(opt, false);
   so.max_num_iterations = opt.warm_start_max_iterations;
   std::string first_failure;
+  auto count_chunk = [&](const ceres::Solver::Summary& summary, size_t a, size_t b) {
+    ++report.warm_start_chunks;
+    report.warm_start_iterations += static_cast<int>(summary.iterations.size()) - 1;
+    // Ceres copies a solution back only when it is usable: the chunk then keeps its predicted
+    // start values, and the full solve decides; counted and warned about.
+    if (!summary.IsSolutionUsable() && report.warm_start_chunks_failed++ == 0) {
+      char span[96];
+      std::snprintf(span, sizeof span, "nodes at t = %.3f .. %.3f s", c.nodes[a].t_s,
+                    c.nodes[b - 1].t_s);
+      first_failure = std::string(span) + ": " + summary.message;
+    }
+  };
   for (size_t i = 0; i < chunks; ++i) {
     const size_t a = starts[i], b = starts[i + 1];
     if (a > 0) repredict(c, a, b, opt);
+    ceres::Solver::Summary summary;
+    // The band solver holds the node before the chunk (outside [a, b)) itself.
+    if (band_solve(problem, members[i], node_of, static_cast<int>(a), static_cast<int>(b), opt, so,
+                   &summary)) {
+      count_chunk(summary, a, b);
+      continue;
+    }
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -140,18 +143,8 @@ void warm_start(ceres::Problem& problem, BatchChain& c, const FgoOptions& opt,
       for (double* p : before)
         if (sub.HasParameterBlock(p)) sub.SetParameterBlockConstant(p);
     }
-    ceres::Solver::Summary summary;
     ceres::Solve(so, &sub, &summary);
-    ++report.warm_start_chunks;
-    report.warm_start_iterations += static_cast<int>(summary.iterations.size()) - 1;
-    // Ceres copies a solution back only when it is usable: the chunk then keeps its predicted
-    // start values, and the full solve decides; counted and warned about.
-    if (!summary.IsSolutionUsable() && report.warm_start_chunks_failed++ == 0) {
-      char span[96];
-      std::snprintf(span, sizeof span, "nodes at t = %.3f .. %.3f s", c.nodes[a].t_s,
-                    c.nodes[b - 1].t_s);
-      first_failure = std::string(span) + ": " + summary.message;
-    }
+    count_chunk(summary, a, b);
   }
   warn_failed_chunks(report.warm_start_chunks_failed, static_cast<int>(chunks), first_failure,
                      report);

@@ -3,6 +3,7 @@
 // preintegration between nodes, parameter blocks, factor construction).
 #include <chrono>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -162,10 +163,25 @@ BatchChain build_batch_chain(const std::vector<ImuSample>& imu, const std::vecto
                              const std::vector<Anchor>& anchors, const NavState& init,
                              const FgoOptions& opt, SmootherReport& report, ceres::Problem& problem,
                              PoseManifold& manifold);
-/// Solves the batch problem, fills the report (timings from t_start) and the states; throws
-/// std::runtime_error when Ceres has no usable solution.
+/// Parameter blocks of node k besides chain.blocks[k] (the TC clock and PL bias).
+using NodeExtraBlocks = std::vector<std::vector<double*>>;
+/// Node index of each node parameter block of the chain and of the caller's extra blocks.
+std::unordered_map<const double*, int> node_of_blocks(const BatchChain& chain,
+                                                      const NodeExtraBlocks& extras);
+/// Minimises the residual blocks `ids` of problem over the non-constant blocks of nodes
+/// [first, end) (node_of: node_of_blocks), all other blocks held: by BandLm (batch_band.hpp)
+/// when opt.batch_band_solver, opt.batch_linear_solver is SPARSE_NORMAL_CHOLESKY and the blocks
+/// have the band structure; else returns false and does nothing (the caller uses ceres::Solve).
+bool band_solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                const std::unordered_map<const double*, int>& node_of, int first, int end,
+                const FgoOptions& opt, const ceres::Solver::Options& so,
+                ceres::Solver::Summary* summary);
+/// Solves the batch problem (band_solve over all nodes, else ceres::Solve), fills the report
+/// (timings from t_start) and the states; throws std::runtime_error when the solver has no
+/// usable solution. extras: as for warm_start.
 void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
-                 std::chrono::steady_clock::time_point t_start, SmootherResult& res);
+                 std::chrono::steady_clock::time_point t_start, SmootherResult& res,
+                 const NodeExtraBlocks& extras = {});
 /// Batch warm start (FgoOptions::warm_start_chunk_s, src/fgo/batch_warm_start.cpp): solves
 /// consecutive chunks of the chain's nodes in their own problems (the residual blocks of
 /// `problem` whose node blocks all lie in the chunk and the node before it, which is held
@@ -175,7 +191,6 @@ void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOpti
 /// report.warm_start_chunks_failed and makes one trust warning. extras[k]: parameter blocks of
 /// node k besides chain.blocks[k] (the TC clock and PL bias), chunked and held constant with
 /// the node; residual blocks that touch no node or extra block are left to the full solve.
-using NodeExtraBlocks = std::vector<std::vector<double*>>;
 void warm_start(ceres::Problem& problem, BatchChain& chain, const FgoOptions& opt,
                 SmootherReport& report, const NodeExtraBlocks& extras = {});
 /// Trust warnings of a solve (docs/fgo.md "Warnings"), each counted in report.trust_warnings:

@@ -138,6 +138,11 @@ struct FgoOptions {
   int warm_start_max_iterations = 2;
   /// Batch linear solver (bench/fgo_bench.cpp measures the choices; sparse Cholesky wins).
   ceres::LinearSolverType batch_linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
+  /// Batch and warm-start solves by Levenberg-Marquardt on the chain's band structure (block
+  /// tridiagonal Cholesky node by node, Ceres' LM step control: the same optimum;
+  /// src/fgo/batch_band.hpp, docs/fgo.md "Batch scale") instead of ceres::Solve. It is
+  /// single-threaded and ignores batch_linear_solver and num_threads; false: ceres::Solve.
+  bool batch_band_solver = true;
   /// Throws InputError naming the offending option (zero/negative/non-finite sigmas, ...).
   void validate() const;
 };

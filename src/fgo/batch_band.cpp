@@ -1,0 +1,458 @@
+// Levenberg-Marquardt on the chain's band structure for the batch and its warm-start chunks
+// (batch_band.hpp). ceres::Solve spent most of the 1 h batch's solve outside the factors:
+// building the block-sparse Jacobian and J^T J, CHOLMOD's symbolic and numeric factorisation and
+// their allocations, once per chunk and once for the full solve (docs/fgo.md "Batch scale").
+// Here the normal equations are accumulated per node directly from each residual block's
+// Jacobian and factorised node by node, as the fixed-lag window does (window_solve.cpp), with
+// Ceres' step control so that the batch reaches the same optimum.
+#include "batch_band.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+namespace plnav::fgo::detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+namespace {
+
+/// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
+/// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
+/// Returns the block's cost 0.5 rho(s) (0.5 s without a loss).
+double correct(const ceres::LossFunction* loss, Eigen::Map<VectorXd>& r, Eigen::Map<MatrixXd>* J) {
+  const double s = r.squaredNorm();
+  if (!loss) return 0.5 * s;
+  double rho[3];
+  loss->Evaluate(s, rho);
+  if (!J) return 0.5 * rho[0];
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  // Ceres' Corrector: the curvature term only where rho'' > 0, else a plain scale.
+  double alpha = 0.0;
+  if (s > 0.0 && rho[2] > 0.0) alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
+  if (alpha != 0.0) {
+    const VectorXd rJ = J->transpose() * r;
+    *J = sqrt_rho1 * (*J - (alpha / s) * r * rJ.transpose());
+  } else {
+    *J *= sqrt_rho1;
+  }
+  r *= sqrt_rho1 / (1.0 - alpha);
+  return 0.5 * rho[0];
+}
+
+std::string format(const char* fmt, double a, double b) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b);
+  return buf;
+}
+
+}  // namespace
+
+bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+                   const std::unordered_map<const double*, int>& node_of, int first, int end) {
+  blocks_.clear();
+  terms_.clear();
+  residuals_ = 0;
+  const int n = end - first;
+  if (n < 1) return false;
+  dim_.assign(static_cast<size_t>(n), 0);
+  std::unordered_map<const double*, int> index;  // parameter block -> blocks_ (-1: constant)
+  index.reserve(4 * static_cast<size_t>(n));
+  std::vector<double*> params;
+  terms_.reserve(ids.size());
+  for (ceres::ResidualBlockId id : ids) {
+    problem.GetParameterBlocksForResidualBlock(id, &params);
+    if (params.size() > static_cast<size_t>(kMaxParams)) return false;
+    Term t{problem.GetCostFunctionForResidualBlock(id),
+           problem.GetLossFunctionForResidualBlock(id),
+           std::numeric_limits<int>::max(),
+           static_cast<int>(params.size()),
+           {},
+           {}};
+    int hi = -1;
+    for (size_t i = 0; i < params.size(); ++i) {
+      double* p = params[i];
+      t.x[i] = p;
+      auto it = index.find(p);
+      if (it == index.end()) {
+        const auto nit = node_of.find(p);
+        const bool variable = !problem.IsParameterBlockConstant(p) && nit != node_of.end() &&
+                              nit->second >= first && nit->second < end;
+        // A variable block that belongs to no node cannot be placed in the band.
+        if (!problem.IsParameterBlockConstant(p) && nit == node_of.end()) return false;
+        int b = -1;
+        if (variable) {
+          const int node = nit->second - first;
+          const int tangent = problem.ParameterBlockTangentSize(p);
+          b = static_cast<int>(blocks_.size());
+          blocks_.push_back({p, problem.ParameterBlockSize(p), tangent, problem.GetManifold(p),
+                             node, dim_[static_cast<size_t>(node)]});
+          dim_[static_cast<size_t>(node)] += tangent;
+          if (dim_[static_cast<size_t>(node)] > kMaxDim) return false;
+        }
+        it = index.emplace(p, b).first;
+      }
+      t.block[i] = it->second;
+      if (it->second >= 0) {
+        t.node = std::min(t.node, blocks_[static_cast<size_t>(it->second)].node);
+        hi = std::max(hi, blocks_[static_cast<size_t>(it->second)].node);
+      }
+    }
+    if (hi < 0) continue;  // all held: a constant term, no part of the minimisation
+    if (hi - t.node > 1) return false;
+    residuals_ += t.cost->num_residuals();
+    terms_.push_back(t);
+  }
+  plus_jac_at_.assign(blocks_.size(), -1);
+  size_t at = 0;
+  for (size_t b = 0; b < blocks_.size(); ++b)
+    if (blocks_[b].manifold) {
+      plus_jac_at_[b] = static_cast<int>(at);
+      at += static_cast<size_t>(blocks_[b].size * blocks_[b].tangent);
+    }
+  plus_jac_.resize(at);
+  diag_.resize(static_cast<size_t>(n));
+  off_.resize(static_cast<size_t>(n));
+  grad_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const int d = dim_[static_cast<size_t>(i)];
+    const int d1 = i + 1 < n ? dim_[static_cast<size_t>(i) + 1] : 0;
+    diag_[static_cast<size_t>(i)].resize(d, d);
+    off_[static_cast<size_t>(i)].resize(d, d1);
+    grad_[static_cast<size_t>(i)].resize(d);
+  }
+  return true;
+}
+
+bool BandLm::evaluate(bool with_jacobians, double* cost) {
+  if (with_jacobians) {
+    for (size_t i = 0; i < diag_.size(); ++i) {
+      diag_[i].setZero();
+      off_[i].setZero();
+      grad_[i].setZero();
+    }
+    for (size_t b = 0; b < blocks_.size(); ++b)
+      if (blocks_[b].manifold &&
+          !blocks_[b].manifold->PlusJacobian(blocks_[b].x, plus_jac_.data() + plus_jac_at_[b]))
+        return false;
+  }
+  double total = 0.0;
+  double* jac_ptr[kMaxParams];
+  int col[kMaxParams];
+  for (const Term& t : terms_) {
+    const int nr = t.cost->num_residuals();
+    const std::vector<int32_t>& sizes = t.cost->parameter_block_sizes();
+    // Maps over buffers that only grow: one allocation for all terms, not three per term.
+    if (r_buf_.size() < static_cast<size_t>(nr)) r_buf_.resize(static_cast<size_t>(nr));
+    Eigen::Map<VectorXd> r(r_buf_.data(), nr);
+    int cols = 0;
+    if (with_jacobians) {
+      size_t need = 0;
+      for (int i = 0; i < t.params; ++i)
+        need += static_cast<size_t>(nr * sizes[static_cast<size_t>(i)]);
+      if (jac_.size() < need) jac_.resize(need);
+      size_t o = 0;
+      for (int i = 0; i < t.params; ++i) {
+        // Held blocks get no Jacobian (as Ceres passes them).
+        jac_ptr[i] = t.block[i] >= 0 ? jac_.data() + o : nullptr;
+        o += static_cast<size_t>(nr * sizes[static_cast<size_t>(i)]);
+        col[i] = cols;
+        if (t.block[i] >= 0) cols += blocks_[static_cast<size_t>(t.block[i])].tangent;
+      }
+    }
+    if (!t.cost->Evaluate(t.x, r.data(), with_jacobians ? jac_ptr : nullptr)) return false;
+    if (!r.allFinite()) return false;
+    if (!with_jacobians) {
+      total += correct(t.loss, r, nullptr);
+      continue;
+    }
+    // Tangent Jacobian of the term's variable blocks, columns in parameter order.
+    if (jt_buf_.size() < static_cast<size_t>(nr * cols))
+      jt_buf_.resize(static_cast<size_t>(nr * cols));
+    Eigen::Map<MatrixXd> jt(jt_buf_.data(), nr, cols);
+    for (int i = 0; i < t.params; ++i) {
+      if (t.block[i] < 0) continue;
+      const Block& b = blocks_[static_cast<size_t>(t.block[i])];
+      const Eigen::Map<const RowMat> J(jac_ptr[i], nr, b.size);
+      if (!J.allFinite()) return false;
+      if (b.manifold) {
+        const Eigen::Map<const RowMat> P(
+            plus_jac_.data() + plus_jac_at_[static_cast<size_t>(t.block[i])], b.size, b.tangent);
+        jt.middleCols(col[i], b.tangent).noalias() = J.lazyProduct(P);
+      } else {
+        jt.middleCols(col[i], b.tangent) = J;
+      }
+    }
+    total += correct(t.loss, r, &jt);
+    for (int i = 0; i < t.params; ++i) {
+      if (t.block[i] < 0) continue;
+      const Block& bi = blocks_[static_cast<size_t>(t.block[i])];
+      const auto Ji = jt.middleCols(col[i], bi.tangent);
+      grad_[static_cast<size_t>(bi.node)].segment(bi.offset, bi.tangent).noalias() +=
+          Ji.transpose() * r;
+      for (int j = 0; j < t.params; ++j) {
+        if (t.block[j] < 0) continue;
+        const Block& bj = blocks_[static_cast<size_t>(t.block[j])];
+        if (bi.node > bj.node) continue;  // the lower off-diagonal block is off_'s transpose
+        const auto Jj = jt.middleCols(col[j], bj.tangent);
+        MatrixXd& H = bi.node == bj.node ? diag_[static_cast<size_t>(bi.node)]
+                                         : off_[static_cast<size_t>(bi.node)];
+        H.block(bi.offset, bj.offset, bi.tangent, bj.tangent).noalias() +=
+            Ji.transpose().lazyProduct(Jj);
+      }
+    }
+  }
+  *cost = total;
+  return std::isfinite(total);
+}
+
+bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
+  // Solves (S H S + D / radius) y = -S g, dx = S y, with D = diag(S H S) clamped as Ceres'
+  // LevenbergMarquardtStrategy (min/max_lm_diagonal defaults): Schur elimination node by node.
+  constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
+  const size_t n = diag_.size();
+  schur_.resize(n);
+  w_.resize(n);
+  dx.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const VectorXd& si = scale_[i];
+    a_ = diag_[i].cwiseProduct(si * si.transpose());
+    a_.diagonal() += a_.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+    dx[i] = -si.cwiseProduct(grad_[i]);
+    if (i > 0) {
+      // S_i = A_i - B^T W_{i-1}, z_i = b_i - W_{i-1}^T z_{i-1} (B the scaled coupling block).
+      a_.noalias() -= b_.transpose().lazyProduct(w_[i - 1]);
+      dx[i].noalias() -= w_[i - 1].transpose() * dx[i - 1];
+    }
+    schur_[i].compute(a_);
+    if (schur_[i].info() != Eigen::Success) return false;
+    if (i + 1 < n) {
+      b_ = off_[i].cwiseProduct(si * scale_[i + 1].transpose());
+      w_[i] = schur_[i].solve(b_);
+    }
+  }
+  for (size_t i = n; i-- > 0;) {
+    dx[i] = schur_[i].solve(dx[i]);
+    if (i + 1 < n) dx[i].noalias() -= w_[i] * dx[i + 1];
+  }
+  for (size_t i = 0; i < n; ++i) {
+    dx[i] = dx[i].cwiseProduct(scale_[i]);
+    if (!dx[i].allFinite()) return false;
+  }
+  return true;
+}
+
+double BandLm::model_decrease(const std::vector<VectorXd>& dx) const {
+  // -(g^T dx + 0.5 dx^T H dx) with the undamped H: Ceres' -(J dx)^T (f + J dx / 2).
+  double m = 0.0;
+  for (size_t i = 0; i < dx.size(); ++i) {
+    m -= grad_[i].dot(dx[i]) + 0.5 * dx[i].dot(diag_[i] * dx[i]);
+    if (i + 1 < dx.size()) m -= dx[i].dot(off_[i] * dx[i + 1]);
+  }
+  return m;
+}
+
+double BandLm::gradient_max_norm() const {
+  // Ceres' projected gradient: |x - Plus(x, -g)|_inf in the ambient space.
+  double g_max = 0.0;
+  double out[kMaxDim], minus_g[kMaxDim];
+  for (const Block& b : blocks_) {
+    const double* g = grad_[static_cast<size_t>(b.node)].data() + b.offset;
+    if (!b.manifold) {
+      for (int j = 0; j < b.tangent; ++j)
+        g_max = std::max(g_max, std::abs(g[j]));
+      continue;
+    }
+    for (int j = 0; j < b.tangent; ++j)
+      minus_g[j] = -g[j];
+    if (b.size > kMaxDim || !b.manifold->Plus(b.x, minus_g, out))
+      return std::numeric_limits<double>::infinity();
+    for (int j = 0; j < b.size; ++j)
+      g_max = std::max(g_max, std::abs(b.x[j] - out[j]));
+  }
+  return g_max;
+}
+
+void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* summary) {
+  ceres::Solver::Summary& sum = *summary;
+  sum = ceres::Solver::Summary();
+  sum.linear_solver_type_given = so.linear_solver_type;
+  sum.linear_solver_type_used = so.linear_solver_type;
+  sum.minimizer_type = ceres::TRUST_REGION;
+  sum.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  sum.num_successful_steps = sum.num_unsuccessful_steps = 0;  // Summary() starts them at -1
+  sum.num_threads_given = sum.num_threads_used = 1;
+  sum.num_residuals = sum.num_residuals_reduced = residuals_;
+  int params = 0, effective = 0;
+  for (const Block& b : blocks_) {
+    params += b.size;
+    effective += b.tangent;
+  }
+  sum.num_parameters = sum.num_parameters_reduced = params;
+  sum.num_effective_parameters = sum.num_effective_parameters_reduced = effective;
+  sum.num_parameter_blocks = sum.num_parameter_blocks_reduced = static_cast<int>(blocks_.size());
+  sum.num_residual_blocks = sum.num_residual_blocks_reduced = static_cast<int>(terms_.size());
+  // Ceres hands a solution back only when it is usable: a failed solve leaves the start values.
+  std::vector<double> start;
+  for (const Block& b : blocks_)
+    start.insert(start.end(), b.x, b.x + b.size);
+  auto finish = [&](ceres::TerminationType type, const std::string& message) {
+    sum.termination_type = type;
+    sum.message = message;
+    if (type != ceres::FAILURE) return;
+    size_t o = 0;
+    for (const Block& b : blocks_) {
+      std::copy_n(start.data() + o, b.size, b.x);
+      o += static_cast<size_t>(b.size);
+    }
+  };
+  auto push_iteration = [&](int iteration, double cost, bool successful) {
+    ceres::IterationSummary it;
+    it.iteration = iteration;
+    it.cost = cost;
+    it.step_is_successful = successful;
+    sum.iterations.push_back(it);
+    if (successful)
+      ++sum.num_successful_steps;
+    else
+      ++sum.num_unsuccessful_steps;
+  };
+
+  double cost = 0.0;
+  if (!evaluate(true, &cost)) {
+    sum.initial_cost = sum.final_cost = cost;
+    finish(ceres::FAILURE, "Initial residual and Jacobian evaluation failed.");
+    return;
+  }
+  sum.initial_cost = sum.final_cost = cost;
+  // Jacobi scaling, once from the first Jacobian's column norms (diag(J^T J) = diag H).
+  scale_.resize(diag_.size());
+  for (size_t i = 0; i < diag_.size(); ++i)
+    scale_[i] = (1.0 + diag_[i].diagonal().array().sqrt()).inverse().matrix();
+  push_iteration(0, cost, true);
+  double g_max = gradient_max_norm();
+  if (g_max <= so.gradient_tolerance) {
+    finish(ceres::CONVERGENCE, format("Gradient tolerance reached. Gradient max norm: %e <= %e",
+                                      g_max, so.gradient_tolerance));
+    return;
+  }
+  double radius = so.initial_trust_region_radius, decrease_factor = 2.0;
+  int invalid_steps = 0;
+  std::vector<VectorXd> dx;
+  std::vector<double> saved;
+  auto x_norm2 = [&] {
+    double s = 0.0;
+    for (const Block& b : blocks_)
+      s += Eigen::Map<const VectorXd>(b.x, b.size).squaredNorm();
+    return s;
+  };
+  auto restore = [&] {
+    size_t o = 0;
+    for (const Block& b : blocks_) {
+      std::copy_n(saved.data() + o, b.size, b.x);
+      o += static_cast<size_t>(b.size);
+    }
+  };
+  for (int iteration = 1;; ++iteration) {
+    // Checked at the end of every iteration, as Ceres' FinalizeIteration... does.
+    if (iteration > so.max_num_iterations) {
+      finish(ceres::NO_CONVERGENCE, "Maximum number of iterations reached. Number of iterations: " +
+                                        std::to_string(iteration - 1) + ".");
+      return;
+    }
+    if (radius <= so.min_trust_region_radius) {
+      finish(ceres::CONVERGENCE, format("Minimum trust region radius reached. Trust region "
+                                        "radius: %e <= %e",
+                                        radius, so.min_trust_region_radius));
+      return;
+    }
+    const bool solved = step(radius, dx);
+    const double model = solved ? model_decrease(dx) : 0.0;
+    if (!solved || !(model > 0.0)) {
+      // An invalid step: Ceres' LM shrinks the radius as for a rejected one.
+      if (++invalid_steps > so.max_num_consecutive_invalid_steps) {
+        finish(ceres::FAILURE,
+               "Number of consecutive invalid steps more than "
+               "Solver::Options::max_num_consecutive_invalid_steps: " +
+                   std::to_string(so.max_num_consecutive_invalid_steps));
+        return;
+      }
+      radius /= decrease_factor;
+      decrease_factor *= 2.0;
+      push_iteration(iteration, cost, false);
+      continue;
+    }
+    invalid_steps = 0;
+    // Candidate point x [+] dx; the step norm is taken in the ambient space (Ceres).
+    const double x_norm = std::sqrt(x_norm2());
+    saved.clear();
+    double step_norm2 = 0.0;
+    bool plus_ok = true;
+    double out[kMaxDim];
+    for (const Block& b : blocks_) {
+      saved.insert(saved.end(), b.x, b.x + b.size);
+      const double* d = dx[static_cast<size_t>(b.node)].data() + b.offset;
+      if (b.manifold) {
+        plus_ok = plus_ok && b.size <= kMaxDim && b.manifold->Plus(b.x, d, out);
+        if (!plus_ok) break;
+      } else {
+        for (int j = 0; j < b.size; ++j)
+          out[j] = b.x[j] + d[j];
+      }
+      for (int j = 0; j < b.size; ++j)
+        step_norm2 += (out[j] - b.x[j]) * (out[j] - b.x[j]);
+      std::copy_n(out, b.size, b.x);
+    }
+    double new_cost = std::numeric_limits<double>::max();
+    if (!plus_ok || !evaluate(false, &new_cost)) new_cost = std::numeric_limits<double>::max();
+    const double step_norm = std::sqrt(step_norm2);
+    const double step_tolerance = so.parameter_tolerance * (x_norm + so.parameter_tolerance);
+    if (plus_ok && step_norm <= step_tolerance) {
+      restore();
+      finish(ceres::CONVERGENCE,
+             format("Parameter tolerance reached. Relative step_norm: %e <= %e.",
+                    step_norm / (x_norm + so.parameter_tolerance), so.parameter_tolerance));
+      return;  // Ceres records no iteration for this step either
+    }
+    const double cost_change = cost - new_cost;
+    if (std::abs(cost_change) <= so.function_tolerance * cost) {
+      restore();
+      finish(ceres::CONVERGENCE, format("Function tolerance reached. |cost_change|/cost: %e <= %e",
+                                        std::abs(cost_change) / cost, so.function_tolerance));
+      return;
+    }
+    const double rho = cost_change / model;
+    if (rho > so.min_relative_decrease) {
+      cost = new_cost;
+      if (!evaluate(true, &cost)) {
+        finish(ceres::FAILURE, "Residual and Jacobian evaluation failed.");
+        return;
+      }
+      sum.final_cost = cost;
+      radius = std::min(so.max_trust_region_radius,
+                        radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      decrease_factor = 2.0;
+      push_iteration(iteration, cost, true);
+      g_max = gradient_max_norm();
+      if (g_max <= so.gradient_tolerance) {
+        finish(ceres::CONVERGENCE, format("Gradient tolerance reached. Gradient max norm: %e <= %e",
+                                          g_max, so.gradient_tolerance));
+        return;
+      }
+      continue;
+    }
+    restore();
+    radius /= decrease_factor;
+    decrease_factor *= 2.0;
+    push_iteration(iteration, cost, false);
+  }
+}
+
+}  // namespace plnav::fgo::detail

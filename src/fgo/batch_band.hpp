@@ -1,0 +1,87 @@
+#pragma once
+// Internal: Levenberg-Marquardt for the batch (and its warm-start chunks) on the chain's band
+// structure (src/fgo/batch_band.cpp, docs/fgo.md "Batch scale").
+#include <unordered_map>
+#include <vector>
+
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace plnav::fgo::detail {
+
+/// Parameter blocks of a chain problem by node: every residual block of the batch touches the
+/// blocks of one node or of two consecutive nodes, so the normal equations are block
+/// tridiagonal with one block per node (15 tangent dimensions loosely coupled, + 2 clock + 1 PL
+/// bias tightly coupled). BandLm solves them by a block Cholesky node by node: O(nodes * dim^3),
+/// no symbolic analysis, no Jacobian matrix and no J^T J product as ceres::Solve builds them.
+///
+/// The step control is Ceres 2.1's Levenberg-Marquardt (TrustRegionMinimizer with
+/// LevenbergMarquardtStrategy, the options' defaults otherwise): Jacobi scaling computed once from
+/// the first Jacobian, the damped diagonal diag(J^T J) clamped to [min_lm_diagonal,
+/// max_lm_diagonal] over the radius, the radius update from the step quality, the gradient,
+/// parameter and function tolerances checked where Ceres checks them (a step meeting the
+/// function or parameter tolerance is not taken), max_num_consecutive_invalid_steps. So from the
+/// same start it takes the same steps as ceres::Solve with SPARSE_NORMAL_CHOLESKY, up to the
+/// rounding of the two factorisations, and stops at the same point.
+class BandLm {
+ public:
+  /// Collects the residual blocks `ids` of `problem`. node_of: node index of each parameter
+  /// block that belongs to a node; the blocks of nodes [first, end) that are not constant in
+  /// `problem` are the variables, all others are held at their values. Returns false when the
+  /// residual blocks do not have the band structure (a variable block of no node, variables of
+  /// nodes more than one apart, more than kMaxParams blocks or a node of more than kMaxDim
+  /// tangent dimensions): the caller then uses ceres::Solve.
+  bool build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
+             const std::unordered_map<const double*, int>& node_of, int first, int end);
+  /// Minimises from the current parameter values, which it leaves at the last accepted point
+  /// (Ceres' behaviour). Fills the summary fields the smoothers read: termination_type, message,
+  /// initial_cost, final_cost, iterations (one per step tried, plus iteration 0),
+  /// num_successful_steps, num_unsuccessful_steps, num_residuals(_reduced),
+  /// num_effective_parameters(_reduced), linear_solver_type_used.
+  void solve(const ceres::Solver::Options& options, ceres::Solver::Summary* summary);
+
+  static constexpr int kMaxParams = 6;
+  static constexpr int kMaxDim = 32;
+
+ private:
+  struct Block {
+    double* x;
+    int size;
+    int tangent;
+    const ceres::Manifold* manifold;  // nullptr: Euclidean
+    int node;                         // relative to first_
+    int offset;                       // in the node's tangent vector
+  };
+  struct Term {
+    const ceres::CostFunction* cost;
+    const ceres::LossFunction* loss;
+    int node;  // relative index of the oldest variable node
+    int params;
+    double* x[kMaxParams];
+    int block[kMaxParams];  // index into blocks_, -1: held constant
+  };
+  bool evaluate(bool with_jacobians, double* cost);
+  bool step(double radius, std::vector<Eigen::VectorXd>& dx);
+  double model_decrease(const std::vector<Eigen::VectorXd>& dx) const;
+  double gradient_max_norm() const;
+
+  std::vector<Block> blocks_;
+  std::vector<Term> terms_;
+  std::vector<int> dim_;  // tangent dimension per node
+  int residuals_ = 0;
+  // Normal equations (unscaled): diag_[i] = H_ii, off_[i] = H_i,i+1, grad_[i] = g_i; the
+  // Jacobi scale per node (fixed after the first evaluation, as Ceres), and the factorisation.
+  std::vector<Eigen::MatrixXd> diag_, off_, w_;
+  std::vector<Eigen::VectorXd> grad_, scale_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> schur_;
+  std::vector<double> plus_jac_;  // per manifold block: PlusJacobian (size x tangent, row-major)
+  std::vector<int> plus_jac_at_;
+  // Per-term scratch.
+  std::vector<double> r_buf_, jt_buf_, jac_;
+  Eigen::MatrixXd a_, b_;
+};
+
+}  // namespace plnav::fgo::detail

@@ -1,0 +1,171 @@
+// The batch's banded Levenberg-Marquardt (src/fgo/batch_band.cpp) against ceres::Solve on the
+// same graphs: it follows Ceres' step control, so from the same start it must take the same
+// number of steps (warm-start chunks and full solve) and stop at the same point. The reference
+// is Ceres' SPARSE_NORMAL_CHOLESKY solve (FgoOptions::batch_band_solver = false); the simulated
+// truth checks that both are the right answer, not just the same one.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <ceres/ceres.h>
+
+#include "fgo/batch_band.hpp"
+#include "fgo/graph.hpp"
+#include "plnav/fgo/tight.hpp"
+#include "sim_drive.hpp"
+
+namespace plnav::fgo {
+namespace {
+
+using Eigen::Vector3d;
+
+/// Largest distance (m) between the node positions of two runs over the same nodes.
+double max_position_diff_m(const std::vector<NavState>& a, const std::vector<NavState>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0.0;
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k)
+    d = std::max(d, (a[k].p_ecef_m - b[k].p_ecef_m).norm());
+  return d;
+}
+
+// Tolerances of the comparisons: the two solvers compute the same steps up to the rounding of
+// two different Cholesky factorisations of the damped normal equations (relative ~1e-12 of a
+// step), so positions agree far below 1 um and costs to ~1e-12 relative; 1e-6 m and 1e-9 are
+// the bounds the batch's acceptance uses (issue 10) and leave three decades of room.
+constexpr double kMaxDiff_m = 1e-6;
+constexpr double kMaxRelCostDiff = 1e-9;
+
+TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
+  // 600 s of MEMS IMU with turn-on biases and 2 m fixes under a Huber loss; 120 s chunks, so
+  // the warm start (6 chunks, each holding the node before it) is exercised too.
+  const double span_s = 600.0;
+  const Trajectory traj = test::make_drive(span_s + 5.0);
+  const double t0 = traj.start_time_s();
+  ImuErrorModel m = ImuErrorModel::automotive();
+  m.rate_hz = 100.0;
+  m.seed = 9;
+  const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
+  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + span_s, 1.0, 2.0);
+  FgoOptions opt = test::automotive_options();
+  opt.noise = m.noise();
+  opt.loss = RobustLoss::kHuber;
+  opt.warm_start_chunk_s = 120.0;
+  const NavState init = test::truth_state(traj, t0);
+
+  opt.batch_band_solver = false;
+  const SmootherResult ref = run_batch(imu, fixes, init, opt);
+  opt.batch_band_solver = true;
+  const SmootherResult band = run_batch(imu, fixes, init, opt);
+  EXPECT_EQ(band.report.warm_start_chunks, 6);  // nodes 0, 120, ..., 480, and 600 alone
+  EXPECT_EQ(band.report.warm_start_iterations, ref.report.warm_start_iterations);
+  EXPECT_EQ(band.report.iterations, ref.report.iterations);
+  EXPECT_EQ(band.report.trust_warnings, 0);
+  EXPECT_NE(band.report.solver_summary.find("CONVERGENCE"), std::string::npos);
+  EXPECT_EQ(band.report.solver_summary.find("NO_CONVERGENCE"), std::string::npos);
+  EXPECT_LE(std::abs(band.report.final_cost - ref.report.final_cost),
+            kMaxRelCostDiff * ref.report.final_cost);
+  EXPECT_LT(max_position_diff_m(band.states, ref.states), kMaxDiff_m);
+  // And the answer is right: 2 m fixes smoothed by the IMU to well under a metre (the 1 h bench
+  // gives 0.46 m).
+  EXPECT_LT(test::mean_antenna_error_m(traj, band.states), 1.0);
+}
+
+TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
+  // 300 s, 8 satellites with 0.7 m white pseudorange noise, a clock (2 per node) and the GPS-PL
+  // bias (1 per node) besides the 15 of the IMU state: 18 per node; 60 s chunks.
+  const double span_s = 300.0;
+  const Trajectory traj = test::make_drive(span_s + 5.0);
+  const double t0 = traj.start_time_s();
+  ImuErrorModel m = ImuErrorModel::automotive();
+  m.rate_hz = 100.0;
+  m.seed = 4;
+  const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
+  const Llh origin = llh_from_ecef(test::truth_state(traj, t0).p_ecef_m);
+  const Vector3d o = ecef_from_llh(origin);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
+  const Vector3d base = o + R * Vector3d(30.0, -20.0, 1.0);
+  std::vector<Vector3d> sats;
+  const double el[8] = {80, 55, 38, 22, 62, 30, 45, 18},
+               az[8] = {10, 80, 150, 210, 260, 310, 30, 120};
+  for (int i = 0; i < 8; ++i) {
+    const double e = el[i] * kDegToRad, a = az[i] * kDegToRad;
+    sats.push_back(
+        o + R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) * 2e7);
+  }
+  std::mt19937 gen(3);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::vector<GnssEpoch> epochs;
+  for (double t : sample_times(t0, t0 + span_s, 1.0)) {
+    const Vector3d p_ant = antenna_position(test::truth_state(traj, t), test::kLever);
+    GnssEpoch e;
+    e.t_s = t;
+    e.has_fix = true;
+    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
+    for (const Vector3d& x : sats) {
+      SdPseudorange p;
+      p.tx_ecef_m = x;
+      p.constant_m = -(x - base).norm();
+      p.sigma_m = 0.7;
+      p.observed_m = (x - p_ant).norm() + p.constant_m + 40.0 + 0.2 * (t - t0) + 0.7 * nd(gen);
+      e.pseudoranges.push_back(p);
+    }
+    epochs.push_back(std::move(e));
+  }
+  FgoOptions opt = test::automotive_options();
+  opt.noise = m.noise();
+  opt.warm_start_chunk_s = 60.0;
+  TightOptions tight;
+  tight.estimate_pl_bias = true;
+  const NavState init = test::truth_state(traj, t0);
+
+  opt.batch_band_solver = false;
+  const TightResult ref = run_batch_tight(imu, epochs, init, opt, tight);
+  opt.batch_band_solver = true;
+  const TightResult band = run_batch_tight(imu, epochs, init, opt, tight);
+  const SmootherReport &rb = band.smoother.report, &rr = ref.smoother.report;
+  EXPECT_EQ(rb.warm_start_chunks, 6);  // nodes 0, 60, ..., 240, and 300 alone
+  EXPECT_EQ(rb.warm_start_iterations, rr.warm_start_iterations);
+  EXPECT_EQ(rb.iterations, rr.iterations);
+  EXPECT_EQ(rb.solver_summary.find("NO_CONVERGENCE"), std::string::npos) << rb.solver_summary;
+  EXPECT_LE(std::abs(rb.final_cost - rr.final_cost), kMaxRelCostDiff * rr.final_cost);
+  EXPECT_LT(max_position_diff_m(band.smoother.states, ref.smoother.states), kMaxDiff_m);
+  double clock_diff_m = 0.0;
+  for (size_t k = 0; k < band.nodes.size(); ++k)
+    clock_diff_m = std::max(clock_diff_m, std::abs(band.nodes[k].clock_m - ref.nodes[k].clock_m));
+  EXPECT_LT(clock_diff_m, kMaxDiff_m);
+  // 8 signals with 0.7 m noise, IMU-smoothed: well under a metre.
+  EXPECT_LT(test::mean_antenna_error_m(traj, band.smoother.states), 1.0);
+}
+
+TEST(BatchBand, ResidualBlockAcrossTwoNodesIsNotBanded) {
+  // A bias link between nodes 0 and 2 breaks the block-tridiagonal structure: build() refuses
+  // it (the caller then runs ceres::Solve); without it the same problem is accepted.
+  const Trajectory traj = test::make_drive(60.0);
+  const double t0 = traj.start_time_s();
+  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 5.0, 50.0);
+  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 5.0, 1.0, 0.0);
+  FgoOptions opt = test::automotive_options();
+  SmootherReport report;
+  ceres::Problem problem(detail::chain_problem_options());
+  PoseManifold manifold;
+  detail::BatchChain c =
+      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
+                                test::truth_state(traj, t0), opt, report, problem, manifold);
+  ASSERT_GE(c.nodes.size(), 3u);
+  const auto node_of = detail::node_of_blocks(c, {});
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  detail::BandLm lm;
+  EXPECT_TRUE(lm.build(problem, ids, node_of, 0, static_cast<int>(c.nodes.size())));
+  problem.AddResidualBlock(detail::make_bias_factor(2.0, opt).release(), nullptr,
+                           c.blocks[0].motion, c.blocks[2].motion);
+  problem.GetResidualBlocks(&ids);
+  EXPECT_FALSE(lm.build(problem, ids, node_of, 0, static_cast<int>(c.nodes.size())));
+  // Holding node 1 does not make it banded either (nodes 0 and 2 are still two apart)...
+  EXPECT_FALSE(lm.build(problem, ids, node_of, 0, 3));
+  // ...but with node 0 held (a chunk starting at node 1) the link only moves node 2.
+  EXPECT_TRUE(lm.build(problem, ids, node_of, 1, static_cast<int>(c.nodes.size())));
+}
+
+}  // namespace
+}  // namespace plnav::fgo
