@@ -213,48 +213,69 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
   return std::isfinite(total);
 }
 
+void BandLm::scale_system() {
+  // S H S in place (Ceres scales the Jacobian's columns by S, the same to rounding).
+  const size_t n = diag_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const VectorXd& si = scale_[i];
+    for (Eigen::Index c = 0; c < diag_[i].cols(); ++c)
+      diag_[i].col(c) *= si[c];
+    for (Eigen::Index c = 0; c < diag_[i].rows(); ++c)
+      diag_[i].row(c) *= si[c];
+    if (i + 1 == n) continue;
+    const VectorXd& sj = scale_[i + 1];
+    for (Eigen::Index c = 0; c < off_[i].cols(); ++c)
+      off_[i].col(c) *= sj[c];
+    for (Eigen::Index c = 0; c < off_[i].rows(); ++c)
+      off_[i].row(c) *= si[c];
+  }
+}
+
 bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
   // Solves (S H S + D / radius) y = -S g, dx = S y, with D = diag(S H S) clamped as Ceres'
   // LevenbergMarquardtStrategy (min/max_lm_diagonal defaults): Schur elimination node by node.
+  // diag_ and off_ hold S H S already (scale_system).
+  // Forward: S_i = A_i - V^T V with V = L_{i-1}^-1 B_{i-1} (L L^T = S_{i-1}), z_i = b_i -
+  // B_{i-1}^T S_{i-1}^-1 z_{i-1}; backward: y_i = S_i^-1 (z_i - B_i y_{i+1}). Only the factors
+  // and z are kept per node (no S^-1 B block: a quarter less memory than storing it).
   constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
   const size_t n = diag_.size();
   schur_.resize(n);
-  w_.resize(n);
+  y_.resize(n);
   dx.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const VectorXd& si = scale_[i];
-    a_ = diag_[i].cwiseProduct(si * si.transpose());
-    a_.diagonal() += a_.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
-    dx[i] = -si.cwiseProduct(grad_[i]);
+    a_ = diag_[i];
+    a_.diagonal() += diag_[i].diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+    y_[i] = -scale_[i].cwiseProduct(grad_[i]);
     if (i > 0) {
-      // S_i = A_i - B^T W_{i-1}, z_i = b_i - W_{i-1}^T z_{i-1} (B the scaled coupling block).
-      a_.noalias() -= b_.transpose().lazyProduct(w_[i - 1]);
-      dx[i].noalias() -= w_[i - 1].transpose() * dx[i - 1];
+      b_ = off_[i - 1];
+      schur_[i - 1].matrixL().solveInPlace(b_);
+      a_.selfadjointView<Eigen::Lower>().rankUpdate(b_.transpose(), -1.0);
+      t_ = y_[i - 1];
+      schur_[i - 1].solveInPlace(t_);
+      y_[i].noalias() -= off_[i - 1].transpose() * t_;
     }
-    schur_[i].compute(a_);
+    schur_[i].compute(a_);  // reads the lower triangle only
     if (schur_[i].info() != Eigen::Success) return false;
-    if (i + 1 < n) {
-      b_ = off_[i].cwiseProduct(si * scale_[i + 1].transpose());
-      w_[i] = schur_[i].solve(b_);
-    }
   }
   for (size_t i = n; i-- > 0;) {
-    dx[i] = schur_[i].solve(dx[i]);
-    if (i + 1 < n) dx[i].noalias() -= w_[i] * dx[i + 1];
+    if (i + 1 < n) y_[i].noalias() -= off_[i] * y_[i + 1];
+    schur_[i].solveInPlace(y_[i]);
   }
   for (size_t i = 0; i < n; ++i) {
-    dx[i] = dx[i].cwiseProduct(scale_[i]);
+    dx[i] = y_[i].cwiseProduct(scale_[i]);
     if (!dx[i].allFinite()) return false;
   }
   return true;
 }
 
-double BandLm::model_decrease(const std::vector<VectorXd>& dx) const {
-  // -(g^T dx + 0.5 dx^T H dx) with the undamped H: Ceres' -(J dx)^T (f + J dx / 2).
+double BandLm::model_decrease() const {
+  // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
+  // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.
   double m = 0.0;
-  for (size_t i = 0; i < dx.size(); ++i) {
-    m -= grad_[i].dot(dx[i]) + 0.5 * dx[i].dot(diag_[i] * dx[i]);
-    if (i + 1 < dx.size()) m -= dx[i].dot(off_[i] * dx[i + 1]);
+  for (size_t i = 0; i < y_.size(); ++i) {
+    m -= grad_[i].dot(scale_[i].cwiseProduct(y_[i])) + 0.5 * y_[i].dot(diag_[i] * y_[i]);
+    if (i + 1 < y_.size()) m -= y_[i].dot(off_[i] * y_[i + 1]);
   }
   return m;
 }
@@ -336,6 +357,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
   scale_.resize(diag_.size());
   for (size_t i = 0; i < diag_.size(); ++i)
     scale_[i] = (1.0 + diag_[i].diagonal().array().sqrt()).inverse().matrix();
+  scale_system();
   push_iteration(0, cost, true);
   double g_max = gradient_max_norm();
   if (g_max <= so.gradient_tolerance) {
@@ -374,7 +396,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
       return;
     }
     const bool solved = step(radius, dx);
-    const double model = solved ? model_decrease(dx) : 0.0;
+    const double model = solved ? model_decrease() : 0.0;
     if (!solved || !(model > 0.0)) {
       // An invalid step: Ceres' LM shrinks the radius as for a rejected one.
       if (++invalid_steps > so.max_num_consecutive_invalid_steps) {
@@ -435,6 +457,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
         finish(ceres::FAILURE, "Residual and Jacobian evaluation failed.");
         return;
       }
+      scale_system();
       sum.final_cost = cost;
       radius = std::min(so.max_trust_region_radius,
                         radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));

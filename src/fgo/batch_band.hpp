@@ -64,24 +64,27 @@ class BandLm {
     int block[kMaxParams];  // index into blocks_, -1: held constant
   };
   bool evaluate(bool with_jacobians, double* cost);
+  void scale_system();
   bool step(double radius, std::vector<Eigen::VectorXd>& dx);
-  double model_decrease(const std::vector<Eigen::VectorXd>& dx) const;
+  double model_decrease() const;  // of the last step()
   double gradient_max_norm() const;
 
   std::vector<Block> blocks_;
   std::vector<Term> terms_;
   std::vector<int> dim_;  // tangent dimension per node
   int residuals_ = 0;
-  // Normal equations (unscaled): diag_[i] = H_ii, off_[i] = H_i,i+1, grad_[i] = g_i; the
-  // Jacobi scale per node (fixed after the first evaluation, as Ceres), and the factorisation.
-  std::vector<Eigen::MatrixXd> diag_, off_, w_;
-  std::vector<Eigen::VectorXd> grad_, scale_;
+  // Normal equations: diag_[i] = H_ii, off_[i] = H_i,i+1 (scaled to S H S after each
+  // evaluation, scale_system), grad_[i] = g_i (unscaled); the Jacobi scale S per node (fixed
+  // after the first evaluation, as Ceres), the factorisation and the last scaled step y_.
+  std::vector<Eigen::MatrixXd> diag_, off_;
+  std::vector<Eigen::VectorXd> grad_, scale_, y_;
   std::vector<Eigen::LLT<Eigen::MatrixXd>> schur_;
   std::vector<double> plus_jac_;  // per manifold block: PlusJacobian (size x tangent, row-major)
   std::vector<int> plus_jac_at_;
   // Per-term scratch.
   std::vector<double> r_buf_, jt_buf_, jac_;
   Eigen::MatrixXd a_, b_;
+  Eigen::VectorXd t_;
 };
 
 }  // namespace plnav::fgo::detail
