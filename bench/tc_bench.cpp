@@ -2,7 +2,8 @@
 // single-differenced pseudoranges per epoch (fixed transmitters, white 0.7 m noise), against the
 // loosely coupled batch on 1 Hz positions of the same drive: build + solve wall time and the
 // ratio; and the TC fixed-lag update latency (median, p99, max from its SmootherReport). Prints
-// figures; not a test. Usage: bench_tc_bench [duration_s]
+// figures; not a test. Usage: bench_tc_bench [duration_s [band]] (band 0: both batches by
+// ceres::Solve instead of the banded LM, FgoOptions::batch_band_solver)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     epochs.push_back(std::move(e));
   }
   FgoOptions opt;
+  opt.batch_band_solver = argc > 2 ? std::atoi(argv[2]) != 0 : true;
   opt.noise = model.noise();
   const NavState init = bench::truth_state(traj, traj.start_time_s());
   TightOptions tight;
