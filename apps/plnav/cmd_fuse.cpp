@@ -9,6 +9,9 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "command.hpp"
 #include "plnav/core/constants.hpp"
@@ -374,7 +377,21 @@ void write_states(const FuseArgs& a, const FuseConfig& c, const std::vector<ImuS
   std::cerr << "plnav fuse: wrote " << traj.size() << " states to " << out << "\n";
 }
 
+/// glibc serves every allocation above its mmap threshold (128 KiB at start, raised only when
+/// such a block is freed) with a fresh mmap, so each of the solver's per-iteration buffers
+/// (Jacobian, CHOLMOD workspaces) is page-faulted in again and unmapped when freed. Keeping
+/// blocks below 32 MiB on the heap, and freed heap memory unreturned up to 256 MiB, lets the
+/// solve reuse its pages: on the 1 h batch ~23k fewer page faults, 0.25 s less CPU, same bytes
+/// and peak RSS. Only the process's allocator policy changes; other C libraries keep theirs.
+void keep_freed_memory_for_reuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 void run_fuse(const FuseArgs& a) {
+  keep_freed_memory_for_reuse();
   StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;

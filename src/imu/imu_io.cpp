@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
@@ -75,6 +78,26 @@ double gyro_scale_of(GyroUnit u) {
   return u == GyroUnit::kDegPerSecond ? kDegToRad : 1.0;
 }
 
+/// Expected number of lines of a text file from its size and the line length of its first
+/// 64 KiB, plus 1/16 for lines longer than those: an IMU log's lines are all about as long, so
+/// one allocation holds every sample instead of the vector doubling ~20 times and copying (and
+/// page-faulting) the samples of a 1 h 200 Hz file ~twice over. 0 when the size is unknown; a
+/// wrong guess only costs speed (the vector grows as before).
+size_t expected_line_count(const std::string& path) {
+  std::error_code ec;
+  const auto size_bytes = std::filesystem::file_size(path, ec);
+  if (ec || size_bytes == 0) return 0;
+  std::ifstream in(path, std::ios::binary);
+  char head[1 << 16];
+  in.read(head, sizeof head);
+  const auto got = static_cast<size_t>(in.gcount());
+  const auto newlines = static_cast<size_t>(std::count(head, head + got, '\n'));
+  if (got == 0 || newlines == 0) return 0;
+  const double per_byte = static_cast<double>(newlines) / static_cast<double>(got);
+  const auto n = static_cast<size_t>(per_byte * static_cast<double>(size_bytes));
+  return n + n / 16 + 1;
+}
+
 ImuSamples read_increment_table(const std::string& path, const ImuTableOptions& o) {
   ImuIncrementOptions io;
   io.separator = o.separator;
@@ -112,6 +135,7 @@ ImuSamples read_imu_csv(const std::string& path, const ImuTableOptions& o) {
   const double accel_scale = accel_scale_of(o.accel_unit);
   const double gyro_scale = gyro_scale_of(o.gyro_unit);
   ImuSamples out;
+  out.samples.reserve(expected_line_count(path));
   out.report =
       to_report(read_numeric_table(path, f, [&](double t, const std::vector<double>& v, long line) {
         ImuSample s;
