@@ -383,7 +383,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
     }
   };
   for (int iteration = 1;; ++iteration) {
-    // Checked at the end of every iteration, as Ceres' FinalizeIteration... does.
+    // Ceres checks these after every iteration (FinalizeIterationAndCheckIfMinimizerCanContinue).
     if (iteration > so.max_num_iterations) {
       finish(ceres::NO_CONVERGENCE, "Maximum number of iterations reached. Number of iterations: " +
                                         std::to_string(iteration - 1) + ".");
@@ -414,12 +414,14 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
     invalid_steps = 0;
     // Candidate point x [+] dx; the step norm is taken in the ambient space (Ceres).
     const double x_norm = std::sqrt(x_norm2());
+    // All blocks saved before any moves: restore() must find every one even when a Plus fails.
     saved.clear();
+    for (const Block& b : blocks_)
+      saved.insert(saved.end(), b.x, b.x + b.size);
     double step_norm2 = 0.0;
     bool plus_ok = true;
     double out[kMaxDim];
     for (const Block& b : blocks_) {
-      saved.insert(saved.end(), b.x, b.x + b.size);
       const double* d = dx[static_cast<size_t>(b.node)].data() + b.offset;
       if (b.manifold) {
         plus_ok = plus_ok && b.size <= kMaxDim && b.manifold->Plus(b.x, d, out);
