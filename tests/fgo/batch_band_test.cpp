@@ -137,6 +137,123 @@ TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
   EXPECT_LT(test::mean_antenna_error_m(traj, band.smoother.states), 1.0);
 }
 
+/// r = W (sum_i C_i x_i - b) over 1-3 Euclidean blocks: a linear least-squares term.
+class LinearTerm final : public ceres::CostFunction {
+ public:
+  LinearTerm(std::vector<Eigen::MatrixXd> C, Eigen::VectorXd b)
+      : C_(std::move(C)), b_(std::move(b)) {
+    set_num_residuals(static_cast<int>(b_.size()));
+    for (const Eigen::MatrixXd& c : C_)
+      mutable_parameter_block_sizes()->push_back(static_cast<int>(c.cols()));
+  }
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    Eigen::Map<Eigen::VectorXd> r(residuals, b_.size());
+    r = -b_;
+    for (size_t i = 0; i < C_.size(); ++i) {
+      r += C_[i] * Eigen::Map<const Eigen::VectorXd>(x[i], C_[i].cols());
+      if (jacobians && jacobians[i])
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            jacobians[i], C_[i].rows(), C_[i].cols()) = C_[i];
+    }
+    return true;
+  }
+
+ private:
+  std::vector<Eigen::MatrixXd> C_;
+  Eigen::VectorXd b_;
+};
+
+TEST(BatchBand, LinearChainReachesTheDenseLeastSquaresSolution) {
+  // A linear chain of 30 nodes, each a 3-vector and (every third node) an extra 2-vector,
+  // measured directly and linked to the next node by random linear terms: the minimum is the
+  // dense normal-equations solution (an independent solver). LM from a start 10 units off
+  // reaches it in its first steps (the initial radius 1e10 is nearly Gauss-Newton); the
+  // function tolerance stops it within ~1e-10 relative cost, i.e. ~1e-5 of a unit sigma:
+  // 1e-6 on unit-scale unknowns.
+  const int n = 30;
+  std::mt19937 gen(2);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  auto rnd = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j)
+        m(i, j) = nd(gen);
+    return m;
+  };
+  std::vector<Eigen::VectorXd> a(n), e(n);  // node blocks
+  std::unordered_map<const double*, int> node_of;
+  std::vector<double*> order;  // all blocks in a fixed order, for the dense solution
+  for (int k = 0; k < n; ++k) {
+    a[k] = Eigen::VectorXd::Constant(3, 10.0);
+    node_of[a[k].data()] = k;
+    order.push_back(a[k].data());
+    if (k % 3 == 0) {
+      e[k] = Eigen::VectorXd::Constant(2, -10.0);
+      node_of[e[k].data()] = k;
+      order.push_back(e[k].data());
+    }
+  }
+  ceres::Problem problem;
+  for (int k = 0; k < n; ++k) {
+    problem.AddResidualBlock(new LinearTerm({Eigen::MatrixXd::Identity(3, 3)}, rnd(3, 1)), nullptr,
+                             a[k].data());
+    if (k % 3 == 0)
+      problem.AddResidualBlock(
+          new LinearTerm({rnd(2, 3), Eigen::MatrixXd::Identity(2, 2)}, rnd(2, 1)), nullptr,
+          a[k].data(), e[k].data());
+    if (k + 1 < n)
+      problem.AddResidualBlock(new LinearTerm({rnd(4, 3), rnd(4, 3)}, rnd(4, 1)), nullptr,
+                               a[k].data(), a[k + 1].data());
+  }
+  // Dense solution: J and r at x = 0 (linear, so J is constant), x* = -(J^T J)^-1 J^T r(0).
+  std::vector<double> zero_values;
+  for (double* p : order) {
+    const int size = problem.ParameterBlockSize(p);
+    zero_values.insert(zero_values.end(), p, p + size);
+    std::fill_n(p, size, 0.0);
+  }
+  ceres::CRSMatrix jac;
+  std::vector<double> r0;
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = order;
+  problem.Evaluate(eo, nullptr, &r0, nullptr, &jac);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int i = 0; i < jac.num_rows; ++i)
+    for (int k = jac.rows[i]; k < jac.rows[i + 1]; ++k)
+      J(i, jac.cols[k]) = jac.values[k];
+  const Eigen::VectorXd x_star =
+      -(J.transpose() * J)
+           .ldlt()
+           .solve(J.transpose() * Eigen::Map<Eigen::VectorXd>(r0.data(), r0.size()));
+  size_t o = 0;
+  for (double* p : order) {  // back to the start values
+    const int size = problem.ParameterBlockSize(p);
+    std::copy_n(zero_values.data() + o, size, p);
+    o += static_cast<size_t>(size);
+  }
+
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  detail::BandLm lm;
+  ASSERT_TRUE(lm.build(problem, ids, node_of, 0, n));
+  ceres::Solver::Options so;
+  so.function_tolerance = 1e-10;
+  so.initial_trust_region_radius = 1e10;
+  ceres::Solver::Summary sum;
+  lm.solve(so, &sum);
+  EXPECT_EQ(sum.termination_type, ceres::CONVERGENCE) << sum.message;
+  EXPECT_LE(sum.iterations.size(), 5u);
+  double err = 0.0;
+  o = 0;
+  for (double* p : order) {
+    const int size = problem.ParameterBlockSize(p);
+    for (int j = 0; j < size; ++j)
+      err = std::max(err, std::abs(p[j] - x_star[static_cast<Eigen::Index>(o) + j]));
+    o += static_cast<size_t>(size);
+  }
+  EXPECT_LT(err, 1e-6);
+}
+
 TEST(BatchBand, ResidualBlockAcrossTwoNodesIsNotBanded) {
   // A bias link between nodes 0 and 2 breaks the block-tridiagonal structure: build() refuses
   // it (the caller then runs ceres::Solve); without it the same problem is accepted.
