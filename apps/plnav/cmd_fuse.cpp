@@ -2,15 +2,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 #include "command.hpp"
@@ -39,41 +42,50 @@ struct FuseArgs {
   bool timing = false;
 };
 
-/// --timing: wall and process CPU time (user + sys, all threads) of each stage of a run, so the
-/// I/O around the solver can be told apart from the solve on a machine shared with other jobs
-/// (wall alone then measures the other jobs too).
+/// --timing: wall and process CPU time (user + sys, all threads) and minor page faults of each
+/// stage of a run, so the I/O around the solver can be told apart from the solve on a machine
+/// shared with other jobs (wall alone then measures the other jobs too).
 class StageClock {
  public:
-  explicit StageClock(bool on) : on_(on) { restart(); }
+  explicit StageClock(bool on) : on_(on), last_(now()) {}
   /// Prints the time since the previous stage ended and starts the next one.
   void stage(const char* name) {
     if (!on_) return;
-    const auto wall = std::chrono::steady_clock::now();
-    const std::clock_t cpu = std::clock();
-    const double wall_s = std::chrono::duration<double>(wall - wall_).count();
-    const double cpu_s = static_cast<double>(cpu - cpu_) / CLOCKS_PER_SEC;
-    total_wall_s_ += wall_s;
-    total_cpu_s_ += cpu_s;
-    std::cerr << fmt::format("plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s\n", name,
-                             wall_s, cpu_s);
-    wall_ = wall;
-    cpu_ = cpu;
+    const Sample t = now();
+    print(name, t - last_);
+    total_ = total_ + (t - last_);
+    last_ = t;
   }
   void total() const {
-    if (on_)
-      std::cerr << fmt::format("plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s\n",
-                               "total (after start)", total_wall_s_, total_cpu_s_);
+    if (on_) print("total (after start)", total_);
   }
 
  private:
-  void restart() {
-    wall_ = std::chrono::steady_clock::now();
-    cpu_ = std::clock();
+  struct Sample {
+    double wall_s = 0.0, cpu_s = 0.0;
+    long minor_faults = 0;
+    Sample operator-(const Sample& o) const {
+      return {wall_s - o.wall_s, cpu_s - o.cpu_s, minor_faults - o.minor_faults};
+    }
+    Sample operator+(const Sample& o) const {
+      return {wall_s + o.wall_s, cpu_s + o.cpu_s, minor_faults + o.minor_faults};
+    }
+  };
+  static Sample now() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const auto sec = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
+    return {
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
+        sec(u.ru_utime) + sec(u.ru_stime), u.ru_minflt};
+  }
+  static void print(const char* name, const Sample& d) {
+    std::cerr << fmt::format(
+        "plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s, {} page faults\n", name, d.wall_s,
+        d.cpu_s, d.minor_faults);
   }
   bool on_;
-  std::chrono::steady_clock::time_point wall_;
-  std::clock_t cpu_ = 0;
-  double total_wall_s_ = 0.0, total_cpu_s_ = 0.0;
+  Sample last_, total_;
 };
 
 /// The position fixes of a loosely coupled run, split into those the smoother uses and those
@@ -377,21 +389,46 @@ void write_states(const FuseArgs& a, const FuseConfig& c, const std::vector<ImuS
   std::cerr << "plnav fuse: wrote " << traj.size() << " states to " << out << "\n";
 }
 
-/// glibc serves every allocation above its mmap threshold (128 KiB at start, raised only when
-/// such a block is freed) with a fresh mmap, so each of the solver's per-iteration buffers
-/// (Jacobian, CHOLMOD workspaces) is page-faulted in again and unmapped when freed. Keeping
-/// blocks below 32 MiB on the heap, and freed heap memory unreturned up to 256 MiB, lets the
-/// solve reuse its pages: on the 1 h batch ~23k fewer page faults, 0.25 s less CPU, same bytes
-/// and peak RSS. Only the process's allocator policy changes; other C libraries keep theirs.
-void keep_freed_memory_for_reuse() {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+/// Heap growth since the last call (from an address in the heap up to the break) is marked for
+/// transparent huge pages, where the kernel grants them on request (THP "madvise" mode, the
+/// Debian default): the run touches ~150 MB, i.e. ~35k 4 KiB page faults, each a trap that costs
+/// ~4 us in a VM, against ~100 faults of 2 MiB. Virtual address layout and results are unchanged.
+void advise_huge_pages_on_heap() {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  // 1 MiB is below the mmap threshold set below, so the block (and any heap growth it causes,
+  // at least M_TOP_PAD) comes from the brk heap that the solver's buffers also use.
+  void* probe = std::malloc(1 << 20);
+  if (!probe) return;
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto from = (reinterpret_cast<std::uintptr_t>(probe) + page - 1) & ~(page - 1);
+  const auto to = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  std::free(probe);
+  // Best effort: with THP off (or "never") madvise fails or does nothing, and the run is as
+  // before.
+  if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
 #endif
 }
 
+/// The allocator policy of this process, for a run that holds ~10^6 IMU samples and solves a
+/// problem of ~100 MB (glibc only; other C libraries keep theirs, and no result changes):
+/// - glibc serves every block above its mmap threshold (128 KiB at start, raised only when such
+///   a block is freed) with a fresh mmap, so each of the solver's per-iteration buffers
+///   (Jacobian, CHOLMOD workspaces) was page-faulted in again and unmapped when freed. Blocks
+///   below 32 MiB (glibc's maximum threshold) now stay on the heap, and freed heap memory up to
+///   256 MiB is kept for reuse rather than returned (~23k fewer page faults on the 1 h batch).
+/// - The heap grows by at least 256 MiB of address space at a time (not memory: untouched pages
+///   are never resident), so one madvise covers the solver's buffers with huge pages.
+void tune_memory_for_large_runs() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
+  advise_huge_pages_on_heap();
+}
+
 void run_fuse(const FuseArgs& a) {
-  keep_freed_memory_for_reuse();
+  tune_memory_for_large_runs();
   StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
@@ -425,6 +462,9 @@ void run_fuse(const FuseArgs& a) {
   const NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);
   std::cerr << "plnav fuse: initialisation: " << init_path << "\n";
   clock.stage("initialisation");
+  // The heap may have grown past the region advised at the start while reading (a long
+  // recording); the solver's buffers come next.
+  advise_huge_pages_on_heap();
 
   if (c.mode != "fixed-lag" && c.output_fixed_lag != FixedLagOutput::kCausal)
     throw InputError(a.config, 0, "output.fixed_lag lagged/both needs solver.mode fixed-lag");
