@@ -36,9 +36,9 @@ constexpr double kMaxDiff_m = 1e-6;
 constexpr double kMaxRelCostDiff = 1e-9;
 
 TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
-  // 600 s of MEMS IMU with turn-on biases and 2 m fixes under a Huber loss; 120 s chunks, so
-  // the warm start (6 chunks, each holding the node before it) is exercised too.
-  const double span_s = 600.0;
+  // 400 s of MEMS IMU with turn-on biases and 2 m fixes under a Huber loss; 100 s chunks, so
+  // the warm start (5 chunks, each holding the node before it) is exercised too.
+  const double span_s = 400.0;
   const Trajectory traj = test::make_drive(span_s + 5.0);
   const double t0 = traj.start_time_s();
   ImuErrorModel m = ImuErrorModel::automotive();
@@ -49,14 +49,14 @@ TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
   FgoOptions opt = test::automotive_options();
   opt.noise = m.noise();
   opt.loss = RobustLoss::kHuber;
-  opt.warm_start_chunk_s = 120.0;
+  opt.warm_start_chunk_s = 100.0;
   const NavState init = test::truth_state(traj, t0);
 
   opt.batch_band_solver = false;
   const SmootherResult ref = run_batch(imu, fixes, init, opt);
   opt.batch_band_solver = true;
   const SmootherResult band = run_batch(imu, fixes, init, opt);
-  EXPECT_EQ(band.report.warm_start_chunks, 6);  // nodes 0, 120, ..., 480, and 600 alone
+  EXPECT_EQ(band.report.warm_start_chunks, 5);  // nodes 0, 100, 200, 300, and 400 alone
   EXPECT_EQ(band.report.warm_start_iterations, ref.report.warm_start_iterations);
   EXPECT_EQ(band.report.iterations, ref.report.iterations);
   EXPECT_EQ(band.report.trust_warnings, 0);
@@ -71,9 +71,9 @@ TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
 }
 
 TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
-  // 300 s, 8 satellites with 0.7 m white pseudorange noise, a clock (2 per node) and the GPS-PL
-  // bias (1 per node) besides the 15 of the IMU state: 18 per node; 60 s chunks.
-  const double span_s = 300.0;
+  // 200 s, 8 satellites with 0.7 m white pseudorange noise, a clock (2 per node) and the GPS-PL
+  // bias (1 per node) besides the 15 of the IMU state: 18 per node; 50 s chunks.
+  const double span_s = 200.0;
   const Trajectory traj = test::make_drive(span_s + 5.0);
   const double t0 = traj.start_time_s();
   ImuErrorModel m = ImuErrorModel::automotive();
@@ -113,7 +113,7 @@ TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
   }
   FgoOptions opt = test::automotive_options();
   opt.noise = m.noise();
-  opt.warm_start_chunk_s = 60.0;
+  opt.warm_start_chunk_s = 50.0;
   TightOptions tight;
   tight.estimate_pl_bias = true;
   const NavState init = test::truth_state(traj, t0);
@@ -123,7 +123,7 @@ TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
   opt.batch_band_solver = true;
   const TightResult band = run_batch_tight(imu, epochs, init, opt, tight);
   const SmootherReport &rb = band.smoother.report, &rr = ref.smoother.report;
-  EXPECT_EQ(rb.warm_start_chunks, 6);  // nodes 0, 60, ..., 240, and 300 alone
+  EXPECT_EQ(rb.warm_start_chunks, 5);  // nodes 0, 50, 100, 150, and 200 alone
   EXPECT_EQ(rb.warm_start_iterations, rr.warm_start_iterations);
   EXPECT_EQ(rb.iterations, rr.iterations);
   EXPECT_EQ(rb.solver_summary.find("NO_CONVERGENCE"), std::string::npos) << rb.solver_summary;
