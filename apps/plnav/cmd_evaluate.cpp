@@ -265,7 +265,7 @@ void setup_evaluate(CLI::App& app) {
   app.callback([a] { run_evaluate(*a); });
 }
 
-const bool registered = register_command(
+const bool registered_evaluate = register_command(
     {"evaluate", "Evaluate trajectories against a reference: metrics table, JSON, plots, KML",
      &setup_evaluate});
 

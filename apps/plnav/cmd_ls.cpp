@@ -246,7 +246,7 @@ void setup_ls(CLI::App& app) {
   app.callback([a] { run_ls(*a); });
 }
 
-const bool registered =
+const bool registered_ls =
     register_command({"ls", "GNSS/PL least squares (SPP or single differences)", &setup_ls});
 
 }  // namespace

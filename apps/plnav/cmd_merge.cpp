@@ -72,7 +72,7 @@ void setup_merge(CLI::App& app) {
   app.callback([a] { run_merge(*a); });
 }
 
-const bool registered = register_command(
+const bool registered_merge = register_command(
     {"merge", "Merge results.json files of separate runs (seeds) into one table", &setup_merge});
 
 }  // namespace

@@ -71,7 +71,7 @@ void setup(CLI::App& app) {
   app.callback([a] { run(*a); });
 }
 
-const bool registered = register_command(
+const bool registered_plan = register_command(
     {"plan", "Where to put the pseudolites: DOP maps and a site optimiser", &setup});
 
 }  // namespace

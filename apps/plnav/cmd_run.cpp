@@ -145,7 +145,7 @@ void setup_run(CLI::App& app) {
   app.callback([a] { run(*a); });
 }
 
-const bool registered = register_command(
+const bool registered_run = register_command(
     {"run", "Run an experiment: LS and FGO per signal configuration, evaluated", &setup_run});
 
 }  // namespace

@@ -49,7 +49,7 @@ void setup_simulate(CLI::App& app) {
   app.callback([args] { run_simulate(*args); });
 }
 
-const bool registered = register_command(
+const bool registered_simulate = register_command(
     {"simulate", "Simulate a scenario: RINEX rover/base, IMU, truth, PL config, experiment",
      &setup_simulate});
 

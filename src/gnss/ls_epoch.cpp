@@ -14,7 +14,7 @@
 namespace plnav {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 constexpr int kSystems = 7;
 constexpr int kMaxSatIndex = kSystems * 100;
 /// A single difference combines two pseudoranges of equal sigma: sqrt(2) times one of them.
@@ -56,7 +56,7 @@ CodeColumns phase_columns(const RinexObsHeader& h, const CodeColumns& code) {
 
 /// Carrier wavelength (m) of a code's band; NaN for GLONASS FDMA and unknown bands.
 double wavelength_m(GnssSystem sys, const ObsCode& c) {
-  if (sys == GnssSystem::kGlonass) return kNaN;
+  if (sys == GnssSystem::kGlonass) return kNoValue;
   double f = 0.0;
   switch (c[1]) {
     case '1':
@@ -72,7 +72,7 @@ double wavelength_m(GnssSystem sys, const ObsCode& c) {
       f = kFreqE5b_Hz;
       break;
     default:
-      return kNaN;
+      return kNoValue;
   }
   return kSpeedOfLight_m_s / f;
 }
@@ -85,7 +85,7 @@ const ObsValue* value_of(const SatObservations& s, const CodeColumns& cols) {
 
 double pseudorange_of(const SatObservations& s, const CodeColumns& cols) {
   const ObsValue* v = value_of(s, cols);
-  return v ? v->value : kNaN;  // NaN when blank
+  return v ? v->value : kNoValue;  // NaN when blank
 }
 
 /// One receiver's code columns, phase columns and smoother.
@@ -96,7 +96,7 @@ struct Receiver {
         smoother(opt.smoothing_epochs, opt.smoothing_max_gap_s) {
     for (int s = 0; s < kSystems; ++s) {
       const char letter = system_letter(static_cast<GnssSystem>(s));
-      lambda[s] = code[s] < 0 ? kNaN
+      lambda[s] = code[s] < 0 ? kNoValue
                               : wavelength_m(static_cast<GnssSystem>(s),
                                              obs.header.obs_types.at(letter)[size_t(code[s])]);
     }
@@ -107,7 +107,7 @@ struct Receiver {
     if (std::isnan(p)) return p;
     const ObsValue* l = value_of(s, phase);
     const int sys = static_cast<int>(s.sat.sys);
-    return smoother.update(s.sat, t, p, l ? l->value : kNaN, l ? l->lli : 0, lambda[sys]);
+    return smoother.update(s.sat, t, p, l ? l->value : kNoValue, l ? l->lli : 0, lambda[sys]);
   }
   CodeColumns code, phase;
   std::array<double, kSystems> lambda{};
@@ -118,8 +118,8 @@ struct Receiver {
 struct Signal {
   SatId id;
   const PseudoliteConfig* pl = nullptr;
-  double p_rover_m = kNaN;
-  double p_base_m = kNaN;          ///< Single differences only.
+  double p_rover_m = kNoValue;
+  double p_base_m = kNoValue;      ///< Single differences only.
   double base_range_m = 0.0;       ///< Base geometric range incl. Sagnac (SD).
   double base_atmosphere_m = 0.0;  ///< Base modelled I + T (SD with sd_model_atmosphere, PL T).
   bool base_ok = true;             ///< False when the base-side satellite prediction failed.
@@ -245,7 +245,7 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
       // solver's own per-iteration elevation is better (NaN asks for it).
       const bool near_surface = x0.norm() > 6.0e6;
       c.elevation_rad = near_surface ? pr.elevation_rad : kPi / 2;
-      m.elevation_rad = near_surface ? pr.elevation_rad : kNaN;
+      m.elevation_rad = near_surface ? pr.elevation_rad : kNoValue;
       if (sd_ && near_surface) m.sigma_m = kSdSigmaFactor * satellite_sigma_m(ls, pr.elevation_rad);
       if (g.id.sys != GnssSystem::kGps && opt_.estimate_system_bias) {
         m.clock_group = 2 + static_cast<int>(g.id.sys);

@@ -41,6 +41,11 @@ inline void write_file(const std::filesystem::path& p, const std::string& text) 
   os << text;
 }
 
+/// Text of the experiment.yaml that the simulator wrote for the default scenario.
+inline std::string emitted() {
+  return read_file(simulated_default() / "experiment.yaml");
+}
+
 /// Replaces the first occurrence of `from` in text (fails the test when absent).
 inline std::string replace_once(std::string text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);

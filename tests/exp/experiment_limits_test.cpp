@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/text_lines.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
@@ -16,10 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t at = text.find(needle);
-  return at == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + at, '\n');
-}
+using test::line_of;
 
 void expect_error(const std::string& name, const std::string& text, const std::string& needle,
                   const std::string& what) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/text_lines.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -22,11 +23,7 @@ using test::replace_once;
 using test::simulated_default;
 using test::write_file;
 
-/// 1-based line of the first line of text containing needle.
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t at = text.find(needle);
-  return at == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + at, '\n');
-}
+using test::line_of;
 
 /// Writes text as name into the simulated folder (relative inputs resolve there), loads it and
 /// expects an InputError at file:line whose message contains `what`.
@@ -44,9 +41,7 @@ void expect_load_error(const std::string& name, const std::string& text, long li
   }
 }
 
-std::string emitted() {
-  return read_file(simulated_default() / "experiment.yaml");
-}
+using test::emitted;
 
 TEST(Experiment, EmittedBySimulatorLoadsWithItsValues) {
   const exp::Experiment e =

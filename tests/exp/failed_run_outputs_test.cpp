@@ -37,7 +37,7 @@ fs::path cli() {
   static_assert(true, "")
 
 /// Runs `plnav <args>` with stdout and stderr into dir/log.txt; returns the exit status.
-int plnav(const std::string& args, const fs::path& dir) {
+int plnav_logged_in(const std::string& args, const fs::path& dir) {
   const std::string cmd =
       fmt::format("{} {} > {} 2>&1", cli().string(), args, (dir / "log.txt").string());
   return std::system(cmd.c_str());
@@ -92,11 +92,11 @@ TEST(FailedRunOutputs, LsBadNavFileKeepsTheOutput) {
   test::write_file(dir / "bad_nav.22n", nav);
   const std::vector<fs::path> out = {dir / "out" / "ls.csv"};
   const auto prev = write_previous(out);
-  const int st =
-      plnav(fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --nav {1} "
-                        "--pl-config {0}/pl.yaml --pls all --out {2}",
-                        kCorpus.string(), (dir / "bad_nav.22n").string(), out[0].string()),
-            dir);
+  const int st = plnav_logged_in(
+      fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --nav {1} "
+                  "--pl-config {0}/pl.yaml --pls all --out {2}",
+                  kCorpus.string(), (dir / "bad_nav.22n").string(), out[0].string()),
+      dir);
   expect_failed_untouched(st, dir, "bad_nav.22n", out, prev);
   EXPECT_EQ(entries(dir / "out"), 1u);
 }
@@ -134,7 +134,7 @@ TEST(FailedRunOutputs, FuseBadTimesFileAfterTheSolveKeepsBothOutputs) {
   // The lagged output's name: docs/fgo.md "output.fixed_lag" (stem + _lagged).
   const std::vector<fs::path> files = {out, dir / "out" / "fused_lagged.csv"};
   const auto prev = write_previous(files);
-  const int st = plnav(
+  const int st = plnav_logged_in(
       fmt::format("fuse --config {} --out {}", (dir / "run.yaml").string(), out.string()), dir);
   expect_failed_untouched(st, dir, "times.txt:2", files, prev);
   // The smoother did run: the failure is the late one, not a config error.
@@ -156,7 +156,7 @@ TEST(FailedRunOutputs, EvaluateBadEstimateKeepsEveryOutput) {
   const std::vector<fs::path> files = {o / "r.json", o / "r.md", o / "r.csv", o / "r.kml",
                                        o / "svg" / "error_3d.svg"};
   const auto prev = write_previous(files);
-  const int st = plnav(
+  const int st = plnav_logged_in(
       fmt::format("evaluate --truth {0}/truth.csv --est {0}/ls.csv --est {1} --json {2} --md {3} "
                   "--csv {4} --kml {5} --svg-dir {6}",
                   kCorpus.string(), (dir / "bad_est.csv").string(), files[0].string(),
@@ -182,7 +182,7 @@ TEST(FailedRunOutputs, RunDataOutsideTheWindowKeepsTheResults) {
   const std::vector<fs::path> files = {o / "results.json", o / "results.md", o / "results.csv",
                                        o / "trajectories.kml", o / "GPS_ls.csv"};
   const auto prev = write_previous(files);
-  const int st = plnav(fmt::format("run {} --quiet", (dir / "late.yaml").string()), dir);
+  const int st = plnav_logged_in(fmt::format("run {} --quiet", (dir / "late.yaml").string()), dir);
   expect_failed_untouched(st, dir, "late.yaml", files, prev);
   EXPECT_EQ(entries(o), files.size());
 }
@@ -201,7 +201,7 @@ TEST(FailedRunOutputs, SimulateBadScenarioKeepsTheRecording) {
                         "experiment.yaml"})
     files.push_back(o / f);
   const auto prev = write_previous(files);
-  const int st = plnav(
+  const int st = plnav_logged_in(
       fmt::format("simulate {} --out {}", (dir / "bad_scenario.yaml").string(), o.string()), dir);
   expect_failed_untouched(st, dir, "bad_scenario.yaml", files, prev);
   EXPECT_EQ(entries(o), files.size());
@@ -220,8 +220,8 @@ TEST(FailedRunOutputs, PlanBadConfigKeepsThePlan) {
   const std::vector<fs::path> files = {o / "plan.json", o / "pl.yaml", o / "grid.csv",
                                        o / "map_pdop_before.svg", o / "map_pdop_after.svg"};
   const auto prev = write_previous(files);
-  const int st =
-      plnav(fmt::format("plan {} --out {}", (dir / "bad_plan.yaml").string(), o.string()), dir);
+  const int st = plnav_logged_in(
+      fmt::format("plan {} --out {}", (dir / "bad_plan.yaml").string(), o.string()), dir);
   expect_failed_untouched(st, dir, "bad_plan.yaml", files, prev);
   EXPECT_EQ(entries(o), files.size());
 }
@@ -241,9 +241,9 @@ TEST(FailedRunOutputs, MergeBadSecondResultsKeepsTheMerged) {
   const fs::path o = dir / "merged";
   const std::vector<fs::path> files = {o / "results.json", o / "results.md", o / "results.csv"};
   const auto prev = write_previous(files);
-  const int st = plnav(fmt::format("merge {} {} --out {}", (dir / "a.json").string(),
-                                   (dir / "cut.json").string(), o.string()),
-                       dir);
+  const int st = plnav_logged_in(fmt::format("merge {} {} --out {}", (dir / "a.json").string(),
+                                             (dir / "cut.json").string(), o.string()),
+                                 dir);
   expect_failed_untouched(st, dir, "cut.json", files, prev);
   EXPECT_EQ(entries(o), files.size());
 }

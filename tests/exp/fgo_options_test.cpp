@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/text_lines.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/exp/experiment.hpp"
@@ -24,14 +25,9 @@ using test::read_file;
 using test::simulated_default;
 using test::write_file;
 
-std::string emitted() {
-  return read_file(simulated_default() / "experiment.yaml");
-}
+using test::emitted;
 
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t at = text.find(needle);
-  return at == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + at, '\n');
-}
+using test::line_of;
 
 exp::Experiment load_with(const std::string& name, const std::string& text) {
   const fs::path p = simulated_default() / name;

@@ -18,7 +18,7 @@
 namespace plnav {
 namespace {
 
-const GpsTime kEpoch = GpsTime::from_week_tow(2320, 116400.0);  // 2024-06-24 08:20:00 GPST
+const GpsTime kModelsEpoch = GpsTime::from_week_tow(2320, 116400.0);  // 2024-06-24 08:20:00 GPST
 
 /// base.nav header: GPSA / GPSB.
 KlobucharCoefficients matrtklib_klobuchar() {
@@ -60,8 +60,8 @@ TEST(RangeModel, PseudorangeResidualsMatchRtklib) {
   const double clock_m = kRtklibClock_ns * 1e-9 * kSpeedOfLight_m_s;
   for (const auto& ref : kRtklib) {
     const SatId sat = *SatId::parse(ref.sat);
-    const RangePrediction p = predict_satellite_range(store, matrtklib_klobuchar(), sat, kEpoch,
-                                                      kRtklibPos, clock_m, {}, ref.c1c_m);
+    const RangePrediction p = predict_satellite_range(
+        store, matrtklib_klobuchar(), sat, kModelsEpoch, kRtklibPos, clock_m, {}, ref.c1c_m);
     ASSERT_TRUE(p) << ref.sat;
     // RTKLIB prints resp to 0.1 mm, position to 0.1 mm and the clock to 1 ps (0.3 mm); its
     // standard atmosphere uses 273.16 K for 0 degC and its Klobuchar the reception time: all
@@ -92,8 +92,8 @@ TEST(RangeModel, GalileoPseudorangeResidualsMatchRtklib) {
   const double clock_m = kRtklibGalileoClock_ns * 1e-9 * kSpeedOfLight_m_s;
   for (const auto& ref : kRtklibGalileo) {
     const SatId sat = *SatId::parse(ref.sat);
-    const RangePrediction p = predict_satellite_range(store, matrtklib_klobuchar(), sat, kEpoch,
-                                                      kRtklibGalileoPos, clock_m, {}, ref.c1c_m);
+    const RangePrediction p = predict_satellite_range(
+        store, matrtklib_klobuchar(), sat, kModelsEpoch, kRtklibGalileoPos, clock_m, {}, ref.c1c_m);
     ASSERT_TRUE(p) << ref.sat;
     EXPECT_EQ(p.sat.ephemeris->message, NavMessage::kGalileoInav);
     // Same error budget as for GPS; observed <= 0.1 mm.
@@ -113,8 +113,9 @@ TEST(RangeModel, FromRinexFileMatchesRtklib) {
   const EphemerisStore store(nav);
   const double clock_m = kRtklibClock_ns * 1e-9 * kSpeedOfLight_m_s;
   for (const auto& ref : kRtklib) {
-    const RangePrediction p = predict_satellite_range(store, nav.klobuchar, *SatId::parse(ref.sat),
-                                                      kEpoch, kRtklibPos, clock_m, {}, ref.c1c_m);
+    const RangePrediction p =
+        predict_satellite_range(store, nav.klobuchar, *SatId::parse(ref.sat), kModelsEpoch,
+                                kRtklibPos, clock_m, {}, ref.c1c_m);
     ASSERT_TRUE(p) << ref.sat;
     EXPECT_NEAR(ref.c1c_m - p.pseudorange_m, ref.resp_m, 1e-3) << ref.sat;
   }
@@ -128,20 +129,20 @@ TEST(RangeModel, ForwardAndBackwardTransmitTimesAgree) {
   RangeModelOptions opt;
   for (const auto& ref : kRtklib) {
     const SatId sat = *SatId::parse(ref.sat);
-    const RangePrediction fwd = predict_satellite_range(store, matrtklib_klobuchar(), sat, kEpoch,
-                                                        kRtklibPos, clock_m, opt);
+    const RangePrediction fwd = predict_satellite_range(store, matrtklib_klobuchar(), sat,
+                                                        kModelsEpoch, kRtklibPos, clock_m, opt);
     ASSERT_TRUE(fwd);
     // The transmit-time helper sees the pseudorange without the atmosphere only as time;
     // feed it the range without I and T so both sides describe the same physics.
     const double p_vacuum = fwd.pseudorange_m - fwd.iono_m - fwd.tropo_m;
-    const RangePrediction bwd = predict_satellite_range(store, matrtklib_klobuchar(), sat, kEpoch,
-                                                        kRtklibPos, clock_m, opt, p_vacuum);
+    const RangePrediction bwd = predict_satellite_range(
+        store, matrtklib_klobuchar(), sat, kModelsEpoch, kRtklibPos, clock_m, opt, p_vacuum);
     ASSERT_TRUE(bwd);
     // 1e-10 s ~ 0.3 mm of satellite motion; the helper neglects only the L1-vs-carrier
     // group-delay difference (0 here, carrier is L1).
     EXPECT_NEAR(bwd.t_tx - fwd.t_tx, 0.0, 1e-10) << ref.sat;
     EXPECT_NEAR(bwd.pseudorange_m, fwd.pseudorange_m, 1e-3) << ref.sat;
-    const auto t_tx = transmit_time_from_pseudorange(store, sat, kEpoch, p_vacuum);
+    const auto t_tx = transmit_time_from_pseudorange(store, sat, kModelsEpoch, p_vacuum);
     ASSERT_TRUE(t_tx.has_value());
     EXPECT_NEAR(*t_tx - fwd.t_tx, 0.0, 1e-10);
     // The rotated satellite position reproduces the Sagnac-corrected range.
@@ -156,21 +157,24 @@ TEST(RangeModel, FailuresAreReported) {
   const EphemerisStore store(test::matrtklib_records());
   const KlobucharCoefficients k = matrtklib_klobuchar();
   RangePrediction p =
-      predict_satellite_range(store, k, *SatId::parse("G02"), kEpoch, kRtklibPos, 0);
+      predict_satellite_range(store, k, *SatId::parse("G02"), kModelsEpoch, kRtklibPos, 0);
   EXPECT_EQ(p.failure, RangeFailure::kEphemeris);
   EXPECT_EQ(p.ephemeris_failure, EphemerisFailure::kNoEphemeris);
-  p = predict_satellite_range(store, k, *SatId::parse("G05"), kEpoch + 86400.0, kRtklibPos, 0);
+  p = predict_satellite_range(store, k, *SatId::parse("G05"), kModelsEpoch + 86400.0, kRtklibPos,
+                              0);
   EXPECT_EQ(p.ephemeris_failure, EphemerisFailure::kOutOfValidity);
-  p = predict_satellite_range(store, k, *SatId::parse("G05"), kEpoch,
+  p = predict_satellite_range(store, k, *SatId::parse("G05"), kModelsEpoch,
                               Eigen::Vector3d(std::nan(""), 0, 0), 0);
   EXPECT_EQ(p.failure, RangeFailure::kBadInput);
-  p = predict_satellite_range(store, k, *SatId::parse("G05"), kEpoch, kRtklibPos, 0, {}, 1e30);
+  p = predict_satellite_range(store, k, *SatId::parse("G05"), kModelsEpoch, kRtklibPos, 0, {},
+                              1e30);
   EXPECT_EQ(p.failure, RangeFailure::kBadInput);
   p = predict_satellite_range(store, k, *SatId::parse("G05"), GpsTime{2320, INFINITY}, kRtklibPos,
                               0);
   EXPECT_EQ(p.failure, RangeFailure::kBadInput);
   // Earth centre (a least-squares start): a range, no atmosphere.
-  p = predict_satellite_range(store, k, *SatId::parse("G05"), kEpoch, Eigen::Vector3d::Zero(), 0);
+  p = predict_satellite_range(store, k, *SatId::parse("G05"), kModelsEpoch, Eigen::Vector3d::Zero(),
+                              0);
   ASSERT_TRUE(p);
   EXPECT_EQ(p.iono_m, 0.0);
   EXPECT_EQ(p.tropo_m, 0.0);
@@ -181,7 +185,7 @@ TEST(Sagnac, MagnitudeAndExactRotation) {
   double max_abs = 0.0;
   for (const auto& ref : kRtklib) {
     const RangePrediction p =
-        predict_satellite_range(store, {}, *SatId::parse(ref.sat), kEpoch, kRtklibPos, 0.0);
+        predict_satellite_range(store, {}, *SatId::parse(ref.sat), kModelsEpoch, kRtklibPos, 0.0);
     // Bound: omega/c |r_s| |r_r| = 7.29e-5 / 3e8 * 26.6e6 * 6.37e6 = 41 m.
     EXPECT_LT(std::abs(p.sagnac_m), 41.5);
     max_abs = std::max(max_abs, std::abs(p.sagnac_m));
@@ -204,8 +208,8 @@ TEST(Klobuchar, HandComputedCase) {
   // AMP = 1.92235e-8 s, PER = 147582.7 s, x = 2 pi (t - 50400)/PER = 0.541929;
   // T = F (5e-9 + AMP (1 - x^2/2 + x^4/24)) = 2.27353e-8 s = 6.8159 m.
   const Llh rx{35.134707705, 136.977577939, 104.853};
-  const double d =
-      klobuchar_delay_m(matrtklib_klobuchar(), rx, 67.6 * kDegToRad, 50.2 * kDegToRad, kEpoch);
+  const double d = klobuchar_delay_m(matrtklib_klobuchar(), rx, 67.6 * kDegToRad, 50.2 * kDegToRad,
+                                     kModelsEpoch);
   EXPECT_NEAR(d, 6.8159, 1e-3);
   // Night (x beyond +-1.57): only the 5 ns floor times the obliquity F.
   const double night = klobuchar_delay_m(matrtklib_klobuchar(), rx, kPi / 2, 0.0,
@@ -215,8 +219,8 @@ TEST(Klobuchar, HandComputedCase) {
   // Other carriers scale with (f1/f)^2: L2 gets 1.6469 times L1.
   EXPECT_NEAR(iono_scale_to(kFreqL2_Hz), 1.646944, 1e-6);
   // Invalid coefficients or below the horizon: no delay.
-  EXPECT_EQ(klobuchar_delay_m({}, rx, 1.0, 0.0, kEpoch), 0.0);
-  EXPECT_EQ(klobuchar_delay_m(matrtklib_klobuchar(), rx, -0.01, 0.0, kEpoch), 0.0);
+  EXPECT_EQ(klobuchar_delay_m({}, rx, 1.0, 0.0, kModelsEpoch), 0.0);
+  EXPECT_EQ(klobuchar_delay_m(matrtklib_klobuchar(), rx, -0.01, 0.0, kModelsEpoch), 0.0);
 }
 
 TEST(Saastamoinen, ZenithDelayAndMapping) {

@@ -98,7 +98,7 @@ TEST(ImuMisalignment, SpreadIsSigmaAndOtherStreamsUnchanged) {
   EXPECT_NEAR(std::sqrt(s2a / (6 * seeds)) / 5e-3, 1.0, 0.08);
 }
 
-std::string write_yaml(const std::string& name, const std::string& text) {
+std::string write_misalignment_yaml(const std::string& name, const std::string& text) {
   const auto p = test::temp_dir("imu_misalign_" + name) / "imu.yaml";
   std::ofstream(p) << text;
   return p.string();
@@ -106,12 +106,12 @@ std::string write_yaml(const std::string& name, const std::string& text) {
 
 TEST(ImuMisalignment, YamlKeysInMrad) {
   const ImuErrorModel m = load_imu_error_model(
-      write_yaml("ok", "gyro_misalignment_mrad: 2.5\naccel_misalignment_mrad: 1\n"));
+      write_misalignment_yaml("ok", "gyro_misalignment_mrad: 2.5\naccel_misalignment_mrad: 1\n"));
   EXPECT_NEAR(m.gyro_misalignment_rad, 2.5e-3, 1e-18);
   EXPECT_NEAR(m.accel_misalignment_rad, 1e-3, 1e-18);
   for (const char* bad : {"rate_hz: 200\ngyro_misalignment_mrad: -1\n",
                           "rate_hz: 200\naccel_misalignment_mrad: 101\n"}) {
-    const std::string f = write_yaml("bad", bad);
+    const std::string f = write_misalignment_yaml("bad", bad);
     try {
       load_imu_error_model(f);
       ADD_FAILURE() << "no error for " << bad;

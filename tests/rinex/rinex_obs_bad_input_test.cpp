@@ -12,6 +12,9 @@
 
 namespace plnav {
 namespace {
+// Named so that a unity build (scripts/test.sh) can hold this file beside another test
+// file of its folder with helpers of the same names.
+namespace obs_bad_input {
 
 // RINEX 3.04: header lines 1-12; epochs at lines 13, 17, 21 with G05, G13, E51 each.
 const std::string kValidV3 =
@@ -400,11 +403,15 @@ TEST(RinexObsBad, Rinex2Problems) {
   expect_error("r2_types", join(types), 6, "observation type");
 }
 
+}  // namespace obs_bad_input
 }  // namespace
 }  // namespace plnav
 
 namespace plnav {
 namespace {
+// Named so that a unity build (scripts/test.sh) can hold this file beside another test
+// file of its folder with helpers of the same names.
+namespace obs_bad_input {
 
 /// Reading must end in a result or an InputError: never a crash, a hang or another exception.
 void expect_result_or_input_error(const std::string& name, const std::string& text) {
@@ -434,5 +441,6 @@ TEST(RinexObsBad, EveryPrefixAndRandomCorruption) {
   }
 }
 
+}  // namespace obs_bad_input
 }  // namespace
 }  // namespace plnav

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/io/truth.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
@@ -34,11 +35,7 @@ std::string write(const std::string& name, const std::string& text) {
   return p;
 }
 
-/// 1-based line of the first line of text containing needle.
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  return pos == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + pos, '\n');
-}
+using test::line_of;
 
 TEST(Outages, LoadSortedWithTheirLines) {
   const std::string t = example_with(

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/sim/scenario.hpp"
 
@@ -23,10 +24,7 @@ std::string example_text() {
   return std::regex_replace(s, std::regex("nav_file: brdc0010.22n"), "nav_file: " + kNav);
 }
 
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  return pos == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + pos, '\n');
-}
+using test::line_of;
 
 struct Case {
   std::string from, to;     ///< regex on the example, replacement

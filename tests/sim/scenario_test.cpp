@@ -6,11 +6,15 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/sim/scenario.hpp"
 
 namespace plnav::sim {
 namespace {
+// Named so that a unity build (scripts/test.sh) can hold this file beside another test
+// file of its folder with helpers of the same names.
+namespace scenario_example {
 
 const std::string kNav = std::string(PLNAV_SOURCE_DIR) + "/examples/parking_lot/brdc0010.22n";
 
@@ -41,11 +45,7 @@ InputError load_error(const std::string& name, const std::string& text) {
   return InputError("none");
 }
 
-/// 1-based line of the first line of text containing needle.
-long line_of(const std::string& text, const std::string& needle) {
-  const size_t pos = text.find(needle);
-  return pos == std::string::npos ? -1 : 1 + std::count(text.begin(), text.begin() + pos, '\n');
-}
+using test::line_of;
 
 TEST(Scenario, ExampleLoads) {
   const Scenario s =
@@ -145,5 +145,6 @@ TEST(Scenario, YamlSyntaxErrorAndMissingFile) {
   EXPECT_THROW(load_scenario("/no/such/scenario.yaml"), InputError);
 }
 
+}  // namespace scenario_example
 }  // namespace
 }  // namespace plnav::sim
