@@ -3,11 +3,18 @@ include(GoogleTest)
 
 # One test binary per folder: tests/<module>/*.cpp -> test_<module>, linked against every module
 # (tests may cross modules, e.g. LS tests use the RINEX reader).
+# tests/slow holds the long simulated runs and Monte-Carlo sweeps (the 10 h batch, 20 seeds, the
+# FGO NEES): every test there gets the ctest label `slow`. scripts/test.sh runs them in the
+# Release build only and configures its sanitizer build with -DPLNAV_SLOW_TESTS=OFF.
+option(PLNAV_SLOW_TESTS "Build tests/slow (test_slow, ctest label slow)" ON)
 # PLNAV_DATA_DIR points at the real data sets copied into tests/data (tests/data/README.md).
 set(PLNAV_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/data" CACHE PATH "Real data sets for the tests")
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   get_filename_component(mod ${dir} NAME)
+  if(mod STREQUAL "slow" AND NOT PLNAV_SLOW_TESTS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND NOT mod STREQUAL "common")
     file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(srcs)
@@ -40,12 +47,11 @@ foreach(dir ${test_dirs})
           target_precompile_headers(test_${mod} REUSE_FROM ${plnav_test_pch_owner})
         endif()
       endif()
-      # Suites named *Slow (long simulated runs, Release only) get the ctest label `slow`,
-      # which CI's sanitizer stage excludes (scripts/test.sh: ctest -LE slow).
-      gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST TEST_FILTER "-*Slow.*"
-                           PROPERTIES TIMEOUT 600)
-      gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST TEST_FILTER "*Slow.*"
-                           PROPERTIES TIMEOUT 600 LABELS slow)
+      if(mod STREQUAL "slow")
+        gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600 LABELS slow)
+      else()
+        gtest_discover_tests(test_${mod} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+      endif()
     endif()
   endif()
 endforeach()
