@@ -22,6 +22,9 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <random>
 #include <string>
 
@@ -116,6 +119,14 @@ int main(int argc, char** argv) {
   opt.noise = model.noise();
   const NavState init = bench::truth_state(traj, traj.start_time_s());
 
+  // The simulation frees memory that glibc keeps resident in its heap; run_batch then reuses
+  // it without raising the RSS, so "batch" undercounted by however much was left over (16, 38,
+  // 8 MiB at 1, 4, 5 h: not monotonic in the hours, hence a 12x "growth" from 1 to 10 h while
+  // the heap in use at run_batch's peak is 10.8 kB per node at every length). Returning it to
+  // the system first makes the RSS before the run the inputs' only.
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
   const double rss_inputs_mib = status_mib("VmRSS");
   const bool peak_reset = reset_peak_rss();
   t = Clock::now();
