@@ -1,8 +1,9 @@
 // Batch scale (issue 10 item 4): one batch smoother run over a simulated drive of HOURS hours
 // (bench_drive.hpp, automotive MEMS IMU at 200 Hz, 1 Hz antenna fixes with 2 m white noise per
 // axis), printing the build and solve wall time, the iterations, Ceres' termination, the memory
-// of the batch (peak RSS during run_batch over the RSS before it: the inputs are excluded) and
-// the 3D mean error of the IMU positions against the truth. Prints figures; not a test.
+// of the batch (peak RSS during run_batch over the RSS before it less the heap malloc holds free:
+// the inputs are excluded) and the 3D mean error of the IMU positions against the truth. Prints
+// figures; not a test.
 //
 // Usage: bench_batch_scale HOURS [key=value ...]
 //   keep_samples=0|1        FgoOptions::keep_imu_samples
@@ -120,14 +121,17 @@ int main(int argc, char** argv) {
   const NavState init = bench::truth_state(traj, traj.start_time_s());
 
   // The simulation frees memory that glibc keeps resident in its heap; run_batch then reuses
-  // it without raising the RSS, so "batch" undercounted by however much was left over (16, 38,
-  // 8 MiB at 1, 4, 5 h: not monotonic in the hours, hence a 12x "growth" from 1 to 10 h while
-  // the heap in use at run_batch's peak is 10.8 kB per node at every length). Returning it to
-  // the system first makes the RSS before the run the inputs' only.
+  // it without raising the RSS, so peak minus RSS before undercounted the batch by however much
+  // was left over (16, 38, 8 MiB at 1, 4, 5 h: not monotonic in the hours, hence a 12x "growth"
+  // from 1 to 10 h while the heap in use at run_batch's peak is 10.8 kB per node at every
+  // length). The baseline leaves that free memory out. It is not returned to the system
+  // (malloc_trim) instead, because run_batch would then page it in again inside the timed
+  // region (+15-20 ms CPU at 1 h).
+  double free_heap_mib = 0.0;
 #ifdef __GLIBC__
-  malloc_trim(0);
+  free_heap_mib = static_cast<double>(mallinfo2().fordblks) / (1024.0 * 1024.0);
 #endif
-  const double rss_inputs_mib = status_mib("VmRSS");
+  const double rss_inputs_mib = status_mib("VmRSS") - free_heap_mib;
   const bool peak_reset = reset_peak_rss();
   t = Clock::now();
   const std::clock_t cpu0 = std::clock();
