@@ -82,6 +82,9 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
         if (variable) {
           const int node = nit->second - first;
           const int tangent = problem.ParameterBlockTangentSize(p);
+          // Plus and the projected gradient work in kMaxDim-sized buffers: a larger block goes
+          // to ceres::Solve instead of failing every Plus (and never moving).
+          if (problem.ParameterBlockSize(p) > kMaxDim) return false;
           b = static_cast<int>(blocks_.size());
           blocks_.push_back({p, problem.ParameterBlockSize(p), tangent, problem.GetManifold(p),
                              node, dim_[static_cast<size_t>(node)]});
@@ -274,12 +277,16 @@ double BandLm::model_decrease() const {
 double BandLm::gradient_max_norm() const {
   // Ceres' projected gradient: |x - Plus(x, -g)|_inf in the ambient space.
   double g_max = 0.0;
+  // Not std::max, which drops a NaN operand: a NaN entry makes g_max NaN (and inf below).
+  auto take = [&g_max](double v) {
+    if (!(std::abs(v) <= g_max)) g_max = std::abs(v);
+  };
   double out[kMaxDim], minus_g[kMaxDim];
   for (const Block& b : blocks_) {
     const double* g = grad_[static_cast<size_t>(b.node)].data() + b.offset;
     if (!b.manifold) {
       for (int j = 0; j < b.tangent; ++j)
-        g_max = std::max(g_max, std::abs(g[j]));
+        take(g[j]);
       continue;
     }
     for (int j = 0; j < b.tangent; ++j)
@@ -287,9 +294,10 @@ double BandLm::gradient_max_norm() const {
     if (b.size > kMaxDim || !b.manifold->Plus(b.x, minus_g, out))
       return std::numeric_limits<double>::infinity();
     for (int j = 0; j < b.size; ++j)
-      g_max = std::max(g_max, std::abs(b.x[j] - out[j]));
+      take(b.x[j] - out[j]);
   }
-  return g_max;
+  // A non-finite gradient must not pass the gradient tolerance.
+  return std::isfinite(g_max) ? g_max : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace plnav::fgo::detail

@@ -90,6 +90,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
   }
   double radius = so.initial_trust_region_radius, decrease_factor = 2.0;
   int invalid_steps = 0;
+  bool accepted_once = false;
   std::vector<VectorXd> dx;
   std::vector<double> saved;
   auto x_norm2 = [&] {
@@ -122,7 +123,8 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
     const double model = solved ? model_decrease() : 0.0;
     if (!solved || !(model > 0.0)) {
       // An invalid step: Ceres' LM shrinks the radius as for a rejected one.
-      if (++invalid_steps > so.max_num_consecutive_invalid_steps) {
+      // Ceres' HandleInvalidStep fails on the max_num_consecutive_invalid_steps-th in a row.
+      if (++invalid_steps >= so.max_num_consecutive_invalid_steps) {
         finish(ceres::FAILURE,
                "Number of consecutive invalid steps more than "
                "Solver::Options::max_num_consecutive_invalid_steps: " +
@@ -161,7 +163,10 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
     if (!plus_ok || !evaluate(false, &new_cost)) new_cost = std::numeric_limits<double>::max();
     const double step_norm = std::sqrt(step_norm2);
     const double step_tolerance = so.parameter_tolerance * (x_norm + so.parameter_tolerance);
-    if (plus_ok && step_norm <= step_tolerance) {
+    // Ceres' x_norm_ is -1 until the first accepted step, so the parameter tolerance cannot end
+    // a solve that has not moved yet (a short first step from a far-from-zero start, e.g. ECEF
+    // metres, still gets its cost compared).
+    if (plus_ok && accepted_once && step_norm <= step_tolerance) {
       restore();
       finish(ceres::CONVERGENCE,
              format("Parameter tolerance reached. Relative step_norm: %e <= %e.",
@@ -187,7 +192,17 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
       radius = std::min(so.max_trust_region_radius,
                         radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
       decrease_factor = 2.0;
+      accepted_once = true;
       push_iteration(iteration, cost, true);
+      // Ceres' order after every iteration: the iteration cap, then the gradient tolerance. A
+      // last allowed step that also meets the gradient tolerance is still NO_CONVERGENCE there
+      // (and raises the iteration-cap trust warning here too).
+      if (iteration >= so.max_num_iterations) {
+        finish(ceres::NO_CONVERGENCE,
+               "Maximum number of iterations reached. Number of iterations: " +
+                   std::to_string(iteration) + ".");
+        return;
+      }
       g_max = gradient_max_norm();
       if (g_max <= so.gradient_tolerance) {
         finish(ceres::CONVERGENCE, format("Gradient tolerance reached. Gradient max norm: %e <= %e",
