@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -78,12 +80,16 @@ double gyro_scale_of(GyroUnit u) {
   return u == GyroUnit::kDegPerSecond ? kDegToRad : 1.0;
 }
 
-/// Expected number of lines of a text file from its size and the line length of its first
-/// 64 KiB, plus 1/16 for lines longer than those: an IMU log's lines are all about as long, so
-/// one allocation holds every sample instead of the vector doubling ~20 times and copying (and
-/// page-faulting) the samples of a 1 h 200 Hz file ~twice over. 0 when the size is unknown; a
-/// wrong guess only costs speed (the vector grows as before).
+/// Expected number of samples of an IMU text file from its size and the data lines of its first
+/// 64 KiB (blank and '#' comment lines, which the reader skips, are not counted), plus 1/16 for
+/// lines longer than those: an IMU log's data lines are all about as long, so one allocation
+/// holds every sample instead of the vector doubling ~20 times and copying (and page-faulting)
+/// the samples of a 1 h 200 Hz file ~twice over. Capped at size / kMinDataLine_bytes (no file
+/// holds more rows than that). 0 when the size is unknown or the head holds no data line; a
+/// wrong guess only costs speed (read_imu_csv then grows the vector).
 size_t expected_line_count(const std::string& path) {
+  // The shortest data row: 7 one-digit fields, 6 separators and a newline.
+  constexpr size_t kMinDataLine_bytes = 14;
   std::error_code ec;
   const auto size_bytes = std::filesystem::file_size(path, ec);
   if (ec || size_bytes == 0) return 0;
@@ -91,11 +97,24 @@ size_t expected_line_count(const std::string& path) {
   char head[1 << 16];
   in.read(head, sizeof head);
   const auto got = static_cast<size_t>(in.gcount());
-  const auto newlines = static_cast<size_t>(std::count(head, head + got, '\n'));
-  if (got == 0 || newlines == 0) return 0;
-  const double per_byte = static_cast<double>(newlines) / static_cast<double>(got);
+  size_t data_lines = 0, data_bytes = 0;
+  for (size_t at = 0; at < got;) {
+    const char* nl = static_cast<const char*>(std::memchr(head + at, '\n', got - at));
+    if (!nl) break;  // a partial last line: not counted
+    const size_t end = static_cast<size_t>(nl - head) + 1;
+    size_t k = at;
+    while (k < end && (head[k] == ' ' || head[k] == '\t' || head[k] == '\r'))
+      ++k;
+    if (head[k] != '\n' && head[k] != '#') {
+      ++data_lines;
+      data_bytes += end - at;
+    }
+    at = end;
+  }
+  if (data_lines == 0) return 0;
+  const double per_byte = static_cast<double>(data_lines) / static_cast<double>(data_bytes);
   const auto n = static_cast<size_t>(per_byte * static_cast<double>(size_bytes));
-  return n + n / 16 + 1;
+  return std::min(n + n / 16 + 1, static_cast<size_t>(size_bytes / kMinDataLine_bytes) + 1);
 }
 
 ImuSamples read_increment_table(const std::string& path, const ImuTableOptions& o) {
@@ -135,7 +154,13 @@ ImuSamples read_imu_csv(const std::string& path, const ImuTableOptions& o) {
   const double accel_scale = accel_scale_of(o.accel_unit);
   const double gyro_scale = gyro_scale_of(o.gyro_unit);
   ImuSamples out;
-  out.samples.reserve(expected_line_count(path));
+  // Best effort: a guess the machine cannot hold (a huge file of mostly comments, say) is
+  // dropped, and the vector grows as the rows are read.
+  try {
+    out.samples.reserve(expected_line_count(path));
+  } catch (const std::bad_alloc&) {
+  } catch (const std::length_error&) {
+  }
   out.report =
       to_report(read_numeric_table(path, f, [&](double t, const std::vector<double>& v, long line) {
         ImuSample s;
