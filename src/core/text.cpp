@@ -15,7 +15,11 @@ bool is_trimmed_space(char c) {
 /// from_chars over [first, last) after one optional leading '+' (which from_chars rejects);
 /// kInvalid unless every character is consumed and the value is finite.
 FieldStatus from_chars_whole(const char* first, const char* last, double& out) {
-  if (first != last && *first == '+') ++first;
+  if (first != last && *first == '+') {
+    ++first;
+    // "+-1": from_chars would read the "-1" that follows.
+    if (first != last && *first == '-') return FieldStatus::kInvalid;
+  }
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last || !std::isfinite(v)) return FieldStatus::kInvalid;
@@ -58,7 +62,10 @@ FieldStatus parse_int(std::string_view field, long& out) {
   if (t.empty()) return FieldStatus::kBlank;
   const char* first = t.data();
   const char* last = t.data() + t.size();
-  if (*first == '+') ++first;
+  if (*first == '+') {
+    ++first;
+    if (first != last && *first == '-') return FieldStatus::kInvalid;  // "+-5": one sign only
+  }
   long v = 0;
   const auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec != std::errc() || ptr != last) return FieldStatus::kInvalid;

@@ -111,6 +111,12 @@ TEST(Text, StrictNumbers) {
   EXPECT_EQ(parse_int(" 42 ", i), FieldStatus::kOk);
   EXPECT_EQ(i, 42);
   EXPECT_EQ(parse_int("4 2", i), FieldStatus::kInvalid);
+  // One sign only: "+-5" is not -5.
+  EXPECT_EQ(parse_int("+-5", i), FieldStatus::kInvalid);
+  EXPECT_EQ(parse_int("+5", i), FieldStatus::kOk);
+  EXPECT_EQ(i, 5);
+  EXPECT_EQ(parse_int("-5", i), FieldStatus::kOk);
+  EXPECT_EQ(i, -5);
   EXPECT_EQ(split("a,,b", ",", false).size(), 3u);
   EXPECT_EQ(split("  a  b ", " ", true).size(), 2u);
   EXPECT_EQ(column("abc", 5, 3), "");

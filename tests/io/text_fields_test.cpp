@@ -65,10 +65,10 @@ TEST(TextFields, FortranExponentsTakeTheCopyPathWithTheSameValue) {
 }
 
 TEST(TextFields, RefusalsAreUnchangedAndLeaveTheOutputAlone) {
-  for (const char* text :
-       {"12.3x", "1D",   "D5",       "1.0DD3", "1.0D3x", "nan",   "NaN",   "nan(d)", "nan(123d)",
-        "inf",   "-inf", "infinity", "1e400",  "-1D400", "0x1p3", "1,5",   "1 5",    "++1",
-        "+",     "-",    ".",        "e5",     "1e",     "1.5D",  "1.5E+", "--1"}) {
+  for (const char* text : {"12.3x",  "1D",        "D5",   "1.0DD3", "1.0D3x",   "nan",   "NaN",
+                           "nan(d)", "nan(123d)", "inf",  "-inf",   "infinity", "1e400", "-1D400",
+                           "0x1p3",  "1,5",       "1 5",  "++1",    "+",        "-",     ".",
+                           "e5",     "1e",        "1.5D", "1.5E+",  "--1",      "+-1",   "+-1D2"}) {
     double v = 42.0;
     EXPECT_EQ(parse_double(text, v), FieldStatus::kInvalid) << text;
     EXPECT_EQ(v, 42.0) << text;  // a refused field never writes
