@@ -14,37 +14,13 @@
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 
+#include "loss_correction.hpp"
+
 namespace plnav::fgo::detail {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-namespace {
-
-/// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
-/// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
-/// Returns the block's cost 0.5 rho(s) (0.5 s without a loss).
-double correct(const ceres::LossFunction* loss, Eigen::Map<VectorXd>& r, Eigen::Map<MatrixXd>* J) {
-  const double s = r.squaredNorm();
-  if (!loss) return 0.5 * s;
-  double rho[3];
-  loss->Evaluate(s, rho);
-  if (!J) return 0.5 * rho[0];
-  const double sqrt_rho1 = std::sqrt(rho[1]);
-  // Ceres' Corrector: the curvature term only where rho'' > 0, else a plain scale.
-  double alpha = 0.0;
-  if (s > 0.0 && rho[2] > 0.0) alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
-  if (alpha != 0.0) {
-    const VectorXd rJ = J->transpose() * r;
-    *J = sqrt_rho1 * (*J - (alpha / s) * r * rJ.transpose());
-  } else {
-    *J *= sqrt_rho1;
-  }
-  r *= sqrt_rho1 / (1.0 - alpha);
-  return 0.5 * rho[0];
-}
-}  // namespace
 
 bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
                    const std::unordered_map<const double*, int>& node_of, int first, int end) {
@@ -164,7 +140,7 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
     if (!t.cost->Evaluate(t.x, r.data(), with_jacobians ? jac_ptr : nullptr)) return false;
     if (!r.allFinite()) return false;
     if (!with_jacobians) {
-      total += correct(t.loss, r, nullptr);
+      total += correct_for_loss(t.loss, r, Eigen::Map<MatrixXd>(nullptr, 0, 0));
       continue;
     }
     // Tangent Jacobian of the term's variable blocks, columns in parameter order.
@@ -184,7 +160,7 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
         jt.middleCols(col[i], b.tangent) = J;
       }
     }
-    total += correct(t.loss, r, &jt);
+    total += correct_for_loss(t.loss, r, jt);
     for (int i = 0; i < t.params; ++i) {
       if (t.block[i] < 0) continue;
       const Block& bi = blocks_[static_cast<size_t>(t.block[i])];

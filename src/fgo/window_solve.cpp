@@ -30,6 +30,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "loss_correction.hpp"
 #include "window.hpp"
 
 namespace plnav::fgo::detail {
@@ -56,32 +57,6 @@ constexpr int kMaxExtraRejected = 8;
 // parameter_tolerance: it stopped as "converged" without trying a step, and so did every later
 // one, silently.
 constexpr double kMinCarriedRadiusFraction = 1e-6;
-
-/// Robust-loss correction of one residual block (Triggs et al., as Ceres' Corrector): scales the
-/// residual and Jacobian so that the Gauss-Newton model matches rho's second-order expansion.
-/// Returns the block's cost contribution (0.5 rho(s), or 0.5 s without a loss).
-double correct(const ceres::LossFunction* loss, Eigen::Ref<VectorXd> r, Eigen::Ref<MatrixXd> J) {
-  const double s = r.squaredNorm();
-  if (!loss) return 0.5 * s;
-  double rho[3];
-  loss->Evaluate(s, rho);
-  const double sqrt_rho1 = std::sqrt(std::max(rho[1], 0.0));
-  double alpha = 0.0;
-  if (s > 0.0 && rho[2] > 0.0 && rho[1] > 0.0) {
-    const double d = 1.0 + 2.0 * s * rho[2] / rho[1];
-    alpha = 1.0 - std::sqrt(d);
-  }
-  if (J.size() > 0) {
-    if (alpha != 0.0) {
-      const VectorXd rJ = r.transpose() * J;
-      J = sqrt_rho1 * (J - (alpha / s) * r * rJ.transpose());
-    } else {
-      J *= sqrt_rho1;
-    }
-  }
-  r *= sqrt_rho1 / (1.0 - alpha);
-  return 0.5 * rho[0];
-}
 
 }  // namespace
 
@@ -143,7 +118,7 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
         }
       }
     }
-    total += correct(f.loss, res_, jt_);
+    total += correct_for_loss(f.loss, res_, jt_);
     if (!with_jacobians) return true;
     // Products over the factor's own blocks only (a bias link touches 9 of 30 columns, a
     // position 6 of 15), coefficient-based: the blocks are at most 9 wide, where Eigen's blocked
