@@ -11,6 +11,7 @@
 
 #include "fgo/batch_band.hpp"
 #include "fgo/graph.hpp"
+#include "long_drive.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
 
@@ -19,14 +20,8 @@ namespace {
 
 using Eigen::Vector3d;
 
-/// Largest distance (m) between the node positions of two runs over the same nodes.
-double max_position_diff_m(const std::vector<NavState>& a, const std::vector<NavState>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double d = 0.0;
-  for (size_t k = 0; k < a.size() && k < b.size(); ++k)
-    d = std::max(d, (a[k].p_ecef_m - b[k].p_ecef_m).norm());
-  return d;
-}
+using test::LongDrive;
+using test::max_position_difference_m;
 
 // Tolerances of the comparisons: the two solvers compute the same steps up to the rounding of
 // two different Cholesky factorisations of the damped normal equations (relative ~1e-12 of a
@@ -39,23 +34,15 @@ TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
   // 400 s of MEMS IMU with turn-on biases and 2 m fixes under a Huber loss; 100 s chunks, so
   // the warm start (5 chunks, each holding the node before it) is exercised too.
   const double span_s = 400.0;
-  const Trajectory traj = test::make_drive(span_s + 5.0);
-  const double t0 = traj.start_time_s();
-  ImuErrorModel m = ImuErrorModel::automotive();
-  m.rate_hz = 100.0;
-  m.seed = 9;
-  const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
-  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + span_s, 1.0, 2.0);
-  FgoOptions opt = test::automotive_options();
-  opt.noise = m.noise();
-  opt.loss = RobustLoss::kHuber;
-  opt.warm_start_chunk_s = 100.0;
-  const NavState init = test::truth_state(traj, t0);
+  LongDrive d(span_s, 100.0, 9);
+  const std::vector<PositionFix> fixes = d.fixes(span_s);
+  d.opt.loss = RobustLoss::kHuber;
+  d.opt.warm_start_chunk_s = 100.0;
 
-  opt.batch_band_solver = false;
-  const SmootherResult ref = run_batch(imu, fixes, init, opt);
-  opt.batch_band_solver = true;
-  const SmootherResult band = run_batch(imu, fixes, init, opt);
+  d.opt.batch_band_solver = false;
+  const SmootherResult ref = run_batch(d.imu, fixes, d.init, d.opt);
+  d.opt.batch_band_solver = true;
+  const SmootherResult band = run_batch(d.imu, fixes, d.init, d.opt);
   EXPECT_EQ(band.report.warm_start_chunks, 5);  // nodes 0, 100, 200, 300, and 400 alone
   EXPECT_EQ(band.report.warm_start_iterations, ref.report.warm_start_iterations);
   EXPECT_EQ(band.report.iterations, ref.report.iterations);
@@ -64,22 +51,19 @@ TEST(BatchBand, LooselyCoupledMatchesCeresSolve) {
   EXPECT_EQ(band.report.solver_summary.find("NO_CONVERGENCE"), std::string::npos);
   EXPECT_LE(std::abs(band.report.final_cost - ref.report.final_cost),
             kMaxRelCostDiff * ref.report.final_cost);
-  EXPECT_LT(max_position_diff_m(band.states, ref.states), kMaxDiff_m);
+  EXPECT_LT(max_position_difference_m(band.states, ref.states), kMaxDiff_m);
   // And the answer is right: 2 m fixes smoothed by the IMU to well under a metre (the 1 h bench
   // gives 0.46 m).
-  EXPECT_LT(test::mean_antenna_error_m(traj, band.states), 1.0);
+  EXPECT_LT(test::mean_antenna_error_m(d.traj, band.states), 1.0);
 }
 
 TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
   // 200 s, 8 satellites with 0.7 m white pseudorange noise, a clock (2 per node) and the GPS-PL
   // bias (1 per node) besides the 15 of the IMU state: 18 per node; 50 s chunks.
   const double span_s = 200.0;
-  const Trajectory traj = test::make_drive(span_s + 5.0);
+  LongDrive d(span_s, 100.0, 4);
+  const Trajectory& traj = d.traj;
   const double t0 = traj.start_time_s();
-  ImuErrorModel m = ImuErrorModel::automotive();
-  m.rate_hz = 100.0;
-  m.seed = 4;
-  const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
   const Llh origin = llh_from_ecef(test::truth_state(traj, t0).p_ecef_m);
   const Vector3d o = ecef_from_llh(origin);
   const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
@@ -111,24 +95,21 @@ TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
     }
     epochs.push_back(std::move(e));
   }
-  FgoOptions opt = test::automotive_options();
-  opt.noise = m.noise();
-  opt.warm_start_chunk_s = 50.0;
+  d.opt.warm_start_chunk_s = 50.0;
   TightOptions tight;
   tight.estimate_pl_bias = true;
-  const NavState init = test::truth_state(traj, t0);
 
-  opt.batch_band_solver = false;
-  const TightResult ref = run_batch_tight(imu, epochs, init, opt, tight);
-  opt.batch_band_solver = true;
-  const TightResult band = run_batch_tight(imu, epochs, init, opt, tight);
+  d.opt.batch_band_solver = false;
+  const TightResult ref = run_batch_tight(d.imu, epochs, d.init, d.opt, tight);
+  d.opt.batch_band_solver = true;
+  const TightResult band = run_batch_tight(d.imu, epochs, d.init, d.opt, tight);
   const SmootherReport &rb = band.smoother.report, &rr = ref.smoother.report;
   EXPECT_EQ(rb.warm_start_chunks, 5);  // nodes 0, 50, 100, 150, and 200 alone
   EXPECT_EQ(rb.warm_start_iterations, rr.warm_start_iterations);
   EXPECT_EQ(rb.iterations, rr.iterations);
   EXPECT_EQ(rb.solver_summary.find("NO_CONVERGENCE"), std::string::npos) << rb.solver_summary;
   EXPECT_LE(std::abs(rb.final_cost - rr.final_cost), kMaxRelCostDiff * rr.final_cost);
-  EXPECT_LT(max_position_diff_m(band.smoother.states, ref.smoother.states), kMaxDiff_m);
+  EXPECT_LT(max_position_difference_m(band.smoother.states, ref.smoother.states), kMaxDiff_m);
   double clock_diff_m = 0.0;
   for (size_t k = 0; k < band.nodes.size(); ++k)
     clock_diff_m = std::max(clock_diff_m, std::abs(band.nodes[k].clock_m - ref.nodes[k].clock_m));

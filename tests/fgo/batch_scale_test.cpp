@@ -28,8 +28,8 @@ TEST(BatchScale, KeepSamplesAndBuildThreadsDoNotChangeTheAnswer) {
   ASSERT_EQ(threaded.states.size(), base.states.size());
   // The samples are stored beside the increments, never read by the batch; each interval is
   // integrated by the same code on any thread: both must be exact (1e-6 m is far below noise).
-  EXPECT_LE(max_position_difference_m(base, kept), 1e-6);
-  EXPECT_LE(max_position_difference_m(base, threaded), 1e-6);
+  EXPECT_LE(max_position_difference_m(base.states, kept.states), 1e-6);
+  EXPECT_LE(max_position_difference_m(base.states, threaded.states), 1e-6);
   EXPECT_EQ(base.report.final_cost, threaded.report.final_cost);
   EXPECT_LT(test::mean_antenna_error_m(d.traj, base.states), 1.0);
 }

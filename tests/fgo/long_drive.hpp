@@ -9,22 +9,25 @@
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "sim_drive.hpp"
 
 namespace plnav::fgo::test {
 
-/// A drive of duration_s seconds with its simulated IMU, the options and the true initial state.
+/// A drive of duration_s seconds with its simulated IMU (automotive error model at imu_rate_hz,
+/// noise seed `seed`), the options with that IMU's noise densities and the true initial state.
 struct LongDrive {
   Trajectory traj;
   std::vector<ImuSample> imu;
   FgoOptions opt = automotive_options();
   NavState init;
 
-  explicit LongDrive(double duration_s, double imu_rate_hz = 50.0)
+  explicit LongDrive(double duration_s, double imu_rate_hz = 50.0, int seed = 3)
       : traj(make_drive(duration_s + 5.0)) {
     ImuErrorModel m = ImuErrorModel::automotive();  // turn-on gyro bias 50 deg/h (1 sigma)
     m.rate_hz = imu_rate_hz;
-    m.seed = 3;
+    m.seed = seed;
     SimulatedImu sim = simulate_imu(traj, m, traj.start_time_s(), traj.start_time_s() + duration_s);
     imu = std::move(sim.samples);
     opt.noise = m.noise();
@@ -36,11 +39,14 @@ struct LongDrive {
   }
 };
 
-/// Largest node position difference between two runs of the same nodes (m).
-inline double max_position_difference_m(const SmootherResult& a, const SmootherResult& b) {
+/// Largest distance (m) between the node positions of two runs over the same nodes (a
+/// different node count fails the test).
+inline double max_position_difference_m(const std::vector<NavState>& a,
+                                        const std::vector<NavState>& b) {
+  EXPECT_EQ(a.size(), b.size());
   double d = 0.0;
-  for (size_t k = 0; k < a.states.size(); ++k)
-    d = std::max(d, (a.states[k].p_ecef_m - b.states[k].p_ecef_m).norm());
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k)
+    d = std::max(d, (a[k].p_ecef_m - b[k].p_ecef_m).norm());
   return d;
 }
 
