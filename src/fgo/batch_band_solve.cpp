@@ -43,19 +43,26 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
   sum.num_effective_parameters = sum.num_effective_parameters_reduced = effective;
   sum.num_parameter_blocks = sum.num_parameter_blocks_reduced = static_cast<int>(blocks_.size());
   sum.num_residual_blocks = sum.num_residual_blocks_reduced = static_cast<int>(terms_.size());
+  // Every block's values, in block order, to and from one buffer.
+  auto save = [&](std::vector<double>& to) {
+    to.clear();
+    for (const Block& b : blocks_)
+      to.insert(to.end(), b.x, b.x + b.size);
+  };
+  auto load = [&](const std::vector<double>& from) {
+    size_t o = 0;
+    for (const Block& b : blocks_) {
+      std::copy_n(from.data() + o, b.size, b.x);
+      o += static_cast<size_t>(b.size);
+    }
+  };
   // Ceres hands a solution back only when it is usable: a failed solve leaves the start values.
   std::vector<double> start;
-  for (const Block& b : blocks_)
-    start.insert(start.end(), b.x, b.x + b.size);
+  save(start);
   auto finish = [&](ceres::TerminationType type, const std::string& message) {
     sum.termination_type = type;
     sum.message = message;
-    if (type != ceres::FAILURE) return;
-    size_t o = 0;
-    for (const Block& b : blocks_) {
-      std::copy_n(start.data() + o, b.size, b.x);
-      o += static_cast<size_t>(b.size);
-    }
+    if (type == ceres::FAILURE) load(start);
   };
   auto push_iteration = [&](int iteration, double cost, bool successful) {
     ceres::IterationSummary it;
@@ -99,13 +106,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
       s += Eigen::Map<const VectorXd>(b.x, b.size).squaredNorm();
     return s;
   };
-  auto restore = [&] {
-    size_t o = 0;
-    for (const Block& b : blocks_) {
-      std::copy_n(saved.data() + o, b.size, b.x);
-      o += static_cast<size_t>(b.size);
-    }
-  };
+  auto restore = [&] { load(saved); };
   for (int iteration = 1;; ++iteration) {
     // Ceres checks these after every iteration (FinalizeIterationAndCheckIfMinimizerCanContinue).
     if (iteration > so.max_num_iterations) {
@@ -140,9 +141,7 @@ void BandLm::solve(const ceres::Solver::Options& so, ceres::Solver::Summary* sum
     // Candidate point x [+] dx; the step norm is taken in the ambient space (Ceres).
     const double x_norm = std::sqrt(x_norm2());
     // All blocks saved before any moves: restore() must find every one even when a Plus fails.
-    saved.clear();
-    for (const Block& b : blocks_)
-      saved.insert(saved.end(), b.x, b.x + b.size);
+    save(saved);
     double step_norm2 = 0.0;
     bool plus_ok = true;
     double out[kMaxDim];
