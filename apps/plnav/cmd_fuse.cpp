@@ -469,10 +469,13 @@ void run_fuse(const FuseArgs& a) {
   if (c.mode != "fixed-lag" && c.output_fixed_lag != FixedLagOutput::kCausal)
     throw InputError(a.config, 0, "output.fixed_lag lagged/both needs solver.mode fixed-lag");
   SmootherResult r;
+  std::string jump_line;
   if (tight) {
-    r = c.mode == "batch"
-            ? run_batch_tight(imu.samples, td.epochs, init, c.fgo, c.tight).smoother
-            : run_fixed_lag_tight(imu.samples, td.epochs, init, c.fgo, c.tight).smoother;
+    const TightResult tr = c.mode == "batch"
+                               ? run_batch_tight(imu.samples, td.epochs, init, c.fgo, c.tight)
+                               : run_fixed_lag_tight(imu.samples, td.epochs, init, c.fgo, c.tight);
+    r = tr.smoother;
+    jump_line = exp::clock_jump_summary(tr);
   } else {
     r = c.mode == "batch" ? run_batch(imu.samples, fixes, init, c.fgo)
                           : run_fixed_lag(imu.samples, fixes, init, c.fgo);
@@ -489,6 +492,13 @@ void run_fuse(const FuseArgs& a) {
             << rep.updates_skipped << " fixed-lag updates without solve, " << rep.iterations
             << " iterations, " << rep.positions_rejected << " gross outliers rejected, "
             << rep.trust_warnings << " trust warnings\n";
+  if (tight) std::cerr << "plnav fuse: " << jump_line << "\n";
+  if (c.mode == "fixed-lag")
+    std::cerr << fmt::format(
+        "plnav fuse: fixed lag: window normalised chi-square median {:.3g}, max {:.3g}; {} "
+        "updates above the limit (longest run {}), {} inconsistency warnings\n",
+        rep.window_chi2_median, rep.window_chi2_max, rep.window_chi2_above,
+        rep.window_chi2_longest_run, rep.window_inconsistent);
   for (const std::string& w : rep.warnings)
     std::cerr << "plnav fuse: warning: " << w << "\n";
   if (a.strict && rep.trust_warnings > 0)

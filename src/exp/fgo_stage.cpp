@@ -138,10 +138,12 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
       fgo::run_batch_tight(rec.imu, epochs, start.state, start.options, tight);
   summary = fmt::format(
       "tc: {}; {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} range-rate "
-      "factors, {} iterations, cost {:.4g}",
+      "factors, {} iterations, cost {:.4g}; {}",
       start.description, res.smoother.states.size(), res.smoother.report.positions_used,
       counts.epochs_below_4, res.pseudorange_factors, res.range_rate_factors,
-      res.smoother.report.iterations, res.smoother.report.final_cost);
+      res.smoother.report.iterations, res.smoother.report.final_cost, clock_jump_summary(res));
+  if (res.smoother.report.trust_warnings > 0)
+    summary += fmt::format("; {} trust warning(s)", res.smoother.report.trust_warnings);
   return to_trajectory(res.smoother.states, opt);
 }
 

@@ -8,6 +8,7 @@
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/gnss/clock_jumps.hpp"
 #include "plnav/rinex/obs_types.hpp"
 
 namespace plnav::exp {
@@ -49,6 +50,51 @@ fgo::SdPseudorange pseudorange_of(const LsMeasurement& m, const LsInputs& in,
   return p;
 }
 
+/// How far a stale approximate antenna (the latest LS fix) may be from the rover per second of
+/// its age: 100 m/s, above any road vehicle (docs/reliability.md "Receiver clock jumps").
+constexpr double kStaleFixSpeed_m_s = 100.0;
+/// Before the first LS fix the base stands in for the rover: single differences assume a short
+/// baseline (tens of km at most for a common atmosphere), so 50 km.
+constexpr double kNoFixBudget_m = 50000.0;
+
+/// The clock-jump step of the measurement path (docs/fgo.md "Clock jumps"): the epoch's coarse
+/// clocks at the latest LS fix go to the causal detector; with repair the accumulated steps are
+/// removed from the pseudoranges, and an undecidable epoch resets the TC clock.
+class JumpRepair {
+ public:
+  JumpRepair(const fgo::TightOptions& tc, const Eigen::Vector3d& base_ecef_m)
+      : repair_(tc.clock_jumps == fgo::ClockJumps::kRepair), p_(base_ecef_m) {}
+  void apply(fgo::GnssEpoch& e, TcInputCounts& cnt) {
+    double budget_m = kNoFixBudget_m;
+    if (e.has_fix) {
+      p_ = e.fix_p_ant_ecef_m;
+      t_fix_ = e.t_s;
+      have_fix_ = true;
+    }
+    if (have_fix_) budget_m = kStaleFixSpeed_m_s * (e.t_s - t_fix_);
+    std::vector<double> offsets;
+    offsets.reserve(e.pseudoranges.size());
+    for (const fgo::SdPseudorange& s : e.pseudoranges)
+      offsets.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_).norm());
+    const ClockJumpDecision d = det_.add(e.t_s, offsets, budget_m);
+    if (d.kind == ClockJumpKind::kJump || d.kind == ClockJumpKind::kUndecidable)
+      cnt.clock_jumps.push_back({e.t_s, d.step_ms, d.kind});
+    e.clock_jump_ms = d.step_ms;
+    if (!repair_) return;
+    e.clock_jump_repaired = d.kind == ClockJumpKind::kJump;
+    e.clock_reset = d.kind == ClockJumpKind::kUndecidable;
+    for (fgo::SdPseudorange& s : e.pseudoranges)
+      s.observed_m -= static_cast<double>(d.total_ms) * kClockJump_m;
+  }
+
+ private:
+  bool repair_;
+  ClockJumpDetector det_;
+  Eigen::Vector3d p_;
+  double t_fix_ = 0.0;
+  bool have_fix_ = false;
+};
+
 }  // namespace
 
 std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
@@ -62,6 +108,7 @@ std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, cons
   const ObsCode d1c = obs_code("D1C");
   std::vector<fgo::GnssEpoch> out;
   out.reserve(run.epochs.size());
+  JumpRepair jumps(tc, in.base_ecef_m);
   for (const LsEpochResult& r : run.epochs) {
     if (r.base_epoch == SIZE_MAX || r.rover_epoch == SIZE_MAX) {
       ++cnt.skipped["no_base_epoch"];
@@ -104,12 +151,34 @@ std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, cons
       }
       e.range_rates.push_back(rr);
     }
+    jumps.apply(e, cnt);
     cnt.pseudoranges += static_cast<long>(e.pseudoranges.size());
     cnt.range_rates += static_cast<long>(e.range_rates.size());
     if (e.pseudoranges.size() < 4) ++cnt.epochs_below_4;
     out.push_back(std::move(e));
   }
   return out;
+}
+
+std::string clock_jump_summary(const fgo::TightResult& r) {
+  std::vector<ClockJumpEvent> jumps;
+  for (size_t k = 0; k < r.clock_jump_times_s.size(); ++k)
+    jumps.push_back({r.clock_jump_times_s[k], r.clock_jump_steps_ms[k], ClockJumpKind::kJump});
+  if (jumps.empty() && r.clock_resets == 0) return "clock jumps: none";
+  std::string s = "clock jumps: ";
+  if (r.clock_jumps_unrepaired > 0)
+    s += std::to_string(r.clock_jumps_unrepaired) + " NOT repaired (tight.clock_jumps: off)";
+  if (r.clock_jumps_repaired > 0)
+    s += (r.clock_jumps_unrepaired > 0 ? ", " : "") + std::to_string(r.clock_jumps_repaired) +
+         " repaired";
+  if (!jumps.empty()) {
+    const std::string list = describe_clock_jumps(jumps);
+    s += list.substr(list.find(' '));
+  }
+  if (r.clock_resets > 0)
+    s += (jumps.empty() ? "" : ", ") + std::to_string(r.clock_resets) +
+         " undecidable (clock state reset)";
+  return s;
 }
 
 }  // namespace plnav::exp

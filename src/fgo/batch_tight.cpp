@@ -58,9 +58,12 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
         nullptr, &bias[0]);
   for (size_t k = 0; k + 1 < n; ++k) {
     const double dt = t[k + 1] - t[k];
-    problem.AddResidualBlock(new ClockFactor(dt, tight.clock_white_frequency_m_sqrt_s,
-                                             tight.clock_random_walk_frequency_m_s_sqrt_s),
-                             nullptr, clock[k].data(), clock[k + 1].data());
+    // An undecidable clock step (GnssEpoch::clock_reset): the clock restarts at that node.
+    const int next = c.nodes[k + 1].fix;
+    if (!(next >= 0 && epochs[size_t(next)].clock_reset))
+      problem.AddResidualBlock(new ClockFactor(dt, tight.clock_white_frequency_m_sqrt_s,
+                                               tight.clock_random_walk_frequency_m_s_sqrt_s),
+                               nullptr, clock[k].data(), clock[k + 1].data());
     if (tight.estimate_pl_bias)
       problem.AddResidualBlock(new ScalarRandomWalkFactor(dt, tight.pl_bias_rw_m_sqrt_s), nullptr,
                                &bias[k], &bias[k + 1]);
@@ -108,6 +111,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     out.nodes[k].pl_bias_m = bias[k];
   }
   if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res);
+  detail::report_clock_jumps(epochs, out);
   return out;
 }
 

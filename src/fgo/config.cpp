@@ -107,7 +107,7 @@ void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
   r.check_keys(n, {"clock_white_frequency_m_sqrt_s", "clock_random_walk_frequency_m_s_sqrt_s",
                    "prior_clock_m", "prior_clock_drift_m_s", "estimate_pl_bias",
                    "pl_bias_rw_m_sqrt_s", "prior_pl_bias_m", "robust_loss", "loss_scale", "doppler",
-                   "doppler_sigma_m_s", "pseudorange_sigma_scale"});
+                   "doppler_sigma_m_s", "pseudorange_sigma_scale", "clock_jumps"});
   const Range density = positive(limits::kMaxNoiseDensity);
   t.clock_white_frequency_m_sqrt_s = r.number(
       n, "clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s, density, "m/sqrt(s)");
@@ -130,6 +130,10 @@ void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
       r.number(n, "doppler_sigma_m_s", t.doppler_sigma_m_s, positive(limits::kMaxSpeed_m_s), "m/s");
   t.pseudorange_sigma_scale =
       r.number(n, "pseudorange_sigma_scale", t.pseudorange_sigma_scale, positive(1e6), "");
+  if (n["clock_jumps"])
+    t.clock_jumps = r.choice(n["clock_jumps"], "clock_jumps", {"repair", "off"}) == "off"
+                        ? ClockJumps::kOff
+                        : ClockJumps::kRepair;
 }
 
 /// A noise density in its data-sheet unit, converted to SI once; the SI value must be at most
@@ -556,7 +560,8 @@ std::string describe(const FuseConfig& c) {
            : t.loss == RobustLoss::kHuber ? "huber"
                                           : "cauchy")
        << ", loss_scale: " << t.loss_scale << ", doppler: " << (t.use_doppler ? "true" : "false")
-       << ", doppler_sigma_m_s: " << t.doppler_sigma_m_s << "}\n";
+       << ", doppler_sigma_m_s: " << t.doppler_sigma_m_s
+       << ", clock_jumps: " << (t.clock_jumps == ClockJumps::kOff ? "off" : "repair") << "}\n";
   }
   return os.str();
 }

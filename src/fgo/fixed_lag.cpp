@@ -5,6 +5,7 @@
 
 #include <ceres/ceres.h>
 
+#include "fixed_lag_check.hpp"
 #include "graph.hpp"
 #include "plnav/core/error.hpp"
 #include "window.hpp"
@@ -12,11 +13,13 @@
 namespace plnav::fgo {
 
 struct FixedLagSmoother::Impl {
-  explicit Impl(const FgoOptions& o) : opt(o), window(o, detail::WindowLayout{}) {}
+  explicit Impl(const FgoOptions& o)
+      : opt(o), window(o, detail::WindowLayout{}), check(o.window_nodes) {}
   FgoOptions opt;
   NavState init;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // local origin of the position blocks
   detail::SlidingWindow window;
+  detail::WindowConsistency check;
   std::unique_ptr<ceres::LossFunction> loss;
   std::vector<NavState> marginalised;
   double lagged_delay_s = 0.0;  // largest (newest time - node time) at a marginalisation
@@ -66,7 +69,10 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
   win.push_back(std::move(e));
   if (m.fixes_seen >= 2) {
     std::string message;
-    if (!m.window.solve(m.report, &message)) detail::count_unusable(t_s, message, m.report);
+    if (m.window.solve(m.report, &message))
+      m.check.add(t_s, m.report.final_cost, detail::window_dof(m.window), m.report);
+    else
+      detail::count_unusable(t_s, message, m.report);
   } else {
     ++m.report.updates_skipped;
   }
@@ -98,6 +104,7 @@ std::vector<NavState> FixedLagSmoother::window() const {
 
 const SmootherReport& FixedLagSmoother::report() const {
   detail::latency_stats(impl_->durations_s, impl_->report);
+  impl_->check.finish(impl_->report);
   return impl_->report;
 }
 double FixedLagSmoother::last_update_s() const {
@@ -141,6 +148,11 @@ SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
   res.report.update_median_s = r.update_median_s;
   res.report.update_p99_s = r.update_p99_s;
   res.report.update_max_s = r.update_max_s;
+  res.report.window_chi2_median = r.window_chi2_median;
+  res.report.window_chi2_max = r.window_chi2_max;
+  res.report.window_chi2_above = r.window_chi2_above;
+  res.report.window_chi2_longest_run = r.window_chi2_longest_run;
+  res.report.window_inconsistent = r.window_inconsistent;
   res.report.warnings.insert(res.report.warnings.end(), r.warnings.begin(), r.warnings.end());
   res.lagged = fl.marginalised();
   const std::vector<NavState> last_window = fl.window();

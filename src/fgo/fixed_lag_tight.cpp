@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "fixed_lag_check.hpp"
 #include "plnav/core/error.hpp"
 #include "tc_graph.hpp"
 #include "window.hpp"
@@ -55,6 +56,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
   auto& win = sw.nodes();
   std::vector<double> durations_s;  // per update: solve + marginalisation (s)
+  detail::WindowConsistency check(opt.window_nodes);
   // Clock start: fitted to the first epoch with signals at the initial antenna position (the
   // first node's prior is centred on it); no solve runs before a signal arrives.
   double clock0 = 0.0;
@@ -82,11 +84,18 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       node->clock[1] = last.clock[1];
       node->bias = last.bias;
       detail::add_imu_link(last, pre, xl, opt);
-      last.factors.push_back(
-          {std::make_unique<ClockFactor>(dt, tight.clock_white_frequency_m_sqrt_s,
-                                         tight.clock_random_walk_frequency_m_s_sqrt_s),
-           nullptr,
-           {{0, kClockBlock}, {1, kClockBlock}}});
+      // An undecidable clock step (GnssEpoch::clock_reset): no clock link into this node, whose
+      // clock starts from its own signals at the predicted antenna.
+      const GnssEpoch* e = nodes[k].fix >= 0 ? &epochs[size_t(nodes[k].fix)] : nullptr;
+      if (e && e->clock_reset) {
+        detail::clock_from_signals(*e, antenna_position(xk, opt.lever_arm_frd_m), &node->clock[0]);
+      } else {
+        last.factors.push_back(
+            {std::make_unique<ClockFactor>(dt, tight.clock_white_frequency_m_sqrt_s,
+                                           tight.clock_random_walk_frequency_m_s_sqrt_s),
+             nullptr,
+             {{0, kClockBlock}, {1, kClockBlock}}});
+      }
       if (tight.estimate_pl_bias)
         last.factors.push_back(
             {std::make_unique<ScalarRandomWalkFactor>(dt, tight.pl_bias_rw_m_sqrt_s),
@@ -123,7 +132,10 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     const auto start = std::chrono::steady_clock::now();
     if (clock_seen) {
       std::string message;
-      if (!sw.solve(res.report, &message)) detail::count_unusable(t, message, res.report);
+      if (sw.solve(res.report, &message))
+        check.add(t, res.report.final_cost, detail::window_dof(sw), res.report);
+      else
+        detail::count_unusable(t, message, res.report);
     } else {
       ++res.report.updates_skipped;
     }
@@ -147,6 +159,8 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   if (!win.empty())
     res.lagged_delay_s = std::max(res.lagged_delay_s, win.back()->t_s - win.front()->t_s);
   detail::latency_stats(std::move(durations_s), res.report);
+  check.finish(res.report);
+  detail::report_clock_jumps(epochs, out);
   if (lagged) *lagged = res.lagged;
   return out;
 }

@@ -37,4 +37,8 @@ EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origi
                                 const Eigen::Vector3d& omega_b_rad_s, const FgoOptions& opt,
                                 const TightOptions& tight);
 
+/// Counts the epochs' receiver clock jumps into out (clock_jumps_*, docs/fgo.md "Clock jumps")
+/// and warns: a jump left in the data (not repaired) is a trust warning of out.smoother.
+void report_clock_jumps(const std::vector<GnssEpoch>& epochs, TightResult& out);
+
 }  // namespace plnav::fgo::detail

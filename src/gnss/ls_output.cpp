@@ -6,6 +6,7 @@
 #include <fmt/ostream.h>
 
 #include "plnav/core/geodesy.hpp"
+#include "plnav/gnss/clock_jumps.hpp"
 
 namespace plnav {
 namespace {
@@ -103,6 +104,16 @@ void write_ls_summary(std::ostream& os, const LsRun& run,
     os << fmt::format("  signals skipped {:<24} {}\n", k, v);
   for (const auto& [k, v] : reader_skips)
     os << fmt::format("  reader skipped {:<25} {}\n", k, v);
+  // Receiver clock jumps: steps of ~n·c·1 ms in the clock of the epochs with a position
+  // (docs/ls.md "Receiver clock jumps"); LS itself is unaffected (it solves a clock per epoch).
+  std::vector<double> t_s, clock_m;
+  for (const auto& e : run.epochs)
+    if (has_position(e.status)) {
+      t_s.push_back(e.time.seconds());
+      clock_m.push_back(e.solution.clock_m);
+    }
+  os << fmt::format("  receiver clock jumps (1 ms steps of the LS clock) {}\n",
+                    describe_clock_jumps(clock_jumps_in_series(t_s, clock_m)));
   os << fmt::format("  ionosphere (Klobuchar) coefficients: {}\n",
                     run.iono_source.empty() ? "not_used" : run.iono_source);
   if (run.epochs_without_iono > 0)

@@ -186,6 +186,16 @@ struct SmootherReport {
   double update_median_s = 0.0;
   double update_p99_s = 0.0;
   double update_max_s = 0.0;
+  /// Fixed lag: consistency of the window after each update (docs/fgo.md "Warnings"): its
+  /// normalised chi-square 2·cost / (residuals − parameters) (robust cost, the marginalisation
+  /// prior included), median and max over the updates that solved, how many exceeded
+  /// kMaxNormalisedChi2 and the longest run of consecutive ones. A run longer than window_nodes
+  /// updates, or one update above kAbsurdWindowChi2, is a trust warning (window_inconsistent).
+  double window_chi2_median = 0.0;
+  double window_chi2_max = 0.0;
+  long window_chi2_above = 0;
+  long window_chi2_longest_run = 0;
+  long window_inconsistent = 0;  ///< Trust warnings of that check.
 };
 
 /// States at the nodes; antenna position std (ENU at the point, m) when computed.

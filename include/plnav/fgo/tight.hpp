@@ -49,6 +49,23 @@ struct GnssEpoch {
   /// An LS antenna position of this epoch when there is one: only to start the solver.
   bool has_fix = false;
   Eigen::Vector3d fix_p_ant_ecef_m = Eigen::Vector3d::Zero();
+  /// Receiver clock jump found at this epoch by the measurement path (exp::tc_epochs,
+  /// plnav/gnss/clock_jumps.hpp; docs/fgo.md "Clock jumps"): the single differences stepped by
+  /// clock_jump_ms · c·1 ms against the previous epoch. clock_jump_repaired: observed_m of this
+  /// and every later epoch already has the accumulated steps removed (tight.clock_jumps repair);
+  /// false: left in the data (off), a trust warning of the smoother.
+  int clock_jump_ms = 0;
+  bool clock_jump_repaired = false;
+  /// The step could not be decided (a gap too long for the drift, or signals that disagree):
+  /// with repair the smoothers do not link this node's clock to the previous node's (the clock
+  /// restarts from this epoch's signals).
+  bool clock_reset = false;
+};
+
+/// tight.clock_jumps: what the measurement path does with a detected receiver clock jump.
+enum class ClockJumps {
+  kRepair,  ///< Remove the steps from the pseudoranges; reset the clock where undecidable.
+  kOff,     ///< Leave the data as it is; every detected jump is a trust warning.
 };
 
 /// Options of the tight coupling on top of FgoOptions (defaults: docs/fgo.md).
@@ -83,6 +100,8 @@ struct TightOptions {
   /// Sigma of a single-differenced range rate (m/s): two receivers tracking with ~0.1 Hz of
   /// Doppler noise on L1 (0.019 m/s each).
   double doppler_sigma_m_s = 0.03;
+  /// Receiver clock jumps (docs/fgo.md "Clock jumps"): repaired by default.
+  ClockJumps clock_jumps = ClockJumps::kRepair;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };
@@ -101,6 +120,12 @@ struct TightResult {
   SmootherResult smoother;
   std::vector<TightNodeInfo> nodes;
   long pseudorange_factors = 0, range_rate_factors = 0;
+  /// Receiver clock jumps of the epochs (GnssEpoch::clock_jump_ms): repaired, left in the data
+  /// (each one also a trust warning), and clock resets at undecidable epochs; with their epoch
+  /// times (continuous GPS s) for the summary.
+  long clock_jumps_repaired = 0, clock_jumps_unrepaired = 0, clock_resets = 0;
+  std::vector<double> clock_jump_times_s;
+  std::vector<int> clock_jump_steps_ms;
 };
 
 /// Batch TC smoother over the whole recording. epochs: strictly increasing time, finite values
