@@ -34,8 +34,29 @@ const char* to_string(ClockJumpKind k) {
 ClockJumpDetector::ClockJumpDetector(ClockJumpOptions o) : opt_(o) {}
 
 void ClockJumpDetector::restart(const Ref& r) {
+  // The drift of the old reference stays the best guess (a reset changes the clock, not its
+  // rate); only a never-known drift stays unknown.
+  double drift = 0.0;
+  if (fitted_drift(&drift)) {
+    carried_drift_m_s_ = drift;
+    has_carried_drift_ = true;
+  }
   history_.clear();
   history_.push_back(r);
+}
+
+bool ClockJumpDetector::fitted_drift(double* drift_m_s) const {
+  if (history_.size() < 2 || !(history_.back().t_s - history_.front().t_s > 0.0)) return false;
+  double mt = 0.0, mc = 0.0;
+  for (const Ref& r : history_)
+    mt += r.t_s, mc += r.clock_m;
+  mt /= double(history_.size());
+  mc /= double(history_.size());
+  double stt = 0.0, stc = 0.0;
+  for (const Ref& r : history_)
+    stt += (r.t_s - mt) * (r.t_s - mt), stc += (r.t_s - mt) * (r.clock_m - mc);
+  *drift_m_s = stc / stt;
+  return true;
 }
 
 ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& offsets_m,
@@ -57,16 +78,10 @@ ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& 
   // squares slope); with one reference the drift is unknown.
   const Ref& last = history_.back();
   double drift = 0.0, drift_budget = opt_.unknown_drift_m_s;
-  if (history_.size() >= 2 && history_.back().t_s - history_.front().t_s > 0.0) {
-    double mt = 0.0, mc = 0.0;
-    for (const Ref& r : history_)
-      mt += r.t_s, mc += r.clock_m;
-    mt /= double(history_.size());
-    mc /= double(history_.size());
-    double stt = 0.0, stc = 0.0;
-    for (const Ref& r : history_)
-      stt += (r.t_s - mt) * (r.t_s - mt), stc += (r.t_s - mt) * (r.clock_m - mc);
-    drift = stc / stt;
+  if (fitted_drift(&drift)) {
+    drift_budget = opt_.drift_budget_m_s;
+  } else if (has_carried_drift_) {
+    drift = carried_drift_m_s_;
     drift_budget = opt_.drift_budget_m_s;
   }
   const double gap_s = t_s - last.t_s;

@@ -79,9 +79,13 @@ class ClockJumpDetector {
     double t_s, clock_m, position_budget_m;
   };
   void restart(const Ref& r);
+  /// Least-squares slope of history_ (m/s); false with fewer than two distinct times.
+  bool fitted_drift(double* drift_m_s) const;
   ClockJumpOptions opt_;
   std::deque<Ref> history_;  // repaired coarse clocks, oldest first
   long total_ms_ = 0;
+  double carried_drift_m_s_ = 0.0;  // the drift before the last restart
+  bool has_carried_drift_ = false;
 };
 
 /// A jump found in a clock series (plnav ls, the TC measurement path).

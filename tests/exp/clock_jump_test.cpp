@@ -1,0 +1,276 @@
+// Issue 18: millisecond receiver clock jumps injected into the simulated default's RINEX in
+// memory (common/clock_jump_inject.hpp: +c·1 ms on every C1C of one receiver from an epoch on),
+// through the TC measurement path (exp::tc_epochs) into the TC batch and fixed lag, against the
+// same run without the jumps and the simulator's truth.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "common/clock_jump_inject.hpp"
+#include "exp_fixture.hpp"
+#include "plnav/exp/fgo_stage.hpp"
+#include "plnav/exp/runner.hpp"
+#include "plnav/exp/simulate_experiment.hpp"
+#include "plnav/exp/tc_inputs.hpp"
+#include "plnav/fgo/init.hpp"
+#include "plnav/fgo/tight.hpp"
+
+namespace plnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Per-node 3D antenna error (m) against the truth, at the truth epochs.
+struct Errors {
+  std::vector<double> t_s, err_m;
+  double mean(double from, double to) const {
+    double s = 0;
+    long n = 0;
+    for (size_t k = 0; k < t_s.size(); ++k)
+      if (t_s[k] >= from && t_s[k] < to) s += err_m[k], ++n;
+    return n ? s / double(n) : std::nan("");
+  }
+  double max(double from, double to, bool inside = true) const {
+    double m = 0;
+    for (size_t k = 0; k < t_s.size(); ++k)
+      if ((t_s[k] >= from && t_s[k] < to) == inside) m = std::max(m, err_m[k]);
+    return m;
+  }
+};
+
+struct TcRun {
+  exp::TcInputCounts counts;
+  fgo::TightResult batch, fl;
+  Errors batch_err, fl_err;
+};
+
+Errors errors_of(const std::vector<fgo::NavState>& states, const exp::LoadedRecording& rec,
+                 const Eigen::Vector3d& lever, double from_s) {
+  Errors e;
+  size_t j = 0;
+  for (const fgo::NavState& s : states) {
+    if (s.t_s < from_s) continue;
+    while (j + 1 < rec.truth.size() && rec.truth[j + 1].time.seconds() <= s.t_s + 1e-3)
+      ++j;
+    if (std::abs(rec.truth[j].time.seconds() - s.t_s) > 1e-3) continue;
+    e.t_s.push_back(s.t_s);
+    e.err_m.push_back((fgo::antenna_position(s, lever) - rec.truth[j].p_ant_ecef_m).norm());
+  }
+  return e;
+}
+
+/// GPS+2PL (the configuration of the README's TC row), truth start as plnav run.
+TcRun run_tc(const exp::Experiment& e, const exp::LoadedRecording& rec,
+             fgo::ClockJumps mode = fgo::ClockJumps::kRepair) {
+  LsRunOptions lo = e.ls;
+  lo.selection.all_pls = false;
+  lo.selection.pls = {"PL01", "PL02"};
+  lo.keep_rows = true;
+  const LsInputs in = exp::ls_inputs(rec);
+  const LsRun ls = run_least_squares(in, lo);
+  fgo::TightOptions tight = e.fgo.tight;
+  tight.clock_jumps = mode;
+  TcRun r;
+  const std::vector<fgo::GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, tight, &r.counts);
+  const TruthPoint& t0 = rec.truth.front();
+  fgo::NavState init;
+  init.t_s = t0.time.seconds();
+  init.p_ecef_m = t0.p_imu_ecef_m;
+  init.v_ecef_m_s = t0.v_imu_ecef_m_s;
+  init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
+  const fgo::FgoOptions& opt = e.fgo.options;
+  r.batch = fgo::run_batch_tight(rec.imu, epochs, init, opt, tight);
+  r.fl = fgo::run_fixed_lag_tight(rec.imu, epochs, init, opt, tight);
+  const double from = rec.rover.epochs.front().time.seconds() + e.evaluation.start_s;
+  r.batch_err = errors_of(r.batch.smoother.states, rec, opt.lever_arm_frd_m, from);
+  r.fl_err = errors_of(r.fl.smoother.states, rec, opt.lever_arm_frd_m, from);
+  return r;
+}
+
+struct Default {
+  exp::Experiment e;
+  double t_eval_s = 0;  // start of the evaluated drive (continuous GPS s)
+  GpsTime t_eval;
+  static const Default& get() {
+    static const Default d = [] {
+      Default x;
+      x.e = exp::load_experiment((test::simulated_default() / "experiment.yaml").string());
+      const exp::LoadedRecording rec = exp::load_recording(x.e);
+      x.t_eval = rec.rover.epochs.front().time + x.e.evaluation.start_s;
+      x.t_eval_s = x.t_eval.seconds();
+      return x;
+    }();
+    return d;
+  }
+  static const TcRun& clean() {
+    static const TcRun r = [] {
+      const exp::LoadedRecording rec = exp::load_recording(get().e);
+      return run_tc(get().e, rec);
+    }();
+    return r;
+  }
+};
+
+/// The run with jumps against the clean one: the detector found exactly `expect` (times, ms),
+/// every jump repaired, no error spike near a jump above 2x the run's error elsewhere, and the
+/// mean error as without jumps.
+void expect_repaired(const std::string& what, const TcRun& j, const TcRun& clean,
+                     const std::vector<std::pair<double, int>>& expect) {
+  ASSERT_EQ(j.counts.clock_jumps.size(), expect.size()) << what;
+  for (size_t k = 0; k < expect.size(); ++k) {
+    EXPECT_NEAR(j.counts.clock_jumps[k].t_s, expect[k].first, 1e-3) << what;
+    EXPECT_EQ(j.counts.clock_jumps[k].step_ms, expect[k].second) << what;
+  }
+  EXPECT_EQ(j.batch.clock_jumps_repaired, long(expect.size())) << what;
+  EXPECT_EQ(j.fl.clock_jumps_repaired, long(expect.size())) << what;
+  EXPECT_EQ(j.batch.smoother.report.trust_warnings, clean.batch.smoother.report.trust_warnings);
+  EXPECT_EQ(j.fl.smoother.report.trust_warnings, clean.fl.smoother.report.trust_warnings);
+  for (const auto* pair : {&j.batch_err, &j.fl_err}) {
+    const bool batch = pair == &j.batch_err;
+    const Errors& e = *pair;
+    const Errors& c = batch ? clean.batch_err : clean.fl_err;
+    double near_max = 0, elsewhere = 0;
+    for (const auto& [t, ms] : expect) {
+      near_max = std::max(near_max, e.max(t - 2.0, t + 10.0));
+    }
+    elsewhere = e.max(-1e300, 1e300);  // over all epochs ...
+    {
+      // ... except those near a jump
+      double m = 0;
+      for (size_t k = 0; k < e.t_s.size(); ++k) {
+        bool near = false;
+        for (const auto& [t, ms] : expect)
+          near = near || (e.t_s[k] >= t - 2.0 && e.t_s[k] < t + 10.0);
+        if (!near) m = std::max(m, e.err_m[k]);
+      }
+      elsewhere = m;
+    }
+    const double mean = e.mean(-1e300, 1e300), mean_clean = c.mean(-1e300, 1e300);
+    std::printf(
+        "[ clock jumps ] %-34s %-9s 3D MAE %.3f m (clean %.3f m), max near the jumps %.3f m, "
+        "elsewhere %.3f m\n",
+        what.c_str(), batch ? "batch" : "fixed lag", mean, mean_clean, near_max, elsewhere);
+    EXPECT_LE(near_max, 2.0 * elsewhere) << what << (batch ? " batch" : " fixed lag");
+    // Close to the run without jumps: the repaired single differences equal the clean ones to
+    // rounding (tests/ls_real/clock_jumps_real_test.cpp); what differs is the satellite
+    // positions, computed at a transmit time 1 ms off from the stepped pseudorange while the
+    // injected time tags stay (|range rate| x 1 ms, up to 0.8 m per satellite, a bias of the
+    // injection, not of the repair). Measured 0.03-0.12 m; 0.2 m is a quarter of that worst
+    // case and half the clean error.
+    EXPECT_LE(std::abs(mean - mean_clean), 0.2) << what;
+  }
+}
+
+TEST(ClockJumps, CleanDefaultHasNone) {
+  const TcRun& c = Default::clean();
+  EXPECT_TRUE(c.counts.clock_jumps.empty());
+  EXPECT_EQ(c.batch.clock_jumps_repaired + c.batch.clock_resets, 0);
+  EXPECT_EQ(c.fl.smoother.report.window_inconsistent, 0);
+  EXPECT_EQ(exp::clock_jump_summary(c.batch), "clock jumps: none");
+}
+
+TEST(ClockJumps, RoverAndBaseJumpsAreRepaired) {
+  const Default& d = Default::get();
+  struct Case {
+    std::string what;
+    std::vector<std::tuple<bool, double, int>> inject;  // rover?, seconds after t_eval, ms
+    std::vector<std::pair<double, int>> expect;         // SD steps
+  };
+  const std::vector<Case> cases = {
+      {"rover +1 ms", {{true, 40.0, 1}}, {{40.0, 1}}},
+      {"base +1 ms", {{false, 40.0, 1}}, {{40.0, -1}}},
+      {"rover +1 ms, rover -1 ms", {{true, 25.0, 1}, {true, 60.0, -1}}, {{25.0, 1}, {60.0, -1}}},
+  };
+  const TcRun& clean = Default::clean();
+  for (const Case& c : cases) {
+    exp::LoadedRecording rec = exp::load_recording(d.e);
+    for (const auto& [rover, at_s, ms] : c.inject)
+      ASSERT_GT(test::inject_clock_jump(rover ? rec.rover : *rec.base, d.t_eval + at_s, ms), 0);
+    std::vector<std::pair<double, int>> expect;
+    for (const auto& [at_s, ms] : c.expect)
+      expect.emplace_back(d.t_eval_s + at_s, ms);
+    const TcRun j = run_tc(d.e, rec);
+    expect_repaired(c.what, j, clean, expect);
+    EXPECT_NE(exp::clock_jump_summary(j.batch).find(std::to_string(expect.size()) + " repaired"),
+              std::string::npos)
+        << exp::clock_jump_summary(j.batch);
+  }
+}
+
+TEST(ClockJumps, JumpDuringARoverOutage) {
+  // The rover records nothing for 8 s; its clock resets in the middle: the first epoch after
+  // the outage carries the step (8 s of drift uncertainty: 80 m of budget).
+  const Default& d = Default::get();
+  auto with_outage = [&](bool jump) {
+    exp::LoadedRecording rec = exp::load_recording(d.e);
+    const GpsTime from = d.t_eval + 45.0, to = d.t_eval + 53.0;
+    std::erase_if(rec.rover.epochs,
+                  [&](const ObsEpoch& e) { return e.time >= from - 1e-3 && e.time < to - 1e-3; });
+    if (jump) test::inject_clock_jump(rec.rover, d.t_eval + 49.0, 1);
+    return run_tc(d.e, rec);
+  };
+  const TcRun clean = with_outage(false);
+  EXPECT_TRUE(clean.counts.clock_jumps.empty());
+  expect_repaired("rover +1 ms inside an 8 s outage", with_outage(true), clean,
+                  {{d.t_eval_s + 53.0, 1}});
+}
+
+TEST(ClockJumps, NotRepairedWarnsAndTheFixedLagCheckFires) {
+  const Default& d = Default::get();
+  exp::LoadedRecording rec = exp::load_recording(d.e);
+  test::inject_clock_jump(rec.rover, d.t_eval + 40.0, 1);
+  const TcRun j = run_tc(d.e, rec, fgo::ClockJumps::kOff);
+  ASSERT_EQ(j.counts.clock_jumps.size(), 1u);  // still detected
+  for (const fgo::TightResult* r : {&j.batch, &j.fl}) {
+    EXPECT_EQ(r->clock_jumps_unrepaired, 1);
+    EXPECT_GE(r->smoother.report.trust_warnings, 1);
+    EXPECT_NE(exp::clock_jump_summary(*r).find("1 NOT repaired"), std::string::npos);
+  }
+  // The fixed lag's own consistency check sees the divergence (without the jump warning).
+  const fgo::SmootherReport& fl = j.fl.smoother.report;
+  std::printf(
+      "[ clock jumps ] not repaired: fixed-lag window chi2 max %.3g, %ld updates above "
+      "the limit (longest run %ld); 3D MAE batch %.1f m, fixed lag %.1f m\n",
+      fl.window_chi2_max, fl.window_chi2_above, fl.window_chi2_longest_run,
+      j.batch_err.mean(-1e300, 1e300), j.fl_err.mean(-1e300, 1e300));
+  EXPECT_GE(fl.window_inconsistent, 1);
+}
+
+TEST(ClockJumps, JumpInACanyonEpochWithTwoOrThreeSignals) {
+  // The garage example (examples/parking_garage): stretches with 2-3 signals where LS has no
+  // fix; the rover clock resets at the first such epoch of the drive. The detector's
+  // approximate antenna is then the latest LS fix (100 m/s x its age of budget).
+  exp::Experiment e = exp::simulate_experiment(
+      (fs::path(PLNAV_SOURCE_DIR) / "examples" / "parking_garage" / "scenario.yaml").string(),
+      std::nullopt, test::temp_dir("exp_jump_garage").string());
+  exp::LoadedRecording rec = exp::load_recording(e);
+  const double t_eval = rec.rover.epochs.front().time.seconds() + e.evaluation.start_s;
+  const TcRun clean = run_tc(e, rec);
+  EXPECT_TRUE(clean.counts.clock_jumps.empty());
+  // The canyon epoch: fewer than 4 pseudoranges and no LS fix (the pseudoranges of the TC
+  // nodes are those LS selected).
+  LsRunOptions lo = e.ls;
+  lo.selection.all_pls = false;
+  lo.selection.pls = {"PL01", "PL02"};
+  lo.keep_rows = true;
+  const LsRun ls = run_least_squares(exp::ls_inputs(rec), lo);
+  const LsEpochResult* canyon = nullptr;
+  for (const LsEpochResult& r : ls.epochs)
+    if (r.time.seconds() > t_eval + 5.0 && r.rows.size() >= 2 && r.rows.size() <= 3 &&
+        !has_position(r.status)) {
+      canyon = &r;
+      break;
+    }
+  ASSERT_NE(canyon, nullptr);
+  std::printf("[ clock jumps ] canyon epoch %s: %zu signals\n", canyon->time.to_string(1).c_str(),
+              canyon->rows.size());
+  test::inject_clock_jump(rec.rover, canyon->time, 1);
+  expect_repaired("rover +1 ms in a 2-3 signal epoch", run_tc(e, rec), clean,
+                  {{canyon->time.seconds(), 1}});
+}
+
+}  // namespace
+}  // namespace plnav

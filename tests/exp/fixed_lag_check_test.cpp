@@ -1,0 +1,58 @@
+// The fixed-lag consistency check (docs/fgo.md "Warnings": the window's normalised chi-square
+// per update) raises no false alarm on clean runs: the shipped default over three seeds, LC and
+// TC fixed lag, GPS-only and GPS+2PL, truth start as plnav run.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "exp_fixture.hpp"
+#include "plnav/exp/fgo_stage.hpp"
+#include "plnav/exp/runner.hpp"
+#include "plnav/exp/simulate_experiment.hpp"
+#include "plnav/exp/tc_inputs.hpp"
+#include "plnav/fgo/init.hpp"
+#include "plnav/fgo/tight.hpp"
+
+namespace plnav {
+namespace {
+
+TEST(FixedLagCheck, NoFalseAlarmOnTheDefaultOverSeeds) {
+  for (uint64_t seed : {1, 2, 3}) {
+    const exp::Experiment e =
+        exp::simulate_experiment(test::default_scenario().string(), seed,
+                                 test::temp_dir("exp_fl_check_" + std::to_string(seed)).string());
+    const exp::LoadedRecording rec = exp::load_recording(e);
+    const TruthPoint& t0 = rec.truth.front();
+    fgo::NavState init;
+    init.t_s = t0.time.seconds();
+    init.p_ecef_m = t0.p_imu_ecef_m;
+    init.v_ecef_m_s = t0.v_imu_ecef_m_s;
+    init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
+    for (const bool pls : {false, true}) {
+      LsRunOptions lo = e.ls;
+      lo.selection.all_pls = false;
+      lo.selection.pls =
+          pls ? std::vector<std::string>{"PL01", "PL02"} : std::vector<std::string>{};
+      lo.keep_rows = true;
+      const LsInputs in = exp::ls_inputs(rec);
+      const LsRun ls = run_least_squares(in, lo);
+      const auto fixes = exp::ls_fixes(ls, e.chi2_flagged);
+      const fgo::SmootherResult lc = fgo::run_fixed_lag(rec.imu, fixes, init, e.fgo.options);
+      const fgo::TightResult tc = fgo::run_fixed_lag_tight(
+          rec.imu, exp::tc_epochs(ls, in, lo, e.fgo.tight), init, e.fgo.options, e.fgo.tight);
+      for (const fgo::SmootherReport* r : {&lc.report, &tc.smoother.report}) {
+        const char* what = r == &lc.report ? "LC" : "TC";
+        std::printf(
+            "[ fixed-lag check ] seed %lu %-7s %s: window chi2 median %.3f, max %.3f, "
+            "%ld updates above the limit (longest run %ld)\n",
+            static_cast<unsigned long>(seed), pls ? "GPS+2PL" : "GPS", what, r->window_chi2_median,
+            r->window_chi2_max, r->window_chi2_above, r->window_chi2_longest_run);
+        EXPECT_EQ(r->window_inconsistent, 0) << "seed " << seed << " " << what;
+        EXPECT_GT(r->window_chi2_median, 0.0);  // the check ran
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plnav
