@@ -142,12 +142,11 @@ EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origi
 void report_clock_jumps(const std::vector<GnssEpoch>& epochs, TightResult& out) {
   SmootherReport& rep = out.smoother.report;
   for (const GnssEpoch& e : epochs) {
-    const std::string when = GpsTime::from_seconds(e.t_s).to_string(1);
-    if (e.clock_reset) {
-      ++out.clock_resets;
-      rep.warnings.push_back("receiver clock: the step at " + when +
-                             " could not be decided; the clock state restarts there");
-    }
+    const auto when = [&] { return GpsTime::from_seconds(e.t_s).to_string(1); };
+    if (e.clock_reset && ++out.clock_resets <= 5)
+      rep.warnings.push_back("receiver clock: the step at " + when() +
+                             " could not be decided; the clock state restarts there" +
+                             (out.clock_resets == 5 ? " (further ones only counted)" : ""));
     if (e.clock_jump_ms == 0) continue;
     out.clock_jump_times_s.push_back(e.t_s);
     out.clock_jump_steps_ms.push_back(e.clock_jump_ms);
@@ -158,7 +157,7 @@ void report_clock_jumps(const std::vector<GnssEpoch>& epochs, TightResult& out) 
     ++out.clock_jumps_unrepaired;
     ++rep.trust_warnings;
     rep.warnings.push_back("not trustworthy: a receiver clock jump of " +
-                           std::to_string(e.clock_jump_ms) + " ms at " + when +
+                           std::to_string(e.clock_jump_ms) + " ms at " + when() +
                            " is not repaired (tight.clock_jumps: off): every pseudorange of the "
                            "epoch and after is off by that many times 299792.458 m");
   }

@@ -102,9 +102,14 @@ ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& 
     return undecidable(
         fmt::format("the prediction's error budget {:.0f} m (gap {:.1f} s) reaches half a jump",
                     d.budget_m, gap_s));
+  // A receiver clock reset steps every signal alike; one signal off on its own (a gross error of
+  // that signal) must not hide or fake a step: at least two thirds must agree.
+  size_t agree = 0;
   for (double v : x)
-    if (std::lround((v - predicted) / kClockJump_m) != n)
-      return undecidable("the signals of the epoch do not step by the same milliseconds");
+    agree += std::lround((v - predicted) / kClockJump_m) == n;
+  if (3 * agree < 2 * x.size())
+    return undecidable(
+        fmt::format("only {} of the epoch's {} signals step by {} ms", agree, x.size(), n));
   if (d.remainder_m > d.budget_m)
     return undecidable(fmt::format(
         "the step leaves {:.0f} m after rounding to {} ms, more than the budget {:.0f} m",

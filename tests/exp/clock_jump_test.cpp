@@ -272,5 +272,44 @@ TEST(ClockJumps, JumpInACanyonEpochWithTwoOrThreeSignals) {
                   {{canyon->time.seconds(), 1}});
 }
 
+TEST(ClockJumps, UndecidableAfterALongGapResetsTheClock) {
+  // The rover records its first epoch, then nothing for 60 s: no drift is known yet, so 60 s x
+  // 3000 m/s of budget exceeds half a jump and the step across the gap cannot be decided,
+  // jump (+1 ms at 30 s) or not. The epoch after the gap resets the TC clock; both runs agree.
+  const Default& d = Default::get();
+  auto with_gap = [&](bool jump) {
+    exp::LoadedRecording rec = exp::load_recording(d.e);
+    const GpsTime t0 = rec.rover.epochs.front().time;
+    std::erase_if(rec.rover.epochs,
+                  [&](const ObsEpoch& e) { return e.time >= t0 + 0.5 && e.time < t0 + 60.5; });
+    if (jump) test::inject_clock_jump(rec.rover, t0 + 30.0, 1);
+    return std::make_pair(run_tc(d.e, rec), (t0 + 61.0).seconds());
+  };
+  const auto [plain, t_gap] = with_gap(false);
+  const auto [jumped, t_gap2] = with_gap(true);
+  for (const TcRun* r : {&plain, &jumped}) {
+    ASSERT_EQ(r->counts.clock_jumps.size(), 1u);
+    EXPECT_EQ(r->counts.clock_jumps[0].kind, ClockJumpKind::kUndecidable);
+    EXPECT_NEAR(r->counts.clock_jumps[0].t_s, t_gap, 1e-3);
+    EXPECT_EQ(r->batch.clock_resets, 1);
+    EXPECT_EQ(r->fl.clock_resets, 1);
+    EXPECT_NE(exp::clock_jump_summary(r->batch).find("1 undecidable (clock state reset)"),
+              std::string::npos)
+        << exp::clock_jump_summary(r->batch);
+  }
+  for (const bool batch : {true, false}) {
+    const Errors& a = batch ? plain.batch_err : plain.fl_err;
+    const Errors& b = batch ? jumped.batch_err : jumped.fl_err;
+    const double ma = a.mean(t_gap, 1e300), mb = b.mean(t_gap, 1e300);
+    std::printf(
+        "[ clock jumps ] 60 s gap at the start, reset: %-9s 3D MAE after it %.3f m "
+        "(without the jump %.3f m), max %.3f m\n",
+        batch ? "batch" : "fixed lag", mb, ma, b.max(t_gap, 1e300));
+    // The reset leaves the clock to the signals: the jump makes no difference but the
+    // satellite-time bias of the injection (see expect_repaired).
+    EXPECT_LE(std::abs(mb - ma), 0.2) << (batch ? "batch" : "fixed lag");
+  }
+}
+
 }  // namespace
 }  // namespace plnav

@@ -112,12 +112,16 @@ TEST(ClockJumps, UndecidableWhenTheDriftIsUnknownOverALongGap) {
 TEST(ClockJumps, SignalsThatDisagreeAreUndecidable) {
   ClockJumpDetector det;
   for (int k = 0; k < 5; ++k)
-    det.add(k, {10.0 * k, 10.0 * k + 1.0, 10.0 * k - 1.0});
-  // Two of three step by 1 ms, one does not: not a receiver clock reset.
-  const ClockJumpDecision d = det.add(5.0, {50.0 + kClockJump_m, 51.0 + kClockJump_m, 49.0});
+    det.add(k, {10.0 * k, 10.0 * k + 1.0, 10.0 * k - 1.0, 10.0 * k + 2.0});
+  // One signal 1 ms off on its own (a gross error of that signal): neither a jump nor a reset.
+  EXPECT_EQ(det.add(5.0, {50.0, 51.0 + kClockJump_m, 49.0, 52.0}).kind, ClockJumpKind::kNone);
+  // Two of four step by 1 ms, two do not: not a receiver clock reset, and not nothing.
+  const ClockJumpDecision d = det.add(6.0, {60.0 + kClockJump_m, 61.0 + kClockJump_m, 59.0, 62.0});
   EXPECT_EQ(d.kind, ClockJumpKind::kUndecidable);
+  EXPECT_NE(d.why.find("only 2 of the epoch's 4 signals"), std::string::npos) << d.why;
+  EXPECT_EQ(det.total_ms(), 0);
   // An epoch without signals decides nothing and keeps the reference.
-  EXPECT_EQ(det.add(6.0, {}).kind, ClockJumpKind::kNoSignals);
+  EXPECT_EQ(det.add(7.0, {}).kind, ClockJumpKind::kNoSignals);
 }
 
 TEST(ClockJumps, SeriesAndDescription) {

@@ -15,7 +15,7 @@
 namespace plnav {
 namespace {
 
-struct Pair {
+struct RealPair {
   RinexObs rover, base;
   NavData nav;
   Eigen::Vector3d base_ecef_m;
@@ -33,7 +33,7 @@ std::vector<ClockJumpEvent> ls_series_jumps(const LsRun& run) {
 
 /// Clean: no jump anywhere; injected at the middle epoch: exactly that one, and the repaired
 /// single differences equal the clean ones.
-void check_pair(const std::string& name, Pair p) {
+void check_pair(const std::string& name, RealPair p) {
   const EphemerisStore store(p.nav);
   auto run = [&](const RinexObs& rover, std::vector<fgo::GnssEpoch>& epochs,
                  exp::TcInputCounts& counts) {
@@ -112,9 +112,9 @@ TEST(ClockJumpsReal, MosaicPair) {
 
 TEST(ClockJumpsReal, GsiPair) {
   PLNAV_DATA_OR_SKIP(dir, "rtklib_gsi_0759_3040");
-  Pair p{read_rinex_obs((dir / "07590920.05o").string()),
-         read_rinex_obs((dir / "30400920.05o").string()),
-         read_rinex_nav((dir / "07590920.05n").string()), Eigen::Vector3d::Zero()};
+  RealPair p{read_rinex_obs((dir / "07590920.05o").string()),
+             read_rinex_obs((dir / "30400920.05o").string()),
+             read_rinex_nav((dir / "07590920.05n").string()), Eigen::Vector3d::Zero()};
   p.base_ecef_m = p.base.header.approx_position_ecef_m;
   check_pair("GSI 0759-3040 (30 s, 3.3 km)", std::move(p));
 }

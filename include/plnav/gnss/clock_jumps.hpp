@@ -10,9 +10,9 @@
 /// fixed-lag smoother can use it as well as a batch: per epoch the caller gives, per signal, the
 /// coarse clock `o_i = observed pseudorange − modelled range at an approximate antenna position`
 /// (m); the detector predicts the coarse clock from the earlier (repaired) epochs with their
-/// drift, rounds the difference to whole milliseconds, and accepts a jump when every signal of
-/// the epoch rounds to the same step and the median's remainder lies inside the prediction's
-/// error budget. Units: metres, seconds (continuous GPS seconds).
+/// drift, rounds the difference to whole milliseconds, and accepts a jump when at least two
+/// thirds of the epoch's signals round to the median's step and the median's remainder lies
+/// inside the prediction's error budget. Units: metres, seconds (continuous GPS seconds).
 
 #include <deque>
 #include <string>
@@ -48,7 +48,7 @@ struct ClockJumpOptions {
 enum class ClockJumpKind {
   kNone,         ///< No jump (every signal rounds to 0 ms).
   kJump,         ///< A jump of step_ms (≠ 0) whole milliseconds.
-  kUndecidable,  ///< Budget ≥ half a jump, or the signals disagree: the reference restarts here.
+  kUndecidable,  ///< Budget ≥ half a jump, or < 2/3 of the signals agree: the reference restarts.
   kNoSignals,    ///< No signal: nothing to decide, the reference is kept.
 };
 const char* to_string(ClockJumpKind k);
