@@ -250,6 +250,11 @@ TEST(ClockJumps, JumpInACanyonEpochWithTwoOrThreeSignals) {
   const double t_eval = rec.rover.epochs.front().time.seconds() + e.evaluation.start_s;
   const TcRun clean = run_tc(e, rec);
   EXPECT_TRUE(clean.counts.clock_jumps.empty());
+  // No false alarm of the fixed-lag window check through the canyon stretches either.
+  const fgo::SmootherReport& fl = clean.fl.smoother.report;
+  std::printf("[ clock jumps ] garage clean fixed lag: window chi2 median %.3f, max %.3f\n",
+              fl.window_chi2_median, fl.window_chi2_max);
+  EXPECT_EQ(fl.window_inconsistent, 0);
   // The canyon epoch: fewer than 4 pseudoranges and no LS fix (the pseudoranges of the TC
   // nodes are those LS selected).
   LsRunOptions lo = e.ls;
