@@ -530,7 +530,8 @@ void setup_fuse(CLI::App& app) {
       ->check(CLI::IsMember({"csv", "pos"}));
   app.add_flag("--strict", a->strict,
                "fail (no output) when a warning says the result may not be trustworthy "
-               "(no convergence, cost far above its expectation, heading not observable)");
+               "(no convergence, cost far above its expectation, a fixed-lag window that stays "
+               "inconsistent, an unrepaired receiver clock jump, heading not observable)");
   app.add_flag("--timing", a->timing,
                "print the wall and CPU time of each stage (run file, reading, initialisation, "
                "solve, writing) to stderr");
