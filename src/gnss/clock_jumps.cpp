@@ -10,6 +10,10 @@
 namespace plnav {
 namespace {
 
+/// Largest step taken for a clock reset (ms): u-blox resets by 1 ms; a few in one gap are
+/// possible, a second's worth is not.
+constexpr double kMaxStep_ms = 1000.0;
+
 double median_of(std::vector<double> v) {
   const size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
@@ -89,6 +93,14 @@ ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& 
   d.budget_m = opt_.base_budget_m + position_budget_m + last.position_budget_m +
                drift_budget * std::abs(gap_s);
   const double delta = median - predicted;
+  // A step of more than kMaxStep_ms is no clock reset (and would not fit the counters).
+  if (!(std::abs(delta) <= kMaxStep_ms * kClockJump_m)) {
+    d.kind = ClockJumpKind::kUndecidable;
+    d.why =
+        fmt::format("the coarse clock stepped by {:.4g} m, more than {} ms", delta, kMaxStep_ms);
+    restart({t_s, median, position_budget_m});
+    return d;
+  }
   const long n = std::lround(delta / kClockJump_m);
   d.remainder_m = std::abs(delta - static_cast<double>(n) * kClockJump_m);
   const Ref here{t_s, median - static_cast<double>(n) * kClockJump_m, position_budget_m};

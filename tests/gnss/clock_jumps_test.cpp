@@ -122,6 +122,9 @@ TEST(ClockJumps, SignalsThatDisagreeAreUndecidable) {
   EXPECT_EQ(det.total_ms(), 0);
   // An epoch without signals decides nothing and keeps the reference.
   EXPECT_EQ(det.add(7.0, {}).kind, ClockJumpKind::kNoSignals);
+  // Garbage (a coarse clock 1e15 m off) is no clock reset.
+  EXPECT_EQ(det.add(8.0, {1e15, 1e15, 1e15}).kind, ClockJumpKind::kUndecidable);
+  EXPECT_EQ(det.total_ms(), 0);
 }
 
 TEST(ClockJumps, SeriesAndDescription) {
