@@ -11,6 +11,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
 #include "plnav/core/yaml_reader.hpp"
+#include "plnav/gnss/receiver_class.hpp"
 #include "plnav/imu/imu_data.hpp"
 
 namespace plnav::fgo {
@@ -57,8 +58,10 @@ Eigen::Vector3d llh_key(const Reader& r, const YAML::Node& map, const std::strin
 }
 
 void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
+  // receiver_class and base_receiver_class were applied first (receiver_classes).
   r.check_keys(n, {"rover", "base", "nav", "pl_config", "base_llh_deg_m", "code", "max_gps",
-                   "elevation_mask_deg", "pls", "sat_sigma_a_m", "sat_sigma_b_m", "pl_sigma_m"});
+                   "elevation_mask_deg", "pls", "sat_sigma_a_m", "sat_sigma_b_m", "pl_sigma_m",
+                   "receiver_class", "base_receiver_class"});
   g.rover_file = path_key(r, n, "rover");
   g.base_file = path_key(r, n, "base");
   g.pl_config_file = path_key(r, n, "pl_config");
@@ -101,6 +104,16 @@ void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
     r.fail(n, r.path_of("sat_sigma_a_m") + ", sat_sigma_b_m: must not both be 0");
   g.pl_sigma_m =
       r.number(n, "pl_sigma_m", g.pl_sigma_m, positive(limits::kMaxPseudorangeSigma_m), "m");
+}
+
+/// gnss.receiver_class / gnss.base_receiver_class (the base defaults to the rover's class):
+/// their defaults go into c before any other key is read, so explicit keys override them.
+void receiver_classes(const Reader& r, const YAML::Node& n, FuseConfig& c) {
+  if (!n.IsMap() || (!n["receiver_class"] && !n["base_receiver_class"])) return;
+  const std::string rover = receiver_class_key(r, n, "receiver_class", c.gnss.receiver_class);
+  const std::string base = receiver_class_key(
+      r, n, "base_receiver_class", n["receiver_class"] ? rover : c.gnss.base_receiver_class);
+  apply_receiver_classes(receiver_pair_defaults(receiver_class(rover), receiver_class(base)), c);
 }
 
 void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
@@ -440,9 +453,19 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
 }  // namespace
 
 double position_whitening_scale(double tau_s, double interval_s) {
-  const double rho = std::exp(-interval_s / tau_s);
-  // 1 - rho as -expm1(-dt/tau): no cancellation when tau >> dt.
-  return (1.0 + rho) / -std::expm1(-interval_s / tau_s);
+  return ar1_variance_factor(tau_s, interval_s);
+}
+
+void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c) {
+  c.gnss.receiver_class = d.rover_class;
+  c.gnss.base_receiver_class = d.base_class;
+  c.gnss.sat_sigma_a_m = d.sat_sigma_a_m;
+  c.gnss.sat_sigma_b_m = d.sat_sigma_b_m;
+  c.gnss.pl_sigma_m = d.pl_sigma_m;
+  c.tight.doppler_sigma_m_s = d.sd_doppler_sigma_m_s;
+  c.tight.clock_white_frequency_m_sqrt_s = d.sd_clock_white_frequency_m_sqrt_s;
+  c.tight.clock_random_walk_frequency_m_s_sqrt_s = d.sd_clock_random_walk_frequency_m_s_sqrt_s;
+  c.tight.pseudorange_sigma_scale = d.pseudorange_sigma_scale;
 }
 
 PriorSigmas documented_prior_sigmas() {
@@ -483,6 +506,7 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
   top.check_keys(root, {"imu", "noise", "lever_arm_frd_m", "positions", "prior", "init", "solver",
                         "output", "coupling", "gnss", "tight"});
   const YAML::Node& croot = root;  // const access: a missing key gives an undefined node
+  if (const YAML::Node n = croot["gnss"]) receiver_classes(top.at("gnss"), n, c);
   if (const YAML::Node n = croot["imu"]) parse_imu(top.at("imu"), n, c);
   if (const YAML::Node n = croot["noise"]) parse_noise(top.at("noise"), n, c.fgo.noise);
   c.fgo.lever_arm_frd_m = top.vec3(croot, "lever_arm_frd_m", c.fgo.lever_arm_frd_m,
@@ -548,7 +572,11 @@ std::string describe(const FuseConfig& c) {
     const TightOptions& t = c.tight;
     os << "gnss: {rover: " << c.gnss.rover_file << ", base: " << c.gnss.base_file
        << ", pl_config: " << c.gnss.pl_config_file << ", max_gps: " << c.gnss.max_gps
-       << ", elevation_mask_deg: " << c.gnss.elevation_mask_deg << "}\n"
+       << ", elevation_mask_deg: " << c.gnss.elevation_mask_deg
+       << ", receiver_class: " << c.gnss.receiver_class
+       << ", base_receiver_class: " << c.gnss.base_receiver_class
+       << ", sat_sigma_a_m: " << c.gnss.sat_sigma_a_m << ", sat_sigma_b_m: " << c.gnss.sat_sigma_b_m
+       << ", pl_sigma_m: " << c.gnss.pl_sigma_m << "}\n"
        << "tight: {clock_white_frequency_m_sqrt_s: " << t.clock_white_frequency_m_sqrt_s
        << ", clock_random_walk_frequency_m_s_sqrt_s: " << t.clock_random_walk_frequency_m_s_sqrt_s
        << ", estimate_pl_bias: " << (t.estimate_pl_bias ? "true" : "false") << ", robust_loss: "
@@ -556,7 +584,8 @@ std::string describe(const FuseConfig& c) {
            : t.loss == RobustLoss::kHuber ? "huber"
                                           : "cauchy")
        << ", loss_scale: " << t.loss_scale << ", doppler: " << (t.use_doppler ? "true" : "false")
-       << ", doppler_sigma_m_s: " << t.doppler_sigma_m_s << "}\n";
+       << ", doppler_sigma_m_s: " << t.doppler_sigma_m_s
+       << ", pseudorange_sigma_scale: " << t.pseudorange_sigma_scale << "}\n";
   }
   return os.str();
 }

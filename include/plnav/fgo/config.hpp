@@ -9,6 +9,7 @@
 #include "plnav/fgo/init.hpp"
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
+#include "plnav/gnss/receiver_class.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/io/positions.hpp"
 
@@ -33,7 +34,16 @@ struct GnssInputs {
   double elevation_mask_deg = 15.0;
   std::vector<std::string> pls;  ///< PL ids to use; empty with all_pls = false: none.
   bool all_pls = true;
-  double sat_sigma_a_m = 0.3, sat_sigma_b_m = 0.3, pl_sigma_m = 0.5;
+  /// Estimator receiver classes (plnav/gnss/receiver_class.hpp, docs/ls.md "Receiver
+  /// classes"): gnss.receiver_class (rover) and gnss.base_receiver_class (default: the
+  /// rover's). They set the defaults of the LS weighting below and of the tight section's
+  /// doppler_sigma_m_s, clock densities and pseudorange_sigma_scale; explicit keys override.
+  std::string receiver_class = std::string(kDefaultReceiverClass);
+  std::string base_receiver_class = std::string(kDefaultReceiverClass);
+  /// LS weighting (undifferenced, m): default the class pair's (ReceiverPairDefaults).
+  double sat_sigma_a_m = default_receiver_pair().sat_sigma_a_m;
+  double sat_sigma_b_m = default_receiver_pair().sat_sigma_b_m;
+  double pl_sigma_m = default_receiver_pair().pl_sigma_m;
 };
 
 /// Where `plnav fuse` writes states (output.at; docs/fgo.md).
@@ -98,7 +108,12 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
 /// position errors as first-order Gauss-Markov with correlation time tau_s (s), fixes every
 /// interval_s (s), so rho = exp(-interval_s / tau_s) and the mean of many fixes has
 /// (1 + rho) / (1 - rho) times the variance that white fixes would give. Both arguments > 0.
+/// (= ar1_variance_factor of plnav/gnss/receiver_class.hpp.)
 double position_whitening_scale(double tau_s, double interval_s);
+/// Sets the receiver-class defaults of a rover/base class pair (receiver_pair_defaults) into
+/// the GNSS weighting of c.gnss and into c.tight (doppler_sigma_m_s, clock densities,
+/// pseudorange_sigma_scale), and the class names into c.gnss. Keys read afterwards override.
+void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c);
 /// The resolved configuration as YAML-like text (printed at the start of a run).
 std::string describe(const FuseConfig& c);
 

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "plnav/fgo/smoother.hpp"
+#include "plnav/gnss/receiver_class.hpp"
 
 namespace plnav::fgo {
 
@@ -51,12 +52,18 @@ struct GnssEpoch {
   Eigen::Vector3d fix_p_ant_ecef_m = Eigen::Vector3d::Zero();
 };
 
-/// Options of the tight coupling on top of FgoOptions (defaults: docs/fgo.md).
+/// Options of the tight coupling on top of FgoOptions (defaults: docs/fgo.md). The clock
+/// densities, pseudorange_sigma_scale and doppler_sigma_m_s default to the estimator's
+/// receiver class pair (plnav/gnss/receiver_class.hpp, default_receiver_pair(); table and
+/// sources: docs/ls.md "Receiver classes"); run files choose the class with
+/// gnss.receiver_class.
 struct TightOptions {
-  /// Relative clock process (rover and base clocks together): white frequency noise density
-  /// sqrt(q_wf) (m/sqrt(s)) and random-walk frequency noise density sqrt(q_rw) (m/s/sqrt(s)).
-  double clock_white_frequency_m_sqrt_s = 0.1;
-  double clock_random_walk_frequency_m_s_sqrt_s = 0.02;
+  /// Relative clock process (rover and base clocks together, their variances add): white
+  /// frequency noise density sqrt(q_wf) (m/sqrt(s)) and random-walk frequency noise density
+  /// sqrt(q_rw) (m/s/sqrt(s)).
+  double clock_white_frequency_m_sqrt_s = default_receiver_pair().sd_clock_white_frequency_m_sqrt_s;
+  double clock_random_walk_frequency_m_s_sqrt_s =
+      default_receiver_pair().sd_clock_random_walk_frequency_m_s_sqrt_s;
   /// Prior sigmas of the first node's clock about its data-derived start (m, m/s).
   double prior_clock_m = 1000.0;
   double prior_clock_drift_m_s = 100.0;
@@ -73,16 +80,15 @@ struct TightOptions {
   double loss_scale = 2.0;
   /// Multiplies every pseudorange sigma (the LS weighting), as FgoOptions::position_cov_scale
   /// does for the LS covariance: white weights understate multipath that is correlated over
-  /// seconds (a process with correlation time tau seen at 1 Hz carries about sqrt(1 + 2 tau)
-  /// times fewer independent samples). Chosen on the default scenario's seeds 21-40 (GPS-only
-  /// TC/FGO 3D MAE 0.76, 0.69, 0.63, 0.53 for 1, 1.5, 2, 3), not on the seeds the README
-  /// reports; 2 rather than the best 3 so that the pseudoranges, not a MEMS IMU, still lead.
-  double pseudorange_sigma_scale = 2.0;
+  /// seconds. Default: the square root of the AR(1) variance factor of the rover class's
+  /// multipath correlation time at one epoch per second (ar1_variance_factor; the rule and
+  /// its figures: docs/fgo.md "Tight coupling").
+  double pseudorange_sigma_scale = default_receiver_pair().pseudorange_sigma_scale;
   /// Use range-rate factors where both receivers recorded D1C for a used signal.
   bool use_doppler = true;
-  /// Sigma of a single-differenced range rate (m/s): two receivers tracking with ~0.1 Hz of
-  /// Doppler noise on L1 (0.019 m/s each).
-  double doppler_sigma_m_s = 0.03;
+  /// Sigma of a single-differenced range rate (m/s): the rover class's moving-antenna and the
+  /// base class's static-antenna figure added in variance.
+  double doppler_sigma_m_s = default_receiver_pair().sd_doppler_sigma_m_s;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };
