@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include "plnav/gnss/atmosphere.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/ls_output.hpp"
+#include "plnav/gnss/receiver_class.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
 
@@ -28,7 +30,10 @@ struct LsArgs {
   std::string systems = "G", pls = "all", code = "C1C", format = "csv", chi2 = "flag";
   int max_gps = 0, smooth = 0;
   double elev_mask_deg = 15.0;
-  double sigma_a_m = 0.3, sigma_b_m = 0.3, pl_sigma_m = 0.5;
+  /// Estimator receiver classes (docs/ls.md "Receiver classes"); base: empty = the rover's.
+  std::string receiver_class = std::string(kDefaultReceiverClass), base_receiver_class;
+  /// Absent: the class pair's weighting (ReceiverPairDefaults).
+  std::optional<double> sigma_a_m, sigma_b_m, pl_sigma_m;
   double chi2_pfa = 1e-3, match_tol_s = 0.1;
   bool no_iono = false, no_tropo = false, pl_bias = false, sd_atmosphere = false;
   bool scale_cov = false;
@@ -73,6 +78,24 @@ Chi2Mode parse_chi2(const std::string& s) {
   throw InputError("--chi2: expected off, flag or reject, got '" + s + "'");
 }
 
+/// --receiver-class / --base-receiver-class: the weighting defaults of the pair (SPP: the
+/// rover's class alone, i.e. the pair of two of them).
+ReceiverPairDefaults class_defaults(const LsArgs& a) {
+  const auto named = [](const std::string& option, const std::string& name) {
+    try {
+      return receiver_class(name);
+    } catch (const InputError& e) {
+      throw InputError(option + ": " + e.what());
+    }
+  };
+  const ReceiverClass rover = named("--receiver-class", a.receiver_class);
+  if (!a.base_receiver_class.empty() && a.base.empty())
+    throw InputError("--base-receiver-class needs --base");
+  const ReceiverClass base =
+      a.base_receiver_class.empty() ? rover : named("--base-receiver-class", a.base_receiver_class);
+  return receiver_pair_defaults(rover, base);
+}
+
 LsRunOptions run_options(const LsArgs& a) {
   LsRunOptions o;
   o.codes = parse_code_list(a.code);
@@ -85,13 +108,14 @@ LsRunOptions run_options(const LsArgs& a) {
   o.selection.max_gps = a.max_gps;
   o.selection.elev_mask_rad = a.elev_mask_deg * kDegToRad;
   parse_pl_selection(a.pls, o.selection);
-  if (!(a.sigma_a_m >= 0.0) || !(a.sigma_b_m >= 0.0) || !(a.sigma_a_m + a.sigma_b_m > 0.0) ||
-      !(a.pl_sigma_m > 0.0)) {
+  const ReceiverPairDefaults cls = class_defaults(a);
+  o.ls.sat_sigma_a_m = a.sigma_a_m.value_or(cls.sat_sigma_a_m);
+  o.ls.sat_sigma_b_m = a.sigma_b_m.value_or(cls.sat_sigma_b_m);
+  o.ls.pl_sigma_m = a.pl_sigma_m.value_or(cls.pl_sigma_m);
+  if (!(o.ls.sat_sigma_a_m >= 0.0) || !(o.ls.sat_sigma_b_m >= 0.0) ||
+      !(o.ls.sat_sigma_a_m + o.ls.sat_sigma_b_m > 0.0) || !(o.ls.pl_sigma_m > 0.0)) {
     throw InputError("sigmas must be positive");
   }
-  o.ls.sat_sigma_a_m = a.sigma_a_m;
-  o.ls.sat_sigma_b_m = a.sigma_b_m;
-  o.ls.pl_sigma_m = a.pl_sigma_m;
   o.ls.chi2_mode = parse_chi2(a.chi2);
   if (!(a.chi2_pfa > 0.0 && a.chi2_pfa < 1.0)) throw InputError("--chi2-pfa: must be in (0, 1)");
   o.ls.chi2_false_alarm = a.chi2_pfa;
@@ -188,6 +212,11 @@ void run_ls(const LsArgs& a) {
   if (base) add_skips(skips, "base", base->skipped);
   add_skips(skips, "nav", nav.skipped);
   write_ls_summary(std::cerr, run, skips);
+  std::cerr << fmt::format(
+      "weighting: receiver_class {}{}: sat_sigma_a_m {:g}, sat_sigma_b_m {:g}, pl_sigma_m {:g} "
+      "(undifferenced; PL config sigma_m overrides per PL)\n",
+      a.receiver_class, base ? " (base " + class_defaults(a).base_class + ")" : "",
+      opt.ls.sat_sigma_a_m, opt.ls.sat_sigma_b_m, opt.ls.pl_sigma_m);
   if (a.max_pdop > 0.0) {
     long above = 0;
     for (const LsEpochResult& e : run.epochs)
@@ -221,11 +250,17 @@ void setup_ls(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--format", a->format, "Output: csv | pos")->capture_default_str();
   app.add_option("--out", a->out, "Output file (default stdout)");
-  app.add_option("--sigma-a", a->sigma_a_m, "Satellite sigma a (m): s^2 = a^2 + b^2/sin^2(el)")
+  app.add_option("--receiver-class", a->receiver_class,
+                 "Estimator receiver class of the rover: " + receiver_class_list() +
+                     " (default weighting, docs/ls.md)")
       ->capture_default_str();
-  app.add_option("--sigma-b", a->sigma_b_m, "Satellite sigma b (m)")->capture_default_str();
-  app.add_option("--pl-sigma", a->pl_sigma_m, "Pseudolite sigma (m), unless the PL config sets one")
-      ->capture_default_str();
+  app.add_option("--base-receiver-class", a->base_receiver_class,
+                 "Receiver class of the base (default: the rover's)");
+  app.add_option("--sigma-a", a->sigma_a_m,
+                 "Satellite sigma a (m): s^2 = a^2 + b^2/sin^2(el); default: the class's");
+  app.add_option("--sigma-b", a->sigma_b_m, "Satellite sigma b (m); default: the class's");
+  app.add_option("--pl-sigma", a->pl_sigma_m,
+                 "Pseudolite sigma (m), unless the PL config sets one; default: the class's");
   app.add_option("--chi2", a->chi2, "Residual test: off | flag | reject")->capture_default_str();
   app.add_option("--chi2-pfa", a->chi2_pfa, "False-alarm probability of the chi2 test")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "plnav/core/error.hpp"
@@ -43,7 +44,7 @@ class Loader {
     if (!root.IsMap()) throw InputError(r_.file(), 0, "an experiment file must be a map of keys");
     r_.check_keys(root,
                   {"name", "inputs", "base", "ls", "fgo", "evaluation", "configurations", "outputs",
-                   "scenario", "seed"},
+                   "scenario", "seed", "receiver_class", "base_receiver_class"},
                   "the experiment");
     e_.name = r_.string(r_.require(root, "name", "the experiment"), "name");
     if (e_.name.empty() || e_.name.find('/') != std::string::npos)
@@ -51,6 +52,11 @@ class Loader {
     inputs(r_.require(root, "inputs", "the experiment"));
     e_.inputs_line = r_.key_line(root, "inputs");
     if (root["base"]) base(root["base"]);
+    // The classes first: they are the defaults of the ls and fgo keys read below.
+    const std::string rover =
+        receiver_class_key(r_, root, "receiver_class", std::string(kDefaultReceiverClass));
+    const std::string base = receiver_class_key(r_, root, "base_receiver_class", rover);
+    e_.classes = receiver_pair_defaults(receiver_class(rover), receiver_class(base));
     ls(root["ls"]);
     fgo(root["fgo"]);
     evaluation(root["evaluation"]);
@@ -127,6 +133,9 @@ class Loader {
     o.selection.all_pls = false;
     // The paper's and the simulator's mask (issue 8 item 7); `plnav ls` keeps rnx2rtkp's 15 deg.
     o.selection.elev_mask_rad = kExperimentElevationMaskDeg * kDegToRad;
+    o.ls.sat_sigma_a_m = e_.classes.sat_sigma_a_m;
+    o.ls.sat_sigma_b_m = e_.classes.sat_sigma_b_m;
+    o.ls.pl_sigma_m = e_.classes.pl_sigma_m;
     if (!n) return;
     r_.check_keys(n,
                   {"max_gps", "elevation_mask_deg", "code", "systems", "sat_sigma_a_m",
@@ -198,7 +207,8 @@ class Loader {
   /// sections, parsed by the fgo module itself (fgo::parse_fuse_config) on top of
   /// default_fgo_options(). Its input-file sections (imu, positions, output) have no meaning here.
   void fgo(const YAML::Node& n) {
-    e_.fgo.options = default_fgo_options();
+    e_.fgo.options = default_fgo_options(e_.classes);
+    e_.fgo.tight = default_tight_options(e_.classes);
     if (!n) return;
     e_.fgo.line = yaml::line_of(n);
     if (n.IsScalar()) {
@@ -331,17 +341,32 @@ void check_pl_ids(const Experiment& e) {
 
 }  // namespace
 
-fgo::FgoOptions default_fgo_options() {
+fgo::FgoOptions default_fgo_options(const ReceiverPairDefaults& classes) {
   fgo::FgoOptions o;
   o.noise = ImuErrorModel::automotive().noise();
   o.prior = fgo::documented_prior_sigmas();  // docs/fgo.md values, converted once
   o.lever_arm_frd_m = Eigen::Vector3d(0.0, 0.0, -0.1249);
-  o.position_cov_scale = default_position_cov_scale();  // docs/run.md "Position weighting"
+  o.position_cov_scale = classes.position_cov_scale;  // docs/run.md "Position weighting"
   return o;
 }
 
-double default_position_cov_scale() {
-  return fgo::position_whitening_scale(kDefaultPositionErrorTau_s, kDefaultPositionFixInterval_s);
+fgo::TightOptions default_tight_options(const ReceiverPairDefaults& classes) {
+  fgo::FuseConfig c;
+  fgo::apply_receiver_classes(classes, c);
+  return c.tight;
+}
+
+std::string describe_estimator_defaults(const Experiment& e) {
+  const fgo::TightOptions& t = e.fgo.tight;
+  return fmt::format(
+      "receiver_class: {} (base {}): ls {{sat_sigma_a_m: {:g}, sat_sigma_b_m: {:g}, pl_sigma_m: "
+      "{:g}}}, fgo {{position_cov_scale: {:g}}}, tight {{doppler_sigma_m_s: {:g}, "
+      "clock_white_frequency_m_sqrt_s: {:g}, clock_random_walk_frequency_m_s_sqrt_s: {:g}, "
+      "pseudorange_sigma_scale: {:g}}}",
+      e.classes.rover_class, e.classes.base_class, e.ls.ls.sat_sigma_a_m, e.ls.ls.sat_sigma_b_m,
+      e.ls.ls.pl_sigma_m, e.fgo.options.position_cov_scale, t.doppler_sigma_m_s,
+      t.clock_white_frequency_m_sqrt_s, t.clock_random_walk_frequency_m_s_sqrt_s,
+      t.pseudorange_sigma_scale);
 }
 
 std::vector<SignalConfiguration> default_configurations() {

@@ -61,8 +61,9 @@ TEST(FgoOptions, DefaultsAreAutomotiveNoiseAndThePaperLeverArm) {
     EXPECT_EQ(o.noise.gyro_bias_rw_rad_s2_sqrt_hz, automotive.gyro_bias_rw_rad_s2_sqrt_hz);
     EXPECT_EQ(o.noise.accel_bias_rw_m_s3_sqrt_hz, automotive.accel_bias_rw_m_s3_sqrt_hz);
     EXPECT_EQ(o.lever_arm_frd_m, Eigen::Vector3d(0.0, 0.0, -0.1249));
-    // The default whitening, tau 5 s at 1 Hz: coth(0.1) = 10.0333 (docs/run.md).
-    EXPECT_NEAR(o.position_cov_scale, 10.0333, 1e-4);
+    // The default whitening, the ublox class's tau 15 s at 1 Hz: coth(1/30) = 30.011
+    // (docs/run.md).
+    EXPECT_NEAR(o.position_cov_scale, 30.011, 1e-3);
     EXPECT_EQ(o.loss, fgo::RobustLoss::kNone);
   }
 }

@@ -73,10 +73,11 @@ TEST(PositionWhitening, ReplacesTheExperimentDefaultScale) {
       "name: w\ninputs: {rover_obs: r.obs, nav: n.nav, imu: i.csv, truth: t.csv}\n"
       "configurations: [{name: GPS, pls: []}]\n";
   test::write_file(dir / "default.yaml", base);
-  // The shipped default is the whitening model at tau 5 s, 1 Hz: coth(0.1) = 10.0333.
+  // The shipped default is the whitening model at the ublox class's tau, 15 s, at 1 Hz:
+  // coth(1/30) = 30.011 (docs/run.md, docs/ls.md "Receiver classes").
   EXPECT_NEAR(exp::load_experiment_unchecked_files((dir / "default.yaml").string())
                   .fgo.options.position_cov_scale,
-              coth_half(0.2), 1e-12);
+              coth_half(1.0 / 15.0), 1e-12);
   test::write_file(dir / "w.yaml",
                    base + "fgo:\n  solver:\n    position_whitening: {tau_s: 10, interval_s: 1}\n");
   EXPECT_NEAR(exp::load_experiment_unchecked_files((dir / "w.yaml").string())

@@ -6,6 +6,7 @@
 /// docs/run.md. Paths in the file are relative to the experiment file's folder.
 ///
 ///   name: parking_lot
+///   receiver_class: ublox                              # estimator defaults (docs/ls.md)
 ///   inputs: {rover_obs: rover.obs, base_obs: base.obs, nav: brdc0010.22n, pl_config: pl.yaml,
 ///            imu: imu.csv, truth: truth.csv}
 ///   base: {llh_deg_m: [48.0795, 11.6372, 545.0]}      # or ecef_m: [x, y, z]
@@ -32,6 +33,7 @@
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
+#include "plnav/gnss/receiver_class.hpp"
 #include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav::exp {
@@ -69,24 +71,16 @@ struct EvaluationSettings {
 /// paper's and the simulator's 10 deg. `plnav ls` alone keeps rnx2rtkp's 15 deg (docs/ls.md).
 inline constexpr double kExperimentElevationMaskDeg = 10.0;
 
-/// plnav run's default weighting of the position factors: the AR(1) whitening model
-/// (fgo.solver.position_whitening, fgo::position_whitening_scale) with the default scenario's
-/// rover satellite-multipath correlation time, 5 s, and its fix interval, 1 s: the LS position
-/// covariances x coth(0.1) = 10.03. Chosen by bench/whitening_sweep.sh on seeds 21-40 of the
-/// default scenario (not the README's 1-20) against position_cov_scale 1-32: the FGO 3D MAE is
-/// flat from 8 to 20 (within 0.004 m over GPS+2PL, GPS+PL01, GPS+PL02) and the derived model is
-/// preferred to a fitted number there. Table and rule: docs/run.md "Position weighting".
-inline constexpr double kDefaultPositionErrorTau_s = 5.0;
-inline constexpr double kDefaultPositionFixInterval_s = 1.0;
-/// fgo::position_whitening_scale(kDefaultPositionErrorTau_s, kDefaultPositionFixInterval_s).
-double default_position_cov_scale();
-
-/// The runner's default smoother options: the fgo module's defaults with the automotive MEMS
-/// noise densities of the simulator's default IMU (ImuErrorModel::automotive, the data-sheet
-/// densities, without the scenario's unmodelled errors), the paper's lever arm, antenna 0.1249 m
-/// above the IMU centre ([0, 0, -0.1249] m FRD), and position_cov_scale
-/// default_position_cov_scale().
-fgo::FgoOptions default_fgo_options();
+/// The runner's default smoother options for a receiver class pair: the fgo module's defaults
+/// with the automotive MEMS noise densities (ImuErrorModel::automotive, the data-sheet
+/// densities, without any unmodelled error), the paper's lever arm, antenna 0.1249 m above the
+/// IMU centre ([0, 0, -0.1249] m FRD), and position_cov_scale = the class pair's AR(1)
+/// whitening factor (ReceiverPairDefaults::position_cov_scale; rule and figures: docs/run.md
+/// "Position weighting").
+fgo::FgoOptions default_fgo_options(const ReceiverPairDefaults& classes = default_receiver_pair());
+/// The runner's default TC options for a receiver class pair (fgo::apply_receiver_classes).
+fgo::TightOptions default_tight_options(
+    const ReceiverPairDefaults& classes = default_receiver_pair());
 
 /// Factor-graph settings ('fgo: true | false | {init: auto | truth, <fgo run-file keys>}').
 struct FgoSettings {
@@ -102,7 +96,7 @@ struct FgoSettings {
   /// Also run the tightly coupled smoother (needs a base station): 'fgo: {tc: false}' turns it
   /// off. Its options are the fgo run file's 'tight' section (docs/fgo.md).
   bool tc = true;
-  fgo::TightOptions tight;
+  fgo::TightOptions tight = default_tight_options();
   long line = 0;  ///< Line of the 'fgo' key in the experiment file.
 };
 
@@ -119,6 +113,11 @@ struct Experiment {
   std::string path;  ///< The experiment file.
   std::string dir;   ///< Its folder (what relative paths are resolved against).
   std::string name;
+  /// Estimator receiver classes (top-level receiver_class, default ublox; base_receiver_class,
+  /// default the rover's; docs/run.md, docs/ls.md "Receiver classes"): the defaults of the LS
+  /// weighting (ls.*sigma*), the LC position weighting (fgo.solver.position_cov_scale) and the
+  /// TC options (fgo.tight); explicit keys override them. Never taken from the scenario.
+  ReceiverPairDefaults classes = default_receiver_pair();
   ExperimentInputs inputs;
   /// Base antenna position ECEF (m); absent: the base RINEX header's APPROX POSITION XYZ.
   std::optional<Eigen::Vector3d> base_ecef_m;
@@ -137,6 +136,11 @@ struct Experiment {
   uint64_t seed = 1;     ///< Seed of the recording (base seed of --seeds).
   long inputs_line = 0;  ///< Line of 'inputs' (for data errors).
 };
+
+/// One line naming the receiver classes and the resolved values they feed (LS sigmas, LC
+/// position_cov_scale, TC Doppler sigma, clock densities, pseudorange inflation), explicit keys
+/// applied: what a run log prints so that the estimator's assumptions are visible.
+std::string describe_estimator_defaults(const Experiment& e);
 
 /// The four configurations of the paper: GPS, GPS+2PL (PL01, PL02), GPS+PL01, GPS+PL02.
 std::vector<SignalConfiguration> default_configurations();

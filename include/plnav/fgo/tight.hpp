@@ -73,9 +73,7 @@ struct TightOptions {
   double pl_bias_rw_m_sqrt_s = 0.01;
   double prior_pl_bias_m = 100.0;
   /// Robust loss on the pseudorange (and range-rate) factors; its threshold in sigma. Huber
-  /// (convex: safe from any start) at 2 sigma: a 6-sigma ranging error in an exactly
-  /// determined epoch then moved the fused trajectory 1.35x its clean error, 1.6x at 3 sigma
-  /// (tests/exp/tc_geometry_test.cpp).
+  /// (convex: safe from any start) at 2 sigma; why 2: docs/fgo.md "Tight coupling".
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.0;
   /// Multiplies every pseudorange sigma (the LS weighting), as FgoOptions::position_cov_scale
