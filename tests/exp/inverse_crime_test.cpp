@@ -142,6 +142,10 @@ TEST(InverseCrime, EstimatorOptionsDoNotDependOnTheScenariosErrorModels) {
   ASSERT_NE(test::read_file(base.inputs.rover_obs), test::read_file(moved.inputs.rover_obs));
   EXPECT_EQ(estimator_options(base), estimator_options(moved));
   EXPECT_EQ(base.classes.rover_class, "ublox");
+  // Control: the comparison sees an estimator-side change (another class) in the same files.
+  const fs::path other = fs::path(base.path).parent_path() / "geodetic.yaml";
+  test::write_file(other, test::read_file(base.path) + "receiver_class: geodetic\n");
+  EXPECT_NE(estimator_options(exp::load_experiment(other.string())), estimator_options(base));
 }
 
 TEST(InverseCrime, PseudoliteSigmasDoNotComeFromTheScenario) {
