@@ -65,29 +65,25 @@ pseudolites:
   - id: PL01                           # wall across the ramp, at the canyon's north end
     sat: E51
     position_enu_m: [50.0, 146.0, 5.0]
-    sigma_m: 1.8
     clock: {bias_m: 1.5, drift_m_s: 0.01, bias_rw_m_sqrt_s: 0.02}
   - id: PL02                           # lamp pole at the canyon's south entrance
     sat: E52
     position_enu_m: [38.0, 30.0, 6.0]
-    sigma_m: 1.8
     clock: {bias_m: -2.0, drift_m_s: -0.01, bias_rw_m_sqrt_s: 0.02}
     rover_blocked:                     # the car park is in between while on the ramp
       - {start_s: 75, duration_s: 20}
 
 errors:                                # as examples/parking_lot (README.md there: why)
-  thermal: {model: cn0, code_sigma_at_ref_m: 0.3, cn0_ref_dbhz: 45, phase_sigma_m: 0.003,
-            doppler_sigma_hz: 0.1}
   cn0: {sat_zenith_dbhz: 48, sat_horizon_dbhz: 36, pl_at_ref_dbhz: 50, pl_ref_distance_m: 50,
         pl_min_dbhz: 32, pl_max_dbhz: 55}
   rover:
+    receiver_class: ublox
     satellite_multipath: {sigma_m: 1.0, tau_s: 5}
     pseudolite_multipath: {sigma_m: 1.5, tau_s: 10}
-    clock: {bias_m: 1500.0, drift_m_s: 30.0, bias_rw_m_sqrt_s: 0.05, drift_rw_m_s_sqrt_s: 0.01}
   base:
+    receiver_class: ublox
     satellite_multipath: {sigma_m: 0.4, tau_s: 60}
     pseudolite_multipath: {sigma_m: 0.8, tau_s: 120}
-    clock: {bias_m: -800.0, drift_m_s: -12.0, bias_rw_m_sqrt_s: 0.05, drift_rw_m_s_sqrt_s: 0.01}
 
 imu:
   preset: automotive

@@ -36,27 +36,28 @@ pseudolites:
   - id: PL01                           # pole at the west side of the lot, 3 m above the start
     sat: E51
     position_enu_m: [-66.0, -24.0, 3.0]
-    sigma_m: 1.8
     clock: {bias_m: 1.5, drift_m_s: 0.01, bias_rw_m_sqrt_s: 0.02}
   - id: PL02                           # roof edge of a 30 m building south of the lot
     sat: E52
     position_enu_m: [15.0, -42.0, 30.0]
-    sigma_m: 1.8
     clock: {bias_m: -2.0, drift_m_s: -0.01, bias_rw_m_sqrt_s: 0.02}
 
 errors:
-  thermal: {model: cn0, code_sigma_at_ref_m: 0.3, cn0_ref_dbhz: 45, phase_sigma_m: 0.003,
-            doppler_sigma_hz: 0.1}
   cn0: {sat_zenith_dbhz: 48, sat_horizon_dbhz: 36, pl_at_ref_dbhz: 50, pl_ref_distance_m: 50,
         pl_min_dbhz: 32, pl_max_dbhz: 55}
+  # Both receivers are u-blox F9P-class (receiver class `ublox`, docs/simulate.md "Receiver
+  # classes"): C/N0-dependent code and FLL Doppler noise, a multipath range rate that grows with
+  # the antenna speed, a TCXO clock (Brown & Hwang h0/h-2) that starts anywhere in +-0.5 ms with
+  # a drift of a fraction of a ppm, drawn from the seed, and 1 ms clock jumps at |dt| > 0.5 ms.
+  # The multipath below is the environment (README.md: why these levels).
   rover:                               # moving car among parked cars and buildings
+    receiver_class: ublox
     satellite_multipath: {sigma_m: 1.0, tau_s: 5}
     pseudolite_multipath: {sigma_m: 1.5, tau_s: 10}
-    clock: {bias_m: 1500.0, drift_m_s: 30.0, bias_rw_m_sqrt_s: 0.05, drift_rw_m_s_sqrt_s: 0.01}
   base:                                # static antenna: slower and smaller multipath
+    receiver_class: ublox
     satellite_multipath: {sigma_m: 0.4, tau_s: 60}
     pseudolite_multipath: {sigma_m: 0.8, tau_s: 120}
-    clock: {bias_m: -800.0, drift_m_s: -12.0, bias_rw_m_sqrt_s: 0.05, drift_rw_m_s_sqrt_s: 0.01}
 
 imu:
   # BMI088 / MTi-1 class MEMS (docs/imu.md). The preset gives the white noise, the turn-on biases

@@ -31,19 +31,23 @@ struct Track {
         code_rng(seed, Purpose::kCodeNoise, rx, tx),
         phase_rng(seed, Purpose::kPhaseNoise, rx, tx),
         doppler_rng(seed, Purpose::kDopplerNoise, rx, tx),
-        amb_rng(seed, Purpose::kAmbiguity, rx, tx) {}
+        amb_rng(seed, Purpose::kAmbiguity, rx, tx),
+        rate_rng(seed, Purpose::kDopplerMultipath, rx, tx) {}
 
   /// Starts a new track (first epoch, or after the signal was lost): stationary multipath and
   /// a new integer ambiguity in [1e5, 1.1e6) cycles (positive, so PL phases stay positive).
   void begin() {
     mp.start(mp_rng.normal());
+    rate_unit = rate_rng.normal();
     ambiguity_cycles = std::floor(amb_rng.uniform() * 1e6) + 1e5;
     active = true;
   }
 
   GaussMarkov mp;
-  NormalStream mp_rng, code_rng, phase_rng, doppler_rng, amb_rng;
+  NormalStream mp_rng, code_rng, phase_rng, doppler_rng, amb_rng, rate_rng;
   double ambiguity_cycles = 0.0;
+  /// Multipath range rate divided by its sigma: a unit-variance Gauss-Markov state.
+  double rate_unit = 0.0;
   bool active = false;
 };
 
@@ -55,6 +59,16 @@ struct SignalModel {
   double elevation_rad = 0.0;
   double azimuth_rad = 0.0;  ///< From north through east (rad).
   double distance_m = 0.0;
+  double cn0_dbhz = 0.0;
+};
+
+/// A satellite the receiver's sky mask hides: received via a reflection (NlosParams) or not.
+struct NlosState {
+  NlosState(uint64_t seed, uint64_t rx, uint64_t tx) : rng(seed, Purpose::kNlos, rx, tx) {}
+  NormalStream rng;
+  bool hidden = false;
+  bool reflected = false;
+  double excess_m = 0.0;
 };
 
 /// What the receiver state is at an instant offset by h from the epoch's tag.
@@ -85,6 +99,11 @@ double pseudolite_cn0_dbhz(const Cn0Model& m, double distance_m) {
   return std::clamp(cn0, m.pl_min_dbhz, m.pl_max_dbhz);
 }
 
+double doppler_sigma_hz(const ReceiverErrors& e, double cn0_dbhz) {
+  return e.doppler.model == DopplerNoiseModel::kWhite ? e.thermal.doppler_sigma_hz
+                                                      : fll_doppler_sigma_hz(e.doppler, cn0_dbhz);
+}
+
 double code_sigma_m(const ThermalNoise& t, double cn0_dbhz, double elevation_rad, bool pseudolite) {
   if (t.model == ThermalNoiseModel::kCn0)
     return t.code_sigma_at_ref_m * std::pow(10.0, (t.cn0_ref_dbhz - cn0_dbhz) / 20.0);
@@ -104,7 +123,9 @@ class ReceiverSimulator {
         nav_(nav),
         rx_(rx),
         lambda_(l1_wavelength_m()),
-        sky_(rx.sky ? *rx.sky : sc.base_sky()) {
+        sky_(rx.sky ? *rx.sky : sc.base_sky()),
+        rate_on_(rx.errors.doppler.multipath.static_sigma_m_s > 0.0 ||
+                 rx.errors.doppler.multipath.speed_gain > 0.0) {
     for (const auto& s : store.satellites())
       if (s.sys == GnssSystem::kGps) gps_.push_back(s);
     for (const auto& pl : sc.pseudolites) {
@@ -112,19 +133,24 @@ class ReceiverSimulator {
       pl_clocks_.emplace_back(pl.clock);
       pl_clock_rngs_.emplace_back(sc.seed, Purpose::kClock, 0, tx_key(pl.sat));
     }
+    for (size_t i = 0; i < sc.pseudolites.size(); ++i)
+      pl_pos_.push_back(i < rx.pl_phase_centre_ecef_m.size() ? rx.pl_phase_centre_ecef_m[i]
+                                                             : sc.pseudolites[i].position_ecef_m);
   }
 
   SimulatedReceiver run() {
     SimulatedReceiver out;
     fill_header(out.obs);
-    ClockProcess clock(rx_.errors.clock);
+    ReceiverClock clock(start_clock(), rx_.errors.clock_class.behaviour,
+                        rx_.errors.clock_class.steering_tau_s);
     NormalStream clock_rng(sc_.seed, Purpose::kClock, rx_.stream, 0);
     const double dt = 1.0 / sc_.gnss_rate_hz;
     const long n = static_cast<long>(std::floor(sc_.total_s() * sc_.gnss_rate_hz + 1e-9)) + 1;
     for (long k = 0; k < n; ++k) {
       if (k > 0) {
         const double w1 = clock_rng.normal(), w2 = clock_rng.normal();
-        clock.step(dt, w1, w2);
+        if (const double jump_m = clock.step(dt, w1, w2); jump_m != 0.0)
+          out.clock_jumps.push_back({k, sc_.start + k * dt, jump_m});
         for (size_t i = 0; i < pl_clocks_.size(); ++i) {
           const double v1 = pl_clock_rngs_[i].normal(), v2 = pl_clock_rngs_[i].normal();
           pl_clocks_[i].step(dt, v1, v2);
@@ -160,6 +186,18 @@ class ReceiverSimulator {
     h.time_system = "GPS";
   }
 
+  /// The clock at the first epoch: the scenario's offset and drift, or drawn by the class where
+  /// the scenario gives none (both samples are always drawn: one stream, fixed order).
+  ClockParams start_clock() const {
+    const ReceiverErrors& e = rx_.errors;
+    ClockParams p = e.clock;
+    NormalStream rng(sc_.seed, Purpose::kClockStart, rx_.stream, 0);
+    const double u = rng.uniform(), w = rng.normal();
+    if (!e.clock_bias_given) p.bias_m = (2.0 * u - 1.0) * e.clock_class.initial_bias_max_m;
+    if (!e.clock_drift_given) p.drift_m_s = w * e.clock_class.initial_drift_sigma_m_s;
+    return p;
+  }
+
   /// The receiver at tag + h: true position and clock (the clock drifts linearly within h).
   RxInstant instant(const GpsTime& tag, double bias_m, double drift_m_s, double h) const {
     const double clk = bias_m + drift_m_s * h;
@@ -183,8 +221,8 @@ class ReceiverSimulator {
   SignalModel pseudolite_model(size_t i, const RxInstant& at, double h) const {
     const auto& pl = sc_.pseudolites[i];
     const double pl_clock = pl_clocks_[i].bias_m() + pl_clocks_[i].drift_m_s() * h;
-    const PseudolitePrediction p = predict_pseudolite_range(pl.position_ecef_m, at.r_ecef_m,
-                                                            at.clock_m, pl_clock, pl.troposphere);
+    const PseudolitePrediction p =
+        predict_pseudolite_range(pl_pos_[i], at.r_ecef_m, at.clock_m, pl_clock, pl.troposphere);
     SignalModel m;
     m.code_m = m.phase_m = p.pseudorange_m;
     m.elevation_rad = p.elevation_rad;
@@ -212,31 +250,76 @@ class ReceiverSimulator {
   }
 
   /// The four observables of one tracked signal.
-  SatObservations observe(const SatId& sat, const SignalModel& m, double cn0_dbhz, bool is_pl,
-                          double dt) {
-    const GaussMarkovParams& mp_params = is_pl ? rx_.errors.pl_multipath : rx_.errors.sat_multipath;
+  /// The four observables of one tracked signal; speed_m_s is the antenna's speed.
+  SatObservations observe(const SatId& sat, const SignalModel& m, bool is_pl, double dt,
+                          double speed_m_s) {
+    const ReceiverErrors& err = rx_.errors;
+    const GaussMarkovParams& mp_params = is_pl ? err.pl_multipath : err.sat_multipath;
     Track& tr = track(sat, mp_params);
-    if (!tr.active)
+    const DopplerMultipathParams& rate = err.doppler.multipath;
+    if (!tr.active) {
       tr.begin();
-    else
+    } else {
       tr.mp.step(dt, tr.mp_rng.normal());
-    const double sigma_code = code_sigma_m(sc_.thermal, cn0_dbhz, m.elevation_rad, is_pl);
+      if (rate_on_) {
+        // Unit-variance Gauss-Markov with the correlation time of the current speed.
+        const double tau = doppler_multipath_tau_s(rate, speed_m_s);
+        tr.rate_unit = std::exp(-dt / tau) * tr.rate_unit +
+                       std::sqrt(-std::expm1(-2.0 * dt / tau)) * tr.rate_rng.normal();
+      }
+    }
+    const double cn0_dbhz = m.cn0_dbhz;
+    const double sigma_code = code_sigma_m(err.thermal, cn0_dbhz, m.elevation_rad, is_pl);
     // Draw every sample even without noise, so noise on/off keeps the streams aligned.
     const double e_code = tr.code_rng.normal() * sigma_code;
-    const double e_phase = tr.phase_rng.normal() * sc_.thermal.phase_sigma_m;
-    const double e_dopp = tr.doppler_rng.normal() * sc_.thermal.doppler_sigma_hz;
+    const double e_phase = tr.phase_rng.normal() * err.thermal.phase_sigma_m;
+    const double e_dopp = tr.doppler_rng.normal() * doppler_sigma_hz(err, cn0_dbhz);
     const double k = rx_.noise ? 1.0 : 0.0;
+    const double rate_m_s = rate_on_ ? tr.rate_unit * doppler_multipath_sigma_m_s(
+                                                          rate, speed_m_s, m.elevation_rad, is_pl)
+                                     : 0.0;
     const double mp = k * tr.mp.value_m();
     SatObservations s;
     s.sat = sat;
     s.values.resize(4);
     s.values[0].value = m.code_m + mp + k * e_code;
     s.values[1].value =
-        (m.phase_m + rx_.errors.phase_multipath_ratio * mp + k * e_phase) / lambda_ +
-        tr.ambiguity_cycles;
-    s.values[2].value = -m.phase_rate_m_s / lambda_ + k * e_dopp;
+        (m.phase_m + err.phase_multipath_ratio * mp + k * e_phase) / lambda_ + tr.ambiguity_cycles;
+    s.values[2].value = -(m.phase_rate_m_s + k * rate_m_s) / lambda_ + k * e_dopp;
     s.values[3].value = std::round(cn0_dbhz * 1000.0) / 1000.0;
     return s;
+  }
+
+  /// How satellite sat with model m is received at drive time t: -1 not at all (its track is
+  /// lost), 0 directly, > 0 via a reflection with this excess path (m). Each change between the
+  /// three restarts the track.
+  double reception(const SatId& sat, const SignalModel& m, double t_drive_s) {
+    const NlosParams& nl = rx_.errors.nlos;
+    const bool visible = sky_.visible(t_drive_s, m.elevation_rad, m.azimuth_rad);
+    if (!(nl.probability > 0.0)) {
+      if (!visible) lose(sat);
+      return visible ? 0.0 : -1.0;
+    }
+    auto it = nlos_.find(sat.index());
+    if (it == nlos_.end())
+      it = nlos_.emplace(sat.index(), NlosState(sc_.seed, rx_.stream, tx_key(sat))).first;
+    NlosState& ns = it->second;
+    const bool masked_only = !visible && m.elevation_rad >= sc_.elevation_mask_deg * kDegToRad;
+    if (!masked_only) {
+      if (ns.reflected) lose(sat);  // the reflection ends
+      ns.hidden = ns.reflected = false;
+      if (!visible) lose(sat);
+      return visible ? 0.0 : -1.0;
+    }
+    if (!ns.hidden) {  // a new hidden stretch: reflected or not, for all of it
+      const double u = ns.rng.uniform(), v = ns.rng.uniform();
+      ns.hidden = true;
+      ns.reflected = u < nl.probability;
+      ns.excess_m = -nl.excess_mean_m * std::log(v);
+      lose(sat);
+    }
+    if (!ns.reflected) return -1.0;
+    return std::max(ns.excess_m, 1e-6);
   }
 
   ObsEpoch epoch(const GpsTime& tag, double bias_m, double drift_m_s, double dt) {
@@ -246,16 +329,25 @@ class ReceiverSimulator {
     const RxInstant before = instant(tag, bias_m, drift_m_s, -kDopplerHalfStep_s);
     const RxInstant after = instant(tag, bias_m, drift_m_s, kDopplerHalfStep_s);
     const double t_drive_s = sc_.drive_time_s(tag);
+    const double speed_m_s = (after.r_ecef_m - before.r_ecef_m).norm() / (2.0 * kDopplerHalfStep_s);
     for (const auto& sat : gps_) {
       auto m = satellite_model(sat, now);
-      if (!m || !sky_.visible(t_drive_s, m->elevation_rad, m->azimuth_rad)) {
+      if (!m) {
         lose(sat);
         continue;
       }
+      const double excess_m = reception(sat, *m, t_drive_s);
+      if (excess_m < 0.0) continue;
       const auto m0 = satellite_model(sat, before), m1 = satellite_model(sat, after);
       if (!m0 || !m1) continue;
       m->phase_rate_m_s = (m1->phase_m - m0->phase_m) / (2.0 * kDopplerHalfStep_s);
-      e.sats.push_back(observe(sat, *m, satellite_cn0_dbhz(sc_.cn0, m->elevation_rad), false, dt));
+      m->cn0_dbhz = satellite_cn0_dbhz(sc_.cn0, m->elevation_rad);
+      if (excess_m > 0.0) {  // a reflected signal: longer path, weaker
+        m->code_m += excess_m;
+        m->phase_m += excess_m;
+        m->cn0_dbhz -= rx_.errors.nlos.cn0_loss_db;
+      }
+      e.sats.push_back(observe(sat, *m, false, dt, speed_m_s));
     }
     for (size_t i = 0; i < sc_.pseudolites.size(); ++i) {
       if (rx_.pl_blocking && blocked(sc_.pseudolites[i], t_drive_s)) {
@@ -266,8 +358,8 @@ class ReceiverSimulator {
       const SignalModel m0 = pseudolite_model(i, before, -kDopplerHalfStep_s);
       const SignalModel m1 = pseudolite_model(i, after, kDopplerHalfStep_s);
       m.phase_rate_m_s = (m1.phase_m - m0.phase_m) / (2.0 * kDopplerHalfStep_s);
-      e.sats.push_back(
-          observe(sc_.pseudolites[i].sat, m, pseudolite_cn0_dbhz(sc_.cn0, m.distance_m), true, dt));
+      m.cn0_dbhz = pseudolite_cn0_dbhz(sc_.cn0, m.distance_m);
+      e.sats.push_back(observe(sc_.pseudolites[i].sat, m, true, dt, speed_m_s));
     }
     std::sort(e.sats.begin(), e.sats.end(),
               [](const SatObservations& a, const SatObservations& b) { return a.sat < b.sat; });
@@ -283,7 +375,10 @@ class ReceiverSimulator {
   std::vector<SatId> gps_;
   std::vector<ClockProcess> pl_clocks_;
   std::vector<NormalStream> pl_clock_rngs_;
+  const bool rate_on_;                   ///< The receiver has a multipath range rate.
+  std::vector<Eigen::Vector3d> pl_pos_;  ///< True PL phase centres (ECEF, m).
   std::map<int, std::unique_ptr<Track>> tracks_;
+  std::map<int, NlosState> nlos_;
 };
 
 }  // namespace

@@ -36,4 +36,15 @@ void ClockProcess::step(double dt_s, double w1, double w2) {
   drift_m_s_ += l10 * w1 + l11 * w2;
 }
 
+double ReceiverClock::step(double dt_s, double w1, double w2) {
+  clock_.step(dt_s, w1, w2);
+  double jump_m = 0.0;
+  if (behaviour_ == ClockBehaviour::kMsJumps &&
+      std::abs(clock_.bias_m()) > clock_jump_threshold_m())
+    jump_m = clock_.bias_m() > 0.0 ? -clock_jump_m() : clock_jump_m();
+  clock_.add_bias_m(jump_m);
+  if (behaviour_ == ClockBehaviour::kSteered) steer();
+  return jump_m;
+}
+
 }  // namespace plnav::sim

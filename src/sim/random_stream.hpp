@@ -19,6 +19,11 @@ enum class Purpose : uint64_t {
   kDopplerNoise,
   kAmbiguity,
   kClock,
+  // Added with the receiver classes (issue 18); appended, so the streams above keep their keys.
+  kDopplerMultipath,
+  kClockStart,
+  kNlos,
+  kSurvey,
 };
 
 class NormalStream {

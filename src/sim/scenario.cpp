@@ -79,88 +79,18 @@ Eigen::Vector3d parse_position(const Reader& r, const YAML::Node& n, const Llh& 
   return p;
 }
 
-GaussMarkovParams parse_gm(const Reader& r, const YAML::Node& n, GaussMarkovParams def,
-                           const std::string& where) {
-  if (!n) return def;
-  r.check_keys(n, {"sigma_m", "tau_s"}, where);
-  const Reader g = r.at(where);
-  def.sigma_m = g.number(n, "sigma_m", def.sigma_m, nonneg(limits::kMaxPseudorangeSigma_m), "m");
-  def.tau_s = g.number(n, "tau_s", def.tau_s, positive(limits::kMaxDuration_s), "s");
-  return def;
-}
-
-ReceiverErrors parse_receiver(const Reader& r, const YAML::Node& n, ReceiverErrors e,
-                              const std::string& where) {
-  if (!n) return e;
-  r.check_keys(n, {"satellite_multipath", "pseudolite_multipath", "phase_multipath_ratio", "clock"},
-               where);
-  e.sat_multipath =
-      parse_gm(r, n["satellite_multipath"], e.sat_multipath, where + ".satellite_multipath");
-  e.pl_multipath =
-      parse_gm(r, n["pseudolite_multipath"], e.pl_multipath, where + ".pseudolite_multipath");
-  e.phase_multipath_ratio =
-      r.at(where).number(n, "phase_multipath_ratio", e.phase_multipath_ratio, nonneg(10.0), "");
-  if (n["clock"]) e.clock = detail::parse_clock(r, n["clock"], where + ".clock");
-  return e;
-}
-
-ThermalNoise parse_thermal(const Reader& r, const YAML::Node& n) {
-  ThermalNoise t;
-  if (!n) return t;
-  r.check_keys(n,
-               {"model", "code_sigma_at_ref_m", "cn0_ref_dbhz", "elev_a_m", "elev_b_m",
-                "pl_code_sigma_m", "phase_sigma_m", "doppler_sigma_hz"},
-               "errors.thermal");
-  if (n["model"]) {
-    const std::string m = r.string(n["model"], "model");
-    if (m == "cn0")
-      t.model = ThermalNoiseModel::kCn0;
-    else if (m == "elevation")
-      t.model = ThermalNoiseModel::kElevation;
-    else
-      r.fail(n["model"], "errors.thermal.model must be 'cn0' or 'elevation'");
-  }
-  // Sigmas above kMaxPseudorangeSigma_m make the simulator write non-finite observations.
-  const Reader th = r.at("errors.thermal");
-  const Range sigma = nonneg(limits::kMaxPseudorangeSigma_m);
-  t.code_sigma_at_ref_m = th.number(n, "code_sigma_at_ref_m", t.code_sigma_at_ref_m, sigma, "m");
-  t.cn0_ref_dbhz =
-      th.number(n, "cn0_ref_dbhz", t.cn0_ref_dbhz, positive(limits::kMaxCn0_dBHz), "dB-Hz");
-  t.elev_a_m = th.number(n, "elev_a_m", t.elev_a_m, sigma, "m");
-  t.elev_b_m = th.number(n, "elev_b_m", t.elev_b_m, sigma, "m");
-  t.pl_code_sigma_m = th.number(n, "pl_code_sigma_m", t.pl_code_sigma_m, sigma, "m");
-  t.phase_sigma_m = th.number(n, "phase_sigma_m", t.phase_sigma_m, sigma, "m");
-  t.doppler_sigma_hz = th.number(n, "doppler_sigma_hz", t.doppler_sigma_hz,
-                                 nonneg(limits::kMaxDopplerSigma_Hz), "Hz");
-  return t;
-}
-
-Cn0Model parse_cn0(const Reader& r, const YAML::Node& n) {
-  Cn0Model c;
-  if (!n) return c;
-  r.check_keys(n,
-               {"sat_zenith_dbhz", "sat_horizon_dbhz", "pl_at_ref_dbhz", "pl_ref_distance_m",
-                "pl_min_dbhz", "pl_max_dbhz"},
-               "errors.cn0");
-  const Reader cr = r.at("errors.cn0");
-  const Range dbhz = positive(limits::kMaxCn0_dBHz);
-  c.sat_zenith_dbhz = cr.number(n, "sat_zenith_dbhz", c.sat_zenith_dbhz, dbhz, "dB-Hz");
-  c.sat_horizon_dbhz = cr.number(n, "sat_horizon_dbhz", c.sat_horizon_dbhz, dbhz, "dB-Hz");
-  c.pl_at_ref_dbhz = cr.number(n, "pl_at_ref_dbhz", c.pl_at_ref_dbhz, dbhz, "dB-Hz");
-  c.pl_ref_distance_m = cr.number(n, "pl_ref_distance_m", c.pl_ref_distance_m,
-                                  positive(limits::kMaxPseudoliteRange_m), "m");
-  c.pl_min_dbhz = cr.number(n, "pl_min_dbhz", c.pl_min_dbhz, dbhz, "dB-Hz");
-  c.pl_max_dbhz = cr.number(n, "pl_max_dbhz", c.pl_max_dbhz, dbhz, "dB-Hz");
-  if (c.pl_min_dbhz > c.pl_max_dbhz) r.fail(n, "pl_min_dbhz must not exceed pl_max_dbhz");
-  return c;
-}
-
 PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s) {
   const Llh& origin = s.origin;
-  r.check_keys(n,
-               {"id", "sat", "position_enu_m", "position_llh_deg_m", "position_ecef_m",
-                "troposphere", "sigma_m", "clock", "rover_blocked"},
-               "pseudolites[]");
+  if (n.IsMap() && n["sigma_m"])
+    throw InputError(r.file(), r.key_line(n, "sigma_m"),
+                     "pseudolites[].sigma_m was removed: the PL pseudorange weight is an "
+                     "estimator setting (ls.pl_sigma_m of the experiment, or the estimator's "
+                     "receiver class), not part of the simulated world");
+  r.check_keys(
+      n,
+      {"id", "sat", "position_enu_m", "position_llh_deg_m", "position_ecef_m", "troposphere",
+       "clock", "rover_blocked", "survey_error_enu_m", "phase_centre_offset_enu_m"},
+      "pseudolites[]");
   PseudoliteSpec pl;
   pl.line = yaml::line_of(n);
   pl.id = r.string(r.require(n, "id", "pseudolites[]"), "id");
@@ -170,8 +100,13 @@ PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s)
   pl.sat = *id;
   pl.position_ecef_m = parse_position(r, n, origin, "pseudolite " + pl.id);
   if (n["troposphere"]) pl.troposphere = r.boolean(n["troposphere"], "troposphere");
-  pl.sigma_m = r.at("pseudolites[" + pl.id + "]")
-                   .number(n, "sigma_m", pl.sigma_m, positive(limits::kMaxPseudorangeSigma_m), "m");
+  const Reader pr = r.at("pseudolites[" + pl.id + "]");
+  const Range offset = {-10.0, 10.0};
+  if (n["survey_error_enu_m"])
+    pl.survey_error_enu_m = pr.vec3(n["survey_error_enu_m"], "survey_error_enu_m", offset, "m");
+  if (n["phase_centre_offset_enu_m"])
+    pl.phase_centre_offset_enu_m =
+        pr.vec3(n["phase_centre_offset_enu_m"], "phase_centre_offset_enu_m", offset, "m");
   if (n["clock"]) pl.clock = detail::parse_clock(r, n["clock"], "pseudolite " + pl.id + ".clock");
   pl.rover_blocked = detail::parse_drive_windows(r, n["rover_blocked"], s,
                                                  "pseudolite " + pl.id + ".rover_blocked");
@@ -188,17 +123,6 @@ std::vector<OutageSpec> parse_outages(const Reader& r, const YAML::Node& n, cons
                        "an outage may not remove the first epoch of the recording (settling_s is "
                        "0)");
   return out;
-}
-
-void parse_errors(const Reader& r, const YAML::Node& n, Scenario& s) {
-  s.base_errors.sat_multipath = {0.3, 60.0};  // static antenna: slower, smaller multipath
-  s.base_errors.pl_multipath = {0.5, 120.0};
-  if (!n) return;
-  r.check_keys(n, {"thermal", "cn0", "rover", "base"}, "errors");
-  s.thermal = parse_thermal(r, n["thermal"]);
-  s.cn0 = parse_cn0(r, n["cn0"]);
-  s.rover_errors = parse_receiver(r, n["rover"], s.rover_errors, "errors.rover");
-  s.base_errors = parse_receiver(r, n["base"], s.base_errors, "errors.base");
 }
 
 Scenario parse_root(const Reader& r, const YAML::Node& root) {
@@ -252,14 +176,19 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
                                {-limits::kMaxLeverArm_m, limits::kMaxLeverArm_m}, "m");
   s.trajectory = detail::parse_trajectory(r, r.require(root, "trajectory", "the scenario"));
   const YAML::Node base = r.require(root, "base", "the scenario");
-  r.check_keys(base, {"position_enu_m", "position_llh_deg_m", "position_ecef_m"}, "base");
+  r.check_keys(base,
+               {"position_enu_m", "position_llh_deg_m", "position_ecef_m", "survey_error_enu_m"},
+               "base");
   s.base_ecef_m = parse_position(r, base, s.origin, "base");
+  if (base["survey_error_enu_m"])
+    s.base_survey_error_enu_m =
+        r.at("base").vec3(base["survey_error_enu_m"], "survey_error_enu_m", {-10.0, 10.0}, "m");
   if (const YAML::Node pls = root["pseudolites"]) {
     if (!pls.IsSequence()) r.fail(pls, "pseudolites must be a list");
     for (const auto& p : pls)
       s.pseudolites.push_back(parse_pl(r, p, s));
   }
-  parse_errors(r, root["errors"], s);
+  detail::parse_errors(r, root["errors"], s);
   s.imu = detail::parse_imu(r, root["imu"], s.imu_rate_hz, s.seed);
   s.outages = parse_outages(r, root["outages"], s);
   s.rover_sky_mask = detail::parse_sky_mask(r, root["rover_sky_mask"], s);

@@ -10,6 +10,18 @@
 
 namespace plnav::sim::detail {
 
+/// errors.thermal (or a receiver's thermal section, named `where`) over the values t.
+ThermalNoise parse_thermal(const yaml::Reader& r, const YAML::Node& n, ThermalNoise t,
+                           const std::string& where);
+Cn0Model parse_cn0(const yaml::Reader& r, const YAML::Node& n);
+/// errors.rover / errors.base: the class table of receiver_class (ideal: its thermal noise is
+/// ideal_thermal), then the section's keys over it.
+ReceiverErrors parse_receiver(const yaml::Reader& r, const YAML::Node& n, ReceiverErrors e,
+                              const ThermalNoise& ideal_thermal, const std::string& where);
+SurveyErrors parse_survey(const yaml::Reader& r, const YAML::Node& n);
+/// The errors section (absent: every default) into s.
+void parse_errors(const yaml::Reader& r, const YAML::Node& n, Scenario& s);
+
 ClockParams parse_clock(const yaml::Reader& r, const YAML::Node& n, const std::string& where);
 TrajectorySpec parse_trajectory(const yaml::Reader& r, const YAML::Node& n);
 /// The imu section (imu_error_model_from_yaml keys); absent: the automotive preset. rate_hz and

@@ -16,6 +16,7 @@
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
+#include "random_stream.hpp"
 
 namespace plnav::sim {
 
@@ -87,8 +88,34 @@ TruthPoint truth_at(const Scenario& sc, const Trajectory& traj, const GpsTime& t
   return p;
 }
 
+SiteTruth draw_site_truth(const Scenario& sc) {
+  const EnuFrame enu(ecef_from_llh(sc.origin));
+  const Eigen::Matrix3d R_ecef_enu = enu.rot_enu_ecef().transpose();
+  // Three samples per vector, always drawn: the explicit values do not shift the others.
+  auto draw = [](NormalStream& g, double sigma) -> Eigen::Vector3d {
+    const double e = g.normal(), n = g.normal(), u = g.normal();
+    return Eigen::Vector3d(e, n, u) * sigma;
+  };
+  SiteTruth t;
+  NormalStream base_rng(sc.seed, Purpose::kSurvey, 0, 0);
+  const Eigen::Vector3d base_err = draw(base_rng, sc.survey.base_sigma_m);
+  t.base_surveyed_ecef_m =
+      sc.base_ecef_m + R_ecef_enu * sc.base_survey_error_enu_m.value_or(base_err);
+  for (const auto& pl : sc.pseudolites) {
+    NormalStream g(sc.seed, Purpose::kSurvey, 1, static_cast<uint64_t>(pl.sat.index()));
+    const Eigen::Vector3d survey = draw(g, sc.survey.pl_sigma_m);
+    const Eigen::Vector3d offset = draw(g, sc.survey.pl_phase_centre_sigma_m);
+    t.pl_surveyed_ecef_m.push_back(pl.position_ecef_m +
+                                   R_ecef_enu * pl.survey_error_enu_m.value_or(survey));
+    t.pl_phase_centre_ecef_m.push_back(pl.position_ecef_m +
+                                       R_ecef_enu * pl.phase_centre_offset_enu_m.value_or(offset));
+  }
+  return t;
+}
+
 Simulation simulate(const Scenario& sc, const SimulateOptions& opt) {
   Simulation sim;
+  sim.sites = draw_site_truth(sc);
   sim.nav = read_rinex_nav(sc.nav_file);
   const EphemerisStore store(sim.nav);
   const Trajectory traj = scenario_trajectory(sc);
@@ -103,6 +130,7 @@ Simulation simulate(const Scenario& sc, const SimulateOptions& opt) {
   rover.outages = true;
   rover.sky = sc.rover_sky();
   rover.pl_blocking = true;
+  rover.pl_phase_centre_ecef_m = sim.sites.pl_phase_centre_ecef_m;
   sim.rover = simulate_receiver(sc, store, sim.nav, rover);
 
   ReceiverSetup base;
@@ -113,6 +141,7 @@ Simulation simulate(const Scenario& sc, const SimulateOptions& opt) {
   base.errors = sc.base_errors;
   base.stream = kBaseStream;
   base.noise = opt.noise;
+  base.pl_phase_centre_ecef_m = sim.sites.pl_phase_centre_ecef_m;
   sim.base = simulate_receiver(sc, store, sim.nav, base);
 
   ImuErrorModel imu = sc.imu;
@@ -146,8 +175,8 @@ std::vector<std::string> write_simulation(const Scenario& sc, const Simulation& 
   }
   write_imu_csv((dir / "imu.csv").string(), sim.imu.samples);
   write_truth_csv((dir / "truth.csv").string(), sim.truth);
-  write_text("pl.yaml", pl_config_yaml(sc));
-  write_text("experiment.yaml", experiment_yaml(sc, nav_name));
+  write_text("pl.yaml", pl_config_yaml(sc, sim.sites));
+  write_text("experiment.yaml", experiment_yaml(sc, nav_name, sim.sites));
   return {"rover.obs", "base.obs", nav_name, "imu.csv", "truth.csv", "pl.yaml", "experiment.yaml"};
 }
 

@@ -23,11 +23,18 @@ std::string example_scenario() {
   return std::string(PLNAV_SOURCE_DIR) + "/examples/parking_lot/scenario.yaml";
 }
 
-/// The example without clock random walks, so the clocks have closed forms.
+/// The example with given clocks (offset 1500 / -800 m, drift 30 / -12 m/s: no 1 ms jump in
+/// the 110 s) without random walks, so the clocks have closed forms.
 Scenario deterministic_clock_scenario() {
   Scenario sc = load_scenario(example_scenario());
-  for (ReceiverErrors* e : {&sc.rover_errors, &sc.base_errors})
+  for (ReceiverErrors* e : {&sc.rover_errors, &sc.base_errors}) {
     e->clock.bias_rw_m_sqrt_s = e->clock.drift_rw_m_s_sqrt_s = 0.0;
+    e->clock_bias_given = e->clock_drift_given = true;
+  }
+  sc.rover_errors.clock.bias_m = 1500.0;
+  sc.rover_errors.clock.drift_m_s = 30.0;
+  sc.base_errors.clock.bias_m = -800.0;
+  sc.base_errors.clock.drift_m_s = -12.0;
   for (auto& pl : sc.pseudolites)
     pl.clock.bias_rw_m_sqrt_s = pl.clock.drift_rw_m_s_sqrt_s = 0.0;
   return sc;

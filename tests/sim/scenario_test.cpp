@@ -124,7 +124,7 @@ TEST(Scenario, BadValues) {
       {"- cruise: \\{duration_s: 12\\}", "- cruise: {duration_s: -12}"},
       {"- cruise: \\{duration_s: 12\\}", "- jump: {duration_s: 12}"},
       {"preset: automotive", "preset: tactical"},
-      {"model: cn0", "model: snr"},
+      {"receiver_class: ublox", "receiver_class: trimble"},
       {"sat: E51", "sat: X51"},
       {"- cruise: \\{duration_s: 12\\}", "- cruise: 12"},
       {"heading_deg: 90", "heading_deg: [90]"},

@@ -13,11 +13,12 @@
 /// rho the geometric range with Sagnac at the true transmit time (light-time iteration),
 /// M a first-order Gauss-Markov code multipath per signal, m = ratio * M its phase counterpart,
 /// e, eps white noise (sigma from C/N0 or elevation), N an integer ambiguity drawn at the first
-/// epoch of each track. D1C = -(d/dt of the noise-free phase range) / lambda + noise (Hz), S1C the
-/// modelled C/N0 (dB-Hz). Satellites below the receiver's sky mask (the global elevation mask,
-/// for the rover also the scenario's rover_sky_mask) are not tracked; pseudolites are tracked
-/// but in the rover's rover_blocked windows of the transmitter. A signal that is lost restarts
-/// its track when it comes back (new ambiguity, stationary multipath).
+/// epoch of each track. D1C = -(d/dt of the noise-free phase range + r) / lambda + noise (Hz),
+/// r the multipath range rate (receiver_class.hpp), S1C the modelled C/N0 (dB-Hz). Satellites below
+/// the receiver's sky mask (the global elevation mask, for the rover also the scenario's
+/// rover_sky_mask) are not tracked; pseudolites are tracked but in the rover's rover_blocked
+/// windows of the transmitter. A signal that is lost restarts its track when it comes back (new
+/// ambiguity, stationary multipath).
 
 #include <cstdint>
 #include <functional>
@@ -54,13 +55,25 @@ struct ReceiverSetup {
   std::optional<SkyMask> sky;
   /// Apply the pseudolites' rover_blocked windows (the rover): no signal of a PL inside them.
   bool pl_blocking = false;
+  /// True phase centre of each scenario pseudolite (ECEF, m), in scenario order; empty: the
+  /// scenario's positions.
+  std::vector<Eigen::Vector3d> pl_phase_centre_ecef_m;
+};
+
+/// A millisecond step of a receiver clock (ClockBehaviour::kMsJumps): the offset b, and with
+/// it every code and phase range of the epoch, changes by step_m; the drift (Doppler) does not.
+struct ClockJump {
+  long epoch = 0;     ///< Index k of the epoch in the recording (tag start + k / rate).
+  GpsTime tag;        ///< Its receiver time tag.
+  double step_m = 0;  ///< -c * 1 ms when b exceeded +0.5 ms * c, +c * 1 ms below -0.5 ms * c.
 };
 
 /// The receiver clock truth per epoch, next to the observations.
 struct SimulatedReceiver {
   RinexObs obs;
-  std::vector<double> clock_bias_m;     ///< b_k (m) per epoch.
-  std::vector<double> clock_drift_m_s;  ///< d b / dt (m/s) per epoch.
+  std::vector<double> clock_bias_m;     ///< b_k (m) per written epoch (after a jump at k).
+  std::vector<double> clock_drift_m_s;  ///< d b / dt (m/s) per written epoch.
+  std::vector<ClockJump> clock_jumps;   ///< Every jump, also inside outages, in time order.
 };
 
 /// Signal carrier (GPS L1 / Galileo E1) wavelength (m).
@@ -69,6 +82,9 @@ double l1_wavelength_m();
 /// Modelled C/N0 (dB-Hz) of a satellite at elevation el (rad) and of a PL at distance d (m).
 double satellite_cn0_dbhz(const Cn0Model& m, double elevation_rad);
 double pseudolite_cn0_dbhz(const Cn0Model& m, double distance_m);
+/// Doppler thermal noise sigma (Hz) of a receiver for a signal with this C/N0: the white
+/// thermal.doppler_sigma_hz or the FLL formula (receiver_class.hpp).
+double doppler_sigma_hz(const ReceiverErrors& e, double cn0_dbhz);
 /// Thermal code noise sigma (m) for a signal with this C/N0 and elevation (rad; pseudolite:
 /// pseudolite = true, elevation unused).
 double code_sigma_m(const ThermalNoise& t, double cn0_dbhz, double elevation_rad, bool pseudolite);

@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "plnav/sim/receiver_class.hpp"
+
 namespace plnav::sim {
 
 /// Parameters of a stationary first-order Gauss-Markov process.
@@ -58,11 +60,39 @@ class ClockProcess {
   double drift_m_s() const { return drift_m_s_; }
   /// Discrete process noise covariance of one step (m^2, m^2/s, m^2/s^2).
   Eigen::Matrix2d step_covariance(double dt_s) const;
+  /// Steps the offset by delta_m (a clock jump) / sets the drift (steering).
+  void add_bias_m(double delta_m) { bias_m_ += delta_m; }
+  void set_drift_m_s(double drift_m_s) { drift_m_s_ = drift_m_s; }
 
  private:
   ClockParams p_;
   double bias_m_ = 0.0;
   double drift_m_s_ = 0.0;
+};
+
+/// A receiver clock with the behaviour of its class (receiver_class.hpp) over a ClockProcess:
+///  - kFree: the ClockProcess alone;
+///  - kMsJumps: after each step, |b| > 0.5 ms * c steps b by -sign(b) * 1 ms * c (the drift is
+///    unchanged: u-blox receivers keep their time within 0.5 ms this way, RXM-RAWX clkReset);
+///  - kSteered: after each step the frequency is set to -b / steering_tau_s, i.e. the receiver
+///    removes its oscillator's drift (its own estimate taken as exact) and lets b decay.
+class ReceiverClock {
+ public:
+  ReceiverClock(const ClockParams& p, ClockBehaviour behaviour, double steering_tau_s)
+      : clock_(p), behaviour_(behaviour), steering_tau_s_(steering_tau_s) {
+    if (behaviour_ == ClockBehaviour::kSteered) steer();
+  }
+  /// Advances by dt_s with two standard-normal samples; returns the jump applied to the
+  /// offset in this step (m; 0 without one).
+  double step(double dt_s, double w1, double w2);
+  double bias_m() const { return clock_.bias_m(); }
+  double drift_m_s() const { return clock_.drift_m_s(); }
+
+ private:
+  void steer() { clock_.set_drift_m_s(-clock_.bias_m() / steering_tau_s_); }
+  ClockProcess clock_;
+  ClockBehaviour behaviour_;
+  double steering_tau_s_;
 };
 
 }  // namespace plnav::sim

@@ -18,6 +18,7 @@
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/sat_id.hpp"
 #include "plnav/sim/processes.hpp"
+#include "plnav/sim/receiver_class.hpp"
 #include "plnav/sim/scenario_parts.hpp"
 #include "plnav/sim/sky_mask.hpp"
 
@@ -29,7 +30,12 @@ struct PseudoliteSpec {
   SatId sat;       ///< RINEX id its signal appears under, e.g. E51.
   Eigen::Vector3d position_ecef_m = Eigen::Vector3d::Zero();  ///< Antenna phase centre (m).
   bool troposphere = true;  ///< Apply the short-path troposphere term.
-  double sigma_m = 0.5;     ///< Sigma written to pl.yaml for the LS weighting (m).
+  /// Survey error of the position written to pl.yaml (ENU at the origin, m): pl.yaml gets
+  /// position + error. Absent: drawn from errors.survey.pl_sigma_m (0: none).
+  std::optional<Eigen::Vector3d> survey_error_enu_m;
+  /// True phase centre minus position (ENU at the origin, m): the signal leaves from there.
+  /// Absent: drawn from errors.survey.pl_phase_centre_sigma_m (0: none).
+  std::optional<Eigen::Vector3d> phase_centre_offset_enu_m;
   /// Clock synchronisation error of the transmitter w.r.t. GPS time (m of range); the true
   /// error, not told to the receiver (pl.yaml gets clock_bias_m: 0).
   ClockParams clock;
@@ -71,14 +77,42 @@ struct Cn0Model {
   double pl_max_dbhz = 55.0;
 };
 
+/// Non-line-of-sight reception of satellites the receiver's sky mask hides (but above the
+/// elevation mask): each time a satellite becomes hidden it is, with `probability`, received
+/// via a reflection for the whole hidden stretch, with an excess path drawn from an exponential
+/// distribution of mean excess_mean_m (code and phase) and C/N0 lowered by cn0_loss_db. Each
+/// change between direct, reflected and lost restarts the track (new ambiguity).
+struct NlosParams {
+  double probability = 0.0;  ///< 0: off.
+  double excess_mean_m = 10.0;
+  double cn0_loss_db = 6.0;
+};
+
 /// Errors specific to one receiver (rover or base).
 struct ReceiverErrors {
+  ReceiverClass receiver_class = ReceiverClass::kIdeal;
+  /// Thermal noise of this receiver: errors.thermal for the ideal class, else the class table
+  /// (both with the per-receiver `thermal` overrides).
+  ThermalNoise thermal;
+  DopplerErrors doppler;           ///< Doppler noise model and multipath range rate.
+  ClockClass clock_class;          ///< Clock behaviour and the draws of its start.
+  bool clock_bias_given = false;   ///< clock.bias_m came from the scenario (no draw).
+  bool clock_drift_given = false;  ///< clock.drift_m_s came from the scenario (no draw).
+  NlosParams nlos;
   GaussMarkovParams sat_multipath{0.5, 10.0};  ///< Code multipath per satellite signal.
   GaussMarkovParams pl_multipath{0.8, 20.0};   ///< Code multipath per pseudolite signal.
   /// Carrier-phase multipath is a fixed fraction of the code multipath (same process), as phase
   /// multipath is bounded by a quarter wavelength (~5 cm) while code multipath reaches metres.
   double phase_multipath_ratio = 0.01;
   ClockParams clock;
+};
+
+/// Survey errors of the written coordinates and the PL phase-centre offsets, drawn per ENU
+/// axis from N(0, sigma^2) where no explicit value is given (docs/simulate.md). 0: off.
+struct SurveyErrors {
+  double base_sigma_m = 0.0;
+  double pl_sigma_m = 0.0;
+  double pl_phase_centre_sigma_m = 0.0;
 };
 
 /// A total GNSS outage of the rover receiver: it tracks nothing, so no rover epoch is written
@@ -100,9 +134,13 @@ struct Scenario {
   double imu_rate_hz = 200.0;  ///< IMU rate (Hz), 100..400.
   double elevation_mask_deg = 10.0;  ///< Satellites below this are not tracked (both receivers).
   TrajectorySpec trajectory;         ///< Manoeuvres of the evaluated drive (after the settling).
-  Eigen::Vector3d base_ecef_m = Eigen::Vector3d::Zero();  ///< Base antenna (m).
+  Eigen::Vector3d base_ecef_m = Eigen::Vector3d::Zero();  ///< Base antenna, true (m).
+  /// experiment.yaml's base position minus the true one (ENU at the origin, m); absent: drawn
+  /// from survey.base_sigma_m.
+  std::optional<Eigen::Vector3d> base_survey_error_enu_m;
+  SurveyErrors survey;
   std::vector<PseudoliteSpec> pseudolites;
-  ThermalNoise thermal;
+  ThermalNoise thermal;  ///< errors.thermal: the thermal noise of receivers of class ideal.
   Cn0Model cn0;
   ReceiverErrors rover_errors;
   ReceiverErrors base_errors;
