@@ -52,7 +52,8 @@ void BM_SimulateAndWriteDefault(benchmark::State& state) {
   const Scenario sc = default_scenario();
   const std::string dir =
       (std::filesystem::temp_directory_path() / "plnav_simulate_bench").string();
-  for (auto _ : state) plnav::sim::write_simulation(sc, plnav::sim::simulate(sc), dir);
+  for (auto _ : state)
+    plnav::sim::write_simulation(sc, plnav::sim::simulate(sc), dir);
 }
 
 BENCHMARK(BM_SimulateDefaultUblox)->Unit(benchmark::kMillisecond);
@@ -67,12 +68,12 @@ void print_jumps() {
     const plnav::sim::Simulation s = plnav::sim::simulate(sc);
     const size_t n = s.rover.clock_jumps.size() + s.base.clock_jumps.size();
     seeds_with += n > 0;
-    std::printf("seed %2llu: rover b0 %+11.1f m d %+7.2f m/s, base b0 %+11.1f m d %+7.2f m/s, "
-                "%zu rover / %zu base jumps\n",
-                static_cast<unsigned long long>(seed), s.rover.clock_bias_m.front(),
-                s.rover.clock_drift_m_s.front(), s.base.clock_bias_m.front(),
-                s.base.clock_drift_m_s.front(), s.rover.clock_jumps.size(),
-                s.base.clock_jumps.size());
+    std::printf(
+        "seed %2llu: rover b0 %+11.1f m d %+7.2f m/s, base b0 %+11.1f m d %+7.2f m/s, "
+        "%zu rover / %zu base jumps\n",
+        static_cast<unsigned long long>(seed), s.rover.clock_bias_m.front(),
+        s.rover.clock_drift_m_s.front(), s.base.clock_bias_m.front(),
+        s.base.clock_drift_m_s.front(), s.rover.clock_jumps.size(), s.base.clock_jumps.size());
   }
   std::printf("seeds 1..20 with a clock jump: %d\n", seeds_with);
 }

@@ -10,8 +10,8 @@
 namespace plnav::sim {
 
 namespace {
-constexpr double kC = kSpeedOfLight_m_s;
-constexpr double kPi = 3.14159265358979323846;
+// A name unique in src/sim (unity build: obs_sim.cpp has its own kC).
+constexpr double kClassC_m_s = kSpeedOfLight_m_s;
 
 /// Brown & Hwang (4th ed.) Table 9.1, typical Allan-variance coefficients.
 constexpr double kTcxoH0_s = 2e-19, kTcxoHm2_per_s = 2e-20;
@@ -45,15 +45,16 @@ std::string_view clock_behaviour_name(ClockBehaviour b) {
 }
 
 double clock_jump_threshold_m() {
-  return 0.5e-3 * kC;
+  return 0.5e-3 * kClassC_m_s;
 }
 
 double clock_jump_m() {
-  return 1e-3 * kC;
+  return 1e-3 * kClassC_m_s;
 }
 
 ClockDensities clock_densities_from_allan(double h0_s, double hm2_per_s) {
-  return {std::sqrt(kC * kC * h0_s / 2.0), std::sqrt(2.0 * kPi * kPi * kC * kC * hm2_per_s)};
+  return {std::sqrt(kClassC_m_s * kClassC_m_s * h0_s / 2.0),
+          std::sqrt(2.0 * kPi * kPi * kClassC_m_s * kClassC_m_s * hm2_per_s)};
 }
 
 ReceiverClassValues receiver_class_values(ReceiverClass c) {

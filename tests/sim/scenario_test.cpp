@@ -58,6 +58,13 @@ TEST(Scenario, ExampleLoads) {
   EXPECT_EQ(s.pseudolites[1].sat.to_string(), "E52");
   EXPECT_DOUBLE_EQ(s.rover_errors.sat_multipath.tau_s, 5.0);
   EXPECT_DOUBLE_EQ(s.base_errors.sat_multipath.sigma_m, 0.4);
+  // u-blox-class receivers whose clock start is drawn from the seed (docs/simulate.md).
+  for (const ReceiverErrors* e : {&s.rover_errors, &s.base_errors}) {
+    EXPECT_EQ(e->receiver_class, ReceiverClass::kUblox);
+    EXPECT_EQ(e->clock_class.behaviour, ClockBehaviour::kMsJumps);
+    EXPECT_FALSE(e->clock_bias_given);
+    EXPECT_EQ(e->doppler.model, DopplerNoiseModel::kFll);
+  }
   EXPECT_DOUBLE_EQ(s.lever_arm_frd_m.z(), -0.1249);
   EXPECT_DOUBLE_EQ(s.imu.rate_hz, 200.0);
   // Base 105 m from the origin (ENU offset given in the file).

@@ -204,7 +204,7 @@ TEST(SimOptions, NlosBehindTheSkyMask) {
   // 5..15 s of the drive: everything below 80 deg hidden (G29 at 88 deg stays direct).
   SkyMaskWindow w;
   w.window = {5.0, 10.0, 0};
-  w.sectors = {{0.0, 2.0 * M_PI, 80.0 * kDegToRad}};
+  w.sectors = {{0.0, 2.0 * kPi, 80.0 * kDegToRad}};
   masked.rover_sky_mask = {w};
   masked.rover_errors.nlos = {1.0, 10.0, 6.0};
   const Simulation a = simulate(masked, {.noise = false}), b = simulate(direct, {.noise = false});
