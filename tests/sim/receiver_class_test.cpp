@@ -243,6 +243,25 @@ TEST(ReceiverClass, AllanVarianceOfTheClassClock) {
   }
 }
 
+TEST(ReceiverClass, ClockJumpsExampleJumpsWhereItsReadmeSays) {
+  PLNAV_DATA_OR_SKIP(data, "igs_brdc_2022001");
+  const Scenario sc =
+      load_scenario(std::string(PLNAV_SOURCE_DIR) + "/examples/clock_jumps/scenario.yaml");
+  const Simulation s = simulate(sc);
+  // examples/clock_jumps/README.md: the rover at recording epoch 45 (open lot), the base at
+  // epoch 90 (rover in the canyon), +-2 for the TCXO random walk (2.5 sigma: 0.7 s and 0.8 s).
+  ASSERT_EQ(s.rover.clock_jumps.size(), 1u);
+  ASSERT_EQ(s.base.clock_jumps.size(), 1u);
+  EXPECT_NEAR(static_cast<double>(s.rover.clock_jumps[0].epoch), 45.0, 2.0);
+  EXPECT_NEAR(static_cast<double>(s.base.clock_jumps[0].epoch), 90.0, 2.0);
+  EXPECT_DOUBLE_EQ(s.rover.clock_jumps[0].step_m, -1e-3 * kC);
+  EXPECT_DOUBLE_EQ(s.base.clock_jumps[0].step_m, 1e-3 * kC);
+  // The base's jump falls where the rover's sky mask holds it in the canyon (drive 50..75 s).
+  const double t_drive = sc.drive_time_s(s.base.clock_jumps[0].tag);
+  EXPECT_TRUE(sc.rover_sky_mask[1].window.contains(t_drive)) << t_drive;
+  EXPECT_TRUE(sc.rover_sky().visible(sc.drive_time_s(s.rover.clock_jumps[0].tag), 0.3, 1.0));
+}
+
 }  // namespace receiver_class_test
 }  // namespace
 }  // namespace plnav::sim
