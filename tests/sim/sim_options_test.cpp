@@ -105,6 +105,29 @@ TEST(SimOptions, ClassValuesOverriddenPerKey) {
   EXPECT_EQ(load_error("bad_class", t).line(), test::line_of(t, "trimble"));
 }
 
+TEST(SimOptions, BadClassKeysNameTheirLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"    nlos: {probability: 1.5}\n", "errors.rover.nlos.probability"},
+      {"    doppler: {integration_s: 0}\n", "errors.rover.doppler.integration_s"},
+      {"    doppler: {model: pll}\n", "errors.rover.doppler.model"},
+      {"    doppler: {multipath: {speed: 1}}\n", "unknown key 'speed'"},
+      {"    clock: {behaviour: jumpy}\n", "errors.rover.clock.behaviour"},
+      {"    clock: {steering_tau_s: 0}\n", "errors.rover.clock.steering_tau_s"},
+      {"    thermal: {phase_sigma_m: -1}\n", "errors.rover.thermal.phase_sigma_m"},
+  };
+  for (const auto& [entry, what] : cases) {
+    const std::string t =
+        std::regex_replace(example_text(), std::regex("  rover: .*\n    receiver_class: ublox\n"),
+                           "  rover:\n    receiver_class: ublox\n" + entry);
+    const InputError e = load_error("bad_class_key", t);
+    EXPECT_EQ(e.line(), test::line_of(t, entry.substr(4, entry.size() - 5))) << entry;
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+  const std::string t = std::regex_replace(example_text(), std::regex("errors:\n"),
+                                           "errors:\n  survey: {base_sigma_m: -0.1}\n");
+  EXPECT_EQ(load_error("bad_survey", t).line(), test::line_of(t, "survey:"));
+}
+
 TEST(SimOptions, WrittenFilesCarryNoErrorModelValue) {
   Scenario sc = short_example();
   sc.survey = {0.02, 0.03, 0.05};
