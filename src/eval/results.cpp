@@ -1,6 +1,7 @@
 #include "plnav/eval/results.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,37 @@
 #include "plnav/core/error.hpp"
 
 namespace plnav {
+
+namespace {
+
+// Table order and labels of the algorithms plnav run writes; any other key sorts after them
+// and is shown upper-cased.
+struct KnownAlg {
+  const char* key;
+  const char* label;
+};
+constexpr KnownAlg kKnownAlgs[] = {
+    {"ls", "LS"}, {"fgo", "FGO"}, {"lc_doppler", "LC+D"}, {"tc", "TC"}, {"tc_no_doppler", "TC-D"}};
+
+}  // namespace
+
+std::string algorithm_label(const std::string& alg) {
+  for (const KnownAlg& k : kKnownAlgs)
+    if (alg == k.key) return k.label;
+  std::string s = alg;
+  for (char& ch : s)
+    ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
+
+int algorithm_rank(const std::string& alg) {
+  int i = 0;
+  for (const KnownAlg& k : kKnownAlgs) {
+    if (alg == k.key) return i;
+    ++i;
+  }
+  return i;
+}
 
 AlgResult& ConfigurationResult::alg(const std::string& n) {
   for (AlgResult& a : algs)
@@ -153,9 +185,7 @@ ExperimentResults results_from_json(const nlohmann::json& j, const std::string& 
       std::vector<std::string> names;
       for (auto it = jc.begin(); it != jc.end(); ++it)
         if (it.value().is_object() && it.value().contains("per_seed")) names.push_back(it.key());
-      const auto rank = [](const std::string& n) {
-        return n == "ls" ? 0 : n == "fgo" ? 1 : n == "tc" ? 2 : 3;
-      };
+      const auto rank = [](const std::string& n) { return algorithm_rank(n); };
       std::stable_sort(names.begin(), names.end(), [&](const std::string& x, const std::string& y) {
         return rank(x) < rank(y);
       });
@@ -227,12 +257,6 @@ nlohmann::json results_json(const ExperimentResults& r) {
 
 namespace {
 
-std::string upper(std::string s) {
-  for (char& ch : s)
-    ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 std::string cell(double mean, double sd, bool with_std, const char* pm) {
   if (!std::isfinite(mean)) return "-";
   if (!with_std) return fmt::format("{:.2f}", mean);
@@ -259,7 +283,7 @@ std::vector<std::vector<std::string>> table_rows(const ExperimentResults& r, con
         row = {"", "", "", ""};
       }
       first = false;
-      row.push_back(upper(a.alg));
+      row.push_back(algorithm_label(a.alg));
       row.push_back(cell(g.mean.mae_2d_m, g.std.mae_2d_m, s, pm));
       row.push_back(cell(g.mean.max_2d_m, g.std.max_2d_m, s, pm));
       row.push_back(cell(g.mean.mae_3d_m, g.std.mae_3d_m, s, pm));

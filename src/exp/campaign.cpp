@@ -31,10 +31,22 @@ void add_gap(const std::string& name, const FusedRun& f, Gaps& gaps) {
   it->second.push_back(f.gap);
 }
 
+void add_consistency(const std::string& name, const FusedRun& f, CampaignResult& c) {
+  if (!f.consistency.ran) return;
+  auto& all = c.tc_consistency;
+  auto it = std::find_if(all.begin(), all.end(), [&](const auto& g) { return g.first == name; });
+  if (it == all.end()) {
+    all.push_back({name, {}});
+    it = std::prev(all.end());
+  }
+  it->second.push_back(f.consistency);
+}
+
 void add_gaps(const SeedRun& run, CampaignResult& c) {
   for (const ConfigurationRun& r : run.configurations) {
     add_gap(r.config.name, r.lc, c.gaps);
     add_gap(r.config.name, r.tc, c.tc_gaps);
+    add_consistency(r.config.name, r.tc, c);
   }
 }
 

@@ -205,8 +205,12 @@ class Loader {
       e_.fgo.enabled = r_.boolean(n, "fgo (true, false or a map)");
       return;
     }
-    r_.check_keys(n, {"init", "tc", "noise", "lever_arm_frd_m", "prior", "solver", "tight"}, "fgo");
+    r_.check_keys(
+        n, {"init", "tc", "ablations", "noise", "lever_arm_frd_m", "prior", "solver", "tight"},
+        "fgo");
     if (const YAML::Node v = n["tc"]) e_.fgo.tc = r_.boolean(v, "tc (true or false)");
+    if (const YAML::Node v = n["ablations"])
+      e_.fgo.ablations = r_.boolean(v, "ablations (true or false)");
     if (const YAML::Node v = n["init"]) {
       const std::string s = r_.string(v, "init");
       if (s == "truth")
@@ -220,7 +224,9 @@ class Loader {
     // the values are shared nodes, so the fgo parser's errors keep their lines.
     YAML::Node options(YAML::NodeType::Map);
     for (const auto& kv : n)
-      if (kv.first.Scalar() != "init" && kv.first.Scalar() != "tc") options[kv.first] = kv.second;
+      if (kv.first.Scalar() != "init" && kv.first.Scalar() != "tc" &&
+          kv.first.Scalar() != "ablations")
+        options[kv.first] = kv.second;
     if (options.size() == 0) return;
     fgo::FuseConfig defaults;
     defaults.fgo = e_.fgo.options;

@@ -14,6 +14,7 @@
 #include "plnav/fgo/init.hpp"
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
+#include "plnav/gnss/velocity_ls.hpp"
 
 namespace plnav::exp {
 namespace {
@@ -84,6 +85,54 @@ std::vector<TrajectoryPoint> to_trajectory(const std::vector<fgo::NavState>& sta
   return out;
 }
 
+/// The loosely coupled batch on fixes (with or without velocities); name: "fgo" or
+/// "lc_doppler" for the summary line, note: the fix counts appended to it.
+std::vector<TrajectoryPoint> run_lc(const Experiment& e, const LoadedRecording& rec,
+                                    const std::vector<fgo::PositionFix>& fixes, const char* name,
+                                    const std::string& note, std::string& summary) {
+  if (fixes.size() < 2) {
+    summary = fmt::format("{}: fewer than two LS positions, no FGO", name);
+    return {};
+  }
+  const Start start = initial_state(e, rec, fixes);
+  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, start.state, start.options);
+  summary =
+      fmt::format("{}: {}; {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}; {}",
+                  name, start.description, res.states.size(), res.report.positions_used,
+                  res.report.extra_nodes, res.report.iterations, res.report.final_cost, note);
+  return to_trajectory(res.states, e.fgo.options);
+}
+
+/// Per fix, the Doppler LS velocity of the TC epoch with the same time tag (ms) at the fix's
+/// LS position, when it has at least four range rates and the fit succeeds.
+VelocityCounts attach_velocities(const std::vector<fgo::GnssEpoch>& epochs,
+                                 std::vector<fgo::PositionFix>& fixes) {
+  VelocityCounts n;
+  n.fixes = static_cast<long>(fixes.size());
+  size_t j = 0;
+  for (fgo::PositionFix& f : fixes) {
+    const double key = std::round(f.t_s * 1e3);
+    while (j < epochs.size() && std::round(epochs[j].t_s * 1e3) < key)
+      ++j;
+    std::vector<RangeRateObservation> obs;
+    if (j < epochs.size() && std::round(epochs[j].t_s * 1e3) == key) {
+      for (const fgo::SdRangeRate& r : epochs[j].range_rates)
+        obs.push_back({r.tx_ecef_m, r.tx_vel_m_s, r.observed_m_s, r.constant_m_s, r.sigma_m_s});
+    }
+    // The LS covariance of the fix (before any whitening scale): the line-of-sight error it
+    // causes matters for near pseudolites (velocity_ls.hpp).
+    const VelocityFit v = solve_velocity(obs, f.p_ant_ecef_m, &f.cov_ecef_m2);
+    if (v.status == VelocityStatus::kTooFew) ++n.too_few;
+    if (v.status == VelocityStatus::kFailed) ++n.failed;
+    if (!v.ok()) continue;
+    f.has_velocity = true;
+    f.v_ant_ecef_m_s = v.v_ant_ecef_m_s;
+    f.cov_v_ecef_m2_s2 = v.cov_v_ecef_m2_s2;
+    ++n.velocities;
+  }
+  return n;
+}
+
 }  // namespace
 
 std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls, FlaggedEpochs flagged,
@@ -121,7 +170,8 @@ LsInputs ls_inputs(const LoadedRecording& rec) {
 
 std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecording& rec,
                                           const LsInputs& in, const LsRunOptions& lo,
-                                          const LsRun& ls, std::string& summary, long* below_4) {
+                                          const LsRun& ls, std::string& summary, long* below_4,
+                                          TcDiagnostics* diagnostics) {
   const fgo::FgoOptions& opt = e.fgo.options;
   const std::vector<fgo::PositionFix> fixes = ls_fixes(ls, e.chi2_flagged);
   if (fixes.size() < 2) {
@@ -134,14 +184,26 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
   const std::vector<fgo::GnssEpoch> epochs = tc_epochs(ls, in, lo, tight, &counts);
   if (below_4) *below_4 = counts.epochs_below_4;
   const Start start = initial_state(e, rec, fixes);
+  fgo::FgoOptions tc_options = start.options;
+  if (diagnostics) tc_options.compute_covariance = true;  // for the NEES (runner)
   const fgo::TightResult res =
-      fgo::run_batch_tight(rec.imu, epochs, start.state, start.options, tight);
+      fgo::run_batch_tight(rec.imu, epochs, start.state, tc_options, tight);
   summary = fmt::format(
       "tc: {}; {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} range-rate "
       "factors, {} iterations, cost {:.4g}",
       start.description, res.smoother.states.size(), res.smoother.report.positions_used,
       counts.epochs_below_4, res.pseudorange_factors, res.range_rate_factors,
       res.smoother.report.iterations, res.smoother.report.final_cost);
+  if (diagnostics) {
+    diagnostics->pseudorange_chi2_per_factor = res.pseudorange_chi2_per_factor;
+    diagnostics->range_rate_chi2_per_factor = res.range_rate_chi2_per_factor;
+    diagnostics->pseudorange_factors = res.pseudorange_factors;
+    diagnostics->range_rate_factors = res.range_rate_factors;
+    diagnostics->p_ant_cov_enu_m2 = res.smoother.p_ant_cov_enu_m2;
+    summary += fmt::format("; chi2/dof pseudorange {:.3g}, range rate {:.3g}",
+                           res.pseudorange_chi2_per_factor, res.range_rate_chi2_per_factor);
+    summary += consistency_warnings(*diagnostics);
+  }
   return to_trajectory(res.smoother.states, opt);
 }
 
@@ -151,20 +213,42 @@ bool fgo_available(const Experiment& e, const LoadedRecording& rec) {
 
 std::vector<TrajectoryPoint> run_fgo_stage(const Experiment& e, const LoadedRecording& rec,
                                            const LsRun& ls, std::string& summary) {
-  const fgo::FgoOptions& opt = e.fgo.options;
   FlaggedEpochCounts flagged;
   const std::vector<fgo::PositionFix> fixes = ls_fixes(ls, e.chi2_flagged, &flagged);
-  if (fixes.size() < 2) {
-    summary = "fgo: fewer than two LS positions, no FGO";
-    return {};
-  }
-  const Start start = initial_state(e, rec, fixes);
-  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, start.state, start.options);
-  summary = fmt::format(
-      "fgo: {}; {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}; {}",
-      start.description, res.states.size(), res.report.positions_used, res.report.extra_nodes,
-      res.report.iterations, res.report.final_cost, flagged.describe(e.chi2_flagged));
-  return to_trajectory(res.states, opt);
+  return run_lc(e, rec, fixes, "fgo", flagged.describe(e.chi2_flagged), summary);
+}
+
+std::vector<TrajectoryPoint> run_lc_doppler_stage(const Experiment& e, const LoadedRecording& rec,
+                                                  const LsInputs& in, const LsRunOptions& lo,
+                                                  const LsRun& ls, std::string& summary,
+                                                  VelocityCounts* counts) {
+  FlaggedEpochCounts flagged;
+  std::vector<fgo::PositionFix> fixes = ls_fixes(ls, e.chi2_flagged, &flagged);
+  // The range rates as the TC gets them (one assembly path, tc_inputs.cpp).
+  fgo::TightOptions tight = e.fgo.tight;
+  tight.use_doppler = true;
+  const std::vector<fgo::GnssEpoch> epochs = tc_epochs(ls, in, lo, tight);
+  const VelocityCounts n = attach_velocities(epochs, fixes);
+  if (counts) *counts = n;
+  return run_lc(
+      e, rec, fixes, "lc_doppler",
+      fmt::format("{} of {} fixes with a Doppler velocity ({} with < 4 range rates, {} "
+                  "failed fits); {}",
+                  n.velocities, n.fixes, n.too_few, n.failed, flagged.describe(e.chi2_flagged)),
+      summary);
+}
+
+std::string consistency_warnings(const TcDiagnostics& d) {
+  std::string out;
+  auto check = [&](double chi2, const char* what, const char* key) {
+    if (std::isfinite(chi2) && chi2 > kMaxConsistencyChi2)
+      out += fmt::format(
+          "; warning: {} chi2/dof {:.3g} > {:g}: the stated sigmas are over-confident ({})", what,
+          chi2, kMaxConsistencyChi2, key);
+  };
+  check(d.pseudorange_chi2_per_factor, "pseudorange", "ls sigmas x tight.pseudorange_sigma_scale");
+  check(d.range_rate_chi2_per_factor, "range-rate", "tight.doppler_sigma_m_s");
+  return out;
 }
 
 }  // namespace plnav::exp

@@ -49,12 +49,44 @@ std::vector<TrajectoryPoint> in_window(const std::vector<TrajectoryPoint>& pts, 
   return out;
 }
 
-/// The fused estimates of a configuration that ran, with their labels ("FGO", "TC").
+/// The fused estimates of a configuration that ran, with their labels ("FGO", "TC"), for the
+/// figures and the KML (the ablation rows only get their trajectory CSVs).
 std::vector<std::pair<const FusedRun*, std::string>> fused_of(const ConfigurationRun& r) {
   std::vector<std::pair<const FusedRun*, std::string>> out;
   if (r.lc.ran()) out.push_back({&r.lc, "FGO"});
   if (r.tc.ran()) out.push_back({&r.tc, "TC"});
   return out;
+}
+
+/// Mean and sample std over seeds of one consistency figure (finite values only).
+void mean_std_of(const std::vector<Consistency>& v, double Consistency::*m, nlohmann::json& j,
+                 const std::string& key) {
+  double s = 0, q = 0;
+  int n = 0;
+  for (const Consistency& c : v)
+    if (std::isfinite(c.*m)) s += c.*m, ++n;
+  const double mean = n ? s / n : Metrics::kNaN;
+  for (const Consistency& c : v)
+    if (std::isfinite(c.*m)) q += (c.*m - mean) * (c.*m - mean);
+  j[key] = num(mean);
+  if (v.size() > 1) j[key + "_std"] = num(n > 1 ? std::sqrt(q / (n - 1)) : Metrics::kNaN);
+}
+
+nlohmann::json consistency_json(const std::vector<Consistency>& v) {
+  nlohmann::json j;
+  j["seeds"] = v.size();
+  mean_std_of(v, &Consistency::pseudorange_chi2, j, "pseudorange_chi2_dof");
+  mean_std_of(v, &Consistency::range_rate_chi2, j, "range_rate_chi2_dof");
+  mean_std_of(v, &Consistency::nees, j, "nees");
+  double e = 0, p = 0, r = 0;
+  for (const Consistency& c : v)
+    e += static_cast<double>(c.nees_epochs), p += static_cast<double>(c.pseudorange_factors),
+        r += static_cast<double>(c.range_rate_factors);
+  const double n = static_cast<double>(v.size());
+  j["nees_epochs"] = std::lround(e / n);
+  j["pseudorange_factors"] = std::lround(p / n);
+  j["range_rate_factors"] = std::lround(r / n);
+  return j;
 }
 
 nlohmann::json gap_json(const std::vector<GapReport>& gaps) {
@@ -118,6 +150,9 @@ std::string campaign_json(const CampaignResult& c) {
       if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["fgo_gap"] = gap_json(gaps);
     for (const auto& [name, gaps] : c.tc_gaps)
       if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["tc_gap"] = gap_json(gaps);
+    for (const auto& [name, v] : c.tc_consistency)
+      if (name == jc["name"].get<std::string>() && !v.empty())
+        jc["tc_consistency"] = consistency_json(v);
   }
   return j.dump(2) + "\n";
 }
@@ -142,6 +177,10 @@ void write_campaign_outputs(const Experiment& e, const CampaignResult& c, const 
       write_ls_csv(os, r.ls);
       if (r.lc.ran()) write_trajectory_csv((dir / (n + "_fgo.csv")).string(), r.lc.traj);
       if (r.tc.ran()) write_trajectory_csv((dir / (n + "_tc.csv")).string(), r.tc.traj);
+      if (r.lc_doppler.ran())
+        write_trajectory_csv((dir / (n + "_lc_doppler.csv")).string(), r.lc_doppler.traj);
+      if (r.tc_no_doppler.ran())
+        write_trajectory_csv((dir / (n + "_tc_no_doppler.csv")).string(), r.tc_no_doppler.traj);
     }
     if (e.outputs.plots) write_plots(run, r, e, dir);
     kml.push_back({n + " LS", in_window(r.ls_traj, run.window_start, run.window_end)});

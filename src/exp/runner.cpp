@@ -4,7 +4,10 @@
 #include "plnav/exp/runner.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
+
+#include <Eigen/Cholesky>
 
 #include <fmt/format.h>
 
@@ -54,6 +57,47 @@ std::vector<TrajectoryPoint> at_epochs_of(const std::vector<TrajectoryPoint>& al
   for (const TrajectoryPoint& p : all)
     if (keep.count(std::round(p.time.seconds() * 1e3))) out.push_back(p);
   return out;
+}
+
+/// χ²/dof from the TC batch and the NEES of f (its traj and cov_enu_m2, same order) against the
+/// truth at the epochs of ls (those of the table metrics) inside eo's window.
+Consistency consistency_of(const TcDiagnostics& d, const FusedRun& f,
+                           const std::vector<TrajectoryPoint>& truth, const ErrorOptions& eo,
+                           const std::vector<TrajectoryPoint>& ls) {
+  Consistency c;
+  c.ran = true;
+  c.pseudorange_chi2 = d.pseudorange_chi2_per_factor;
+  c.range_rate_chi2 = d.range_rate_chi2_per_factor;
+  c.pseudorange_factors = d.pseudorange_factors;
+  c.range_rate_factors = d.range_rate_factors;
+  if (f.cov_enu_m2.size() != f.traj.size()) return c;
+  std::map<double, Eigen::Matrix3d> cov_at;  // ms key -> covariance
+  for (size_t k = 0; k < f.traj.size(); ++k)
+    cov_at[std::round(f.traj[k].time.seconds() * 1e3)] = f.cov_enu_m2[k];
+  const ErrorSeries err = compute_errors(at_epochs_of(f.traj, ls), truth, eo, "tc");
+  double sum = 0.0;
+  for (const EpochError& x : err.epochs) {
+    const auto it = cov_at.find(std::round(x.time.seconds() * 1e3));
+    if (it == cov_at.end()) continue;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(it->second);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) continue;
+    sum += x.err_enu_m.dot(ldlt.solve(x.err_enu_m));
+    ++c.nees_epochs;
+  }
+  if (c.nees_epochs > 0) c.nees = sum / static_cast<double>(c.nees_epochs);
+  return c;
+}
+
+/// The NEES for the TC summary line, with a warning when it is far above its expectation 3.
+std::string nees_summary(const Consistency& c) {
+  if (!(c.nees_epochs > 0)) return "; NEES not available (no covariance)";
+  std::string s = fmt::format("; NEES {:.3g} (expectation 3, {} epochs)", c.nees, c.nees_epochs);
+  if (c.nees > 3.0 * kMaxConsistencyChi2)
+    s += fmt::format(
+        "; warning: NEES/3 = {:.3g} > {:g}: the TC position covariance is "
+        "over-confident",
+        c.nees / 3.0, kMaxConsistencyChi2);
+  return s;
 }
 
 }  // namespace
@@ -116,6 +160,12 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
   eo.end = out.window_end + 1e-3;
   const bool fgo = fgo_available(e, rec);
   const bool tc = fgo && tc_available(e, rec);
+  // Ablations (docs/run.md "Ablations"): the Doppler needs a base (single differences); TC
+  // without range rates only when TC runs with them.
+  const bool lc_doppler = fgo && e.fgo.ablations && rec.base != nullptr;
+  const bool tc_no_doppler = tc && e.fgo.ablations && e.fgo.tight.use_doppler;
+  Experiment e_no_doppler = e;
+  e_no_doppler.fgo.tight.use_doppler = false;
   const LsInputs in = ls_inputs(rec);
   // Errors of a fused trajectory: table metrics on the LS epochs, the gap figures elsewhere.
   auto evaluate = [&](FusedRun& f, const std::vector<TrajectoryPoint>& ls, const char* name) {
@@ -130,7 +180,7 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
     r.config = c;
     r.signals = {"GPS"};
     r.signals.insert(r.signals.end(), c.pls.begin(), c.pls.end());
-    const LsRunOptions lo = ls_options(e, c, tc);
+    const LsRunOptions lo = ls_options(e, c, tc || lc_doppler);
     r.ls = run_least_squares(in, lo);
     FlaggedEpochCounts flagged;
     r.ls_traj = ls_trajectory(r.ls, e.chi2_flagged, &flagged);
@@ -148,11 +198,30 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
       if (progress) progress(fmt::format("{}: {}", c.name, r.lc.summary));  // init path, cost
       evaluate(r.lc, r.ls_traj, "fgo");
     }
+    if (lc_doppler) {
+      if (progress) progress(fmt::format("{}: factor graph (LC + Doppler velocities)", c.name));
+      r.lc_doppler.traj = run_lc_doppler_stage(e, rec, in, lo, r.ls, r.lc_doppler.summary);
+      if (progress) progress(fmt::format("{}: {}", c.name, r.lc_doppler.summary));
+      evaluate(r.lc_doppler, r.ls_traj, "lc_doppler");
+    }
     if (tc) {
       if (progress) progress(fmt::format("{}: factor graph (tightly coupled)", c.name));
-      r.tc.traj = run_tc_stage(e, rec, in, lo, r.ls, r.tc.summary, &r.epochs_below_4_signals);
-      if (progress) progress(fmt::format("{}: {}", c.name, r.tc.summary));
+      TcDiagnostics diag;
+      r.tc.traj =
+          run_tc_stage(e, rec, in, lo, r.ls, r.tc.summary, &r.epochs_below_4_signals, &diag);
       evaluate(r.tc, r.ls_traj, "tc");
+      if (r.tc.ran()) {
+        r.tc.cov_enu_m2 = std::move(diag.p_ant_cov_enu_m2);
+        r.tc.consistency = consistency_of(diag, r.tc, out.truth, eo, r.ls_traj);
+        r.tc.summary += nees_summary(r.tc.consistency);
+      }
+      if (progress) progress(fmt::format("{}: {}", c.name, r.tc.summary));
+    }
+    if (tc_no_doppler) {
+      if (progress) progress(fmt::format("{}: factor graph (TC without range rates)", c.name));
+      r.tc_no_doppler.traj = run_tc_stage(e_no_doppler, rec, in, lo, r.ls, r.tc_no_doppler.summary);
+      if (progress) progress(fmt::format("{}: {}", c.name, r.tc_no_doppler.summary));
+      evaluate(r.tc_no_doppler, r.ls_traj, "tc_no_doppler");
     }
     out.configurations.push_back(std::move(r));
   }
@@ -164,7 +233,9 @@ void add_to_results(const SeedRun& run, ExperimentResults& results) {
     ConfigurationResult& c = results.configuration(r.config.name, r.signals);
     c.alg("ls").per_seed.push_back(r.ls_metrics);
     if (r.lc.ran()) c.alg("fgo").per_seed.push_back(r.lc.metrics);
+    if (r.lc_doppler.ran()) c.alg("lc_doppler").per_seed.push_back(r.lc_doppler.metrics);
     if (r.tc.ran()) c.alg("tc").per_seed.push_back(r.tc.metrics);
+    if (r.tc_no_doppler.ran()) c.alg("tc_no_doppler").per_seed.push_back(r.tc_no_doppler.metrics);
   }
 }
 

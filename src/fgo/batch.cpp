@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -315,8 +316,22 @@ void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOpt
   for (size_t k = 0; k < c.blocks.size(); ++k) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
     cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    res.p_ant_std_enu_m.push_back(antenna_std_enu(res.states[k], C, opt.lever_arm_frd_m));
+    const Eigen::Matrix3d C_enu = antenna_cov_enu(res.states[k], C, opt.lever_arm_frd_m);
+    res.p_ant_cov_enu_m2.push_back(C_enu);
+    res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
   }
+}
+
+double chi2_per_factor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
+  if (ids.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (ceres::ResidualBlockId id : ids) {
+    double cost = 0.0;
+    if (!problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr))
+      return std::numeric_limits<double>::quiet_NaN();
+    sum += 2.0 * cost;  // Ceres' cost is half the squared norm
+  }
+  return sum / static_cast<double>(ids.size());
 }
 
 }  // namespace detail
@@ -339,11 +354,19 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
     if (rejected[k]) anchors[k].valid = false;
   detail::complete_chain(c, anchors, opt, problem, manifold);
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
+  detail::ImuCursor cursor(imu);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     if (c.nodes[k].fix < 0 || rejected[c.nodes[k].fix]) continue;
     problem.AddResidualBlock(
         detail::make_position_factor(fixes[c.nodes[k].fix], opt, c.origin_ecef_m).release(),
         loss.get(), c.blocks[k].pose);
+    const PositionFix& f = fixes[c.nodes[k].fix];
+    if (!f.has_velocity) continue;
+    // The body rate at the epoch as the TC range-rate factors take it (batch_tight.cpp).
+    const Eigen::Vector3d omega_b = cursor.at(c.nodes[k].t_s).gyro_rad_s - c.x0.bg_rad_s;
+    problem.AddResidualBlock(detail::make_velocity_factor(f, opt, omega_b).release(), loss.get(),
+                             c.blocks[k].pose, c.blocks[k].motion);
+    ++res.report.velocities_used;
   }
   detail::warm_start(problem, c, opt, res.report);
   detail::solve_batch(problem, c, opt, t_start, res);

@@ -69,6 +69,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
   detail::ImuCursor cursor(imu);
   out.nodes.resize(n);
+  std::vector<ceres::ResidualBlockId> pr_ids, rr_ids;  // for the consistency figures
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0) continue;
     const Eigen::Vector3d omega_b = cursor.at(t[k]).gyro_rad_s - c.x0.bg_rad_s;
@@ -76,16 +77,16 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
         detail::make_epoch_factors(epochs[c.nodes[k].fix], c.origin_ecef_m, omega_b, opt, tight);
     for (size_t i = 0; i < f.pseudoranges.size(); ++i) {
       if (f.on_bias[i]) {
-        problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(), c.blocks[k].pose,
-                                 clock[k].data(), &bias[k]);
+        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
+                                                  c.blocks[k].pose, clock[k].data(), &bias[k]));
       } else {
-        problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(), c.blocks[k].pose,
-                                 clock[k].data());
+        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
+                                                  c.blocks[k].pose, clock[k].data()));
       }
     }
     for (auto& rr : f.range_rates)
-      problem.AddResidualBlock(rr.release(), loss.get(), c.blocks[k].pose, c.blocks[k].motion,
-                               clock[k].data());
+      rr_ids.push_back(problem.AddResidualBlock(rr.release(), loss.get(), c.blocks[k].pose,
+                                                c.blocks[k].motion, clock[k].data()));
     out.nodes[k].pseudoranges = static_cast<int>(f.pseudoranges.size());
     out.nodes[k].range_rates = static_cast<int>(f.range_rates.size());
     out.pseudorange_factors += out.nodes[k].pseudoranges;
@@ -107,6 +108,8 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     out.nodes[k].clock_drift_m_s = clock[k][1];
     out.nodes[k].pl_bias_m = bias[k];
   }
+  out.pseudorange_chi2_per_factor = detail::chi2_per_factor(problem, pr_ids);
+  out.range_rate_chi2_per_factor = detail::chi2_per_factor(problem, rr_ids);
   if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res);
   return out;
 }

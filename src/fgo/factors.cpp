@@ -217,6 +217,35 @@ bool PositionFactor::Evaluate(double const* const* x, double* residuals, double*
 }
 
 // ---------------------------------------------------------------------------------------------
+VelocityFactor::VelocityFactor(const Vector3d& meas, const Matrix3d& cov, const Vector3d& lever,
+                               const Vector3d& omega_b)
+    : meas_(meas), lever_velocity_b_(omega_b.cross(lever)), sqrt_info_(sqrt_information(cov)) {
+  if (!meas.allFinite() || !lever_velocity_b_.allFinite())
+    throw std::invalid_argument("velocity factor: non-finite input");
+}
+
+bool VelocityFactor::Evaluate(double const* const* x, double* residuals, double** jac) const {
+  Map<const Quaterniond> q(x[0] + 3);
+  Map<const Vector3d> v(x[1]);
+  const Matrix3d R = q.toRotationMatrix();
+  Map<Vector3d> res(residuals);
+  res = sqrt_info_ * (v + R * lever_velocity_b_ - meas_);
+  if (!jac) return true;
+  if (jac[0]) {
+    // d(R a)/d(dphi) = −R hat(a) for R <- R Exp(dphi); no dependence on the position.
+    Map<Eigen::Matrix<double, 3, 7, RowMajor>> J(jac[0]);
+    J.leftCols<3>().setZero();
+    J.rightCols<4>() = quat_ambient_jacobian(-sqrt_info_ * R * hat(lever_velocity_b_), q);
+  }
+  if (jac[1]) {
+    Map<Eigen::Matrix<double, 3, 9, RowMajor>> J(jac[1]);
+    J.setZero();
+    J.leftCols<3>() = sqrt_info_;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
 PriorFactor::PriorFactor(const double* pose0, const double* motion0,
                          const Eigen::Matrix<double, 15, 15>& cov)
     : pose0_(Map<const Eigen::Matrix<double, 7, 1>>(pose0)),

@@ -99,6 +99,12 @@ void validate_inputs(const std::vector<ImuSample>& imu, const std::vector<Positi
     Eigen::LLT<Matrix3d> llt(0.5 * (f.cov_ecef_m2 + f.cov_ecef_m2.transpose()));
     if (llt.info() != Eigen::Success || (f.cov_ecef_m2.diagonal().array() <= 0.0).any())
       throw InputError(where + ": covariance not positive definite (zero or negative sigma)");
+    if (!f.has_velocity) continue;
+    if (!f.v_ant_ecef_m_s.allFinite() || !f.cov_v_ecef_m2_s2.allFinite())
+      throw InputError(where + ": velocity is not finite (NaN/Inf)");
+    Eigen::LLT<Matrix3d> llt_v(0.5 * (f.cov_v_ecef_m2_s2 + f.cov_v_ecef_m2_s2.transpose()));
+    if (llt_v.info() != Eigen::Success || (f.cov_v_ecef_m2_s2.diagonal().array() <= 0.0).any())
+      throw InputError(where + ": velocity covariance not positive definite");
   }
 }
 
@@ -333,6 +339,12 @@ std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const
       f.p_ant_ecef_m - origin, f.cov_ecef_m2 * opt.position_cov_scale, opt.lever_arm_frd_m);
 }
 
+std::unique_ptr<VelocityFactor> make_velocity_factor(const PositionFix& f, const FgoOptions& opt,
+                                                     const Vector3d& omega_b_rad_s) {
+  return std::make_unique<VelocityFactor>(f.v_ant_ecef_m_s, f.cov_v_ecef_m2_s2, opt.lever_arm_frd_m,
+                                          omega_b_rad_s);
+}
+
 std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt,
                                                const Vector3d& origin) {
   const PriorSigmas& ps = opt.prior;
@@ -407,15 +419,19 @@ ceres::Solver::Options solver_options(const FgoOptions& opt, bool window) {
   return so;
 }
 
-Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,
+Matrix3d antenna_cov_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,
                          const Vector3d& lever) {
   Eigen::Matrix<double, 3, 6> J;
   J.leftCols<3>().setIdentity();
   J.rightCols<3>() = -s.q_eb.toRotationMatrix() * so3::hat(lever);
   const Vector3d p = antenna_position(s, lever);
   const Matrix3d R = rot_enu_from_ecef(llh_from_ecef(p));
-  const Matrix3d C = R * J * cov_pose * J.transpose() * R.transpose();
-  return C.diagonal().cwiseMax(0.0).cwiseSqrt();
+  return R * J * cov_pose * J.transpose() * R.transpose();
+}
+
+Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,
+                         const Vector3d& lever) {
+  return antenna_cov_enu(s, cov_pose, lever).diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
 ceres::Problem::Options chain_problem_options() {

@@ -100,6 +100,9 @@ std::unique_ptr<ImuFactor> make_imu_factor(std::shared_ptr<const Preintegration>
 std::unique_ptr<BiasRandomWalkFactor> make_bias_factor(double dt_s, const FgoOptions& opt);
 std::unique_ptr<PositionFactor> make_position_factor(const PositionFix& f, const FgoOptions& opt,
                                                      const Eigen::Vector3d& origin_ecef_m);
+/// The fix's velocity factor (f.has_velocity); omega_b_rad_s: body rate at the epoch (FRD).
+std::unique_ptr<VelocityFactor> make_velocity_factor(const PositionFix& f, const FgoOptions& opt,
+                                                     const Eigen::Vector3d& omega_b_rad_s);
 std::unique_ptr<PriorFactor> make_prior_factor(const NavState& s, const FgoOptions& opt,
                                                const Eigen::Vector3d& origin_ecef_m);
 /// Robust loss on the position factors (nullptr for kNone).
@@ -203,6 +206,14 @@ void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res);
 void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
                       SmootherResult& res);
 
+/// Sum over ids of the squared residual (whitened, without the robust loss) at the current
+/// parameter values, divided by ids.size(); NaN for no ids or a block that does not evaluate.
+double chi2_per_factor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids);
+
+/// ENU covariance (m², at the antenna) of the antenna position from the pose's 6x6 tangent
+/// covariance [dp, dphi]; antenna_std_enu is the square root of its diagonal.
+Eigen::Matrix3d antenna_cov_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,
+                                const Eigen::Vector3d& lever_arm_frd_m);
 /// ENU position std (m) at the antenna from the 6x6 pose tangent covariance.
 Eigen::Vector3d antenna_std_enu(const NavState& s, const Eigen::Matrix<double, 6, 6>& cov_pose,
                                 const Eigen::Vector3d& lever);

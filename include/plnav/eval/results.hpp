@@ -42,6 +42,13 @@ struct ExperimentResults {
   int seeds() const;
 };
 
+/// The table label of an algorithm key: ls LS, fgo FGO, lc_doppler LC+D (loose coupling plus
+/// Doppler LS velocities), tc TC, tc_no_doppler TC-D (TC without range rates); any other key
+/// upper-cased.
+std::string algorithm_label(const std::string& alg);
+/// Table order of an algorithm key: the five above in that order (0-4), every other key 5.
+int algorithm_rank(const std::string& alg);
+
 /// Mean and sample standard deviation (n-1; 0 for a single seed) of every metric over seeds.
 /// NaN values (e.g. no DOP) are left out of both; a metric NaN in every seed stays NaN.
 struct AggregatedMetrics {

@@ -34,6 +34,8 @@ struct CampaignResult {
   /// FGO gap figures (epochs without LS), per configuration name, one entry per seed.
   std::vector<std::pair<std::string, std::vector<GapReport>>> gaps;
   std::vector<std::pair<std::string, std::vector<GapReport>>> tc_gaps;  ///< The same for TC.
+  /// TC consistency figures (χ²/dof per factor type, NEES), per configuration, one per seed.
+  std::vector<std::pair<std::string, std::vector<Consistency>>> tc_consistency;
 };
 
 /// Runs e (see CampaignOptions). Throws InputError for --seeds without a scenario.
@@ -43,7 +45,9 @@ CampaignResult run_campaign(const Experiment& e, const CampaignOptions& opt,
 /// results.json as written: the eval module's schema plus, per configuration with FGO,
 /// "fgo_gap": {"epochs", "mae_2d_m", "max_2d_m", "mae_3d_m", "max_3d_m"} (means over seeds) —
 /// the FGO error at epochs where the LS has no position (GNSS outages), and "tc_gap" the same
-/// for the tightly coupled smoother.
+/// for the tightly coupled smoother; "tc_consistency": {"pseudorange_chi2_dof",
+/// "range_rate_chi2_dof", "nees" (means over seeds, with *_std for several seeds),
+/// "nees_epochs", "pseudorange_factors", "range_rate_factors" (means), "seeds"}.
 std::string campaign_json(const CampaignResult& c);
 
 /// Writes every output of the campaign into dir (created): results.json, results.md,

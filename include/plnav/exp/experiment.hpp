@@ -102,6 +102,10 @@ struct FgoSettings {
   /// Also run the tightly coupled smoother (needs a base station): 'fgo: {tc: false}' turns it
   /// off. Its options are the fgo run file's 'tight' section (docs/fgo.md).
   bool tc = true;
+  /// 'ablations: true' (default): two more rows per configuration (docs/run.md "Ablations"):
+  /// lc_doppler (FGO plus per-epoch Doppler LS velocity factors, needs a base) and
+  /// tc_no_doppler (TC with tight.use_doppler false, needs tc).
+  bool ablations = true;
   fgo::TightOptions tight;
   long line = 0;  ///< Line of the 'fgo' key in the experiment file.
 };

@@ -68,14 +68,32 @@ struct GapReport {
   double max_2d_m = 0.0;
 };
 
+/// Consistency of a TC run (docs/fgo.md "Consistency checks"): post-fit χ²/dof per factor type
+/// and the NEES of the antenna position against the truth.
+struct Consistency {
+  double pseudorange_chi2 = Metrics::kNaN;  ///< Σ r² / count of the pseudorange factors.
+  double range_rate_chi2 = Metrics::kNaN;   ///< The same for the range-rate factors.
+  long pseudorange_factors = 0, range_rate_factors = 0;
+  /// Mean over the evaluated epochs (those of the table metrics) of eᵀ C⁻¹ e, e the ENU error
+  /// against the truth and C the full 3x3 ENU batch covariance of the antenna position:
+  /// expectation 3 (3 degrees of freedom) when the covariance is right. NaN without covariance.
+  double nees = Metrics::kNaN;
+  long nees_epochs = 0;
+  bool ran = false;  ///< Filled (a TC batch run).
+};
+
 /// One factor-graph estimate of a configuration: loosely coupled (LS positions, results key
-/// "fgo", label "FGO") or tightly coupled (pseudoranges, key "tc", label "TC").
+/// "fgo", label "FGO"), tightly coupled (pseudoranges, key "tc", label "TC") or one of their
+/// ablations (key "lc_doppler", label "LC+D"; key "tc_no_doppler", label "TC-D").
 struct FusedRun {
   std::vector<TrajectoryPoint> traj;  ///< Antenna, every node; empty when it did not run.
   ErrorSeries errors;                 ///< At the LS epochs inside the evaluation window.
   Metrics metrics;
   GapReport gap;        ///< At the epochs without an LS position.
   std::string summary;  ///< One line from the smoother (iterations, cost), for the log.
+  /// Antenna position covariance (ENU, m²) per traj point; empty unless computed (TC).
+  std::vector<Eigen::Matrix3d> cov_enu_m2;
+  Consistency consistency;  ///< TC runs only (consistency.ran).
   bool ran() const { return !traj.empty(); }
 };
 
@@ -89,6 +107,10 @@ struct ConfigurationRun {
   Metrics ls_metrics;
   FusedRun lc;  ///< Loosely coupled FGO on the LS positions.
   FusedRun tc;  ///< Tightly coupled FGO on the pseudoranges of the same signals.
+  /// Ablations (fgo.ablations, docs/run.md "Ablations"): lc plus Doppler LS velocity factors,
+  /// and tc without its range-rate factors.
+  FusedRun lc_doppler;
+  FusedRun tc_no_doppler;
   /// Rover epochs whose selected signals number fewer than four (where LS has no fix).
   long epochs_below_4_signals = 0;
 };
@@ -110,7 +132,7 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
                        const ProgressFn& progress = {});
 
 /// Adds one seed's metrics to results (configuration and algorithm entries created on first
-/// use; "fgo" / "tc" only when the run has them).
+/// use; "fgo", "lc_doppler", "tc", "tc_no_doppler" in that order, only when the run has them).
 void add_to_results(const SeedRun& run, ExperimentResults& results);
 
 }  // namespace plnav::exp

@@ -94,6 +94,22 @@ class PositionFactor final : public ceres::SizedCostFunction<3, 7> {
   Eigen::Matrix3d sqrt_info_;
 };
 
+/// Antenna velocity (a per-epoch Doppler LS velocity, gnss/velocity_ls.hpp), residual 3:
+/// S (v + R_eb (omega_b × l_ant^b) − v_meas), S^T S = cov^-1, with omega_b the body rate at the
+/// epoch (data: the gyro minus the bias the preintegration started from, as the tightly coupled
+/// range-rate factor, tc_factors.hpp). Blocks: pose (7), motion (9).
+class VelocityFactor final : public ceres::SizedCostFunction<3, 7, 9> {
+ public:
+  VelocityFactor(const Eigen::Vector3d& v_ant_ecef_m_s, const Eigen::Matrix3d& cov_ecef_m2_s2,
+                 const Eigen::Vector3d& lever_arm_frd_m, const Eigen::Vector3d& omega_b_rad_s);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  Eigen::Vector3d meas_, lever_velocity_b_;  // lever_velocity_b_ = omega_b × l_ant (FRD, m/s)
+  Eigen::Matrix3d sqrt_info_;
+};
+
 /// Prior on one state, residual 15 in tangent order [dp, dphi, dv, dbg, dba]:
 /// S [p - p0, Log(R0^T R), v - v0, bg - bg0, ba - ba0]. Blocks: pose, motion.
 class PriorFactor final : public ceres::SizedCostFunction<15, 7, 9> {

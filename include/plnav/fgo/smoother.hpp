@@ -33,6 +33,12 @@ struct PositionFix {
   double t_s = 0.0;  ///< Continuous GPS seconds.
   Eigen::Vector3d p_ant_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_ecef_m2 = Eigen::Matrix3d::Identity();
+  /// Optional antenna velocity of the same epoch (e.g. a Doppler LS velocity,
+  /// gnss/velocity_ls.hpp) with its covariance: a VelocityFactor on the node (fgo/factors.hpp).
+  /// Used by run_batch; run_fixed_lag ignores it (docs/fgo.md "Velocity factors").
+  bool has_velocity = false;
+  Eigen::Vector3d v_ant_ecef_m_s = Eigen::Vector3d::Zero();        ///< ECEF (m/s).
+  Eigen::Matrix3d cov_v_ecef_m2_s2 = Eigen::Matrix3d::Identity();  ///< ECEF (m²/s²).
 };
 
 /// Navigation state of the body (IMU) at one instant.
@@ -153,6 +159,8 @@ struct SmootherReport {
   /// Fixes not used as gross outliers (height outside limits.hpp, or failing the innovation
   /// gate against the IMU prediction, docs/fgo.md "Outlier gate"); each named in warnings.
   long positions_rejected = 0;
+  /// Velocity factors added (PositionFix::has_velocity, batch only; a rejected fix adds none).
+  long velocities_used = 0;
   /// How the initial state was found (the caller sets it: AutoInit::description, "config",
   /// "reference", "truth"); empty when not told.
   std::string init_path;
@@ -193,6 +201,9 @@ struct SmootherResult {
   std::vector<NavState> states;
   std::vector<bool> has_position;                ///< Node carried a position factor.
   std::vector<Eigen::Vector3d> p_ant_std_enu_m;  ///< Empty unless compute_covariance.
+  /// Full antenna position covariance (ENU at the antenna, m²) per node, the matrix whose
+  /// diagonal's square root is p_ant_std_enu_m; empty unless compute_covariance (batch).
+  std::vector<Eigen::Matrix3d> p_ant_cov_enu_m2;
   SmootherReport report;
   /// Fixed lag only: lagged[k] is node k's estimate when it left the window (smoothed with the
   /// window_nodes nodes after it); the nodes still in the window at the end are smoothed

@@ -10,6 +10,7 @@
 ///
 /// Frames and time as in smoother.hpp: ECEF (WGS84), FRD body, continuous GPS seconds.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,13 @@ struct TightResult {
   SmootherResult smoother;
   std::vector<TightNodeInfo> nodes;
   long pseudorange_factors = 0, range_rate_factors = 0;
+  /// Post-fit consistency of the batch (docs/fgo.md "Consistency checks"): per factor type the
+  /// sum of the squared whitened residuals at the solution (without the robust loss) divided by
+  /// the number of factors; about 1 (a little less: the states absorb part of the noise) when
+  /// the sigmas are right, >> 1 when they are over-confident. NaN without such factors; the
+  /// fixed-lag smoother leaves them NaN.
+  double pseudorange_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
+  double range_rate_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Batch TC smoother over the whole recording. epochs: strictly increasing time, finite values
