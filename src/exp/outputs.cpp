@@ -58,6 +58,15 @@ std::vector<std::pair<const FusedRun*, std::string>> fused_of(const Configuratio
   return out;
 }
 
+/// A diagnostic figure rounded to 6 significant digits: the batch covariance
+/// (ceres::Covariance, SuiteSparse QR) differs in the last bits between threads, and results.json
+/// must be the same bytes for every --jobs (docs/run.md).
+double diagnostic(double x) {
+  if (!std::isfinite(x) || x == 0.0) return x;
+  const double scale = std::pow(10.0, 5 - static_cast<int>(std::floor(std::log10(std::abs(x)))));
+  return std::round(x * scale) / scale;
+}
+
 /// Mean and sample std over seeds of one consistency figure (finite values only).
 void mean_std_of(const std::vector<Consistency>& v, double Consistency::*m, nlohmann::json& j,
                  const std::string& key) {
@@ -68,8 +77,9 @@ void mean_std_of(const std::vector<Consistency>& v, double Consistency::*m, nloh
   const double mean = n ? s / n : Metrics::kNaN;
   for (const Consistency& c : v)
     if (std::isfinite(c.*m)) q += (c.*m - mean) * (c.*m - mean);
-  j[key] = num(mean);
-  if (v.size() > 1) j[key + "_std"] = num(n > 1 ? std::sqrt(q / (n - 1)) : Metrics::kNaN);
+  j[key] = num(diagnostic(mean));
+  if (v.size() > 1)
+    j[key + "_std"] = num(diagnostic(n > 1 ? std::sqrt(q / (n - 1)) : Metrics::kNaN));
 }
 
 nlohmann::json consistency_json(const std::vector<Consistency>& v) {

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -320,18 +319,6 @@ void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOpt
     res.p_ant_cov_enu_m2.push_back(C_enu);
     res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
   }
-}
-
-double chi2_per_factor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
-  if (ids.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double sum = 0.0;
-  for (ceres::ResidualBlockId id : ids) {
-    double cost = 0.0;
-    if (!problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr))
-      return std::numeric_limits<double>::quiet_NaN();
-    sum += 2.0 * cost;  // Ceres' cost is half the squared norm
-  }
-  return sum / static_cast<double>(ids.size());
 }
 
 }  // namespace detail

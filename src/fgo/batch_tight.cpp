@@ -1,6 +1,8 @@
 // Tightly coupled batch smoother: the IMU chain of the loosely coupled batch (build_batch_chain)
 // plus a clock state per node and one factor per signal.
 #include <chrono>
+#include <limits>
+#include <vector>
 
 #include <ceres/ceres.h>
 
@@ -9,6 +11,22 @@
 #include "tc_graph.hpp"
 
 namespace plnav::fgo {
+
+namespace detail {
+
+double chi2_per_factor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
+  if (ids.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (ceres::ResidualBlockId id : ids) {
+    double cost = 0.0;
+    if (!problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr))
+      return std::numeric_limits<double>::quiet_NaN();
+    sum += 2.0 * cost;  // Ceres' cost is half the squared norm
+  }
+  return sum / static_cast<double>(ids.size());
+}
+
+}  // namespace detail
 
 TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector<GnssEpoch>& epochs,
                             const NavState& init, const FgoOptions& opt,

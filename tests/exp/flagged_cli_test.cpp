@@ -132,9 +132,11 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
               0)
         << test::read_file(dir / "run.log");
     const auto run = counts_in(test::read_file(dir / "run.log"), mode);
-    ASSERT_EQ(run.size(), 2u) << test::read_file(dir / "run.log");  // LS, FGO
+    // LS, FGO and the lc_doppler ablation (fgo.ablations, on by default; it needs no TC).
+    ASSERT_EQ(run.size(), 3u) << test::read_file(dir / "run.log");
     EXPECT_EQ(run[0], want);
     EXPECT_EQ(run[1], want);
+    EXPECT_EQ(run[2], want);
   }
 
   // positions.max_pdop in plnav fuse: the rows whose pdop column is above the cap (counted here

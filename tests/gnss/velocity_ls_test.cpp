@@ -11,12 +11,13 @@
 
 #include "common/nees.hpp"
 #include "ls_synthetic.hpp"
+#include "plnav/core/geodesy.hpp"
 #include "plnav/gnss/velocity_ls.hpp"
 
 namespace plnav {
 namespace {
 
-const Eigen::Vector3d kVel(2.1, -1.3, 0.4);  // antenna velocity, ECEF (m/s)
+const Eigen::Vector3d kVel(2.1, -1.3, 0.4);  // |v| 2.5 m/s  // antenna velocity, ECEF (m/s)
 constexpr double kDrift_m_s = 17.5;          // relative clock drift (m/s)
 
 /// Five GPS-like satellites (moving at ~3.9 km/s) and two pseudolites ~60-110 m away; the base
@@ -95,6 +96,39 @@ TEST(VelocityLs, CovarianceIsConsistent) {
   EXPECT_FALSE(half.consistent());
   // chi2(3) per epoch: mean 3, std of the mean sqrt(6 / 600) = 0.1; 4 sigma.
   EXPECT_NEAR(chi2 / kEpochs, 3.0, 0.4);
+}
+
+// The LS position handed to the fit is off by dp ~ N(0, P), P = diag(4, 4, 9) m²: through the
+// pseudolites' lines of sight (60 and 110 m away, antenna at 2.5 m/s) that is ~0.05-0.1 m/s of
+// range-rate error against sigma 0.03. Ignoring P the velocity covariance is over-confident
+// (rejected); with P (the GLS of the header) the NEES is consistent at 99.9 %.
+TEST(VelocityLs, PositionCovarianceMakesNearPseudolitesConsistent) {
+  const Eigen::Vector3d p = test::rover_ecef();
+  const Eigen::Vector3d sd(2.0, 2.0, 3.0);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(llh_from_ecef(p)).transpose();  // ENU -> ECEF
+  const Eigen::Matrix3d P = R * sd.array().square().matrix().asDiagonal() * R.transpose();
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  test::NeesSum with_p, without_p;
+  for (int i = 0; i < 600; ++i) {
+    std::vector<RangeRateObservation> obs = geometry(p, 0.03);
+    observe(obs, p, &gen);
+    const Eigen::Vector3d dp =
+        R * Eigen::Vector3d(sd[0] * nd(gen), sd[1] * nd(gen), sd[2] * nd(gen));
+    const VelocityFit a = solve_velocity(obs, p + dp, &P), b = solve_velocity(obs, p + dp);
+    ASSERT_TRUE(a.ok() && b.ok());
+    with_p.add((a.v_ant_ecef_m_s - kVel).eval(), a.cov_v_ecef_m2_s2);
+    without_p.add((b.v_ant_ecef_m_s - kVel).eval(), b.cov_v_ecef_m2_s2);
+  }
+  std::printf("velocity NEES per dof with the position covariance %.3f, without %.3f\n",
+              with_p.average_per_dof(), without_p.average_per_dof());
+  EXPECT_TRUE(with_p.consistent()) << with_p.average_per_dof();
+  EXPECT_FALSE(without_p.consistent()) << without_p.average_per_dof();
+  Eigen::Matrix3d bad = P;
+  bad(0, 0) = std::nan("");
+  std::vector<RangeRateObservation> obs = geometry(p, 0.03);
+  observe(obs, p);
+  EXPECT_EQ(solve_velocity(obs, p, &bad).status, VelocityStatus::kFailed);
 }
 
 TEST(VelocityLs, TooFewAndFailedFitsGiveNoVelocity) {
