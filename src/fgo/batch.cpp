@@ -300,7 +300,16 @@ void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res) {
 }
 
 void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
-                      SmootherResult& res) {
+                      SmootherResult& res, const NodeExtraBlocks* extras) {
+  std::vector<Eigen::Matrix<double, 6, 6>> band;
+  if (extras && band_pose_covariances(problem, c, *extras, band)) {
+    for (size_t k = 0; k < c.blocks.size(); ++k) {
+      const Eigen::Matrix3d C_enu = antenna_cov_enu(res.states[k], band[k], opt.lever_arm_frd_m);
+      res.p_ant_cov_enu_m2.push_back(C_enu);
+      res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
+    }
+    return;
+  }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.num_threads = opt.num_threads;

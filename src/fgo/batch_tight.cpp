@@ -128,7 +128,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   }
   out.pseudorange_chi2_per_factor = detail::chi2_per_factor(problem, pr_ids);
   out.range_rate_chi2_per_factor = detail::chi2_per_factor(problem, rr_ids);
-  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res);
+  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res, &extras);
   return out;
 }
 

@@ -203,8 +203,17 @@ inline constexpr double kMaxNormalisedChi2 = 5.0;
 inline constexpr double kMinHeadingMotion_m = 5.0;
 void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res);
 /// Antenna position std per node (res.p_ant_std_enu_m) via ceres::Covariance, or a warning.
+/// With extras (the TC's clock blocks) the band recursion band_pose_covariances is tried first.
 void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
-                      SmootherResult& res);
+                      SmootherResult& res, const NodeExtraBlocks* extras = nullptr);
+/// The 6x6 tangent covariance of every node's pose block, (J^T J)^-1 of the whole problem (loss
+/// applied, as ceres::Covariance), by the block-tridiagonal recursion
+/// (src/fgo/band_covariance.cpp). False (out unspecified) when a parameter block belongs to no
+/// node, a residual couples nodes more than one apart, or a Schur complement is not positive
+/// definite: the caller then uses ceres::Covariance.
+bool band_pose_covariances(ceres::Problem& problem, const BatchChain& chain,
+                           const NodeExtraBlocks& extras,
+                           std::vector<Eigen::Matrix<double, 6, 6>>& out);
 
 /// Sum over ids of the squared residual (whitened, without the robust loss) at the current
 /// parameter values, divided by ids.size(); NaN for no ids or a block that does not evaluate.

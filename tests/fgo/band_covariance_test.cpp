@@ -1,0 +1,66 @@
+// The block-tridiagonal marginal covariance (src/fgo/band_covariance.cpp) against
+// ceres::Covariance (SPARSE_QR) on the same chain problem: the first 20 s of a simulated drive, 2 m
+// fixes plus Doppler-like velocity factors; and its refusal of a non-banded problem.
+#include <cstdio>
+
+#include <ceres/ceres.h>
+#include <gtest/gtest.h>
+
+#include "fgo/graph.hpp"
+#include "sim_drive.hpp"
+
+namespace plnav::fgo {
+namespace {
+
+TEST(BandCovariance, MatchesCeresCovariance) {
+  const Trajectory traj = test::make_drive(60.0);
+  const double t0 = traj.start_time_s();
+  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 20.0, 100.0);
+  std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 20.0, 1.0, 2.0);
+  FgoOptions opt = test::automotive_options();
+  SmootherReport report;
+  ceres::Problem problem(detail::chain_problem_options());
+  PoseManifold manifold;
+  detail::BatchChain c =
+      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
+                                test::truth_state(traj, t0), opt, report, problem, manifold);
+  ASSERT_EQ(c.nodes.size(), 21u);
+  for (size_t k = 0; k < c.nodes.size(); ++k) {
+    problem.AddResidualBlock(detail::make_position_factor(
+                                 fixes[static_cast<size_t>(c.nodes[k].fix)], opt, c.origin_ecef_m)
+                                 .release(),
+                             nullptr, c.blocks[k].pose);
+    PositionFix f = fixes[static_cast<size_t>(c.nodes[k].fix)];
+    f.v_ant_ecef_m_s = traj.state(f.t_s).v_ecef_m_s;
+    f.cov_v_ecef_m2_s2 = 0.01 * Eigen::Matrix3d::Identity();
+    problem.AddResidualBlock(
+        detail::make_velocity_factor(f, opt, Eigen::Vector3d(0.0, 0.0, 0.2)).release(), nullptr,
+        c.blocks[k].pose, c.blocks[k].motion);
+  }
+  std::vector<Eigen::Matrix<double, 6, 6>> band;
+  ASSERT_TRUE(detail::band_pose_covariances(problem, c, {}, band));
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const auto& b : c.blocks)
+    pairs.emplace_back(b.pose, b.pose);
+  ASSERT_TRUE(cov.Compute(pairs, &problem));
+  double worst = 0.0;
+  for (size_t k = 0; k < c.blocks.size(); ++k) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
+    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
+    const Eigen::Matrix<double, 6, 6> ref = C;
+    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
+  }
+  std::printf("band vs ceres::Covariance: largest relative difference %.2e\n", worst);
+  // Two exact factorisations of the same J^T J: rounding only (the information spans ~1e10).
+  EXPECT_LT(worst, 1e-6);
+  // A residual linking nodes 0 and 2 breaks the band: refused (ceres::Covariance is used then).
+  problem.AddResidualBlock(detail::make_bias_factor(2.0, opt).release(), nullptr,
+                           c.blocks[0].motion, c.blocks[2].motion);
+  EXPECT_FALSE(detail::band_pose_covariances(problem, c, {}, band));
+}
+
+}  // namespace
+}  // namespace plnav::fgo
