@@ -19,14 +19,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Loaded {
+struct AblationInputs {
   exp::Experiment e;
   exp::LoadedRecording rec;
 };
 
-const Loaded& default_run_inputs() {
-  static const Loaded x = [] {
-    Loaded l;
+const AblationInputs& ablation_inputs() {
+  static const AblationInputs x = [] {
+    AblationInputs l;
     l.e = exp::load_experiment((test::simulated_default() / "experiment.yaml").string());
     l.rec = exp::load_recording(l.e);
     return l;
@@ -34,9 +34,8 @@ const Loaded& default_run_inputs() {
   return x;
 }
 
-const exp::SeedRun& default_run() {
-  static const exp::SeedRun run =
-      exp::run_experiment(default_run_inputs().e, default_run_inputs().rec);
+const exp::SeedRun& ablation_default_run() {
+  static const exp::SeedRun run = exp::run_experiment(ablation_inputs().e, ablation_inputs().rec);
   return run;
 }
 
@@ -58,7 +57,7 @@ double mean_velocity_error(const exp::FusedRun& f, const exp::SeedRun& run) {
 }
 
 TEST(Ablations, DefaultRunHasBothRowsInTableOrder) {
-  const exp::SeedRun& run = default_run();
+  const exp::SeedRun& run = ablation_default_run();
   ASSERT_EQ(run.configurations.size(), 4u);
   for (const exp::ConfigurationRun& r : run.configurations) {
     ASSERT_TRUE(r.lc.ran() && r.lc_doppler.ran() && r.tc.ran() && r.tc_no_doppler.ran())
@@ -111,16 +110,16 @@ TEST(Ablations, SwitchOffDropsTheRows) {
   EXPECT_FALSE(e.fgo.ablations);
   exp::Experiment one = e;
   one.configurations.resize(1);
-  const exp::SeedRun run = exp::run_experiment(one, default_run_inputs().rec);
+  const exp::SeedRun run = exp::run_experiment(one, ablation_inputs().rec);
   EXPECT_TRUE(run.configurations[0].tc.ran());
   EXPECT_FALSE(run.configurations[0].lc_doppler.ran());
   EXPECT_FALSE(run.configurations[0].tc_no_doppler.ran());
   // Same TC and FGO as with the ablations on.
   EXPECT_EQ(run.configurations[0].tc.metrics.mae_3d_m,
-            default_run().configurations[0].tc.metrics.mae_3d_m);
+            ablation_default_run().configurations[0].tc.metrics.mae_3d_m);
   EXPECT_EQ(run.configurations[0].lc.metrics.mae_3d_m,
-            default_run().configurations[0].lc.metrics.mae_3d_m);
-  EXPECT_TRUE(default_run_inputs().e.fgo.ablations);  // on by default
+            ablation_default_run().configurations[0].lc.metrics.mae_3d_m);
+  EXPECT_TRUE(ablation_inputs().e.fgo.ablations);  // on by default
   const fs::path bad = test::simulated_default() / "abl_bad.yaml";
   const std::string text = test::emitted() + "fgo:\n  ablations: maybe\n";
   test::write_file(bad, text);
@@ -137,7 +136,7 @@ TEST(Ablations, SwitchOffDropsTheRows) {
 // factor types lies in [0.2, 2]: about 1 less what the states absorb (measured 0.47-0.53
 // pseudorange, 0.65-0.70 range rate on seed 1), not the > 5 of the warning.
 TEST(Consistency, DefaultIsNearItsExpectationAndReported) {
-  const exp::SeedRun& run = default_run();
+  const exp::SeedRun& run = ablation_default_run();
   for (const exp::ConfigurationRun& r : run.configurations) {
     const exp::Consistency& c = r.tc.consistency;
     ASSERT_TRUE(c.ran) << r.config.name;
@@ -157,7 +156,7 @@ TEST(Consistency, DefaultIsNearItsExpectationAndReported) {
   }
   // results.json per configuration.
   exp::CampaignOptions opt;
-  const exp::CampaignResult camp = exp::run_campaign(default_run_inputs().e, opt);
+  const exp::CampaignResult camp = exp::run_campaign(ablation_inputs().e, opt);
   const nlohmann::json j = nlohmann::json::parse(exp::campaign_json(camp));
   for (const auto& jc : j["configurations"]) {
     ASSERT_TRUE(jc.contains("tc_consistency")) << jc["name"];
@@ -174,11 +173,11 @@ TEST(Consistency, DefaultIsNearItsExpectationAndReported) {
 // chi2/dof >> 1 for the range rates (expected ~(0.03/0.001)^2 x 0.65 ~ 600 if nothing moved;
 // asserted > 25, five times the warning level) and as the warning line in the TC summary.
 TEST(Consistency, OverConfidentDopplerSigmaWarns) {
-  exp::Experiment e = default_run_inputs().e;
+  exp::Experiment e = ablation_inputs().e;
   e.configurations.resize(2);  // GPS, GPS+2PL
   e.fgo.tight.doppler_sigma_m_s = 0.001;
   e.fgo.ablations = false;
-  const exp::SeedRun run = exp::run_experiment(e, default_run_inputs().rec);
+  const exp::SeedRun run = exp::run_experiment(e, ablation_inputs().rec);
   for (const exp::ConfigurationRun& r : run.configurations) {
     const exp::Consistency& c = r.tc.consistency;
     std::printf("%s, doppler sigma 0.001 m/s: chi2/dof range rate %.1f, pseudorange %.2f\n",
