@@ -95,7 +95,12 @@ std::vector<TrajectoryPoint> run_lc(const Experiment& e, const LoadedRecording& 
     return {};
   }
   const Start start = initial_state(e, rec, fixes);
-  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, start.state, start.options);
+  fgo::FgoOptions opt = start.options;
+  // The velocities get the TC range-rate factors' robust loss: the same type, and the same
+  // per-component threshold in RMS terms on the norm of the 3-vector (x sqrt(3)).
+  opt.velocity_loss = e.fgo.tight.loss;
+  opt.velocity_loss_scale = e.fgo.tight.loss_scale * std::sqrt(3.0);
+  const fgo::SmootherResult res = fgo::run_batch(rec.imu, fixes, start.state, opt);
   summary =
       fmt::format("{}: {}; {} nodes ({} with a position, {} extra), {} iterations, cost {:.4g}; {}",
                   name, start.description, res.states.size(), res.report.positions_used,

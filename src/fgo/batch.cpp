@@ -41,6 +41,7 @@ void FgoOptions::validate() const {
   positive(prior.gyro_bias_rad_s, "prior gyro bias sigma");
   positive(prior.accel_bias_m_s2, "prior accel bias sigma");
   positive(loss_scale, "loss scale");
+  positive(velocity_loss_scale, "velocity loss scale");
   positive(gate_accel_sigma_m_s2, "gate acceleration sigma");
   if (!(gate_sigma >= 0.0) || !std::isfinite(gate_sigma))
     throw InputError("fuse: gate sigma must be a finite number >= 0 (0: no gate)");
@@ -350,6 +351,8 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
     if (rejected[k]) anchors[k].valid = false;
   detail::complete_chain(c, anchors, opt, problem, manifold);
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
+  const std::unique_ptr<ceres::LossFunction> velocity_loss =
+      detail::make_loss(opt.velocity_loss, opt.velocity_loss_scale);
   detail::ImuCursor cursor(imu);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     if (c.nodes[k].fix < 0 || rejected[c.nodes[k].fix]) continue;
@@ -360,8 +363,8 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
     if (!f.has_velocity) continue;
     // The body rate at the epoch as the TC range-rate factors take it (batch_tight.cpp).
     const Eigen::Vector3d omega_b = cursor.at(c.nodes[k].t_s).gyro_rad_s - c.x0.bg_rad_s;
-    problem.AddResidualBlock(detail::make_velocity_factor(f, opt, omega_b).release(), loss.get(),
-                             c.blocks[k].pose, c.blocks[k].motion);
+    problem.AddResidualBlock(detail::make_velocity_factor(f, opt, omega_b).release(),
+                             velocity_loss.get(), c.blocks[k].pose, c.blocks[k].motion);
     ++res.report.velocities_used;
   }
   detail::warm_start(problem, c, opt, res.report);

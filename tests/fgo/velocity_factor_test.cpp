@@ -115,6 +115,29 @@ TEST(VelocityFactor, BatchUsesDopplerVelocities) {
   EXPECT_LT(std::abs(test::mean_antenna_error_m(with_v.traj, c.states) - ep_b), 1e-4);
 }
 
+// One velocity 5 m/s off (100 sigma) at node 50: without a loss it drags that node's velocity
+// (measured 0.23 m/s; the IMU and the neighbours hold it); FgoOptions::velocity_loss (Huber at
+// 2 sqrt(3) sigma, plnav run's choice) bounds the pull to the clean nodes' level (0.025 m/s;
+// the clean mean is 0.018 m/s, BatchUsesDopplerVelocities).
+TEST(VelocityFactor, RobustLossBoundsAVelocityOutlier) {
+  VelocityCase v(0.05);
+  v.fixes[50].v_ant_ecef_m_s += Vector3d(5.0, 0.0, 0.0);
+  const double t = v.fixes[50].t_s;
+  auto error_at = [&](const SmootherResult& r) {
+    for (const NavState& s : r.states)
+      if (std::abs(s.t_s - t) < 1e-6) return (s.v_ecef_m_s - v.traj.state(t).v_ecef_m_s).norm();
+    return std::nan("");
+  };
+  const double plain = error_at(run_batch(v.imu(), v.fixes, v.init, v.opt));
+  v.opt.velocity_loss = RobustLoss::kHuber;
+  v.opt.velocity_loss_scale = 2.0 * std::sqrt(3.0);
+  const double robust = error_at(run_batch(v.imu(), v.fixes, v.init, v.opt));
+  std::printf("velocity outlier 5 m/s: node error %.3f m/s without a loss, %.3f with Huber\n",
+              plain, robust);
+  EXPECT_GT(plain, 0.15);
+  EXPECT_LT(robust, 0.05);
+}
+
 TEST(VelocityFactor, BadVelocityInputIsAnInputError) {
   VelocityCase v(0.05);
   v.fixes[3].cov_v_ecef_m2_s2 = -Matrix3d::Identity();

@@ -91,6 +91,11 @@ struct FgoOptions {
   bool earth_rotation = true;  ///< false: drop the Earth-rotation terms from the IMU factor.
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 3.0;  ///< Robust-loss threshold on the whitened residual (sigma).
+  /// Robust loss of the velocity factors (PositionFix::has_velocity) and its threshold on the
+  /// norm of the whitened 3-vector residual; not a run-file key (plnav run's lc_doppler sets the
+  /// TC's range-rate loss, docs/fgo.md "Velocity factors").
+  RobustLoss velocity_loss = RobustLoss::kNone;
+  double velocity_loss_scale = 3.0;
   /// Gross-outlier gate (docs/fgo.md "Outlier gate"): a fix whose Mahalanobis distance from the
   /// IMU prediction exceeds gate_sigma is not used (counted, warned). 0 disables the gate (the
   /// height plausibility check stays). The prediction's covariance grows with
