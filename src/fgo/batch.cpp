@@ -41,6 +41,7 @@ void FgoOptions::validate() const {
   positive(prior.gyro_bias_rad_s, "prior gyro bias sigma");
   positive(prior.accel_bias_m_s2, "prior accel bias sigma");
   positive(loss_scale, "loss scale");
+  positive(velocity_loss_scale, "velocity loss scale");
   positive(gate_accel_sigma_m_s2, "gate acceleration sigma");
   if (!(gate_sigma >= 0.0) || !std::isfinite(gate_sigma))
     throw InputError("fuse: gate sigma must be a finite number >= 0 (0: no gate)");
@@ -300,7 +301,16 @@ void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res) {
 }
 
 void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
-                      SmootherResult& res) {
+                      SmootherResult& res, const NodeExtraBlocks* extras) {
+  std::vector<Eigen::Matrix<double, 6, 6>> band;
+  if (extras && band_pose_covariances(problem, c, *extras, band)) {
+    for (size_t k = 0; k < c.blocks.size(); ++k) {
+      const Eigen::Matrix3d C_enu = antenna_cov_enu(res.states[k], band[k], opt.lever_arm_frd_m);
+      res.p_ant_cov_enu_m2.push_back(C_enu);
+      res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
+    }
+    return;
+  }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.num_threads = opt.num_threads;
@@ -315,7 +325,9 @@ void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOpt
   for (size_t k = 0; k < c.blocks.size(); ++k) {
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
     cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    res.p_ant_std_enu_m.push_back(antenna_std_enu(res.states[k], C, opt.lever_arm_frd_m));
+    const Eigen::Matrix3d C_enu = antenna_cov_enu(res.states[k], C, opt.lever_arm_frd_m);
+    res.p_ant_cov_enu_m2.push_back(C_enu);
+    res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
   }
 }
 
@@ -339,11 +351,21 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
     if (rejected[k]) anchors[k].valid = false;
   detail::complete_chain(c, anchors, opt, problem, manifold);
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(opt);
+  const std::unique_ptr<ceres::LossFunction> velocity_loss =
+      detail::make_loss(opt.velocity_loss, opt.velocity_loss_scale);
+  detail::ImuCursor cursor(imu);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     if (c.nodes[k].fix < 0 || rejected[c.nodes[k].fix]) continue;
     problem.AddResidualBlock(
         detail::make_position_factor(fixes[c.nodes[k].fix], opt, c.origin_ecef_m).release(),
         loss.get(), c.blocks[k].pose);
+    const PositionFix& f = fixes[c.nodes[k].fix];
+    if (!f.has_velocity) continue;
+    // The body rate at the epoch as the TC range-rate factors take it (batch_tight.cpp).
+    const Eigen::Vector3d omega_b = cursor.at(c.nodes[k].t_s).gyro_rad_s - c.x0.bg_rad_s;
+    problem.AddResidualBlock(detail::make_velocity_factor(f, opt, omega_b).release(),
+                             velocity_loss.get(), c.blocks[k].pose, c.blocks[k].motion);
+    ++res.report.velocities_used;
   }
   detail::warm_start(problem, c, opt, res.report);
   detail::solve_batch(problem, c, opt, t_start, res);

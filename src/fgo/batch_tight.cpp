@@ -1,6 +1,8 @@
 // Tightly coupled batch smoother: the IMU chain of the loosely coupled batch (build_batch_chain)
 // plus a clock state per node and one factor per signal.
 #include <chrono>
+#include <limits>
+#include <vector>
 
 #include <ceres/ceres.h>
 
@@ -9,6 +11,22 @@
 #include "tc_graph.hpp"
 
 namespace plnav::fgo {
+
+namespace detail {
+
+double chi2_per_factor(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids) {
+  if (ids.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (ceres::ResidualBlockId id : ids) {
+    double cost = 0.0;
+    if (!problem.EvaluateResidualBlock(id, false, &cost, nullptr, nullptr))
+      return std::numeric_limits<double>::quiet_NaN();
+    sum += 2.0 * cost;  // Ceres' cost is half the squared norm
+  }
+  return sum / static_cast<double>(ids.size());
+}
+
+}  // namespace detail
 
 TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector<GnssEpoch>& epochs,
                             const NavState& init, const FgoOptions& opt,
@@ -72,6 +90,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
   detail::ImuCursor cursor(imu);
   out.nodes.resize(n);
+  std::vector<ceres::ResidualBlockId> pr_ids, rr_ids;  // for the consistency figures
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0) continue;
     const Eigen::Vector3d omega_b = cursor.at(t[k]).gyro_rad_s - c.x0.bg_rad_s;
@@ -79,16 +98,16 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
         detail::make_epoch_factors(epochs[c.nodes[k].fix], c.origin_ecef_m, omega_b, opt, tight);
     for (size_t i = 0; i < f.pseudoranges.size(); ++i) {
       if (f.on_bias[i]) {
-        problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(), c.blocks[k].pose,
-                                 clock[k].data(), &bias[k]);
+        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
+                                                  c.blocks[k].pose, clock[k].data(), &bias[k]));
       } else {
-        problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(), c.blocks[k].pose,
-                                 clock[k].data());
+        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
+                                                  c.blocks[k].pose, clock[k].data()));
       }
     }
     for (auto& rr : f.range_rates)
-      problem.AddResidualBlock(rr.release(), loss.get(), c.blocks[k].pose, c.blocks[k].motion,
-                               clock[k].data());
+      rr_ids.push_back(problem.AddResidualBlock(rr.release(), loss.get(), c.blocks[k].pose,
+                                                c.blocks[k].motion, clock[k].data()));
     out.nodes[k].pseudoranges = static_cast<int>(f.pseudoranges.size());
     out.nodes[k].range_rates = static_cast<int>(f.range_rates.size());
     out.pseudorange_factors += out.nodes[k].pseudoranges;
@@ -110,7 +129,9 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     out.nodes[k].clock_drift_m_s = clock[k][1];
     out.nodes[k].pl_bias_m = bias[k];
   }
-  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res);
+  out.pseudorange_chi2_per_factor = detail::chi2_per_factor(problem, pr_ids);
+  out.range_rate_chi2_per_factor = detail::chi2_per_factor(problem, rr_ids);
+  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res, &extras);
   detail::report_clock_jumps(epochs, out);
   return out;
 }

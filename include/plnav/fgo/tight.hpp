@@ -10,6 +10,7 @@
 ///
 /// Frames and time as in smoother.hpp: ECEF (WGS84), FRD body, continuous GPS seconds.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,13 @@ struct TightResult {
   long clock_jumps_repaired = 0, clock_jumps_unrepaired = 0, clock_resets = 0;
   std::vector<double> clock_jump_times_s;
   std::vector<int> clock_jump_steps_ms;
+  /// Post-fit consistency of the batch (docs/fgo.md "Consistency checks"): per factor type the
+  /// sum of the squared whitened residuals at the solution (without the robust loss) divided by
+  /// the number of factors; about 1 (a little less: the states absorb part of the noise) when
+  /// the sigmas are right, >> 1 when they are over-confident. NaN without such factors; the
+  /// fixed-lag smoother leaves them NaN.
+  double pseudorange_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
+  double range_rate_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Batch TC smoother over the whole recording. epochs: strictly increasing time, finite values
