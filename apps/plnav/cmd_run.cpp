@@ -88,6 +88,7 @@ void print_gaps(const exp::CampaignResult& c) {
     }
   };
   print(c.gaps, "FGO");
+  print(c.lc_doppler_gaps, "LC+D");
   print(c.tc_gaps, "TC");
 }
 

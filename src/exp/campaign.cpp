@@ -46,6 +46,7 @@ void add_gaps(const SeedRun& run, CampaignResult& c) {
   for (const ConfigurationRun& r : run.configurations) {
     add_gap(r.config.name, r.lc, c.gaps);
     add_gap(r.config.name, r.tc, c.tc_gaps);
+    add_gap(r.config.name, r.lc_doppler, c.lc_doppler_gaps);
     add_consistency(r.config.name, r.tc, c);
   }
 }

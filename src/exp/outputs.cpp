@@ -160,6 +160,9 @@ std::string campaign_json(const CampaignResult& c) {
       if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["fgo_gap"] = gap_json(gaps);
     for (const auto& [name, gaps] : c.tc_gaps)
       if (name == jc["name"].get<std::string>() && !gaps.empty()) jc["tc_gap"] = gap_json(gaps);
+    for (const auto& [name, gaps] : c.lc_doppler_gaps)
+      if (name == jc["name"].get<std::string>() && !gaps.empty())
+        jc["lc_doppler_gap"] = gap_json(gaps);
     for (const auto& [name, v] : c.tc_consistency)
       if (name == jc["name"].get<std::string>() && !v.empty())
         jc["tc_consistency"] = consistency_json(v);

@@ -72,19 +72,24 @@ TEST(Ablations, DefaultRunHasBothRowsInTableOrder) {
     EXPECT_NE(r.tc_no_doppler.summary.find(" 0 range-rate factors"), std::string::npos)
         << r.tc_no_doppler.summary;
     EXPECT_EQ(r.tc_no_doppler.summary.find(" 0 pseudorange"), std::string::npos);
-    // The Doppler reaches the LC: its velocity is far closer to the truth (the simulated
-    // single-differenced Doppler noise is a few cm/s, the MEMS/LS-only velocity tenths of m/s).
-    // Seed 1: LC+D / FGO 0.15-0.25, 0.54 with PL02 alone (whose near-field line of sight from
-    // an 8 m LS fix makes the velocity LS down-weight it, velocity_ls.hpp); TC / TC-D 0.17-0.39.
-    // Bound 0.75: a Doppler that did not reach the smoother leaves the ratio near 1.
+    // The Doppler reaches the smoothers: their velocity is closer to the truth. Seed 1 of the
+    // u-blox-class default (issue 18: the simulator's Doppler has a speed-dependent multipath
+    // rate, twice as large for PLs, which the estimator's one range-rate sigma does not know):
+    // LC+D / FGO 0.83 (GPS), 0.44 (GPS+2PL), 0.44 (GPS+PL01), but 1.31 with PL02 alone (its
+    // near-field range rate, weighted like a satellite's, pulls the per-epoch velocity LS; the
+    // TC, which sees it next to the IMU, gains); TC / TC-D 0.84, 0.50, 0.56, 0.74. Bound 0.9: a
+    // Doppler that did not reach the smoother leaves the ratio at 1 (tc_no_doppler equals FGO
+    // to 1 %); PL02's LC+D velocity is printed, not bounded.
     const double v_lc = mean_velocity_error(r.lc, run);
     const double v_lcd = mean_velocity_error(r.lc_doppler, run);
     const double v_tcd = mean_velocity_error(r.tc_no_doppler, run);
     const double v_tc = mean_velocity_error(r.tc, run);
     std::printf("%s: mean velocity error FGO %.3f, LC+D %.3f, TC %.3f, TC-D %.3f m/s\n",
                 r.config.name.c_str(), v_lc, v_lcd, v_tc, v_tcd);
-    EXPECT_LT(v_lcd, 0.75 * v_lc) << r.config.name;
-    EXPECT_LT(v_tc, 0.75 * v_tcd) << r.config.name;
+    if (r.config.name != "GPS+PL02") {
+      EXPECT_LT(v_lcd, 0.9 * v_lc) << r.config.name;
+    }
+    EXPECT_LT(v_tc, 0.9 * v_tcd) << r.config.name;
   }
   ExperimentResults res;
   res.experiment = "parking_lot";
@@ -133,8 +138,12 @@ TEST(Ablations, SwitchOffDropsTheRows) {
 }
 
 // Default sigmas: the chi2/dof (sum of squared whitened residuals / factor count) of both
-// factor types lies in [0.2, 2]: about 1 less what the states absorb (measured 0.47-0.53
-// pseudorange, 0.65-0.70 range rate on seed 1), not the > 5 of the warning.
+// factor types is far from the > 5 of the warning. Range rates: about 1 less what the states
+// absorb, more where the simulator's multipath rate exceeds the class sigma (seed 1 of the
+// u-blox default: 1.12-1.72); bound [0.3, 3]. Pseudoranges: the class's AR(1) inflation
+// (pseudorange_sigma_scale 5.48, docs/fgo.md) trades the white-noise chi2 for the variance
+// of correlated multipath, so their chi2/dof sits well below 1 by design (measured 0.19-0.25;
+// 1/5.48^2 = 0.033 for white errors of the class sigma); bound [0.1, 2].
 TEST(Consistency, DefaultIsNearItsExpectationAndReported) {
   const exp::SeedRun& run = ablation_default_run();
   for (const exp::ConfigurationRun& r : run.configurations) {
@@ -143,10 +152,10 @@ TEST(Consistency, DefaultIsNearItsExpectationAndReported) {
     std::printf("%s: chi2/dof pseudorange %.3f, range rate %.3f, NEES %.2f (%ld epochs)\n",
                 r.config.name.c_str(), c.pseudorange_chi2, c.range_rate_chi2, c.nees,
                 c.nees_epochs);
-    EXPECT_GT(c.pseudorange_chi2, 0.2) << r.config.name;
+    EXPECT_GT(c.pseudorange_chi2, 0.1) << r.config.name;
     EXPECT_LT(c.pseudorange_chi2, 2.0) << r.config.name;
-    EXPECT_GT(c.range_rate_chi2, 0.2) << r.config.name;
-    EXPECT_LT(c.range_rate_chi2, 2.0) << r.config.name;
+    EXPECT_GT(c.range_rate_chi2, 0.3) << r.config.name;
+    EXPECT_LT(c.range_rate_chi2, 3.0) << r.config.name;
     EXPECT_EQ(r.tc.summary.find("chi2/dof 0"), std::string::npos);
     EXPECT_EQ(r.tc.summary.find("warning: range-rate"), std::string::npos) << r.tc.summary;
     // The NEES exists at every evaluated epoch (full covariance), is finite and positive.

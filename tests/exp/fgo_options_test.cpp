@@ -126,17 +126,19 @@ exp::ConfigurationRun run_2pl(exp::Experiment e) {
   return std::move(run.configurations.at(0));
 }
 
-/// Largest antenna distance between the FGO state and the LS position at every LS epoch.
-double max_fgo_minus_ls_m(const exp::ConfigurationRun& r) {
-  double worst = 0.0;
+/// Median antenna distance between the FGO state and the LS position over the LS epochs.
+double median_fgo_minus_ls_m(const exp::ConfigurationRun& r) {
+  std::vector<double> d;
   size_t j = 0;
   for (const TrajectoryPoint& ls : r.ls_traj) {
     while (j < r.lc.traj.size() && r.lc.traj[j].time - ls.time < -1e-3)
       ++j;
     if (j == r.lc.traj.size() || std::abs(r.lc.traj[j].time - ls.time) > 1e-3) continue;
-    worst = std::max(worst, (r.lc.traj[j].p_ecef_m - ls.p_ecef_m).norm());
+    d.push_back((r.lc.traj[j].p_ecef_m - ls.p_ecef_m).norm());
   }
-  return worst;
+  if (d.empty()) return std::nan("");
+  std::nth_element(d.begin(), d.begin() + long(d.size() / 2), d.end());
+  return d[d.size() / 2];
 }
 
 exp::ConfigurationRun run_2pl_scaled(const std::string& scale) {
@@ -148,9 +150,12 @@ TEST(FgoOptions, CovarianceScaleReachesTheSmoother) {
   const exp::ConfigurationRun def =
       run_2pl(exp::load_experiment((simulated_default() / "experiment.yaml").string()));
   // Position covariances x 1e-6 (sigmas / 1000): the position factors outweigh the IMU factors
-  // and pull the smoothed antenna towards the LS positions (seed 1: max offset 9.3 m -> 5.4 m;
-  // the batch's 30 LM iterations do not reach the exact limit FGO = LS, and the IMU factors of
-  // the automotive MEMS are themselves tight at 1 Hz, so only a clear shrink is asserted).
+  // and pull the smoothed antenna towards the LS positions. The median offset is the measure:
+  // the largest one sits at fixes the outlier gate or the chi2 down-weighting sets aside
+  // whatever their covariance (u-blox-class default, seed 1: median 3.28 m -> 1.39 m, max
+  // 11.1 -> 24.1 m; scales 1e-1 .. 1e-4 give 3.04 .. 2.39 m: the batch's LM iterations do not
+  // reach the exact limit FGO = LS and the automotive MEMS factors are tight at 1 Hz, so only
+  // a clear shrink, below 0.8 of the default, is asserted).
   const exp::ConfigurationRun tight = run_2pl_scaled("1.0e-6");
   // x 1e4 (sigmas x 100): the positions barely constrain the IMU drift over the ~110 s run, and
   // the smoothed error grows (seed 1: 3D MAE 3.6 m -> 5.3 m).
@@ -158,8 +163,8 @@ TEST(FgoOptions, CovarianceScaleReachesTheSmoother) {
   ASSERT_FALSE(def.lc.traj.empty());
   ASSERT_FALSE(tight.lc.traj.empty());
   ASSERT_FALSE(weak.lc.traj.empty());
-  const double d_def = max_fgo_minus_ls_m(def), d_tight = max_fgo_minus_ls_m(tight);
-  std::cout << "max |FGO - LS|: default " << d_def << " m, position_cov_scale 1e-6 " << d_tight
+  const double d_def = median_fgo_minus_ls_m(def), d_tight = median_fgo_minus_ls_m(tight);
+  std::cout << "median |FGO - LS|: default " << d_def << " m, position_cov_scale 1e-6 " << d_tight
             << " m; FGO 3D MAE: default " << def.lc.metrics.mae_3d_m << " m, scale 1e4 "
             << weak.lc.metrics.mae_3d_m << " m\n";
   EXPECT_LT(d_tight, 0.8 * d_def);

@@ -34,6 +34,8 @@ struct CampaignResult {
   /// FGO gap figures (epochs without LS), per configuration name, one entry per seed.
   std::vector<std::pair<std::string, std::vector<GapReport>>> gaps;
   std::vector<std::pair<std::string, std::vector<GapReport>>> tc_gaps;  ///< The same for TC.
+  /// The same for the lc_doppler ablation (empty with fgo.ablations false).
+  std::vector<std::pair<std::string, std::vector<GapReport>>> lc_doppler_gaps;
   /// TC consistency figures (χ²/dof per factor type, NEES), per configuration, one per seed.
   std::vector<std::pair<std::string, std::vector<Consistency>>> tc_consistency;
 };
