@@ -8,6 +8,7 @@
 // files are tested here too.
 #include <cmath>
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <utility>
 
@@ -32,8 +33,8 @@ void perturb_scalar(YAML::Node n) {
   if (YAML::convert<double>::decode(n, v)) n = v * 1.3 + 0.01;
 }
 
-/// Every number under node perturbed; the IMU preset swapped. Strings other than the preset
-/// stay (model names, ids), and so does a seed.
+/// Every number under node perturbed; the IMU preset and the receiver classes swapped. Other
+/// strings stay (model names, ids), and so does a seed.
 void perturb(YAML::Node node) {
   if (node.IsScalar()) {
     perturb_scalar(node);
@@ -41,6 +42,10 @@ void perturb(YAML::Node node) {
     for (auto kv : node) {
       if (kv.first.Scalar() == "preset" && kv.second.IsScalar()) {
         kv.second = kv.second.Scalar() == "automotive" ? "adis16465" : "automotive";
+      } else if (kv.first.Scalar() == "receiver_class" && kv.second.IsScalar()) {
+        // The simulated receiver's class (its whole table of truth values) swapped too: the
+        // estimator's class is the experiment's receiver_class, never the scenario's.
+        kv.second = kv.second.Scalar() == "ublox" ? "sdr" : "ublox";
       } else if (kv.first.Scalar() != "seed") {
         perturb(kv.second);
       }
@@ -151,12 +156,10 @@ TEST(InverseCrime, EstimatorOptionsDoNotDependOnTheScenariosErrorModels) {
 TEST(InverseCrime, PseudoliteSigmasDoNotComeFromTheScenario) {
   const auto& [base, moved] = simulated_pair();
   const std::string a = pl_sigmas(base), b = pl_sigmas(moved);
-  if (a != b && test::read_file(base.inputs.pl_config).find("sigma_m") != std::string::npos)
-    GTEST_SKIP() << "KNOWN INVERSE CRIME, pending the simulator branch of issue 18: plnav "
-                    "simulate still writes the scenario's pseudolites[].sigma_m into pl.yaml, "
-                    "so LS/TC weight the PLs with the truth's sigma:\n"
-                 << a << "vs perturbed\n"
-                 << b;
+  // plnav simulate writes no PL weight into pl.yaml (issue 18): the LS / TC weight the PLs with
+  // the estimator's ls.pl_sigma_m (receiver class), whatever the scenario's PL multipath.
+  EXPECT_FALSE(
+      std::regex_search(test::read_file(base.inputs.pl_config), std::regex("(^|\\n) *sigma_m:")));
   EXPECT_EQ(a, b);
 }
 
