@@ -37,6 +37,17 @@ void run_simulate(const SimulateArgs& a) {
                            s.imu.samples.size(), a.out);
   for (const auto& f : files)
     std::cerr << "  " << f << "\n";
+  // The truth of the receivers' 1 ms clock jumps (receiver class ublox), for checking what an
+  // estimator reports (docs/simulate.md "Receiver classes").
+  for (const auto* rx : {&s.rover, &s.base}) {
+    std::string jumps;
+    for (const sim::ClockJump& j : rx->clock_jumps)
+      jumps += fmt::format("{}{} {:+.0f} ms", jumps.empty() ? "" : ", ", j.tag.to_string(1),
+                           j.step_m / 299792.458);
+    std::cerr << fmt::format(
+        "plnav simulate: {} clock jumps: {}\n", rx == &s.rover ? "rover" : "base",
+        jumps.empty() ? "none" : std::to_string(rx->clock_jumps.size()) + " (" + jumps + ")");
+  }
 }
 
 void setup_simulate(CLI::App& app) {
