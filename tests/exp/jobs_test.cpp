@@ -12,9 +12,17 @@
 namespace plnav {
 namespace {
 
-exp::CampaignResult run_with_jobs(int jobs) {
-  const exp::Experiment e =
+/// The default's experiment; ablations: false where the test is about the merge, not the rows
+/// (the ablation rows' byte equality across threads is ParallelSeedsGiveTheSameBytesAsSerial's).
+exp::Experiment default_experiment(bool ablations) {
+  exp::Experiment e =
       exp::load_experiment((test::simulated_default() / "experiment.yaml").string());
+  e.fgo.ablations = ablations;
+  return e;
+}
+
+exp::CampaignResult run_with_jobs(int jobs, bool ablations = true) {
+  const exp::Experiment e = default_experiment(ablations);
   exp::CampaignOptions opt;
   opt.seeds = 3;
   opt.jobs = jobs;
@@ -34,8 +42,7 @@ TEST(Jobs, ParallelSeedsGiveTheSameBytesAsSerial) {
 }
 
 exp::CampaignResult run_slice(int seeds, int offset) {
-  const exp::Experiment e =
-      exp::load_experiment((test::simulated_default() / "experiment.yaml").string());
+  const exp::Experiment e = default_experiment(false);
   exp::CampaignOptions opt;
   opt.seeds = seeds;
   opt.seed_offset = offset;
@@ -47,7 +54,7 @@ exp::CampaignResult run_slice(int seeds, int offset) {
 TEST(Jobs, MergedSlicesEqualOneCampaign) {
   // A job array's pattern (docs/run.md): seeds 1-2 in one job, seed 3 in another, merged
   // through results.json, equal the 3-seed campaign (per-seed metrics round-trip exactly).
-  const exp::CampaignResult whole = run_with_jobs(2);
+  const exp::CampaignResult whole = run_with_jobs(2, false);
   const std::string d = test::temp_dir("exp_merge").string();
   ExperimentResults merged;
   for (const exp::CampaignResult& part : {run_slice(2, 0), run_slice(1, 2)}) {

@@ -84,31 +84,9 @@ TEST(TightCoupling, GarageTcEveryEpochAndBelowLcWhereLsHasNoFix) {
   }
 }
 
-TEST(TightCoupling, GarageFiveSeedsTcBelowLcWhereLsHasNoFix) {
-  // GPS only, the canyon leaves 2-3 high satellites, where clock and height are nearly one
-  // unknown: TC's error there varies from seed to seed (4.9-7.1 m against LC's 4.0-10.2 m in
-  // seeds 1-4), so the relation is asserted on the mean over 5 seeds.
-  const Garage& g = Garage::get();
-  exp::CampaignOptions opt;
-  opt.seeds = 5;
-  opt.work_dir = test::temp_dir("exp_tc_garage_seeds").string();
-  const exp::CampaignResult c = exp::run_campaign(g.e, opt);
-  ASSERT_EQ(c.gaps.size(), c.tc_gaps.size());
-  for (size_t k = 0; k < c.gaps.size(); ++k) {
-    double lc = 0, tc = 0;
-    ASSERT_EQ(c.gaps[k].second.size(), 5u);
-    ASSERT_EQ(c.tc_gaps[k].second.size(), 5u);
-    for (size_t s = 0; s < 5; ++s) {
-      lc += c.gaps[k].second[s].mae_3d_m / 5;
-      tc += c.tc_gaps[k].second[s].mae_3d_m / 5;
-    }
-    std::cout << fmt::format(
-        "{}: epochs without LS fix, mean of 5 seeds: TC 3D MAE {:.2f} m, LC "
-        "{:.2f} m\n",
-        c.gaps[k].first, tc, lc);
-    EXPECT_LT(tc, lc) << c.gaps[k].first;
-  }
-}
+// The garage's "TC below LC where LS has no fix", GPS alone included, is asserted over 20 seeds
+// in tests/slow/seeds_test.cpp (Seeds.GarageTcAgainstTheFairLcBaseline, Release only): it was a
+// 5-seed campaign here, the longest test of the sanitizer build.
 
 /// Errors (3D, antenna) of states against the truth at epochs where pred(t) holds.
 double mean_error_m(const std::vector<fgo::NavState>& states, const exp::LoadedRecording& rec,
