@@ -56,6 +56,13 @@ GpsTime GpsTime::from_week_tow(int week, double tow_s) {
   return GpsTime{week, tow_s};
 }
 
+int days_in_month(int year, int month) {
+  static constexpr int kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (month < 1 || month > 12) return 0;
+  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+  return kDays[month - 1] + (month == 2 && leap ? 1 : 0);
+}
+
 GpsTime GpsTime::from_calendar(const CalendarTime& c) {
   const int64_t days = days_from_civil(c.year, c.month, c.day) - kGpsEpochDays;
   const int64_t week = days >= 0 ? days / 7 : (days - 6) / 7;

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace plnav {
 
 namespace {
@@ -100,6 +102,15 @@ std::vector<std::string_view> split(std::string_view s, std::string_view delims,
   }
   if (merge && !out.empty() && out.back().empty()) out.pop_back();
   return out;
+}
+
+std::string format_number(double v) {
+  return fmt::format("{:.6g}", v);
+}
+
+std::string quote_field(std::string_view s, size_t max_chars) {
+  if (s.size() <= max_chars) return std::string(s);
+  return fmt::format("{}... ({} characters)", s.substr(0, max_chars), s.size());
 }
 
 }  // namespace plnav

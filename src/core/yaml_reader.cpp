@@ -35,7 +35,7 @@ std::string list_message(long size) {
 }
 
 std::string got(const YAML::Node& n) {
-  if (n.IsScalar()) return ", got '" + n.Scalar() + "'";
+  if (n.IsScalar()) return ", got '" + quote_field(n.Scalar()) + "'";
   if (n.IsSequence()) return ", got a list";
   if (n.IsMap()) return ", got a map";
   return ", got nothing";
@@ -88,6 +88,7 @@ std::string Range::describe(std::string_view unit) const {
     u.append(unit);
   }
   const bool lo = std::isfinite(min), hi = std::isfinite(max);
+  if (zero_too && lo && hi) return fmt::format("0 or in [{:g}, {:g}]{}", min, max, u);
   if (lo && hi && min_open) return fmt::format("> {:g} and <= {:g}{}", min, max, u);
   if (lo && hi) return fmt::format("in [{:g}, {:g}]{}", min, max, u);
   if (lo) return fmt::format("{} {:g}{}", min_open ? ">" : ">=", min, u);
@@ -168,7 +169,9 @@ double Reader::number(const YAML::Node& n, const std::string& what, const Range&
                       std::string_view unit) const {
   const double v = number(n, what);
   if (!range.contains(v))
-    fail_key(n, what, "must be " + range.describe(unit) + ", got " + n.Scalar());
+    fail_key(n, what,
+             "must be " + range.describe(unit) + ", got " +
+                 (n.Scalar().size() <= 24 ? n.Scalar() : format_number(v)));
   return v;
 }
 

@@ -17,6 +17,11 @@ struct CalendarTime {
   double second = 0.0;  ///< [0, 60)
 };
 
+/// Days of a month of the proleptic Gregorian calendar (28-31; 0 for a month outside 1..12):
+/// date readers check day <= days_in_month(year, month), so 2022/02/30 is refused rather than
+/// read as 2022/03/02.
+int days_in_month(int year, int month);
+
 /// An instant in GPS time. Kept as (week, tow) so that sub-microsecond differences survive:
 /// a single double of GPS seconds since 1980 keeps only ~0.2 us.
 ///

@@ -51,6 +51,22 @@ inline constexpr double kMinPositionSigma_m = 1e-4;
 /// sqrt(s) or per sqrt(Hz)); densities must be > 0 and at most this.
 inline constexpr double kMaxPseudorangeSigma_m = 10000.0;
 inline constexpr double kMaxNoiseDensity = 1e3;
+/// Smallest range sigma (m) any pseudorange, pseudolite or clock-bias sigma may state: 1 um,
+/// a thousand times below carrier-phase noise (~1 mm); a smaller sigma claims what no
+/// receiver measures, and 1e-300 made the weights 1/sigma^2 overflow to inf inside Ceres.
+inline constexpr double kMinRangeSigma_m = 1e-6;
+/// Smallest velocity / range-rate sigma (m/s): 1 um/s, a thousand times below the Doppler
+/// noise of a geodetic receiver (~1 mm/s).
+inline constexpr double kMinVelocitySigma_m_s = 1e-6;
+/// Smallest noise density of any IMU/clock process (SI units per sqrt(s) or per sqrt(Hz)):
+/// 1e-15, below the smallest figure of any sensor (a strategic-grade gyro's bias random walk
+/// ~1e-12 rad/s^2/sqrt(Hz); an H-maser's frequency random walk ~1e-9 m/s/sqrt(s)), yet its
+/// square times a 1 ms step (1e-33) stays far from double underflow.
+inline constexpr double kMinNoiseDensity = 1e-15;
+/// Smallest attitude sigma (deg): 1e-6 deg (3.6 mas), far below any attitude source (~1e-3 deg).
+inline constexpr double kMinAngleSigma_deg = 1e-6;
+/// Smallest Doppler sigma (Hz) a scenario may state besides 0 (= noiseless): 1e-6 Hz ~ 0.2 um/s.
+inline constexpr double kMinDopplerSigma_Hz = 1e-6;
 /// Largest Doppler sigma (Hz) and carrier-to-noise density (dB-Hz) a scenario may state.
 inline constexpr double kMaxDopplerSigma_Hz = 1.0e3;
 inline constexpr double kMaxCn0_dBHz = 100.0;
@@ -61,9 +77,18 @@ inline constexpr double kMaxClockBias_m = 1.0e6;
 /// Clock drift (m/s): 1e4 m/s ~ 33 ppm, above any TCXO (0.5-10 ppm).
 inline constexpr double kMaxClockDrift_m_s = 1.0e4;
 
+/// Largest distance (m) between a base position given in a config (or on the command line) and
+/// the base file's APPROX POSITION XYZ: 1 km. Receivers write an SPP (metres to tens of
+/// metres) or a surveyed point there; a kilometre apart is a wrong station or a sign slip, and
+/// 866 km ran to a trajectory 866 km off with only generic warnings.
+inline constexpr double kMaxBaseHeaderOffset_m = 1000.0;
+
 // --- Time ----------------------------------------------------------------------------------
 /// Longest recording or simulated drive (s): 7 days.
 inline constexpr double kMaxDuration_s = 7.0 * 86400.0;
+/// Shortest averaging or fit window (s): 1 ms, ten samples of the fastest IMU (10 kHz); a
+/// shorter window holds no sample, and 1e-300 s made the init loop step ~6e300 times.
+inline constexpr double kMinWindow_s = 1e-3;
 /// Smallest interval between graph nodes (s): 1 ms; below, the node count explodes.
 inline constexpr double kMinNodeInterval_s = 1e-3;
 /// IMU sample rate range (Hz).

@@ -30,4 +30,11 @@ std::string_view column(std::string_view line, size_t pos, size_t len);
 /// merge is true (whitespace-separated formats).
 std::vector<std::string_view> split(std::string_view s, std::string_view delims, bool merge);
 
+/// A number for a message: %g-like with 6 significant digits ("1e+308", "0.001", "12.5"), so
+/// an absurd input never prints as hundreds of digits; "nan"/"inf" as such.
+std::string format_number(double v);
+/// A field quoted for a message: the text itself when at most max_chars long, else its first
+/// max_chars characters and "... (N characters)".
+std::string quote_field(std::string_view s, size_t max_chars = 40);
+
 }  // namespace plnav

@@ -52,7 +52,10 @@ struct Range {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   bool min_open = false;
-  bool contains(double v) const { return (min_open ? v > min : v >= min) && v <= max; }
+  bool zero_too = false;  ///< 0 is accepted besides the interval (0 = off / noiseless).
+  bool contains(double v) const {
+    return (zero_too && v == 0.0) || ((min_open ? v > min : v >= min) && v <= max);
+  }
   /// "[0.001, 3600] s", "(0, 1000] m/s", ">= 0".
   std::string describe(std::string_view unit) const;
 };
@@ -63,6 +66,14 @@ inline Range positive(double max = std::numeric_limits<double>::infinity()) {
 /// [0, max].
 inline Range nonneg(double max = std::numeric_limits<double>::infinity()) {
   return {0.0, max, false};
+}
+/// [min, max]: a lower plausibility limit (limits.hpp) as well as an upper one.
+inline Range between(double min, double max) {
+  return {min, max, false};
+}
+/// 0 (off, noiseless, "from the file") or [min, max].
+inline Range zero_or(double min, double max) {
+  return {min, max, false, true};
 }
 
 /// Strict access to one file. A Reader carries the key path of the section it reads (prefix);
