@@ -163,9 +163,9 @@ class Loader {
     }
     if (const YAML::Node v = n["code"]) {
       try {
-        o.codes = parse_code_list(r_.string(v, "code"));
+        o.codes = parse_code_list(r_.string(v, "code"), "ls.code");
       } catch (const InputError& ex) {
-        r_.fail(v, std::string("code: ") + ex.what());
+        r_.fail(v, ex.what());
       }
     }
     if (const YAML::Node v = n["systems"]) {

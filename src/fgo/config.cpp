@@ -11,6 +11,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
 #include "plnav/core/yaml_reader.hpp"
+#include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/receiver_class.hpp"
 #include "plnav/imu/imu_data.hpp"
 
@@ -18,13 +19,22 @@ namespace plnav::fgo {
 
 namespace {
 
+using yaml::between;
 using yaml::nonneg;
 using yaml::positive;
 using yaml::Range;
 using yaml::Reader;
+using yaml::zero_or;
 
-/// Upper end of solver.position_cov_scale (FgoOptions::validate's limit).
+/// Range of solver.position_cov_scale (FgoOptions::validate's upper limit); below 1e-6 a fix
+/// would claim a millionth of its stated variance (1e-300 overflowed the weights).
+constexpr double kMinPositionCovScale = 1e-6;
 constexpr double kMaxPositionCovScale = 1e6;
+/// Range of the robust-loss scales (in sigmas) and of tight.pseudorange_sigma_scale: a loss
+/// scale below 1e-3 sigma treats every residual as an outlier; a sigma scale below 1e-3 claims
+/// a thousandth of the class's code sigma (1e-300 made Ceres' first evaluation fail).
+constexpr double kMinSigmaScale = 1e-3;
+constexpr double kMaxSigmaScale = 1e6;
 
 /// A file key: relative names are taken relative to the YAML file.
 std::string path_key(const Reader& r, const YAML::Node& map, const std::string& key) {
@@ -80,8 +90,17 @@ void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
   if (n["base_llh_deg_m"]) {
     g.base_llh_deg_m = llh_key(r, n, "base_llh_deg_m", g.base_llh_deg_m);
     g.has_base_llh = true;
+    g.base_llh_line = r.key_line(n, "base_llh_deg_m");
   }
   g.code = r.string(n, "code", g.code);
+  // Checked here, so the message names gnss.code and its line (it read "--code: ..." before).
+  if (const YAML::Node code = n["code"]) {
+    try {
+      (void)parse_code_list(g.code, r.path_of("code"));
+    } catch (const InputError& e) {
+      r.fail(code, e.what());
+    }
+  }
   g.max_gps = static_cast<int>(r.integer(n, "max_gps", g.max_gps, 0, 32));
   g.elevation_mask_deg =
       r.number(n, "elevation_mask_deg", g.elevation_mask_deg, {-90.0, 89.999}, "deg");
@@ -97,13 +116,13 @@ void parse_gnss(const Reader& r, const YAML::Node& n, GnssInputs& g) {
       r.fail_key(p, "pls", "expected a list of PL ids, e.g. [PL01, PL02], or all");
     }
   }
-  const Range sigma = nonneg(limits::kMaxPseudorangeSigma_m);
+  const Range sigma = zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
   g.sat_sigma_a_m = r.number(n, "sat_sigma_a_m", g.sat_sigma_a_m, sigma, "m");
   g.sat_sigma_b_m = r.number(n, "sat_sigma_b_m", g.sat_sigma_b_m, sigma, "m");
   if (!(g.sat_sigma_a_m + g.sat_sigma_b_m > 0.0))
     r.fail(n, r.path_of("sat_sigma_a_m") + ", sat_sigma_b_m: must not both be 0");
-  g.pl_sigma_m =
-      r.number(n, "pl_sigma_m", g.pl_sigma_m, positive(limits::kMaxPseudorangeSigma_m), "m");
+  g.pl_sigma_m = r.number(n, "pl_sigma_m", g.pl_sigma_m,
+                          between(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m");
 }
 
 /// gnss.receiver_class / gnss.base_receiver_class (the base defaults to the rover's class):
@@ -121,45 +140,49 @@ void parse_tight(const Reader& r, const YAML::Node& n, TightOptions& t) {
                    "prior_clock_m", "prior_clock_drift_m_s", "estimate_pl_bias",
                    "pl_bias_rw_m_sqrt_s", "prior_pl_bias_m", "robust_loss", "loss_scale", "doppler",
                    "doppler_sigma_m_s", "pseudorange_sigma_scale", "clock_jumps"});
-  const Range density = positive(limits::kMaxNoiseDensity);
+  const Range density = between(limits::kMinNoiseDensity, limits::kMaxNoiseDensity);
+  const Range range_sigma = between(limits::kMinRangeSigma_m, limits::kMaxClockBias_m);
   t.clock_white_frequency_m_sqrt_s = r.number(
       n, "clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s, density, "m/sqrt(s)");
   t.clock_random_walk_frequency_m_s_sqrt_s =
       r.number(n, "clock_random_walk_frequency_m_s_sqrt_s",
                t.clock_random_walk_frequency_m_s_sqrt_s, density, "m/s/sqrt(s)");
-  t.prior_clock_m =
-      r.number(n, "prior_clock_m", t.prior_clock_m, positive(limits::kMaxClockBias_m), "m");
-  t.prior_clock_drift_m_s = r.number(n, "prior_clock_drift_m_s", t.prior_clock_drift_m_s,
-                                     positive(limits::kMaxClockDrift_m_s), "m/s");
+  t.prior_clock_m = r.number(n, "prior_clock_m", t.prior_clock_m, range_sigma, "m");
+  t.prior_clock_drift_m_s =
+      r.number(n, "prior_clock_drift_m_s", t.prior_clock_drift_m_s,
+               between(limits::kMinVelocitySigma_m_s, limits::kMaxClockDrift_m_s), "m/s");
   t.estimate_pl_bias = r.boolean(n, "estimate_pl_bias", t.estimate_pl_bias);
   t.pl_bias_rw_m_sqrt_s =
       r.number(n, "pl_bias_rw_m_sqrt_s", t.pl_bias_rw_m_sqrt_s, density, "m/sqrt(s)");
-  t.prior_pl_bias_m =
-      r.number(n, "prior_pl_bias_m", t.prior_pl_bias_m, positive(limits::kMaxClockBias_m), "m");
+  t.prior_pl_bias_m = r.number(n, "prior_pl_bias_m", t.prior_pl_bias_m, range_sigma, "m");
   t.loss = loss_of(r, n, "robust_loss", t.loss);
-  t.loss_scale = r.number(n, "loss_scale", t.loss_scale, positive(1e6), "sigma");
+  t.loss_scale =
+      r.number(n, "loss_scale", t.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma");
   t.use_doppler = r.boolean(n, "doppler", t.use_doppler);
   t.doppler_sigma_m_s =
-      r.number(n, "doppler_sigma_m_s", t.doppler_sigma_m_s, positive(limits::kMaxSpeed_m_s), "m/s");
-  t.pseudorange_sigma_scale =
-      r.number(n, "pseudorange_sigma_scale", t.pseudorange_sigma_scale, positive(1e6), "");
+      r.number(n, "doppler_sigma_m_s", t.doppler_sigma_m_s,
+               between(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s), "m/s");
+  t.pseudorange_sigma_scale = r.number(n, "pseudorange_sigma_scale", t.pseudorange_sigma_scale,
+                                       between(kMinSigmaScale, kMaxSigmaScale), "");
   if (n["clock_jumps"])
     t.clock_jumps = r.choice(n["clock_jumps"], "clock_jumps", {"repair", "off"}) == "off"
                         ? ClockJumps::kOff
                         : ClockJumps::kRepair;
 }
 
-/// A noise density in its data-sheet unit, converted to SI once; the SI value must be at most
-/// limits::kMaxNoiseDensity (1e300 made the propagated covariance overflow).
+/// A noise density in its data-sheet unit, converted to SI once; the SI value must lie in
+/// [limits::kMinNoiseDensity, kMaxNoiseDensity] (1e300 made the propagated covariance
+/// overflow, 1e-300 its information).
 void density_key(const Reader& r, const YAML::Node& n, const char* key, double (*to_si)(double),
                  double& si) {
   const YAML::Node v = n[key];
   if (!v) return;
   const double x = r.number(v, key, positive(), "");
-  if (!(to_si(x) <= limits::kMaxNoiseDensity))
+  if (!(to_si(x) <= limits::kMaxNoiseDensity) || !(to_si(x) >= limits::kMinNoiseDensity))
     r.fail_key(v, key,
-               fmt::format("{:g} is {:g} in SI units, above the plausible {:g} (docs/limits.md)", x,
-                           to_si(x), limits::kMaxNoiseDensity));
+               fmt::format("{:g} is {:g} in SI units, outside the plausible [{:g}, {:g}] "
+                           "(docs/limits.md)",
+                           x, to_si(x), limits::kMinNoiseDensity, limits::kMaxNoiseDensity));
   si = to_si(x);
 }
 
@@ -332,28 +355,42 @@ void parse_output(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   }
 }
 
+/// Smallest prior bias sigmas: 1e-6 deg/h and 1e-6 mg, far below the bias stability of any
+/// strategic-grade gyro (~1e-4 deg/h) or accelerometer (~1e-3 mg).
+constexpr double kMinGyroBiasSigma_deg_h = 1e-6;
+constexpr double kMinAccelBiasSigma_mg = 1e-6;
+
 void parse_prior(const Reader& r, const YAML::Node& n, PriorSigmas& p) {
   r.check_keys(n, {"position_m", "velocity_m_s", "roll_pitch_deg", "yaw_deg", "gyro_bias_deg_h",
                    "accel_bias_mg"});
   // Absent keys keep the defaults (defaults.hpp-style documented constants: FuseDefaults).
-  p.position_m =
-      r.number(n, "position_m", p.position_m, positive(limits::kMaxPositionSigma_m), "m");
-  p.velocity_m_s =
-      r.number(n, "velocity_m_s", p.velocity_m_s, positive(limits::kMaxSpeed_m_s), "m/s");
+  p.position_m = r.number(n, "position_m", p.position_m,
+                          between(limits::kMinPositionSigma_m, limits::kMaxPositionSigma_m), "m");
+  p.velocity_m_s = r.number(n, "velocity_m_s", p.velocity_m_s,
+                            between(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s), "m/s");
   if (n["roll_pitch_deg"])
-    p.roll_pitch_rad =
-        r.number(n["roll_pitch_deg"], "roll_pitch_deg", positive(180.0), "deg") * kDegToRad;
+    p.roll_pitch_rad = r.number(n["roll_pitch_deg"], "roll_pitch_deg",
+                                between(limits::kMinAngleSigma_deg, 180.0), "deg") *
+                       kDegToRad;
   if (n["yaw_deg"])
-    p.yaw_rad = r.number(n["yaw_deg"], "yaw_deg", positive(360.0), "deg") * kDegToRad;
+    p.yaw_rad =
+        r.number(n["yaw_deg"], "yaw_deg", between(limits::kMinAngleSigma_deg, 360.0), "deg") *
+        kDegToRad;
   if (n["gyro_bias_deg_h"])
-    p.gyro_bias_rad_s = imu_units::rad_s_from_deg_h(
-        r.number(n["gyro_bias_deg_h"], "gyro_bias_deg_h",
-                 positive(limits::kMaxGyro_rad_s * kRadToDeg * 3600.0), "deg/h"));
+    p.gyro_bias_rad_s = imu_units::rad_s_from_deg_h(r.number(
+        n["gyro_bias_deg_h"], "gyro_bias_deg_h",
+        between(kMinGyroBiasSigma_deg_h, limits::kMaxGyro_rad_s * kRadToDeg * 3600.0), "deg/h"));
   if (n["accel_bias_mg"])
-    p.accel_bias_m_s2 = imu_units::m_s2_from_mg(
-        r.number(n["accel_bias_mg"], "accel_bias_mg",
-                 positive(limits::kMaxAccel_m_s2 / imu_units::m_s2_from_mg(1.0)), "mg"));
+    p.accel_bias_m_s2 = imu_units::m_s2_from_mg(r.number(
+        n["accel_bias_mg"], "accel_bias_mg",
+        between(kMinAccelBiasSigma_mg, limits::kMaxAccel_m_s2 / imu_units::m_s2_from_mg(1.0)),
+        "mg"));
 }
+
+/// Smallest standstill thresholds (std of the IMU over the static window): 1e-6 m/s^2 and
+/// 1e-9 rad/s, below the quantisation of any navigation IMU, so a quiet IMU can pass them.
+constexpr double kMinStandstillAccelStd_m_s2 = 1e-6;
+constexpr double kMinStandstillGyroStd_rad_s = 1e-9;
 
 void parse_init(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   r.check_keys(n, {"mode", "llh_deg_m", "velocity_ned_m_s", "rpy_deg", "reference_file",
@@ -368,16 +405,22 @@ void parse_init(const Reader& r, const YAML::Node& n, FuseConfig& c) {
                               {-limits::kMaxSpeed_m_s, limits::kMaxSpeed_m_s}, "m/s");
   c.init_rpy_deg = r.vec3(n, "rpy_deg", c.init_rpy_deg, {-360.0, 360.0}, "deg");
   c.reference_file = path_key(r, n, "reference_file");
-  c.auto_init.static_window_s = r.number(n, "static_window_s", c.auto_init.static_window_s,
-                                         positive(limits::kMaxDuration_s), "s");
+  // A window below 1 ms holds no IMU sample; 1e-300 s made the quiet-time loop of
+  // initial_state step ~6e300 times (limits::kMinWindow_s).
+  const Range window = between(limits::kMinWindow_s, limits::kMaxDuration_s);
+  c.auto_init.static_window_s =
+      r.number(n, "static_window_s", c.auto_init.static_window_s, window, "s");
   c.auto_init.min_displacement_m = r.number(n, "min_displacement_m", c.auto_init.min_displacement_m,
                                             positive(limits::kMaxInitOffset_m), "m");
   AutoInitOptions& ai = c.auto_init;
-  ai.standstill_accel_std_m_s2 = r.number(n, "standstill_accel_std_m_s2",
-                                          ai.standstill_accel_std_m_s2, positive(100.0), "m/s^2");
-  ai.standstill_gyro_std_rad_s = r.number(n, "standstill_gyro_std_rad_s",
-                                          ai.standstill_gyro_std_rad_s, positive(10.0), "rad/s");
-  ai.fit_window_s = r.number(n, "fit_window_s", ai.fit_window_s, positive(3600.0), "s");
+  ai.standstill_accel_std_m_s2 =
+      r.number(n, "standstill_accel_std_m_s2", ai.standstill_accel_std_m_s2,
+               between(kMinStandstillAccelStd_m_s2, 100.0), "m/s^2");
+  ai.standstill_gyro_std_rad_s =
+      r.number(n, "standstill_gyro_std_rad_s", ai.standstill_gyro_std_rad_s,
+               between(kMinStandstillGyroStd_rad_s, 10.0), "rad/s");
+  ai.fit_window_s =
+      r.number(n, "fit_window_s", ai.fit_window_s, between(limits::kMinWindow_s, 3600.0), "s");
   ai.max_tilt_deg = r.number(n, "max_tilt_deg", ai.max_tilt_deg, positive(180.0), "deg");
   if (c.init_mode == InitMode::kConfig && !n["llh_deg_m"])
     r.fail(n, "init.mode config needs init.llh_deg_m and init.rpy_deg");
@@ -395,8 +438,8 @@ double whitening_scale(const Reader& r, const YAML::Node& n) {
   if (!n.IsMap()) r.fail_key(n, "position_whitening", "must be a map {tau_s, interval_s}");
   const Reader w = r.at("position_whitening");
   w.check_keys(n, {"tau_s", "interval_s"});
-  const double tau_s =
-      w.number(w.require(n, "tau_s"), "tau_s", positive(limits::kMaxDuration_s), "s");
+  const double tau_s = w.number(w.require(n, "tau_s"), "tau_s",
+                                between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   const double dt_s = w.number(w.require(n, "interval_s"), "interval_s",
                                {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s");
   const double scale = position_whitening_scale(tau_s, dt_s);
@@ -420,9 +463,10 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
                                      positive(limits::kMaxAccel_m_s2), "m/s^2");
   c.mode = r.choice(n, "mode", c.mode, {"batch", "fixed-lag"});
   o.loss = loss_of(r, n, "robust_loss", o.loss);
-  o.loss_scale = r.number(n, "loss_scale", o.loss_scale, positive(1e6), "sigma");
-  o.position_cov_scale =
-      r.number(n, "position_cov_scale", o.position_cov_scale, positive(kMaxPositionCovScale), "");
+  o.loss_scale =
+      r.number(n, "loss_scale", o.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma");
+  o.position_cov_scale = r.number(n, "position_cov_scale", o.position_cov_scale,
+                                  between(kMinPositionCovScale, kMaxPositionCovScale), "");
   // The whitening model sets the scale itself: both keys in one section would be ambiguous.
   if (const YAML::Node w = n["position_whitening"]) {
     if (n["position_cov_scale"])
@@ -437,16 +481,17 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   // Below kMinNodeInterval_s the node count explodes (1e-9 s asked for GBs of nodes).
   o.max_node_interval_s = r.number(n, "max_node_interval_s", o.max_node_interval_s,
                                    {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s");
-  o.max_imu_gap_s =
-      r.number(n, "max_imu_gap_s", o.max_imu_gap_s, positive(limits::kMaxDuration_s), "s");
+  o.max_imu_gap_s = r.number(n, "max_imu_gap_s", o.max_imu_gap_s,
+                             between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   o.max_imu_gap_error_s = r.number(n, "max_imu_gap_error_s", o.max_imu_gap_error_s,
-                                   positive(limits::kMaxDuration_s), "s");
+                                   between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   o.earth_rotation = r.boolean(n, "earth_rotation", o.earth_rotation);
   o.max_iterations = static_cast<int>(r.integer(n, "max_iterations", o.max_iterations, 1, 100000));
   o.compute_covariance = r.boolean(n, "compute_covariance", o.compute_covariance);
   // Batch scale (docs/fgo.md "Batch scale"); the defaults are FgoOptions'.
+  // 0: off; else at least 1 s (a chunk holds a few fixes; 1e-300 s would loop per chunk).
   o.warm_start_chunk_s = r.number(n, "warm_start_chunk_s", o.warm_start_chunk_s,
-                                  nonneg(limits::kMaxDuration_s), "s");  // 0: off
+                                  zero_or(1.0, limits::kMaxDuration_s), "s");
   o.warm_start_max_iterations = static_cast<int>(
       r.integer(n, "warm_start_max_iterations", o.warm_start_max_iterations, 1, 100000));
   o.keep_imu_samples = r.boolean(n, "keep_imu_samples", o.keep_imu_samples);

@@ -439,15 +439,15 @@ LsRun run_least_squares(const LsInputs& in, const LsRunOptions& opt) {
   return run;
 }
 
-std::vector<ObsCode> parse_code_list(const std::string& text) {
+std::vector<ObsCode> parse_code_list(const std::string& text, const std::string& what) {
   std::vector<ObsCode> codes;
   for (std::string_view c : split(trim(text), ",", false)) {
     c = trim(c);
     if (c.size() != 3)
-      throw InputError("--code: '" + std::string(c) + "' is not a 3-character RINEX 3 code");
+      throw InputError(what + ": '" + std::string(c) + "' is not a 3-character RINEX 3 code");
     codes.push_back(ObsCode{c[0], c[1], c[2]});
   }
-  if (codes.empty()) throw InputError("--code: empty list");
+  if (codes.empty()) throw InputError(what + ": empty list");
   return codes;
 }
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "plnav/core/error.hpp"
+#include "plnav/core/limits.hpp"
 #include "plnav/core/yaml_reader.hpp"
 
 namespace plnav {
@@ -17,6 +18,9 @@ namespace {
 
 using RC = ReceiverClass;
 
+/// The min of every row is the lower plausibility limit of its kind (limits.hpp: 1 um range
+/// sigma, 1 um/s range-rate sigma, 1e-15 SI noise density, 1 ms correlation time), so no row
+/// can be set to 1e-300; the max its upper one.
 /// The measurements on the real recordings (bench/receiver_class_cmc.py, DESIGN.md §4c) and
 /// the literature figures behind every value; columns ublox, sdr, geodetic.
 const std::vector<ReceiverClassField> kFields = {
@@ -24,7 +28,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m/s",
      &RC::doppler_moving_m_s,
      {0.17, 0.10, 0.05},
-     0.0,
+     limits::kMinVelocitySigma_m_s,
      10.0,
      "range-rate sigma of one moving receiver (undifferenced)",
      "ublox: u-blox F9P handheld walk, residuals against RTK after the epoch's clock drift, "
@@ -34,7 +38,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m/s",
      &RC::doppler_static_m_s,
      {0.02, 0.05, 0.012},
-     0.0,
+     limits::kMinVelocitySigma_m_s,
      10.0,
      "range-rate sigma of one static receiver (the base)",
      "ublox: F9P static 0.018 m/s (DESIGN.md §4c); sdr: FLL thermal noise (Kaplan & Hegarty, "
@@ -45,7 +49,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m",
      &RC::sat_sigma_a_m,
      {0.15, 0.6, 0.12},
-     0.0,
+     limits::kMinRangeSigma_m,
      100.0,
      "code sigma, constant term a of a^2 + b^2/sin^2(el)",
      "code-minus-carrier RMS (bench/receiver_class_cmc.py): ublox, F9P walk 0.21 m at "
@@ -56,7 +60,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m",
      &RC::sat_sigma_b_m,
      {0.15, 0.6, 0.12},
-     0.0,
+     limits::kMinRangeSigma_m,
      100.0,
      "code sigma, elevation term b",
      "b = a (the equal-term shape of RTKLIB's default error model)"},
@@ -64,7 +68,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m",
      &RC::pl_sigma_m,
      {1.73, 6.91, 1.38},
-     0.0,
+     limits::kMinRangeSigma_m,
      1000.0,
      "pseudolite code sigma",
      "no PL recording at hand: the class's satellite sigma at the weighting's 5 deg clamp, "
@@ -73,7 +77,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m/sqrt(s)",
      &RC::clock_white_frequency_m_sqrt_s,
      {0.1, 0.1, 0.1},
-     0.0,
+     limits::kMinNoiseDensity,
      1e3,
      "receiver clock white-frequency density sqrt(q_wf)",
      "TCXO h0 = 2e-19 (Brown & Hwang, Introduction to Random Signals and Applied Kalman "
@@ -82,7 +86,7 @@ const std::vector<ReceiverClassField> kFields = {
      "m/s/sqrt(s)",
      &RC::clock_random_walk_frequency_m_s_sqrt_s,
      {0.3, 0.2, 0.2},
-     0.0,
+     limits::kMinNoiseDensity,
      1e3,
      "receiver clock random-walk-frequency density sqrt(q_rw)",
      "sdr, geodetic: TCXO h-2 = 2e-20 (Brown & Hwang): c sqrt(2 pi^2 h-2) = 0.19 m/s/sqrt(s); "
@@ -92,7 +96,7 @@ const std::vector<ReceiverClassField> kFields = {
      "s",
      &RC::multipath_tau_s,
      {15.0, 15.0, 5.0},
-     0.0,
+     limits::kMinWindow_s,
      86400.0,
      "correlation time of the code error (LC whitening tau, TC inflation)",
      "code-minus-carrier autocorrelation (bench/receiver_class_cmc.py): F9P walk 0.66 at 1 s, "

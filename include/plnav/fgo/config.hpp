@@ -29,6 +29,7 @@ struct GnssInputs {
   std::vector<std::string> nav_files;
   bool has_base_llh = false;
   Eigen::Vector3d base_llh_deg_m = Eigen::Vector3d::Zero();  ///< Absent: base header position.
+  long base_llh_line = 0;    ///< Line of gnss.base_llh_deg_m in the run file (for messages).
   std::string code = "C1C";  ///< Pseudorange code(s), "C1C" or "C1C,C1X".
   int max_gps = 0;           ///< N highest GPS satellites; 0 = all above the mask.
   double elevation_mask_deg = 15.0;

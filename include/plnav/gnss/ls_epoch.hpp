@@ -119,7 +119,8 @@ struct LsInputs {
 /// ephemeris store, a selected PL name that the config does not have).
 LsRun run_least_squares(const LsInputs& in, const LsRunOptions& opt);
 
-/// Parses "C1C" or "C1C,C1X" (throws InputError on a code that is not 3 characters).
-std::vector<ObsCode> parse_code_list(const std::string& text);
+/// Parses "C1C" or "C1C,C1X" (throws InputError on a code that is not 3 characters); what
+/// names the input in the message ("--code" on the command line, a config's key path).
+std::vector<ObsCode> parse_code_list(const std::string& text, const std::string& what = "--code");
 
 }  // namespace plnav
