@@ -16,6 +16,7 @@
 
 #include "command.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/core/limits.hpp"
 #include "plnav/core/table.hpp"
 #include "plnav/core/text.hpp"
 #include "plnav/eval/metrics.hpp"
@@ -26,6 +27,9 @@
 
 namespace plnav::cli {
 namespace {
+
+/// Largest GPS week --from/--to accept: the file readers' limit (week_tow_time, ~year 3900).
+constexpr double kMaxWeekArg = 100000.0;
 
 struct EvaluateArgs {
   std::string truth;
@@ -85,17 +89,31 @@ std::vector<TrajectoryPoint> read_reference(const EvaluateArgs& a) {
 
 /// "WEEK:TOW" (GPS week and seconds of week) or a number of seconds after t0.
 GpsTime parse_time_arg(const std::string& opt, const std::string& s, const GpsTime& t0) {
+  // Strict, with ranges: the week was cast to int unchecked (2147483648:0 was undefined
+  // behaviour and silently kept every epoch).
   const size_t colon = s.find(':');
   double a = 0.0, b = 0.0;
   if (colon == std::string::npos) {
     if (parse_double(s, a) != FieldStatus::kOk)
-      throw InputError(opt + ": '" + s + "' is neither WEEK:TOW nor seconds from the first epoch");
+      throw InputError(opt + ": '" + quote_field(s) +
+                       "' is neither WEEK:TOW nor seconds from the first epoch");
+    if (!(std::abs(a) <= limits::kMaxDuration_s))
+      throw InputError(
+          fmt::format("{}: {} s from the first epoch is outside +-{:g} s (7 days, "
+                      "the longest recording; docs/limits.md)",
+                      opt, format_number(a), limits::kMaxDuration_s));
     return t0 + a;
   }
   if (parse_double(std::string_view(s).substr(0, colon), a) != FieldStatus::kOk ||
-      parse_double(std::string_view(s).substr(colon + 1), b) != FieldStatus::kOk || a < 0 ||
-      a != std::floor(a) || b < 0 || b >= 604800.0)
-    throw InputError(opt + ": '" + s + "' is not WEEK:TOW (GPS week, seconds of week)");
+      parse_double(std::string_view(s).substr(colon + 1), b) != FieldStatus::kOk)
+    throw InputError(opt + ": '" + quote_field(s) +
+                     "' is not WEEK:TOW (GPS week, seconds of week)");
+  if (!(a >= 0.0 && a <= kMaxWeekArg && a == std::floor(a)))
+    throw InputError(fmt::format("{}: GPS week {} is not a whole number in [0, {:g}]", opt,
+                                 format_number(a), kMaxWeekArg));
+  if (!(b >= 0.0 && b < 604800.0))
+    throw InputError(
+        fmt::format("{}: time of week {} s is outside [0, 604800) s", opt, format_number(b)));
   return GpsTime::from_week_tow(static_cast<int>(a), b);
 }
 
