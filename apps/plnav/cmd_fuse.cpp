@@ -24,6 +24,7 @@
 #include "plnav/exp/fgo_stage.hpp"
 #include "plnav/exp/tc_inputs.hpp"
 #include "plnav/fgo/config.hpp"
+#include "plnav/gnss/base_position.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/io/positions.hpp"
@@ -204,6 +205,10 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   if (g.has_base_llh) {
     in.base_ecef_m =
         ecef_from_llh({g.base_llh_deg_m.x(), g.base_llh_deg_m.y(), g.base_llh_deg_m.z()});
+    // A given base far from the header's position is refused (866 km ran to a trajectory
+    // 866 km off with only generic warnings).
+    check_base_position(in.base_ecef_m, base.header, g.base_file,
+                        {"gnss.base_llh_deg_m", config_file, g.base_llh_line});
   } else if (base.header.has_approx_position) {
     in.base_ecef_m = base.header.approx_position_ecef_m;
     std::cerr << "plnav fuse: no gnss.base_llh_deg_m; using the base header APPROX POSITION XYZ\n";

@@ -13,6 +13,7 @@
 #include "plnav/core/limits.hpp"
 #include "plnav/core/text.hpp"
 #include "plnav/gnss/atmosphere.hpp"
+#include "plnav/gnss/base_position.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/ls_output.hpp"
 #include "plnav/gnss/receiver_class.hpp"
@@ -166,8 +167,10 @@ void run_ls(const LsArgs& a) {
   if (base) {
     if (!a.base_llh.empty()) {
       in.base_ecef_m = ecef_from_llh(parse_llh(a.base_llh));
+      check_base_position(in.base_ecef_m, base->header, a.base, {"--base-llh", "", 0});
     } else if (!a.base_xyz.empty()) {
       in.base_ecef_m = parse_xyz(a.base_xyz);
+      check_base_position(in.base_ecef_m, base->header, a.base, {"--base-xyz", "", 0});
     } else if (base->header.has_approx_position) {
       in.base_ecef_m = base->header.approx_position_ecef_m;
       const Llh l = llh_from_ecef(in.base_ecef_m);
