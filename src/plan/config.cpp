@@ -29,9 +29,9 @@ GpsTime parse_time(const Reader& r, const YAML::Node& n) {
     char tail = 0;
     const int got = std::sscanf(n.Scalar().c_str(), "%d-%d-%d %d:%d:%lf%c", &c.year, &c.month,
                                 &c.day, &c.hour, &c.minute, &c.second, &tail);
-    if (got != 6 || c.month < 1 || c.month > 12 || c.day < 1 || c.day > 31 || c.hour < 0 ||
-        c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0 || c.second >= 60 ||
-        c.year < 1980 || c.year > 2200)
+    if (got != 6 || c.month < 1 || c.month > 12 || c.day < 1 ||
+        c.day > days_in_month(c.year, c.month) || c.hour < 0 || c.hour > 23 || c.minute < 0 ||
+        c.minute > 59 || c.second < 0 || c.second >= 60 || c.year < 1980 || c.year > 2200)
       r.fail(n, "time.start must be 'YYYY-MM-DD hh:mm:ss' (GPS time) or {week, tow_s}");
     return GpsTime::from_calendar(c);
   }
@@ -52,7 +52,12 @@ void read_site(const Reader& r, const YAML::Node& n, PlanConfig& c, const std::s
   const YAML::Node nav = r.require(n, "nav_file", "site");
   c.nav_file = resolve(dir, r.text(nav, "nav_file"));
   c.nav_line = yaml::line_of(nav);
-  if (n["base_enu_m"]) c.base_enu_m = r.vec3(n["base_enu_m"], "base_enu_m");
+  // The base lies in the area's local ENU datum like every site (docs/plan.md): 1e308 m ran
+  // with every map scaled to include it.
+  if (const YAML::Node b = n["base_enu_m"]) {
+    c.base_enu_m = r.vec3(b, "base_enu_m");
+    check_datum(r, b, "site.base_enu_m", *c.base_enu_m);
+  }
 }
 
 void read_area(const Reader& r, const YAML::Node& n, PlanConfig& c, const std::string& dir) {
@@ -116,8 +121,10 @@ void read_signals(const Reader& r, const YAML::Node& n, PlanConfig& c) {
   }
   c.geometry.elev_mask_rad =
       r.number(n, "elevation_mask_deg", 15.0, {-5.0, 89.0}, "deg") * kDegToRad;
-  c.geometry.sat_sigma_a_m = r.number(n, "sat_sigma_a_m", 0.3, {0.0, 1e3}, "m");
-  c.geometry.sat_sigma_b_m = r.number(n, "sat_sigma_b_m", 0.3, {0.0, 1e3}, "m");
+  // 0 switches a term off; else at least 1 um (limits.hpp), like every range sigma.
+  const yaml::Range sigma = yaml::zero_or(limits::kMinRangeSigma_m, 1e3);
+  c.geometry.sat_sigma_a_m = r.number(n, "sat_sigma_a_m", 0.3, sigma, "m");
+  c.geometry.sat_sigma_b_m = r.number(n, "sat_sigma_b_m", 0.3, sigma, "m");
   if (!(c.geometry.sat_sigma_a_m + c.geometry.sat_sigma_b_m > 0.0))
     r.fail(n, "sat_sigma_a_m and sat_sigma_b_m cannot both be 0");
   c.pl_sigma_m = r.number(n, "pl_sigma_m", 0.5, {1e-3, 1e3}, "m");

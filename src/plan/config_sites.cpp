@@ -6,6 +6,7 @@
 
 #include "config_detail.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/core/text.hpp"
 
 namespace plnav::plan {
 namespace {
@@ -104,11 +105,11 @@ void check_datum(const Reader& r, const YAML::Node& n, const std::string& what,
                  const Eigen::Vector3d& enu_m) {
   const double h = std::hypot(enu_m.x(), enu_m.y());
   if (h > kDatumHorizontal_m || std::abs(enu_m.z()) > kDatumVertical_m)
-    r.fail(n, fmt::format("{} is {:.1f} km east/north and {:.1f} km up of the origin: outside "
-                          "the local ENU datum of the area (limits {:.0f} km, {:.0f} km; swapped "
+    r.fail(n, fmt::format("{} is {} km east/north and {} km up of the origin: outside "
+                          "the local ENU datum of the area (limits {:g} km, {:g} km; swapped "
                           "lat/lon or wrong units?)",
-                          what, h / 1e3, enu_m.z() / 1e3, kDatumHorizontal_m / 1e3,
-                          kDatumVertical_m / 1e3));
+                          what, format_number(h / 1e3), format_number(enu_m.z() / 1e3),
+                          kDatumHorizontal_m / 1e3, kDatumVertical_m / 1e3));
 }
 
 SiteSpec read_site_spec(const Reader& r, const YAML::Node& n, const PlanConfig& c,
