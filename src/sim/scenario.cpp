@@ -31,8 +31,8 @@ GpsTime parse_start(const Reader& r, const YAML::Node& n) {
     char tail = 0;
     if (std::sscanf(n.Scalar().c_str(), "%d-%d-%d %d:%d:%lf%c", &y, &mo, &d, &h, &mi, &s, &tail) !=
             6 ||
-        mo < 1 || mo > 12 || d < 1 || d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || s < 0 ||
-        s >= 60)
+        mo < 1 || mo > 12 || d < 1 || d > days_in_month(y, mo) || h < 0 || h > 23 || mi < 0 ||
+        mi > 59 || s < 0 || s >= 60)
       r.fail(n, "start_time must be 'YYYY-MM-DD hh:mm:ss' (GPS time) or {week, tow_s}");
     c.year = y, c.month = mo, c.day = d, c.hour = h, c.minute = mi, c.second = s;
     return GpsTime::from_calendar(c);
@@ -154,8 +154,9 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
   if (std::abs(o[0]) > 89.0 || std::abs(o[1]) > 360.0 || std::abs(o[2]) > 10000.0)
     r.fail(org, "origin_llh_deg_m out of range (|lat| <= 89 deg, |h| <= 10 km)");
   s.origin = Llh{o[0], o[1], o[2]};
-  s.gnss_rate_hz = r.positive_or(root, "gnss_rate_hz", s.gnss_rate_hz);
-  if (s.gnss_rate_hz > 20.0) r.fail(root["gnss_rate_hz"], "gnss_rate_hz must be <= 20");
+  // 0.01 Hz (a 100 s interval, above the 30 s of any archive) to 20 Hz; 1e-9 Hz used to fail
+  // only in the RINEX writer (INTERVAL beyond F10.3), naming the output instead of this key.
+  s.gnss_rate_hz = r.number(root, "gnss_rate_hz", s.gnss_rate_hz, yaml::between(0.01, 20.0), "Hz");
   s.imu_rate_hz = r.positive_or(root, "imu_rate_hz", s.imu_rate_hz);
   if (s.imu_rate_hz < 100.0 || s.imu_rate_hz > 400.0)
     r.fail(root["imu_rate_hz"], "imu_rate_hz must be in [100, 400]");

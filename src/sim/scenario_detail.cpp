@@ -26,10 +26,9 @@ ClockParams parse_clock(const Reader& r, const YAML::Node& n, const std::string&
   c.bias_m = cr.number(n, "bias_m", 0.0, {-limits::kMaxClockBias_m, limits::kMaxClockBias_m}, "m");
   c.drift_m_s = cr.number(n, "drift_m_s", 0.0,
                           {-limits::kMaxClockDrift_m_s, limits::kMaxClockDrift_m_s}, "m/s");
-  c.bias_rw_m_sqrt_s =
-      cr.number(n, "bias_rw_m_sqrt_s", 0.0, nonneg(limits::kMaxNoiseDensity), "m/sqrt(s)");
-  c.drift_rw_m_s_sqrt_s =
-      cr.number(n, "drift_rw_m_s_sqrt_s", 0.0, nonneg(limits::kMaxNoiseDensity), "m/s/sqrt(s)");
+  const Range density = yaml::zero_or(limits::kMinNoiseDensity, limits::kMaxNoiseDensity);
+  c.bias_rw_m_sqrt_s = cr.number(n, "bias_rw_m_sqrt_s", 0.0, density, "m/sqrt(s)");
+  c.drift_rw_m_s_sqrt_s = cr.number(n, "drift_rw_m_s_sqrt_s", 0.0, density, "m/s/sqrt(s)");
   return c;
 }
 

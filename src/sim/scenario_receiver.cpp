@@ -32,7 +32,8 @@ ThermalNoise parse_thermal(const Reader& r, const YAML::Node& n, ThermalNoise t,
   }
   // Sigmas above kMaxPseudorangeSigma_m make the simulator write non-finite observations.
   const Reader th = r.at(where);
-  const Range sigma = nonneg(limits::kMaxPseudorangeSigma_m);
+  // 0 = noiseless (the truth side may switch a term off); else at least 1 um (limits.hpp).
+  const Range sigma = yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
   t.code_sigma_at_ref_m = th.number(n, "code_sigma_at_ref_m", t.code_sigma_at_ref_m, sigma, "m");
   t.cn0_ref_dbhz =
       th.number(n, "cn0_ref_dbhz", t.cn0_ref_dbhz, positive(limits::kMaxCn0_dBHz), "dB-Hz");
@@ -40,8 +41,9 @@ ThermalNoise parse_thermal(const Reader& r, const YAML::Node& n, ThermalNoise t,
   t.elev_b_m = th.number(n, "elev_b_m", t.elev_b_m, sigma, "m");
   t.pl_code_sigma_m = th.number(n, "pl_code_sigma_m", t.pl_code_sigma_m, sigma, "m");
   t.phase_sigma_m = th.number(n, "phase_sigma_m", t.phase_sigma_m, sigma, "m");
-  t.doppler_sigma_hz = th.number(n, "doppler_sigma_hz", t.doppler_sigma_hz,
-                                 nonneg(limits::kMaxDopplerSigma_Hz), "Hz");
+  t.doppler_sigma_hz =
+      th.number(n, "doppler_sigma_hz", t.doppler_sigma_hz,
+                yaml::zero_or(limits::kMinDopplerSigma_Hz, limits::kMaxDopplerSigma_Hz), "Hz");
   return t;
 }
 
@@ -52,8 +54,11 @@ GaussMarkovParams parse_gm(const Reader& r, const YAML::Node& n, GaussMarkovPara
   if (!n) return def;
   r.check_keys(n, {"sigma_m", "tau_s"}, where);
   const Reader g = r.at(where);
-  def.sigma_m = g.number(n, "sigma_m", def.sigma_m, nonneg(limits::kMaxPseudorangeSigma_m), "m");
-  def.tau_s = g.number(n, "tau_s", def.tau_s, positive(limits::kMaxDuration_s), "s");
+  def.sigma_m =
+      g.number(n, "sigma_m", def.sigma_m,
+               yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m");
+  def.tau_s = g.number(n, "tau_s", def.tau_s,
+                       yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   return def;
 }
 
@@ -83,8 +88,8 @@ DopplerErrors parse_doppler(const Reader& r, const YAML::Node& n, DopplerErrors 
     p.static_sigma_m_s = mr.number(m, "static_sigma_m_s", p.static_sigma_m_s, speed, "m/s");
     p.speed_gain = mr.number(m, "speed_gain", p.speed_gain, nonneg(10.0), "");
     p.decorrelation_m = mr.number(m, "decorrelation_m", p.decorrelation_m, positive(1e3), "m");
-    p.static_tau_s =
-        mr.number(m, "static_tau_s", p.static_tau_s, positive(limits::kMaxDuration_s), "s");
+    p.static_tau_s = mr.number(m, "static_tau_s", p.static_tau_s,
+                               yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
     p.min_elevation_deg =
         mr.number(m, "min_elevation_deg", p.min_elevation_deg, {0.0, 90.0, true}, "deg");
     p.pl_factor = mr.number(m, "pl_factor", p.pl_factor, nonneg(1e3), "");
@@ -115,11 +120,11 @@ void parse_clock_keys(const Reader& r, const YAML::Node& n, ReceiverErrors& e,
   cc.h0_s = cr.number(n, "h0_s", cc.h0_s, nonneg(1e-10), "s");
   cc.hm2_per_s = cr.number(n, "hm2_per_s", cc.hm2_per_s, nonneg(1e-10), "1/s");
   const ClockDensities d = clock_densities_from_allan(cc.h0_s, cc.hm2_per_s);
-  // A random walk above kMaxNoiseDensity makes the simulated clock overflow to inf.
-  c.bias_rw_m_sqrt_s = cr.number(n, "bias_rw_m_sqrt_s", d.bias_rw_m_sqrt_s,
-                                 nonneg(limits::kMaxNoiseDensity), "m/sqrt(s)");
-  c.drift_rw_m_s_sqrt_s = cr.number(n, "drift_rw_m_s_sqrt_s", d.drift_rw_m_s_sqrt_s,
-                                    nonneg(limits::kMaxNoiseDensity), "m/s/sqrt(s)");
+  // A random walk above kMaxNoiseDensity makes the simulated clock overflow to inf; 0 = off.
+  const Range density = yaml::zero_or(limits::kMinNoiseDensity, limits::kMaxNoiseDensity);
+  c.bias_rw_m_sqrt_s = cr.number(n, "bias_rw_m_sqrt_s", d.bias_rw_m_sqrt_s, density, "m/sqrt(s)");
+  c.drift_rw_m_s_sqrt_s =
+      cr.number(n, "drift_rw_m_s_sqrt_s", d.drift_rw_m_s_sqrt_s, density, "m/s/sqrt(s)");
   e.clock_bias_given = static_cast<bool>(n["bias_m"]);
   e.clock_drift_given = static_cast<bool>(n["drift_m_s"]);
   c.bias_m = cr.number(n, "bias_m", 0.0, {-limits::kMaxClockBias_m, limits::kMaxClockBias_m}, "m");
@@ -129,8 +134,8 @@ void parse_clock_keys(const Reader& r, const YAML::Node& n, ReceiverErrors& e,
                                     nonneg(limits::kMaxClockBias_m), "m");
   cc.initial_drift_sigma_m_s = cr.number(n, "initial_drift_sigma_m_s", cc.initial_drift_sigma_m_s,
                                          nonneg(limits::kMaxClockDrift_m_s), "m/s");
-  cc.steering_tau_s =
-      cr.number(n, "steering_tau_s", cc.steering_tau_s, positive(limits::kMaxDuration_s), "s");
+  cc.steering_tau_s = cr.number(n, "steering_tau_s", cc.steering_tau_s,
+                                yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   if (cc.behaviour == ClockBehaviour::kMsJumps) {
     const double lim = clock_jump_threshold_m();
     if (std::abs(c.bias_m) >= lim)
@@ -201,7 +206,7 @@ SurveyErrors parse_survey(const Reader& r, const YAML::Node& n) {
   if (!n) return s;
   r.check_keys(n, {"base_sigma_m", "pl_sigma_m", "pl_phase_centre_sigma_m"}, "errors.survey");
   const Reader sr = r.at("errors.survey");
-  const Range m = nonneg(10.0);
+  const Range m = yaml::zero_or(limits::kMinRangeSigma_m, 10.0);  // 0 = surveyed exactly
   s.base_sigma_m = sr.number(n, "base_sigma_m", 0.0, m, "m");
   s.pl_sigma_m = sr.number(n, "pl_sigma_m", 0.0, m, "m");
   s.pl_phase_centre_sigma_m = sr.number(n, "pl_phase_centre_sigma_m", 0.0, m, "m");

@@ -157,27 +157,39 @@ std::vector<std::string> write_simulation(const Scenario& sc, const Simulation& 
                                           const std::string& out_dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  const bool existed = fs::exists(out_dir);
   fs::create_directories(out_dir, ec);
   if (!fs::is_directory(out_dir)) throw InputError(out_dir, 0, "cannot create the output folder");
   const fs::path dir(out_dir);
   const std::string nav_name = fs::path(sc.nav_file).filename().string();
+  const std::vector<std::string> names = {"rover.obs", "base.obs", nav_name,         "imu.csv",
+                                          "truth.csv", "pl.yaml",  "experiment.yaml"};
   auto write_text = [&](const std::string& name, const std::string& text) {
     std::FILE* f = std::fopen((dir / name).string().c_str(), "wb");
     if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
       throw InputError((dir / name).string(), 0, "cannot write the file");
   };
-  write_reproducible_obs((dir / "rover.obs").string(), sim.rover.obs);
-  write_reproducible_obs((dir / "base.obs").string(), sim.base.obs);
-  if (!fs::exists(dir / nav_name) || !fs::equivalent(sc.nav_file, dir / nav_name)) {
-    fs::copy_file(sc.nav_file, dir / nav_name, fs::copy_options::overwrite_existing, ec);
-    if (ec)
-      throw InputError((dir / nav_name).string(), 0, "cannot copy the nav file: " + ec.message());
+  try {
+    write_reproducible_obs((dir / "rover.obs").string(), sim.rover.obs);
+    write_reproducible_obs((dir / "base.obs").string(), sim.base.obs);
+    if (!fs::exists(dir / nav_name) || !fs::equivalent(sc.nav_file, dir / nav_name)) {
+      fs::copy_file(sc.nav_file, dir / nav_name, fs::copy_options::overwrite_existing, ec);
+      if (ec)
+        throw InputError((dir / nav_name).string(), 0, "cannot copy the nav file: " + ec.message());
+    }
+    write_imu_csv((dir / "imu.csv").string(), sim.imu.samples);
+    write_truth_csv((dir / "truth.csv").string(), sim.truth);
+    write_text("pl.yaml", pl_config_yaml(sc, sim.sites));
+    write_text("experiment.yaml", experiment_yaml(sc, nav_name, sim.sites));
+  } catch (...) {
+    // Never a half output: the set's files go (an older complete set would now be mixed with
+    // new files), and the folder too when this call created it.
+    for (const std::string& n : names)
+      if (n != nav_name || !fs::equivalent(sc.nav_file, dir / n, ec)) fs::remove(dir / n, ec);
+    if (!existed) fs::remove(dir, ec);
+    throw;
   }
-  write_imu_csv((dir / "imu.csv").string(), sim.imu.samples);
-  write_truth_csv((dir / "truth.csv").string(), sim.truth);
-  write_text("pl.yaml", pl_config_yaml(sc, sim.sites));
-  write_text("experiment.yaml", experiment_yaml(sc, nav_name, sim.sites));
-  return {"rover.obs", "base.obs", nav_name, "imu.csv", "truth.csv", "pl.yaml", "experiment.yaml"};
+  return names;
 }
 
 }  // namespace plnav::sim
