@@ -58,19 +58,20 @@ ImuReadReport to_report(const NumericTableReport& r) {
 }
 
 /// Plausibility of one sample's (mean) rates, after unit conversion: a 1e200 rad/s gyro or a
-/// 1e10 m/s^2 accel value is a unit or column error, refused before it reaches a solver.
+/// 1e10 m/s^2 accel value is a unit or column error, refused before it reaches a solver. The
+/// message's magnitude is the overflow-safe stableNorm (norm() printed 1e200 as |inf|).
 void check_rates(const std::string& path, long line, const Eigen::Vector3d& gyro_rad_s,
                  const Eigen::Vector3d& accel_m_s2, const char* what) {
   if (!gyro_rad_s.allFinite() || !(gyro_rad_s.norm() <= limits::kMaxGyro_rad_s))
     throw InputError(path, line,
                      fmt::format("{}angular rate |{:.6g}| rad/s exceeds the limit {} rad/s (a unit "
                                  "or column error? see gyro_unit / the column map)",
-                                 what, gyro_rad_s.norm(), limits::kMaxGyro_rad_s));
+                                 what, gyro_rad_s.stableNorm(), limits::kMaxGyro_rad_s));
   if (!accel_m_s2.allFinite() || !(accel_m_s2.norm() <= limits::kMaxAccel_m_s2))
     throw InputError(path, line,
                      fmt::format("{}specific force |{:.6g}| m/s^2 exceeds the limit {} m/s^2 (a "
                                  "unit or column error? see accel_unit / the column map)",
-                                 what, accel_m_s2.norm(), limits::kMaxAccel_m_s2));
+                                 what, accel_m_s2.stableNorm(), limits::kMaxAccel_m_s2));
 }
 
 double accel_scale_of(AccelUnit u) {

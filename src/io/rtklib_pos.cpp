@@ -59,7 +59,12 @@ double field(const TextLines& t, long ln, std::string_view s, const char* what) 
   return v;
 }
 
-GpsTime parse_time(const TextLines& t, long ln, std::string_view a, std::string_view b) {
+/// The line's own time text, as the file has it: "2022/01/01 00:00:01.000".
+std::string time_text(std::string_view a, std::string_view b) {
+  return fmt::format("{} {}", a, b);
+}
+
+GpsTime parse_time(const TextLines& t, long ln, std::string_view a, std::string_view b, bool utc) {
   if (a.find('/') != std::string_view::npos) {
     const auto d = split(a, "/", false);
     const auto c = split(b, ":", false);
@@ -69,8 +74,11 @@ GpsTime parse_time(const TextLines& t, long ln, std::string_view a, std::string_
         parse_int(d[1], mo) != FieldStatus::kOk || parse_int(d[2], dd) != FieldStatus::kOk ||
         parse_int(c[0], hh) != FieldStatus::kOk || parse_int(c[1], mi) != FieldStatus::kOk ||
         parse_double(c[2], sec) != FieldStatus::kOk || y < 1980 || y > 2200 || mo < 1 || mo > 12 ||
-        dd < 1 || dd > 31 || hh < 0 || hh > 23 || mi < 0 || mi > 59 || sec < 0.0 || sec >= 61.0)
-      throw InputError(t.path, ln, fmt::format("bad GPST time '{} {}'", a, b));
+        dd < 1 || dd > days_in_month(static_cast<int>(y), static_cast<int>(mo)) || hh < 0 ||
+        hh > 23 || mi < 0 || mi > 59 || sec < 0.0 || sec >= 61.0)
+      throw InputError(t.path, ln,
+                       fmt::format("bad {} time '{}' (a valid YYYY/MM/DD hh:mm:ss date)",
+                                   utc ? "UTC" : "GPST", time_text(a, b)));
     return GpsTime::from_calendar(CalendarTime{static_cast<int>(y), static_cast<int>(mo),
                                                static_cast<int>(dd), static_cast<int>(hh),
                                                static_cast<int>(mi), sec});
@@ -88,7 +96,7 @@ PosForm guess_form(const Eigen::Vector3d& abc) {
 std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
   PosHeader hdr = parse_pos_comments(t);
   std::vector<FileEpoch> out;
-  TimeOrder order;
+  std::string prev_time;  // the previous data line's time text
   size_t nfields = 0;
   for (size_t i = 0; i < t.lines.size(); ++i) {
     const std::string& l = t.lines[i];
@@ -106,9 +114,14 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
     nfields = f.size();
     FileEpoch e;
     e.line = ln;
-    e.time = parse_time(t, ln, f[0], f[1]);
+    e.time = parse_time(t, ln, f[0], f[1], hdr.utc);
     if (hdr.utc) e.time = e.time + gps_minus_utc_s(e.time);
-    order.check(t.path, ln, e.time);
+    // The order check quotes the file's own text (UTC files: not the converted GPS time).
+    if (!out.empty() && !(e.time > out.back().time))
+      throw InputError(t.path, ln,
+                       fmt::format("time '{}' ({}) does not increase (previous line: '{}')",
+                                   time_text(f[0], f[1]), hdr.utc ? "UTC" : "GPST", prev_time));
+    prev_time = time_text(f[0], f[1]);
     double v[22];
     for (size_t k = 2; k < f.size(); ++k)
       v[k - 2] = field(t, ln, f[k], "field");

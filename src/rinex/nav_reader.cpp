@@ -234,8 +234,9 @@ CalendarTime record_epoch(const LineReader& rd, std::string_view line, int major
     c.minute = i(18, 2, "minute");
     c.second = i(21, 2, "second");
   }
-  if (c.year < 1980 || c.year > 2200 || c.month < 1 || c.month > 12 || c.day < 1 || c.day > 31 ||
-      c.hour < 0 || c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0 || c.second >= 61)
+  if (c.year < 1980 || c.year > 2200 || c.month < 1 || c.month > 12 || c.day < 1 ||
+      c.day > days_in_month(c.year, c.month) || c.hour < 0 || c.hour > 23 || c.minute < 0 ||
+      c.minute > 59 || c.second < 0 || c.second >= 61)
     rd.fail("record epoch out of range");
   return c;
 }

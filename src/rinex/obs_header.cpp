@@ -210,9 +210,9 @@ ParsedObsHeader parse_obs_header(LineReader& rd, RinexObs& out) {
 }
 
 GpsTime epoch_time(const LineReader& rd, const CalendarTime& c, double to_gps_s) {
-  if (c.year < 1980 || c.year > 2200 || c.month < 1 || c.month > 12 || c.day < 1 || c.day > 31 ||
-      c.hour < 0 || c.hour > 23 || c.minute < 0 || c.minute > 59 || c.second < 0.0 ||
-      c.second >= 61.0)
+  if (c.year < 1980 || c.year > 2200 || c.month < 1 || c.month > 12 || c.day < 1 ||
+      c.day > days_in_month(c.year, c.month) || c.hour < 0 || c.hour > 23 || c.minute < 0 ||
+      c.minute > 59 || c.second < 0.0 || c.second >= 61.0)
     rd.fail("date or time out of range");
   return GpsTime::from_calendar(c) + to_gps_s;
 }

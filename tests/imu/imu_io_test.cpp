@@ -220,6 +220,9 @@ TEST(ImuIo, ImplausibleRatesAreRefusedAtTheLine) {
   const std::string ok1 = "1.00,0,0,0,0,0,-9.8\n", ok2 = "1.01,0,0,0,0,0,-9.8\n";
   expect_bad("gyro_1e200", ok1 + ok2 + "1.02,1e200,0,0,0,0,-9.8\n", 3, "angular rate");
   expect_bad("accel_1e10", ok1 + "1.01,0,0,0,0,1e10,-9.8\n", 2, "specific force");
+  // The magnitude is printed as the number it is (norm() overflowed: "|inf|", round 3).
+  expect_bad("gyro_1e200_text", ok1 + "1.01,1e200,0,0,0,0,-9.8\n", 2, "|1e+200| rad/s");
+  expect_bad("accel_1e200_text", ok1 + "1.01,0,0,0,0,1e200,-9.8\n", 2, "|1e+200| m/s^2");
   // Just inside the limits: read (|gyro| = 99 rad/s, |accel| = 399 m/s^2).
   EXPECT_EQ(read_imu_csv(write_file("edge", ok1 + "1.01,99,0,0,0,0,-399\n")).samples.size(), 2u);
   // 2000 deg/s read as rad/s would be far out: the unit switch decides. 5000 deg/s = 87 rad/s.
