@@ -17,6 +17,7 @@
 #include "plnav/io/positions.hpp"
 #include "plnav/plan/config.hpp"
 #include "plnav/sim/scenario.hpp"
+#include "plnav/sim/simulate.hpp"
 
 namespace plnav {
 namespace {
@@ -237,6 +238,19 @@ TEST(Round3, ScenarioGnssRateIsCheckedAtItsLine) {
   const fs::path p2 = write(dir, "scenario2.yaml", t2);
   expect_input_error([&] { (void)sim::load_scenario(p2.string()); }, p2.string(),
                      test::line_of(t2, "bias_rw_m_sqrt_s: 1e-300"), {"bias_rw_m_sqrt_s"});
+}
+
+// Item 5: a failing write left an empty (or half-written) sim/ folder. Here the nav file to
+// copy is missing, so the write fails after the RINEX files: nothing of the set may remain.
+TEST(Round3, FailedSimulationWriteLeavesNoFolder) {
+  const fs::path parent = test::temp_dir("round3_sim_out");
+  const fs::path out = parent / "sim";
+  fs::remove_all(out);
+  sim::Scenario sc;
+  sc.nav_file = (parent / "missing.22n").string();
+  const sim::Simulation empty;
+  EXPECT_ANY_THROW((void)sim::write_simulation(sc, empty, out.string()));
+  EXPECT_FALSE(fs::exists(out)) << "left behind: " << out;
 }
 
 }  // namespace
