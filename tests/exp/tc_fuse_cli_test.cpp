@@ -90,9 +90,9 @@ TEST(FuseTight, BadRunFilesNameTheProblem) {
   no_base = test::replace_once(no_base, "  base: " + (data / "base.obs").string() + "\n", "");
   const std::vector<Case> cases = {
       {tight_run_file(data, "tight: {clock_white_frequency_m_sqrt_s: 0}\n"),
-       "run.yaml:13: tight.clock_white_frequency_m_sqrt_s: must be > 0"},
+       "run.yaml:13: tight.clock_white_frequency_m_sqrt_s: must be in [1e-15, 1000]"},
       {tight_run_file(data, "tight: {clock_random_walk_frequency_m_s_sqrt_s: -1}\n"),
-       "clock_random_walk_frequency_m_s_sqrt_s: must be > 0"},
+       "clock_random_walk_frequency_m_s_sqrt_s: must be in [1e-15, 1000]"},
       {tight_run_file(data, "tight: {clock_drift: 1}\n"), "unknown key 'clock_drift' in tight"},
       {test::replace_once(tight_run_file(data, ""), "pls: [PL01, PL02]", "pls: [PL01, PL09]"),
        "PL09"},
