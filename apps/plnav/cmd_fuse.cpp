@@ -496,9 +496,11 @@ void run_fuse(const FuseArgs& a) {
   if (c.mode == "fixed-lag")
     std::cerr << fmt::format(
         "plnav fuse: fixed lag: window normalised chi-square median {:.3g}, max {:.3g}; {} "
-        "updates above the limit (longest run {}), {} inconsistency warnings\n",
+        "updates above the limit (longest run {}); largest move from the IMU prediction {:.3g} "
+        "sigma, {} jumps; {} inconsistency warnings\n",
         rep.window_chi2_median, rep.window_chi2_max, rep.window_chi2_above,
-        rep.window_chi2_longest_run, rep.window_inconsistent);
+        rep.window_chi2_longest_run, rep.window_jump_max_sigma, rep.window_jumps,
+        rep.window_inconsistent);
   for (const std::string& w : rep.warnings)
     std::cerr << "plnav fuse: warning: " << w << "\n";
   if (a.strict && rep.trust_warnings > 0)
@@ -531,7 +533,8 @@ void setup_fuse(CLI::App& app) {
   app.add_flag("--strict", a->strict,
                "fail (no output) when a warning says the result may not be trustworthy "
                "(no convergence, cost far above its expectation, a fixed-lag window that stays "
-               "inconsistent, an unrepaired receiver clock jump, heading not observable)");
+               "inconsistent or whose estimate jumps beyond the IMU's reach, an unrepaired "
+               "receiver clock jump, heading not observable)");
   app.add_flag("--timing", a->timing,
                "print the wall and CPU time of each stage (run file, reading, initialisation, "
                "solve, writing) to stderr");

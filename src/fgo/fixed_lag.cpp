@@ -20,6 +20,7 @@ struct FixedLagSmoother::Impl {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // local origin of the position blocks
   detail::SlidingWindow window;
   detail::WindowConsistency check;
+  detail::JumpReach reach;
   std::unique_ptr<ceres::LossFunction> loss;
   std::vector<NavState> marginalised;
   double lagged_delay_s = 0.0;  // largest (newest time - node time) at a marginalisation
@@ -46,7 +47,8 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
   auto& win = m.window.nodes();
   auto e = std::make_unique<detail::WindowNode>();
   e->t_s = t_s;
-  if (win.empty()) {
+  const bool first = win.empty();
+  if (first) {
     NavState x0 = m.init;
     x0.t_s = t_s;
     e->x = detail::blocks_from_state(x0, m.origin);
@@ -58,7 +60,10 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
     const NavState xl = detail::state_from_blocks(last.x, last.t_s, m.origin);
     e->x = detail::blocks_from_state(detail::predict(xl, *pre, m.opt, t_s), m.origin);
     detail::add_imu_link(last, pre, xl, m.opt);
+    m.reach.link(pre->covariance(), xl.q_eb.toRotationMatrix());
   }
+  const Eigen::Vector3d p_pred_m(e->x.pose[0], e->x.pose[1], e->x.pose[2]);
+  const double var_fix_m2 = fix ? fix->cov_ecef_m2.trace() / 3.0 * m.opt.position_cov_scale : 0.0;
   if (fix) {
     e->factors.push_back({detail::make_position_factor(*fix, m.opt, m.origin),
                           m.loss.get(),
@@ -69,13 +74,18 @@ NavState FixedLagSmoother::add_node(double t_s, std::shared_ptr<Preintegration> 
   win.push_back(std::move(e));
   if (m.fixes_seen >= 2) {
     std::string message;
-    if (m.window.solve(m.report, &message))
+    if (m.window.solve(m.report, &message)) {
       m.check.add(t_s, m.report.final_cost, detail::window_dof(m.window), m.report);
-    else
+      const double* pose = win.back()->x.pose;
+      if (!first)
+        m.check.jump(t_s, Eigen::Vector3d(pose[0], pose[1], pose[2]) - p_pred_m,
+                     m.reach.var_m2(t_s, var_fix_m2, m.opt), m.report);
+    } else
       detail::count_unusable(t_s, message, m.report);
   } else {
     ++m.report.updates_skipped;
   }
+  if (fix) m.reach.fix(t_s, var_fix_m2);
   if (static_cast<int>(win.size()) > m.opt.window_nodes) {
     const std::unique_ptr<detail::WindowNode> d = m.window.marginalise_front();
     m.marginalised.push_back(detail::state_from_blocks(d->x, d->t_s, m.origin));
@@ -152,6 +162,8 @@ SmootherResult run_fixed_lag(const std::vector<ImuSample>& imu,
   res.report.window_chi2_max = r.window_chi2_max;
   res.report.window_chi2_above = r.window_chi2_above;
   res.report.window_chi2_longest_run = r.window_chi2_longest_run;
+  res.report.window_jump_max_sigma = r.window_jump_max_sigma;
+  res.report.window_jumps = r.window_jumps;
   res.report.window_inconsistent = r.window_inconsistent;
   res.report.warnings.insert(res.report.warnings.end(), r.warnings.begin(), r.warnings.end());
   res.lagged = fl.marginalised();

@@ -57,6 +57,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   auto& win = sw.nodes();
   std::vector<double> durations_s;  // per update: solve + marginalisation (s)
   detail::WindowConsistency check(opt.window_nodes);
+  detail::JumpReach reach;
   // Clock start: fitted to the first epoch with signals at the initial antenna position (the
   // first node's prior is centred on it); no solve runs before a signal arrives.
   double clock0 = 0.0;
@@ -84,6 +85,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       node->clock[1] = last.clock[1];
       node->bias = last.bias;
       detail::add_imu_link(last, pre, xl, opt);
+      reach.link(pre->covariance(), xl.q_eb.toRotationMatrix());
       // An undecidable clock step (GnssEpoch::clock_reset): no clock link into this node, whose
       // clock starts from its own signals at the predicted antenna.
       const GnssEpoch* e = nodes[k].fix >= 0 ? &epochs[size_t(nodes[k].fix)] : nullptr;
@@ -103,9 +105,13 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
              {{0, kBiasBlock}, {1, kBiasBlock}}});
     }
     node->x = detail::blocks_from_state(xk, origin);
+    const Eigen::Vector3d p_pred_m(node->x.pose[0], node->x.pose[1], node->x.pose[2]);
+    double var_epoch_m2 = -1.0;  // the jump check's measurement variance of this node
     TightNodeInfo info;
     if (nodes[k].fix >= 0) {
       const GnssEpoch& e = epochs[size_t(nodes[k].fix)];
+      var_epoch_m2 =
+          detail::epoch_position_var_m2(e.pseudoranges, antenna_position(xk, opt.lever_arm_frd_m));
       const Eigen::Vector3d omega_b = cursor.at(t).gyro_rad_s - xk.bg_rad_s;
       add_epoch_factors(*node, e, origin, omega_b, opt, tight, loss.get(), info);
       out.pseudorange_factors += info.pseudoranges;
@@ -132,13 +138,18 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     const auto start = std::chrono::steady_clock::now();
     if (clock_seen) {
       std::string message;
-      if (sw.solve(res.report, &message))
+      if (sw.solve(res.report, &message)) {
         check.add(t, res.report.final_cost, detail::window_dof(sw), res.report);
-      else
+        const double* pose = win.back()->x.pose;
+        if (k > 0)
+          check.jump(t, Eigen::Vector3d(pose[0], pose[1], pose[2]) - p_pred_m,
+                     reach.var_m2(t, std::max(0.0, var_epoch_m2), opt), res.report);
+      } else
         detail::count_unusable(t, message, res.report);
     } else {
       ++res.report.updates_skipped;
     }
+    if (var_epoch_m2 > 0.0 && info.pseudoranges > 0) reach.fix(t, var_epoch_m2);
     if (static_cast<int>(win.size()) > opt.window_nodes) {
       const std::unique_ptr<detail::WindowNode> d = sw.marginalise_front();
       res.lagged.push_back(state_of(*d));

@@ -208,7 +208,14 @@ struct SmootherReport {
   double window_chi2_max = 0.0;
   long window_chi2_above = 0;
   long window_chi2_longest_run = 0;
-  long window_inconsistent = 0;  ///< Trust warnings of that check.
+  /// Fixed lag: the newest node's move from its IMU prediction per update, in sigma of what the
+  /// IMU and the fixes allow (docs/fgo.md "Fixed-lag consistency"): the largest, and the updates
+  /// beyond kJumpSigma and kMinJump_m (each one also counted in window_inconsistent).
+  double window_jump_max_sigma = 0.0;
+  long window_jumps = 0;
+  /// Trust warnings of the window checks (chi-square runs and jumps), each naming the GPS time
+  /// of the first bad update.
+  long window_inconsistent = 0;
 };
 
 /// States at the nodes; antenna position std (ENU at the point, m) when computed.
