@@ -75,7 +75,9 @@ TEST(FuseClockJumps, RepairedByDefaultStrictFailsWhenOff) {
     EXPECT_NE(log.find("--strict"), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(dir / "out.csv"));
     if (std::string(mode) == "fixed-lag") {
-      EXPECT_NE(log.find("fixed lag: at "), std::string::npos) << log;  // the window check
+      // The window check names the first bad update: the epoch of the jump.
+      EXPECT_NE(log.find("fixed lag: at " + at.to_string(1)), std::string::npos) << log;
+      EXPECT_EQ(log.find(" 0 inconsistency warnings"), std::string::npos) << log;  // counted
     }
   }
   // A bad value names the key.

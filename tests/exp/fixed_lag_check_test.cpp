@@ -1,7 +1,9 @@
 // The fixed-lag consistency check (docs/fgo.md "Warnings": the window's normalised chi-square
-// per update) raises no false alarm on clean runs: the shipped default over three seeds, LC and
-// TC fixed lag, GPS-only and GPS+2PL, truth start as plnav run.
+// per update, and the jump of the newest node beyond the IMU's reach) raises no false alarm on
+// clean runs: the shipped default over three seeds and the garage example (its canyon
+// stretches and outages), LC and TC fixed lag, GPS-only and GPS+2PL, truth start as plnav run.
 #include <cstdio>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -16,11 +18,21 @@
 namespace plnav {
 namespace {
 
-TEST(FixedLagCheck, NoFalseAlarmOnTheDefaultOverSeeds) {
-  for (uint64_t seed : {1, 2, 3}) {
+TEST(FixedLagCheck, NoFalseAlarmOnTheDefaultOverSeedsAndTheGarage) {
+  const std::string garage =
+      (std::filesystem::path(PLNAV_SOURCE_DIR) / "examples" / "parking_garage" / "scenario.yaml")
+          .string();
+  const std::vector<std::pair<std::string, uint64_t>> runs = {
+      {test::default_scenario().string(), 1},
+      {test::default_scenario().string(), 2},
+      {test::default_scenario().string(), 3},
+      {garage, 1}};
+  for (const auto& [scenario, seed] : runs) {
     const exp::Experiment e =
-        exp::simulate_experiment(test::default_scenario().string(), seed,
-                                 test::temp_dir("exp_fl_check_" + std::to_string(seed)).string());
+        exp::simulate_experiment(scenario, seed,
+                                 test::temp_dir("exp_fl_check_" + std::to_string(seed) +
+                                                (scenario == garage ? "_garage" : ""))
+                                     .string());
     const exp::LoadedRecording rec = exp::load_recording(e);
     const TruthPoint& t0 = rec.truth.front();
     fgo::NavState init;
@@ -43,11 +55,13 @@ TEST(FixedLagCheck, NoFalseAlarmOnTheDefaultOverSeeds) {
       for (const fgo::SmootherReport* r : {&lc.report, &tc.smoother.report}) {
         const char* what = r == &lc.report ? "LC" : "TC";
         std::printf(
-            "[ fixed-lag check ] seed %lu %-7s %s: window chi2 median %.3f, max %.3f, "
-            "%ld updates above the limit (longest run %ld)\n",
-            static_cast<unsigned long>(seed), pls ? "GPS+2PL" : "GPS", what, r->window_chi2_median,
-            r->window_chi2_max, r->window_chi2_above, r->window_chi2_longest_run);
-        EXPECT_EQ(r->window_inconsistent, 0) << "seed " << seed << " " << what;
+            "[ fixed-lag check ] %s seed %lu %-7s %s: window chi2 median %.3f, max %.3f, "
+            "%ld updates above the limit (longest run %ld); largest move %.3g sigma\n",
+            scenario == garage ? "garage" : "default", static_cast<unsigned long>(seed),
+            pls ? "GPS+2PL" : "GPS", what, r->window_chi2_median, r->window_chi2_max,
+            r->window_chi2_above, r->window_chi2_longest_run, r->window_jump_max_sigma);
+        EXPECT_EQ(r->window_inconsistent, 0) << scenario << " seed " << seed << " " << what;
+        EXPECT_EQ(r->window_jumps, 0) << scenario << " seed " << seed << " " << what;
         EXPECT_GT(r->window_chi2_median, 0.0);  // the check ran
       }
     }
