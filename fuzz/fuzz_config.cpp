@@ -1,5 +1,6 @@
 // Fuzz targets: the YAML readers of the pseudolite config, the fuse run file (plnav fuse; also
-// the fgo: section of an experiment) and the IMU error model. Files a config names need not
+// the fgo: section of an experiment; fuse_tight_config: a coupling: tight run file with the
+// options' own checks) and the IMU error model. Files a config names need not
 // exist; siblings of the seed are linked next to the mutant.
 #include "driver.hpp"
 #include "plnav/fgo/config.hpp"
@@ -19,6 +20,14 @@ int main(int argc, char** argv) {
        {source_path(c + "fuse.yaml"), source_path(c + "fuse_tight.yaml"),
         source_path("examples/walk/run.yaml")},
        [](const std::string& p) { (void)plnav::fgo::load_fuse_config(p); }},
+      {"fuse_tight_config",
+       "fuse.yaml",
+       {source_path(c + "fuse_tight.yaml")},
+       [](const std::string& p) {
+         const plnav::fgo::FuseConfig f = plnav::fgo::load_fuse_config(p);
+         f.fgo.validate();  // what plnav fuse checks before a tightly coupled run
+         f.tight.validate();
+       }},
       {"imu_error_model",
        "imu_error.yaml",
        {source_path(c + "imu_error.yaml")},

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Builds the in-repo mutation fuzz driver (fuzz/) with ASan+UBSan in build-fuzz and runs it for
-# SECONDS in total (default 120), split over the four reader families by their number of
-# readers: RINEX obs/nav (2), CSV/text readers (6), PL/fuse/IMU-error YAML (3), scenario/
-# experiment/plan YAML (3); the readers of one family take turns input by input. Prints per
+# SECONDS in total (default 120), split over the six reader families by their number of
+# readers: RINEX obs/nav (2), CSV/text readers (6), PL/fuse/TC-fuse/IMU-error YAML (4),
+# scenario/experiment/planner YAML (3), own-data layouts (plain/LLH and ENU/NED positions, tab
+# deg/g and KF-GINS IMU tables: 4), `plnav evaluate --from/--to` (1, through the build's plnav);
+# the readers of one family take turns input by input. Prints per
 # reader the inputs tried and the errors by kind; fails on a crash, sanitizer report, abort, hang
 # (per-input timeout) or an error that names no input file. Reproducers: build-fuzz/fuzz-out/.
 # Usage: scripts/fuzz.sh [SECONDS] [SEED]      (docs/reliability.md)
 # FUZZ_TARGETS="fuzz_rinex fuzz_io" limits the run (and the build) to some families; FUZZ_JOBS
-# sets the build parallelism (default 2).
+# sets the build parallelism (default 2); FUZZ_ROTATE=N picks two families by N (below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_TOTAL="${1:-120}"
@@ -23,7 +25,16 @@ if [ -z "${FUZZ_BUILD:-}" ]; then
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DPLNAV_BUILD_FUZZ=ON -DPLNAV_BUILD_TESTS=OFF -DPLNAV_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 fi
-TARGETS="${FUZZ_TARGETS:-fuzz_rinex fuzz_io fuzz_config fuzz_scenario}"
+FAMILIES="fuzz_rinex fuzz_io fuzz_config fuzz_scenario fuzz_owndata fuzz_evaluate"
+TARGETS="${FUZZ_TARGETS:-$FAMILIES}"
+# FUZZ_ROTATE=N (N = a commit number, scripts/test.sh): two of the six families, pair N mod 3
+# of (1st, 4th), (2nd, 5th), (3rd, 6th), so every family is fuzzed within three commits.
+if [ -n "${FUZZ_ROTATE:-}" ]; then
+  read -r -a fam <<<"$FAMILIES"
+  i=$(( FUZZ_ROTATE % 3 ))
+  TARGETS="${fam[$i]} ${fam[$(( i + 3 ))]}"
+  echo "fuzz: rotation $FUZZ_ROTATE: $TARGETS"
+fi
 # shellcheck disable=SC2086
 cmake --build "$BUILD" --target $TARGETS -j"$JOBS"
 OUT="$BUILD/fuzz-out"
@@ -34,7 +45,8 @@ mkdir -p "$OUT"
 export ASAN_OPTIONS="allocator_may_return_null=1:max_allocation_size_mb=2048:detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 status=0
-declare -A SHARE=([fuzz_rinex]=2 [fuzz_io]=6 [fuzz_config]=3 [fuzz_scenario]=3)  # readers
+declare -A SHARE=([fuzz_rinex]=2 [fuzz_io]=6 [fuzz_config]=4 [fuzz_scenario]=3 [fuzz_owndata]=4
+  [fuzz_evaluate]=1)  # readers
 TOTAL_SHARE=0
 for t in $TARGETS; do TOTAL_SHARE=$(( TOTAL_SHARE + SHARE[$t] )); done
 status=0

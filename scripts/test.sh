@@ -37,9 +37,17 @@ stage asan-configure cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWit
 stage asan-build cmake --build build-asan -j"$JOBS"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   stage asan-test ctest --test-dir build-asan --output-on-failure -j"$JOBS" -LE slow --no-tests=error
-# Two minutes of mutation fuzzing under ASan+UBSan (docs/reliability.md): the RINEX and the
-# CSV/IMU reader families, those with a clean 30-minute sanitizer run; `scripts/fuzz.sh` alone
-# runs the YAML families too.
-FUZZ_BUILD=build-asan FUZZ_TARGETS="${PLNAV_FUZZ_TARGETS:-fuzz_rinex fuzz_io}" \
-  stage fuzz bash scripts/fuzz.sh "${PLNAV_FUZZ_SECONDS:-120}"
+# Two minutes of mutation fuzzing under ASan+UBSan (docs/reliability.md), rotating over the six
+# families: two per commit, chosen by the commit's number (FUZZ_ROTATE, scripts/fuzz.sh), so
+# every family is fuzzed within three commits; the mutation seed is taken from the commit hash.
+# PLNAV_FUZZ_TARGETS fixes the families; `scripts/fuzz.sh` alone runs all six.
+FUZZ_N="$(git rev-list --count HEAD 2>/dev/null || echo 0)"
+FUZZ_SEED="$(( 0x$(git rev-parse --short=7 HEAD 2>/dev/null || echo 1) ))"
+if [ -n "${PLNAV_FUZZ_TARGETS:-}" ]; then
+  FUZZ_BUILD=build-asan FUZZ_TARGETS="$PLNAV_FUZZ_TARGETS" \
+    stage fuzz bash scripts/fuzz.sh "${PLNAV_FUZZ_SECONDS:-120}" "$FUZZ_SEED"
+else
+  FUZZ_BUILD=build-asan FUZZ_ROTATE="$FUZZ_N" \
+    stage fuzz bash scripts/fuzz.sh "${PLNAV_FUZZ_SECONDS:-120}" "$FUZZ_SEED"
+fi
 echo "all tests passed"
