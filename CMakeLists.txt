@@ -94,13 +94,20 @@ add_executable(plnav ${cli_srcs})
 target_include_directories(plnav PRIVATE ${PROJECT_SOURCE_DIR}/apps/plnav)
 target_link_libraries(plnav PRIVATE ${PLNAV_ALL_MODULES} CLI11::CLI11 yaml-cpp
                       nlohmann_json::nlohmann_json)
-target_compile_definitions(plnav PRIVATE PLNAV_VERSION="${PROJECT_VERSION}"
-                           PLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# No source-tree path is compiled in: plnav run finds the shipped default relative to the
+# executable (src/exp/simulate_experiment.cpp), so an installed or copied plnav works on a
+# machine without the source tree.
+target_compile_definitions(plnav PRIVATE PLNAV_VERSION="${PROJECT_VERSION}")
 if(PLNAV_PCH)
   target_precompile_headers(plnav PRIVATE <algorithm> <cmath> <filesystem> <fstream> <iostream>
                             <memory> <optional> <string> <vector> <Eigen/Dense> <CLI/CLI.hpp>
                             <fmt/format.h> <nlohmann/json.hpp>)
 endif()
+
+# cmake --install: the CLI in <prefix>/bin and the shipped examples in
+# <prefix>/share/plnav/examples, where plnav run looks for its default (<exe>/../share/plnav).
+install(TARGETS plnav RUNTIME DESTINATION bin)
+install(DIRECTORY examples/ DESTINATION share/plnav/examples)
 
 if(PLNAV_BUILD_TESTS)
   enable_testing()

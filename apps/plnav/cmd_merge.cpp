@@ -1,7 +1,8 @@
 // `plnav merge RESULTS.json... --out DIR`: the results of separate jobs (e.g. the tasks of a job
 // array, each `plnav run --seeds N --seed-offset K`) as one campaign: every seed's metrics are
-// concatenated per configuration and algorithm, and the table, results.json/.md/.csv are
-// recomputed from them (docs/run.md "Campaigns beyond one machine").
+// collected per configuration and algorithm in seed order (whatever the order of the files), a
+// seed in two files is refused, and the table, results.json/.md/.csv are recomputed from them
+// (docs/run.md "Campaigns beyond one machine").
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,17 +38,23 @@ ExperimentResults read_results(const std::string& path) {
 }
 
 void run_merge(const MergeArgs& a) {
-  ExperimentResults all;
-  for (size_t k = 0; k < a.inputs.size(); ++k) {
-    const ExperimentResults r = read_results(a.inputs[k]);
-    if (k == 0) {
-      all.experiment = r.experiment;
-    } else if (r.experiment != all.experiment) {
-      throw InputError(a.inputs[k], 0,
-                       fmt::format("experiment '{}' differs from '{}' of {}", r.experiment,
-                                   all.experiment, a.inputs[0]));
+  std::vector<ResultsFile> files;
+  for (const std::string& path : a.inputs)
+    files.push_back({path, read_results(path)});
+  // A seed in two files is refused there, naming both files and the seed.
+  const ExperimentResults all = merge_result_files(files);
+  // Entries without seed numbers (a run of one recording) cannot tell: the same file under two
+  // names (a/results.json, ./a/results.json) is still the same run twice.
+  for (size_t k = 1; k < a.inputs.size(); ++k) {
+    std::error_code ek;
+    const std::filesystem::path id = std::filesystem::weakly_canonical(a.inputs[k], ek);
+    for (size_t i = 0; i < k && !ek; ++i) {
+      std::error_code ei;
+      if (std::filesystem::weakly_canonical(a.inputs[i], ei) == id && !ei)
+        throw InputError(
+            a.inputs[k], 0,
+            fmt::format("given twice (also as {}): its runs would count twice", a.inputs[i]));
     }
-    merge_results(all, r);
   }
   std::filesystem::create_directories(a.out);
   const std::filesystem::path d(a.out);

@@ -4,11 +4,13 @@
 // files are absent.
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -48,11 +50,16 @@ exp::Experiment resolve_experiment(const RunArgs& a, std::string& out,
     out = !a.out.empty() ? a.out : !e.outputs.dir.empty() ? e.outputs.dir : "out/" + e.name;
     return e;
   }
-  const std::string dir = exp::find_default_example(executable_path(), PLNAV_SOURCE_DIR);
+  const std::string exe = executable_path();
+  const std::string dir = exp::find_default_example(exe);
   if (dir.empty()) {
+    std::string looked;
+    for (const std::string& c : exp::default_example_candidates(exe))
+      looked += (looked.empty() ? "" : ", ") + c;
     throw InputError(
-        "no experiment given and the shipped default examples/parking_lot/ was not found (looked "
-        "in the working directory, next to the executable and in " PLNAV_SOURCE_DIR ")");
+        "no experiment given and the shipped default examples/parking_lot/ was not "
+        "found (looked in " +
+        looked + "; cmake --install puts it under <prefix>/share/plnav/examples)");
   }
   const fs::path shipped = fs::path(dir) / "experiment.yaml";
   std::error_code ec;
@@ -125,6 +132,24 @@ void run(const RunArgs& a) {
   progress("done");
 }
 
+/// A whole number >= 0 (at most INT_MAX), checked on the option's text: CLI11 alone would
+/// take an empty value (`--jobs ""`, an unset $SLURM_CPUS_PER_TASK) as 0.
+CLI::Validator whole_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty()) return "empty value: needs a whole number >= 0";
+        int v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (ec == std::errc::result_out_of_range || (ec == std::errc() && v < 0))
+          return "'" + s + "' is not a whole number in [0, " +
+                 std::to_string(std::numeric_limits<int>::max()) + "]";
+        if (ec != std::errc() || end != s.data() + s.size())
+          return "'" + s + "' is not a whole number >= 0";
+        return {};
+      },
+      "INT>=0");
+}
+
 void setup_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   app.add_option("experiment", a->experiment,
@@ -134,13 +159,16 @@ void setup_run(CLI::App& app) {
   app.add_option("--seeds", a->seeds,
                  "Re-simulate the experiment's scenario with N seeds (seed, seed+1, ...) and "
                  "report mean +- std")
+      ->check(whole_number())
       ->capture_default_str();
   app.add_option("--jobs", a->jobs,
                  "Seeds run at once with --seeds (threads; 0 = one per core). The results are "
                  "the same bytes for any value")
+      ->check(whole_number())
       ->capture_default_str();
   app.add_option("--seed-offset", a->seed_offset,
                  "With --seeds: start at the experiment's seed + this (job arrays, docs/run.md)")
+      ->check(whole_number())
       ->capture_default_str();
   app.add_flag("--quiet", a->quiet, "No progress messages on stderr");
   app.callback([a] { run(*a); });

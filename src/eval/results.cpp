@@ -48,7 +48,7 @@ int algorithm_rank(const std::string& alg) {
 AlgResult& ConfigurationResult::alg(const std::string& n) {
   for (AlgResult& a : algs)
     if (a.alg == n) return a;
-  algs.push_back(AlgResult{n, {}});
+  algs.push_back(AlgResult{n, {}, {}});
   return algs.back();
 }
 
@@ -174,6 +174,38 @@ Metrics metrics_from_json(const nlohmann::json& j, const std::string& file) {
 
 }  // namespace
 
+namespace {
+
+// The seed numbers of one algorithm's per_seed array: all or none (then empty), no repeats.
+std::vector<uint64_t> seeds_from_json(const nlohmann::json& per_seed, const std::string& where,
+                                      const std::string& file) {
+  std::vector<uint64_t> seeds;
+  size_t with = 0;
+  for (const nlohmann::json& m : per_seed) {
+    if (!m.is_object() || !m.contains("seed")) continue;
+    const nlohmann::json& s = m.at("seed");
+    if (!s.is_number_unsigned())
+      throw InputError(file, 0,
+                       fmt::format("results.json: {}: a per_seed 'seed' is not a non-negative "
+                                   "integer ({})",
+                                   where, s.dump()));
+    seeds.push_back(s.get<uint64_t>());
+    ++with;
+  }
+  if (with != 0 && with != per_seed.size())
+    throw InputError(file, 0,
+                     fmt::format("results.json: {}: {} of {} per_seed entries carry a 'seed'",
+                                 where, with, per_seed.size()));
+  std::vector<uint64_t> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end())
+    throw InputError(file, 0, fmt::format("results.json: {}: seed {} twice", where, *dup));
+  return seeds;
+}
+
+}  // namespace
+
 ExperimentResults results_from_json(const nlohmann::json& j, const std::string& file) {
   ExperimentResults r;
   try {
@@ -191,24 +223,16 @@ ExperimentResults results_from_json(const nlohmann::json& j, const std::string& 
       });
       for (const std::string& n : names) {
         AlgResult& a = c.alg(n);
-        for (const nlohmann::json& m : jc.at(n).at("per_seed"))
+        const nlohmann::json& ps = jc.at(n).at("per_seed");
+        for (const nlohmann::json& m : ps)
           a.per_seed.push_back(metrics_from_json(m, file));
+        a.seeds = seeds_from_json(ps, c.name + " " + n, file);
       }
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file, 0, std::string("not a plnav results.json: ") + e.what());
   }
   return r;
-}
-
-void merge_results(ExperimentResults& into, const ExperimentResults& from) {
-  for (const ConfigurationResult& c : from.configurations) {
-    ConfigurationResult& dst = into.configuration(c.name, c.signals);
-    for (const AlgResult& a : c.algs) {
-      AlgResult& d = dst.alg(a.alg);
-      d.per_seed.insert(d.per_seed.end(), a.per_seed.begin(), a.per_seed.end());
-    }
-  }
 }
 
 nlohmann::json results_json(const ExperimentResults& r) {
@@ -246,8 +270,14 @@ nlohmann::json results_json(const ExperimentResults& r) {
       // Every seed's own metrics, so that results of separate jobs can be merged exactly
       // (results_from_json, plnav merge).
       ja["per_seed"] = nlohmann::json::array();
-      for (const Metrics& m : a.per_seed)
-        ja["per_seed"].push_back(metrics_json(m));
+      // With --seeds each entry carries its seed number, so that merge can order the entries
+      // of separate jobs by seed and refuse one seed twice.
+      const bool seeded = !a.seeds.empty() && a.seeds.size() == a.per_seed.size();
+      for (size_t i = 0; i < a.per_seed.size(); ++i) {
+        nlohmann::json m = metrics_json(a.per_seed[i]);
+        if (seeded) m["seed"] = a.seeds[i];
+        ja["per_seed"].push_back(m);
+      }
       jc[a.alg] = ja;
     }
     j["configurations"].push_back(jc);

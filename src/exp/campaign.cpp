@@ -51,6 +51,15 @@ void add_gaps(const SeedRun& run, CampaignResult& c) {
   }
 }
 
+/// Adds a seed's metrics to c.results with its seed number on every entry it appended.
+void add_seed_to_results(const SeedRun& run, ExperimentResults& results) {
+  add_to_results(run, results);
+  for (ConfigurationResult& cr : results.configurations)
+    for (AlgResult& a : cr.algs)
+      while (a.seeds.size() < a.per_seed.size())
+        a.seeds.push_back(run.seed);
+}
+
 /// Simulates and runs seed number k (seed e.seed + k) in its own folder under opt.work_dir.
 SeedRun run_seed(const Experiment& e, const CampaignOptions& opt, int k, const ProgressFn& say) {
   const uint64_t seed = e.seed + static_cast<uint64_t>(opt.seed_offset) + static_cast<uint64_t>(k);
@@ -119,7 +128,7 @@ CampaignResult run_campaign(const Experiment& e, const CampaignOptions& opt,
     for (int i = 0; i < n; ++i) {
       if (errors[static_cast<size_t>(i)]) std::rethrow_exception(errors[static_cast<size_t>(i)]);
       SeedRun& run = runs[static_cast<size_t>(i)];
-      add_to_results(run, c.results);
+      add_seed_to_results(run, c.results);
       add_gaps(run, c);
       if (k0 + i == 0) c.first = std::move(run);
     }

@@ -29,21 +29,26 @@ Experiment with_inputs_of(const Experiment& e, const Experiment& recording) {
   return out;
 }
 
-std::string find_default_example(const std::string& executable_path,
-                                 const std::string& source_dir) {
-  std::vector<fs::path> candidates = {fs::path("examples") / "parking_lot"};
-  if (!executable_path.empty()) {
+std::vector<std::string> default_example_candidates(const std::string& executable_path) {
+  const fs::path rel = fs::path("examples") / "parking_lot";
+  std::vector<std::string> out = {rel.string()};
+  if (executable_path.empty()) return out;
+  std::error_code ec;
+  fs::path exe = fs::canonical(fs::path(executable_path), ec);
+  if (ec) exe = fs::absolute(fs::path(executable_path), ec);
+  const fs::path bin = exe.parent_path();
+  for (const fs::path& c :
+       {bin / ".." / "share" / "plnav" / rel, bin / ".." / rel, bin / ".." / ".." / rel})
+    out.push_back(c.lexically_normal().string());
+  return out;
+}
+
+std::string find_default_example(const std::string& executable_path) {
+  for (const std::string& c : default_example_candidates(executable_path)) {
     std::error_code ec;
-    fs::path exe = fs::canonical(fs::path(executable_path), ec);
-    if (ec) exe = fs::absolute(fs::path(executable_path));
-    const fs::path bin = exe.parent_path();
-    candidates.push_back(bin / ".." / "share" / "plnav" / "examples" / "parking_lot");
-    candidates.push_back(bin / ".." / "examples" / "parking_lot");
-    candidates.push_back(bin / ".." / ".." / "examples" / "parking_lot");
+    if (fs::is_regular_file(fs::path(c) / "scenario.yaml", ec))
+      return fs::path(c).lexically_normal().string();
   }
-  if (!source_dir.empty()) candidates.push_back(fs::path(source_dir) / "examples" / "parking_lot");
-  for (const fs::path& c : candidates)
-    if (fs::is_regular_file(c / "scenario.yaml")) return c.lexically_normal().string();
   return {};
 }
 

@@ -8,6 +8,7 @@
 ///   ExperimentResults r{"parking_lot"};
 ///   r.configuration("GPS+2PL", {"G", "E51", "E52"}).alg("ls").per_seed.push_back(metrics);
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ namespace plnav {
 struct AlgResult {
   std::string alg;  ///< "ls", "fgo", or a user's name.
   std::vector<Metrics> per_seed;
+  /// The simulation seed of each per_seed entry (plnav run --seeds), one per entry; empty when
+  /// the entries have none (a run of one recording, plnav evaluate).
+  std::vector<uint64_t> seeds;
 };
 
 struct ConfigurationResult {
@@ -60,13 +64,30 @@ AggregatedMetrics aggregate(const std::vector<Metrics>& per_seed);
 
 /// results.json content (see docs/evaluate.md). NaN becomes null.
 nlohmann::json results_json(const ExperimentResults& r);
-/// Reads results.json back (its per_seed arrays; the aggregated figures are recomputed from
-/// them). InputError naming file when the document is not a plnav results.json. Keys other
-/// than the eval schema's (e.g. plnav run's fgo_gap) are ignored.
+/// Reads results.json back (its per_seed arrays with their seed numbers; the aggregated figures
+/// are recomputed from them). InputError naming file when the document is not a plnav
+/// results.json, when a seed number is not a non-negative integer, when only some entries of an
+/// algorithm carry one, or when one repeats. Keys other than the eval schema's (e.g. plnav
+/// run's fgo_gap) are ignored.
 ExperimentResults results_from_json(const nlohmann::json& j, const std::string& file);
 /// Appends from's seeds to into's, configuration by configuration and algorithm by algorithm
-/// (creating what into lacks): the results of separate jobs as one campaign.
+/// (creating what into lacks): the results of separate jobs as one campaign. When every entry
+/// of both carries its seed number, each algorithm's entries are then ordered by seed (the
+/// order of one plnav run --seeds over the same seeds, so the aggregates are the same bytes);
+/// a seed in both is an InputError. Entries without seed numbers stay in the order given;
+/// merging them with numbered ones is an InputError.
 void merge_results(ExperimentResults& into, const ExperimentResults& from);
+
+/// One results.json as read, and the file it came from (for messages).
+struct ResultsFile {
+  std::string path;
+  ExperimentResults results;
+};
+/// The results of separate jobs (plnav merge) as one campaign, merge_results over files in
+/// order. InputError naming the files when their experiments differ, when a seed is in two
+/// files ("seed 7 is in both A and B": the same file twice, or a glob that also caught an
+/// earlier merged folder), or when some files carry seed numbers and others not.
+ExperimentResults merge_result_files(const std::vector<ResultsFile>& files);
 /// The paper's table: signals | PDOP | HDOP | VDOP | alg | 2D MAE | 2D max | 3D MAE | 3D max,
 /// metres and DOPs with 2 decimals; "mean ± std" when there is more than one seed.
 std::string results_markdown(const ExperimentResults& r);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "plnav/exp/experiment.hpp"
 
@@ -21,11 +22,15 @@ Experiment simulate_experiment(const std::string& scenario_path, std::optional<u
 /// (configurations, LS, FGO, evaluation, outputs) stay e's.
 Experiment with_inputs_of(const Experiment& e, const Experiment& recording);
 
-/// The folder of the shipped default, examples/parking_lot/ (it holds scenario.yaml and
-/// possibly an experiment.yaml with its data): looked up relative to the working directory,
-/// next to the executable (<exe>/../share/plnav/examples, <exe>/../examples,
-/// <exe>/../../examples), then in the source tree source_dir. Empty when none exists.
-std::string find_default_example(const std::string& executable_path, const std::string& source_dir);
+/// Where the shipped default examples/parking_lot/ is looked for, in order: the working
+/// directory (examples/parking_lot), then relative to the executable (symbolic links resolved):
+/// <exe dir>/../share/plnav/examples/parking_lot (the `cmake --install` layout),
+/// <exe dir>/../examples/parking_lot and <exe dir>/../../examples/parking_lot (a build folder
+/// inside the source tree). No compiled-in path: an installed or copied plnav finds its own.
+std::vector<std::string> default_example_candidates(const std::string& executable_path);
+/// The first candidate folder that holds a scenario.yaml (the folder may also hold an
+/// experiment.yaml with its data), lexically normalised; empty when none does.
+std::string find_default_example(const std::string& executable_path);
 
 /// True when every input file of e exists.
 bool inputs_exist(const Experiment& e);
