@@ -132,8 +132,8 @@ void run(const RunArgs& a) {
   progress("done");
 }
 
-/// A whole number >= 0 (at most INT_MAX), checked on the option's text: CLI11 alone would
-/// take an empty value (`--jobs ""`, an unset $SLURM_CPUS_PER_TASK) as 0.
+/// A whole number >= 0 (at most INT_MAX, decimal digits only), checked on the option's text:
+/// CLI11 alone would take an empty value (`--jobs ""`, an unset $SLURM_CPUS_PER_TASK) as 0.
 CLI::Validator whole_number() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
@@ -145,6 +145,8 @@ CLI::Validator whole_number() {
                  std::to_string(std::numeric_limits<int>::max()) + "]";
         if (ec != std::errc() || end != s.data() + s.size())
           return "'" + s + "' is not a whole number >= 0";
+        // CLI11 converts with base 0 afterwards: 010 would be read as octal 8.
+        if (s.size() > 1 && s[0] == '0') return "'" + s + "': no leading zeros";
         return {};
       },
       "INT>=0");

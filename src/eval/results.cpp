@@ -184,7 +184,9 @@ std::vector<uint64_t> seeds_from_json(const nlohmann::json& per_seed, const std:
   for (const nlohmann::json& m : per_seed) {
     if (!m.is_object() || !m.contains("seed")) continue;
     const nlohmann::json& s = m.at("seed");
-    if (!s.is_number_unsigned())
+    // Parsed text gives non-negative integers as unsigned; a document built in memory may hold
+    // them signed.
+    if (!s.is_number_integer() || (!s.is_number_unsigned() && s.get<int64_t>() < 0))
       throw InputError(file, 0,
                        fmt::format("results.json: {}: a per_seed 'seed' is not a non-negative "
                                    "integer ({})",

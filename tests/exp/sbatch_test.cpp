@@ -244,5 +244,43 @@ TEST(Sbatch, StubRefusesAScriptWithoutShebang) {
   EXPECT_EQ(test::read_file(root / "ran_1"), "3\n");
 }
 
+TEST(Sbatch, EmptyOrNonNumericCountsAreErrors) {
+  // `--jobs "$SLURM_CPUS_PER_TASK"` without --cpus-per-task passes an empty value: that was
+  // silently 0 (= every core of the node). Each is refused at parse time, naming the option,
+  // before anything runs or is written.
+  if (!fs::exists(sbatch_plnav_exe())) {
+    if (test::in_ci()) FAIL() << "CLI not built in CI: " << sbatch_plnav_exe();
+    GTEST_SKIP() << "CLI not built: " << sbatch_plnav_exe();
+  }
+  const fs::path root = test::temp_dir("exp_sbatch_counts");
+  struct Case {
+    const char* option;
+    const char* value;
+    const char* says;
+  };
+  const Case cases[] = {{"--jobs", "", "empty value"},
+                        {"--jobs", "abc", "not a whole number"},
+                        {"--jobs", "2x", "not a whole number"},
+                        {"--jobs", "1.5", "not a whole number"},
+                        {"--jobs", "-1", "not a whole number in [0, 2147483647]"},
+                        {"--jobs", "99999999999", "not a whole number in [0, 2147483647]"},
+                        {"--jobs", "010", "no leading zeros"},
+                        {"--seeds", "", "empty value"},
+                        {"--seeds", "ten", "not a whole number"},
+                        {"--seed-offset", "", "empty value"},
+                        {"--seed-offset", "0x10", "not a whole number"}};
+  for (const Case& c : cases) {
+    std::string log;
+    const int st = sbatch_sh(
+        root, root,
+        fmt::format("'{}' run --out never {} '{}'", sbatch_plnav_exe().string(), c.option, c.value),
+        "count", log);
+    EXPECT_NE(st, 0) << c.option << " '" << c.value << "'";
+    EXPECT_NE(log.find(std::string(c.option) + ": "), std::string::npos) << log;
+    EXPECT_NE(log.find(c.says), std::string::npos) << c.option << " '" << c.value << "': " << log;
+  }
+  EXPECT_FALSE(fs::exists(root / "never"));
+}
+
 }  // namespace
 }  // namespace plnav
