@@ -27,7 +27,9 @@ struct CampaignOptions {
 };
 
 /// Results of a campaign: the aggregated table and the first seed's run (for trajectories and
-/// figures), plus per-seed runs' metrics in results.
+/// figures), plus per-seed runs' metrics in results. With seeds >= 1 every per-seed entry of
+/// results carries its seed number (AlgResult::seeds, "seed" in results.json), so that the
+/// results of separate jobs merge in seed order (merge_result_files, plnav merge).
 struct CampaignResult {
   ExperimentResults results;
   SeedRun first;  ///< The experiment's own recording, or the first seed.
