@@ -184,8 +184,9 @@ TEST(ReceiverClass, MillisecondJumpAtThePredictedEpoch) {
         // ramp) * 1 ms / 0.19 m = 3e-3 Hz; 1e-2 Hz bound.
         // (Not at the rover's last epoch: the trajectory ends there while moving, and the
         // central difference sees the held end position for 1 ms longer in one run.)
-        if (!rover || k + 1 < rx->obs.epochs.size())
+        if (!rover || k + 1 < rx->obs.epochs.size()) {
           EXPECT_NEAR(sj[i].values[2].value, sf[i].values[2].value, 1e-2) << k;
+        }
       }
     }
   }
