@@ -108,6 +108,7 @@ class Loader {
 
   void base(const YAML::Node& n) {
     r_.check_keys(n, {"llh_deg_m", "ecef_m"}, "base");
+    e_.base_line = yaml::line_of(n);
     if (n["llh_deg_m"] && n["ecef_m"]) r_.fail(n, "base: give llh_deg_m or ecef_m, not both");
     if (const YAML::Node l = n["llh_deg_m"]) {
       const Eigen::Vector3d v = r_.vec3(l, "llh_deg_m");

@@ -6,6 +6,7 @@
 
 #include "plnav/core/error.hpp"
 #include "plnav/exp/runner.hpp"
+#include "plnav/gnss/base_position.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
@@ -119,6 +120,10 @@ LoadedRecording load_recording(const Experiment& e) {
   rec.truth = read_truth_csv(e.inputs.truth);
   if (rec.base) {
     if (e.base_ecef_m) {
+      // A base key far from the base file's own header position is a wrong key or a wrong
+      // file (issue 20 item 4): refused, naming both, as plnav fuse and plnav ls do.
+      check_base_position(*e.base_ecef_m, rec.base->header, e.inputs.base_obs,
+                          {"base", e.path, e.base_line});
       rec.base_ecef_m = *e.base_ecef_m;
     } else if (rec.base->header.has_approx_position) {
       rec.base_ecef_m = rec.base->header.approx_position_ecef_m;

@@ -11,7 +11,10 @@
 
 #include "common/test_data.hpp"
 #include "exp/exp_fixture.hpp"
+#include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/exp/experiment.hpp"
+#include "plnav/exp/runner.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/io/truth.hpp"
 
@@ -132,6 +135,43 @@ TEST(Round3Cli, LsRefusesABaseFarFromTheHeader) {
   EXPECT_EQ(
       sh(in + fmt::format("--base-xyz {:.4f},{:.4f},{:.4f}", near.x(), near.y(), near.z()), log), 0)
       << slurp(log);
+}
+
+TEST(Round3, ExperimentRefusesABaseFarFromTheHeader) {
+  // Item 4 for plnav run: the experiment's 'base' 866 km from the base file's header.
+  const fs::path data = test::simulated_default();
+  const fs::path dir = test::temp_dir("round3_exp_base");
+  std::string text = slurp(data / "experiment.yaml");
+  const size_t at = text.find("base:\n  ecef_m:");
+  ASSERT_NE(at, std::string::npos) << text;
+  const size_t end = text.find('\n', at);  // end of the 'base:' line
+  const Eigen::Vector3d far = ecef_from_llh({55.88, 11.638, 600.0});
+  text = text.substr(0, end + 1) +
+         fmt::format("  ecef_m: [{:.4f}, {:.4f}, {:.4f}]\n", far[0], far[1], far[2]) +
+         text.substr(text.find('\n', end + 1) + 1);
+  // Paths in the experiment are relative to its folder: keep it next to the data.
+  const fs::path file = data / "round3_far_base.yaml";
+  { std::ofstream(file) << text; }
+  long base_line = 0;  // the message points at the base position value
+  {
+    std::istringstream is(text);
+    std::string line;
+    for (long n = 1; std::getline(is, line); ++n)
+      if (line.rfind("  ecef_m:", 0) == 0) base_line = n;  // the base value's line
+  }
+  try {
+    const exp::Experiment e = exp::load_experiment(file.string());
+    (void)exp::load_recording(e);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& ex) {
+    const std::string m = ex.what();
+    EXPECT_EQ(ex.file(), file.string());
+    EXPECT_EQ(ex.line(), base_line) << m;
+    EXPECT_NE(m.find("APPROX POSITION XYZ"), std::string::npos) << m;
+    EXPECT_NE(m.find("km from"), std::string::npos) << m;
+  }
+  fs::remove(file);
+  (void)dir;
 }
 
 }  // namespace

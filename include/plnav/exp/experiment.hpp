@@ -125,6 +125,7 @@ struct Experiment {
   ExperimentInputs inputs;
   /// Base antenna position ECEF (m); absent: the base RINEX header's APPROX POSITION XYZ.
   std::optional<Eigen::Vector3d> base_ecef_m;
+  long base_line = 0;  ///< Line of 'base' (for the check against the base file's header).
   /// LS options (codes, selection without PLs, sigmas, chi2). selection.pls is set per
   /// configuration by the runner.
   LsRunOptions ls;
