@@ -7,7 +7,9 @@
 # experiments' defaults otherwise (init: auto, the data-sheet IMU densities, the unmodelled IMU
 # errors of the scenario). The TC smoother is off (fgo.tc: false): it has no position factors.
 # Prints one Markdown row per candidate: the loosely coupled FGO's 3D MAE (m, mean over seeds)
-# per configuration and the mean over GPS+2PL, GPS+PL01 and GPS+PL02, the rule for the default.
+# per configuration and the mean over GPS+2PL, GPS+PL01 and GPS+PL02. Since issue 18 the default
+# weighting is the estimator receiver class's (docs/ls.md "Receiver classes"), not this sweep:
+# the sweep checks it, on seeds the README does not report.
 #
 #   bench/whitening_sweep.sh [PLNAV] [SEED_OFFSET] [SEEDS] [JOBS] [CANDIDATE...]
 #   CANDIDATE: scale:S | whiten:TAU_S:INTERVAL_S
