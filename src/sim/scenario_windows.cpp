@@ -7,6 +7,7 @@
 
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/gnss/sky_sectors.hpp"
 #include "scenario_detail.hpp"
 
 namespace plnav::sim::detail {
@@ -40,28 +41,6 @@ void refuse_overlaps(const Reader& r, const std::vector<const DriveWindow*>& w,
                                    w[i - 1]->start_s, w[i]->start_s));
 }
 
-double angle_deg(const Reader& r, const YAML::Node& n, const std::string& key, double lo, double hi,
-                 const std::string& where) {
-  const YAML::Node v = r.require(n, key, where);
-  const double x = r.number(v, where + "." + key);
-  if (!(x >= lo && x <= hi))
-    r.fail(v, fmt::format("{}.{} must be in [{}, {}]", where, key, lo, hi));
-  return x;
-}
-
-SkySector parse_sector(const Reader& r, const YAML::Node& n) {
-  const std::string where = "rover_sky_mask[].sectors[]";
-  r.check_keys(n, {"az_from_deg", "az_to_deg", "elevation_deg"}, where);
-  const double from = angle_deg(r, n, "az_from_deg", 0.0, 360.0, where);
-  const double to = angle_deg(r, n, "az_to_deg", 0.0, 360.0, where);
-  const double el = angle_deg(r, n, "elevation_deg", -90.0, 90.0, where);
-  if (from == to)
-    r.fail(n, where +
-                  " az_from_deg equals az_to_deg (an empty sector; the whole horizon is "
-                  "0 .. 360)");
-  return SkySector{from * kDegToRad, to * kDegToRad, el * kDegToRad};
-}
-
 }  // namespace
 
 std::vector<DriveWindow> parse_drive_windows(const Reader& r, const YAML::Node& n,
@@ -91,13 +70,7 @@ std::vector<SkyMaskWindow> parse_sky_mask(const Reader& r, const YAML::Node& n, 
     r.check_keys(o, {"start_s", "duration_s", "sectors"}, where + "[]");
     SkyMaskWindow w;
     w.window = parse_window(r, o, s, where);
-    const YAML::Node secs = r.require(o, "sectors", where + "[]");
-    if (!secs.IsSequence() || secs.size() == 0)
-      r.fail(secs, where +
-                       "[].sectors must be a non-empty list of {az_from_deg, az_to_deg, "
-                       "elevation_deg}");
-    for (const auto& sec : secs)
-      w.sectors.push_back(parse_sector(r, sec));
+    w.sectors = parse_sky_sectors(r, r.require(o, "sectors", where + "[]"), where + "[].sectors");
     out.push_back(std::move(w));
   }
   std::sort(out.begin(), out.end(), [](const SkyMaskWindow& a, const SkyMaskWindow& b) {

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "plnav/gnss/sky_sectors.hpp"
+
 namespace plnav::sim {
 
 /// A half-open time window [start_s, start_s + duration_s) after the start of the evaluated
@@ -28,17 +30,8 @@ struct DriveWindow {
   }
 };
 
-/// One azimuth sector of obstruction: satellites in [az_from_rad, az_to_rad) whose elevation is
-/// below elevation_rad are hidden. az_from_rad > az_to_rad wraps through north (e.g. 300 deg ..
-/// 60 deg); a span of 2 pi (0 .. 2 pi or 2 pi .. 0) is the whole horizon.
-struct SkySector {
-  double az_from_rad = 0.0;    ///< Sector start, [0, 2 pi] (rad, north through east).
-  double az_to_rad = 0.0;      ///< Sector end (exclusive), [0, 2 pi], != az_from_rad (rad).
-  double elevation_rad = 0.0;  ///< Obstruction elevation in the sector, [-pi/2, pi/2] (rad).
-
-  /// True when azimuth_rad (any real value; taken modulo 2 pi) lies in the sector.
-  bool covers(double azimuth_rad) const;
-};
+/// The sector type is shared with the planner's rover sky (plnav/gnss/sky_sectors.hpp).
+using plnav::SkySector;
 
 /// The sectors that apply during one drive window.
 struct SkyMaskWindow {
@@ -48,9 +41,9 @@ struct SkyMaskWindow {
 
 /// Elevation mask as a function of drive time and azimuth.
 ///  - Outside every window: the global mask.
-///  - Inside a window: the highest of the global mask and the elevations of the window's sectors
-///    that cover the azimuth (obstructions only add: a sector cannot lower the global mask;
-///    overlapping sectors give their maximum). Azimuths no sector covers keep the global mask.
+///  - Inside a window: sector_mask_rad() of the window's sectors over the global mask (the
+///    highest of the global mask and the elevations of the sectors that cover the azimuth).
+///    Azimuths no sector covers keep the global mask.
 /// Windows are expected not to overlap (the scenario loader refuses overlaps); if they do, the
 /// first window that contains the time is used.
 class SkyMask {
