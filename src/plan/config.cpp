@@ -7,9 +7,12 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "config_detail.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/gnss/sky_sectors.hpp"
 
 namespace plnav::plan {
 namespace {
@@ -111,8 +114,8 @@ void read_time(const Reader& r, const YAML::Node& n, PlanConfig& c) {
 
 void read_signals(const Reader& r, const YAML::Node& n, PlanConfig& c) {
   r.check_keys(n,
-               {"max_gps", "elevation_mask_deg", "sat_sigma_a_m", "sat_sigma_b_m", "pl_sigma_m",
-                "fixed_pseudolites"},
+               {"max_gps", "elevation_mask_deg", "rover_sky_mask", "sat_sigma_a_m", "sat_sigma_b_m",
+                "pl_sigma_m", "fixed_pseudolites"},
                "signals");
   if (const YAML::Node v = n["max_gps"]) {
     const long m = r.integer(v, "max_gps");
@@ -121,6 +124,9 @@ void read_signals(const Reader& r, const YAML::Node& n, PlanConfig& c) {
   }
   c.geometry.elev_mask_rad =
       r.number(n, "elevation_mask_deg", 15.0, {-5.0, 89.0}, "deg") * kDegToRad;
+  // The simulator's sector list and reader (gnss/sky_sectors.hpp), one mask for the whole area.
+  if (const YAML::Node m = n["rover_sky_mask"])
+    c.geometry.rover_sky = parse_sky_sectors(r, m, "signals.rover_sky_mask");
   // 0 switches a term off; else at least 1 um (limits.hpp), like every range sigma.
   const yaml::Range sigma = yaml::zero_or(limits::kMinRangeSigma_m, 1e3);
   c.geometry.sat_sigma_a_m = r.number(n, "sat_sigma_a_m", 0.3, sigma, "m");
@@ -178,11 +184,23 @@ void read_optimiser(const Reader& r, const YAML::Node& n, PlanConfig& c) {
   c.optimiser.exhaustive_max_combinations =
       r.number(n, "exhaustive_max_combinations", 5000.0, {0.0, 1e12}, "");
   c.optimiser.max_swap_passes = static_cast<int>(r.integer(n, "max_swap_passes", 50, 0, 1000000));
-  c.optimiser.restarts = static_cast<int>(r.integer(n, "restarts", 1, 1, 1000000));
-  c.threads = static_cast<int>(r.integer(n, "threads", 0, 0, 256));
+  c.optimiser.restarts =
+      static_cast<int>(r.integer(n, "restarts", OptimiserOptions{}.restarts, 1, 1000000));
+  if (const YAML::Node t = n["threads"]) {
+    const long v = r.integer(t, "optimiser.threads");
+    const std::string problem = threads_problem(v);
+    if (!problem.empty()) r.fail_key(t, "optimiser.threads", problem);
+    c.threads = static_cast<int>(v);
+  }
 }
 
 }  // namespace
+
+std::string threads_problem(long threads) {
+  if (threads >= 0 && threads <= kMaxPlanThreads) return {};
+  return fmt::format("must be an integer in [0, {}] (0 = all cores), got {}", kMaxPlanThreads,
+                     threads);
+}
 
 std::vector<GpsTime> PlanConfig::epochs() const {
   std::vector<GpsTime> out;

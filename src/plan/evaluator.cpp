@@ -273,21 +273,36 @@ SetStats Evaluator::stats(const State& s) const {
 
 std::vector<PointStats> Evaluator::point_stats(const State& s) const {
   std::vector<PointStats> out(g_.n_points());
-  const std::vector<double> metric = sample_metric(s);
-  std::vector<double> v;
+  const double cap = obj_.unsolvable_value;
+  // Capped values of the objective's metric (v) and of each DOP quantity (d[m]).
+  std::vector<double> v, d[kPointMetrics];
   for (size_t p = 0; p < g_.n_points(); ++p) {
     v.clear();
+    for (auto& x : d)
+      x.clear();
     size_t unsolvable = 0, lt4 = 0;
     for (size_t i = g_.point_begin[p]; i < g_.point_begin[p + 1]; ++i) {
       const bool ok = s[i].solvable != 0;
-      v.push_back(ok ? std::min(metric[i], obj_.unsolvable_value) : obj_.unsolvable_value);
+      QTraces tr;
+      if (ok) tr = traces(s[i], g_.up_ecef[p]);
+      v.push_back(ok ? std::min(metric_value(tr, obj_.metric), cap) : cap);
+      for (int m = 0; m < kPointMetrics; ++m)
+        d[m].push_back(ok ? std::min(metric_value(tr, Metric(m)), cap) : cap);
       unsolvable += ok ? 0 : 1;
       lt4 += s[i].n_signals < 4 ? 1 : 0;
     }
     const double n = std::max<double>(1.0, double(v.size()));
-    out[p].value = reduce(v);
-    out[p].unsolvable_share = double(unsolvable) / n;
-    out[p].lt4_share = double(lt4) / n;
+    PointStats& o = out[p];
+    o.value = reduce(v);
+    for (int m = 0; m < kPointMetrics; ++m) {
+      double sum = 0.0;
+      for (double x : d[m])
+        sum += x;
+      o.mean[m] = sum / n;
+      o.stat[m] = reduce(d[m]);
+    }
+    o.unsolvable_share = double(unsolvable) / n;
+    o.lt4_share = double(lt4) / n;
   }
   return out;
 }

@@ -39,10 +39,10 @@ SampleState sample_state(const Eigen::Vector3d& p, const Eigen::Matrix3d& R_enu_
     // per point instead of once per satellite.
     const Eigen::Vector3d enu = R_enu_ecef * (s.elevation_ecef_m - p);
     const double el = std::atan2(enu.z(), std::hypot(enu.x(), enu.y()));
-    if (opt.rover_sky) {
+    if (!opt.rover_sky.empty()) {
       double az = std::atan2(enu.x(), enu.y());
       if (az < 0.0) az += 2.0 * kPi;
-      if (el >= opt.elev_mask_rad && !opt.rover_sky(p, az, el)) continue;
+      if (el < sector_mask_rad(opt.rover_sky, opt.elev_mask_rad, az)) continue;
     }
     SignalCandidate c;
     c.id = s.id;

@@ -13,6 +13,10 @@ namespace {
 
 constexpr int kWidth = 860, kHeight = 680;
 constexpr int kLeft = 75, kRight = 170, kTop = 45, kBottom = 55;
+/// Marker labels: font size (px) and the width (px) allowed per character, 0.6 em: wider than
+/// the average glyph of a proportional sans-serif font, so the estimate errs on the safe side.
+constexpr int kLabelFont_px = 12;
+constexpr double kLabelCharWidth_px = 0.6 * kLabelFont_px;
 
 struct Frame {
   double e0, n0, scale;  ///< Data (m) at the plot's lower-left and px per m.
@@ -135,10 +139,18 @@ void marker(std::string& o, const Frame& f, const MapMarker& m) {
       break;
     }
   }
-  o += fmt::format(R"(<text class="marker-label" x="{:.1f}" y="{:.1f}" font-size="12" )"
-                   R"(stroke="#fff" stroke-width="3" paint-order="stroke">{}</text>)"
+  // The label stays inside the plot area: right of the marker, or left of it (anchored at its
+  // end) when it would run past the right edge into the colour bar; below the marker when it
+  // would run above the top edge.
+  const double width = kLabelCharWidth_px * static_cast<double>(m.label.size());
+  const bool left = x + 9 + width > f.x0 + f.w;
+  const double ty = y - 6 - kLabelFont_px < f.y0 ? y + 6 + kLabelFont_px : y - 6;
+  o += fmt::format(R"(<text class="marker-label" x="{:.1f}" y="{:.1f}" font-size="{}" )"
+                   R"(text-anchor="{}" stroke="#fff" stroke-width="3" paint-order="stroke">{})"
+                   R"(</text>)"
                    "\n",
-                   x + 9, y - 6, xml_escape(m.label));
+                   left ? x - 9 : x + 9, ty, kLabelFont_px, left ? "end" : "start",
+                   xml_escape(m.label));
 }
 
 }  // namespace

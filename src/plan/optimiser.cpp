@@ -195,6 +195,8 @@ OptimiserResult optimise(const Evaluator& ev, const OptimiserOptions& opt) {
       return r.value_alone[size_t(a)] < r.value_alone[size_t(b)];
     });
     const int starts = std::clamp(opt.restarts, 1, n);
+    r.restarts = starts;
+    r.exact = r.combinations <= 1.0;
     Memo memo(ev);
     for (int s = 0; s < starts; ++s) {
       std::vector<ChosenSet> steps;

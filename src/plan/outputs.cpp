@@ -40,9 +40,15 @@ json set_json(const PlanRun& run, const ChosenSet& set) {
   return {{"sites", ids}, {"objective", set.objective}};
 }
 
-std::string stat_column(const PlanRun& run) {
-  return fmt::format("{}_{}", to_string(run.config.objective.metric),
-                     to_string(run.config.objective.statistic));
+json signals_json(const PlanConfig& c) {
+  json sky = json::array();
+  for (const SkySector& s : c.geometry.rover_sky)
+    sky.push_back({{"az_from_deg", s.az_from_rad / kDegToRad},
+                   {"az_to_deg", s.az_to_rad / kDegToRad},
+                   {"elevation_deg", s.elevation_rad / kDegToRad}});
+  return {{"max_gps", c.geometry.max_gps},
+          {"elevation_mask_deg", c.geometry.elev_mask_rad / kDegToRad},
+          {"rover_sky_mask", sky}};
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -118,8 +124,11 @@ std::string plan_json(const PlanRun& run) {
               {"samples", run.geometry.n_samples()},
               {"origin_llh_deg_m", {c.origin.lat_deg, c.origin.lon_deg, c.origin.h_m}}}},
             {"k", c.optimiser.k},
+            {"signals", signals_json(c)},
             {"method", to_string(r.method)},
+            {"optimal", r.exact},
             {"combinations", r.combinations},
+            {"restarts", r.restarts},
             {"swaps", r.swaps},
             {"sample_evaluations", r.evaluations},
             {"wall_time_s", {{"geometry", run.geometry_s}, {"optimiser", run.optimise_s}}},
@@ -156,21 +165,36 @@ std::string plan_pl_yaml(const PlanRun& run) {
 }
 
 std::string plan_grid_csv(const PlanRun& run) {
-  const std::string v = stat_column(run);
-  std::string o = fmt::format(
-      "e_m,n_m,u_m,lat_deg,lon_deg,h_m,{0}_before,{0}_after,unsolvable_share_before,"
-      "unsolvable_share_after,lt4_share_before,lt4_share_after\n",
-      v);
+  const Objective& obj = run.config.objective;
+  // PDOP, HDOP, VDOP always, GDOP when it is the objective; a weighted geometry (sigma3d_m)
+  // gives the LS sigmas (m) from the same traces of Q.
+  const bool weighted = obj.metric == Metric::kSigma3d;
+  const char* names[kPointMetrics] = {"pdop", "hdop", "vdop", "gdop"};
+  const char* sigma_names[kPointMetrics] = {"sigma3d_m", "sigma_h_m", "sigma_v_m", "sigma4d_m"};
+  std::vector<int> metrics = {0, 1, 2};
+  if (obj.metric == Metric::kGdop) metrics.push_back(3);
+  const bool extra_stat = obj.statistic != Statistic::kMean;
+  std::string o = "e_m,n_m,u_m,lat_deg,lon_deg,h_m";
+  for (int m : metrics) {
+    const std::string q = weighted ? sigma_names[m] : names[m];
+    o += fmt::format(",{0}_mean_before,{0}_mean_after", q);
+    if (extra_stat) o += fmt::format(",{0}_{1}_before,{0}_{1}_after", q, to_string(obj.statistic));
+  }
+  o += ",unsolvable_share_before,unsolvable_share_after,lt4_share_before,lt4_share_after\n";
   const EnuFrame f(run.config.origin_ecef_m);
   for (size_t i = 0; i < run.points_enu_m.size(); ++i) {
     const Eigen::Vector3d& p = run.points_enu_m[i];
     const Llh l = llh_from_ecef(f.ecef_from_enu(p));
-    o += fmt::format(
-        "{:.3f},{:.3f},{:.3f},{:.9f},{:.9f},{:.4f},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},"
-        "{:.4f}\n",
-        p.x(), p.y(), p.z(), l.lat_deg, l.lon_deg, l.h_m, run.before[i].value, run.after[i].value,
-        run.before[i].unsolvable_share, run.after[i].unsolvable_share, run.before[i].lt4_share,
-        run.after[i].lt4_share);
+    const PointStats &b = run.before[i], &a = run.after[i];
+    o += fmt::format("{:.3f},{:.3f},{:.3f},{:.9f},{:.9f},{:.4f}", p.x(), p.y(), p.z(), l.lat_deg,
+                     l.lon_deg, l.h_m);
+    // %.9g: the per-point means keep nine significant digits (a DOP of 1.99 to 1e-8).
+    for (int m : metrics) {
+      o += fmt::format(",{:.9g},{:.9g}", b.mean[m], a.mean[m]);
+      if (extra_stat) o += fmt::format(",{:.9g},{:.9g}", b.stat[m], a.stat[m]);
+    }
+    o += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}\n", b.unsolvable_share, a.unsolvable_share,
+                     b.lt4_share, a.lt4_share);
   }
   return o;
 }

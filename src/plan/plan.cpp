@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/io/truth.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
@@ -117,6 +118,39 @@ void assign_sats(PlanRun& run) {
     run.sats_of_chosen.push_back(next());
 }
 
+/// Refuses an area where no set of k new pseudolites can give a single solution: at no sample
+/// do the satellites and fixed pseudolites plus k more reach 4 signals. The message names the
+/// keys that decide it.
+void check_enough_signals(const PlanConfig& c, const Geometry& g) {
+  int max_signals = 0, max_sats = 0;
+  for (size_t i = 0; i < g.n_samples(); ++i) {
+    max_signals = std::max<int>(max_signals, g.base[i].n_signals);
+    max_sats = std::max<int>(max_sats, g.sample_n_sats[i]);
+  }
+  if (max_signals + c.optimiser.k >= 4) return;
+  throw InputError(
+      c.path, c.area_line,
+      fmt::format("nothing in the area is solvable: at most {} GPS satellites pass "
+                  "signals.elevation_mask_deg ({:g} deg){} at any point and epoch; with {} "
+                  "fixed pseudolite(s) and candidates.k = {} that is {} signals where LS needs 4 "
+                  "(lower the masks, or add pseudolites)",
+                  max_sats, c.geometry.elev_mask_rad / kDegToRad,
+                  c.geometry.rover_sky.empty() ? "" : " and signals.rover_sky_mask",
+                  max_signals - max_sats, c.optimiser.k, max_signals + c.optimiser.k));
+}
+
+/// Refuses a chosen set that leaves every sample without a solution (enough signals somewhere,
+/// but a singular geometry everywhere, e.g. every transmitter in one line).
+void check_solvable(const PlanConfig& c, const SetStats& chosen) {
+  if (chosen.n_samples == 0 || chosen.unsolvable_share < 1.0) return;
+  throw InputError(
+      c.path, c.area_line,
+      fmt::format("nothing in the area is solvable with the chosen set: every (point, epoch) "
+                  "sample has fewer than 4 signals ({:.1f} %) or a singular geometry, so every "
+                  "set scores objective.unsolvable_value and no choice means anything",
+                  100.0 * chosen.lt4_share));
+}
+
 }  // namespace
 
 PlanRun run_plan(const PlanConfig& cfg) {
@@ -149,6 +183,7 @@ PlanRun run_plan(const PlanConfig& cfg) {
   const std::vector<Transmitter> cands = transmitters(run.candidates);
   run.geometry = build_geometry(pts, sky, own, fixed, cfg.geometry, cfg.threads);
   run.geometry_s = seconds_since(t0);
+  check_enough_signals(cfg, run.geometry);
 
   const auto t1 = std::chrono::steady_clock::now();
   const Evaluator ev(run.geometry, cands, cfg.objective, cfg.geometry, cfg.threads);
@@ -157,12 +192,18 @@ PlanRun run_plan(const PlanConfig& cfg) {
   run.none = ev.stats(run.geometry.base);
   const State after = ev.with(run.geometry.base, run.result.best.sites);
   run.chosen = ev.stats(after);
+  check_solvable(cfg, run.chosen);
   run.before = ev.point_stats(run.geometry.base);
   run.after = ev.point_stats(after);
   for (size_t i = 0; i < run.result.value_alone.size(); ++i)
     if (run.best_single < 0 ||
         run.result.value_alone[i] < run.result.value_alone[size_t(run.best_single)])
       run.best_single = static_cast<int>(i);
+  // A "best" single site that improves nothing (every one scores the no-PL objective) is the
+  // first of equals, not a finding: leave it out.
+  if (run.best_single >= 0 &&
+      !(run.result.value_alone[size_t(run.best_single)] < run.result.objective_none))
+    run.best_single = -1;
   if (run.best_single >= 0)
     run.best_single_stats = ev.stats(ev.with(run.geometry.base, {run.best_single}));
   assign_sats(run);

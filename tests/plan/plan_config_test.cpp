@@ -121,6 +121,61 @@ TEST(PlanConfig, DistanceConstraintsLeavingFewerThanK) {
   }
 }
 
+// One rule for the thread count, in the file and on the command line (tests/plan/
+// plan_cli_test.cpp): 0 = all cores, up to 256; -1 was refused here while --threads -2 ran.
+TEST(PlanConfig, ThreadsOneRule) {
+  EXPECT_EQ(threads_problem(0), "");
+  EXPECT_EQ(threads_problem(256), "");
+  EXPECT_EQ(threads_problem(-2), "must be an integer in [0, 256] (0 = all cores), got -2");
+  expect_error(valid_text() + "optimiser: {threads: -1}\n", 24,
+               "optimiser.threads: must be an integer in [0, 256] (0 = all cores), got -1");
+  expect_error(valid_text() + "optimiser: {threads: 257}\n", 24, "got 257");
+  EXPECT_EQ(parse_plan_config(valid_text() + "optimiser: {threads: 3}\n", "PLAN.yaml", "").threads,
+            3);
+}
+
+// An area where nothing can be solved is an error naming the cause, not a plan of
+// meaningless values (it ran with rc 0 and a "best single" that was the first of equals).
+TEST(PlanConfig, NothingSolvableIsAnError) {
+  // No satellite above 89 deg, one fixed PL + k = 2: 3 signals at most.
+  const std::string masked = with_line(12, "  elevation_mask_deg: 89");
+  try {
+    (void)run_plan(parse_plan_config(masked, "PLAN.yaml", ""));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 5) << e.what();  // the area
+    const std::string w = e.what();
+    EXPECT_NE(w.find("nothing in the area is solvable"), std::string::npos) << w;
+    EXPECT_NE(w.find("at most 0 GPS satellites pass signals.elevation_mask_deg (89 deg)"),
+              std::string::npos)
+        << w;
+    EXPECT_NE(w.find("1 fixed pseudolite(s) and candidates.k = 2 that is 3 signals"),
+              std::string::npos)
+        << w;
+  }
+  // Enough signals (3 fixed + 1 new) but every transmitter and point in the origin's tangent
+  // plane (up 0): the up column of every geometry vanishes, singular everywhere.
+  std::string flat = valid_text();
+  flat.replace(flat.find("antenna_height_m: 1.5"), 21, "antenna_height_m: 0");
+  flat = std::regex_replace(flat, std::regex("elevation_mask_deg: 15"), "elevation_mask_deg: 89");
+  flat = std::regex_replace(flat, std::regex(R"(    - \{id: PL01.*\n)"),
+                            "    - {id: PL01, position_enu_m: [-66, -24, 0]}\n"
+                            "    - {id: PL02, position_enu_m: [66, -50, 0]}\n"
+                            "    - {id: PL03, position_enu_m: [0, 70, 0]}\n");
+  flat = std::regex_replace(flat, std::regex(R"(\[(-?60), 60, 10\])"), "[$1, 60, 0]");
+  flat = std::regex_replace(flat, std::regex(R"(-70, 12\])"), "-70, 0]");  // the wall
+  flat = std::regex_replace(flat, std::regex("  k: 2"), "  k: 1");
+  try {
+    (void)run_plan(parse_plan_config(flat, "PLAN.yaml", ""));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 5) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nothing in the area is solvable with the chosen set"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(PlanConfig, EmptyTrajectoryFile) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("plnav_plan_cfg_" + std::to_string(::getpid()));

@@ -11,6 +11,7 @@
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/plan/optimiser.hpp"
+#include "plnav/plan/plan.hpp"
 
 namespace plnav::plan {
 namespace {
@@ -143,6 +144,76 @@ TEST(PlanOptimiser, ExhaustiveEqualsBruteForceK3MeanPdop) {
 // (1.62 against 1.29 here); restarts from the best 4 single sites find it.
 TEST(PlanOptimiser, ExhaustiveEqualsBruteForceK2MaxVdop) {
   check(2, Objective{Metric::kVdop, Statistic::kMax, 100.0}, 4);
+}
+
+// The outside check's case (issue 19): the example plan's 15 candidates with mean VDOP, where
+// greedy + swap from the best single site alone stops in a local optimum (pole_west +
+// lamp_east, 1.508 against 1.428 on this coarser 20 m grid, 7 epochs; 3.7 % on the example's
+// own grid). The default restarts find the brute-force optimum; the result says whether it is
+// proven.
+TEST(PlanOptimiser, DefaultFindsTheOptimumWherePlainGreedySwapStops) {
+  PlanConfig cfg =
+      load_plan_config(std::string(PLNAV_SOURCE_DIR) + "/examples/parking_lot_plan/plan.yaml");
+  cfg.spacing_m = 20.0;
+  cfg.step_s = 1200.0;
+  cfg.objective.metric = Metric::kVdop;
+  cfg.threads = 2;
+  const PlanRun run = run_plan(cfg);  // auto: C(15, 2) = 105, exhaustive
+  ASSERT_EQ(run.candidates.size(), 15u);
+  ASSERT_EQ(run.result.method, Method::kExhaustive);
+  EXPECT_TRUE(run.result.exact);
+
+  // Brute force by the reference path: every pair, every (point, epoch).
+  const EphemerisStore store(read_rinex_nav(cfg.nav_file));
+  std::vector<std::vector<Eigen::Vector4d>> rows;
+  for (const auto& p : run.geometry.points_ecef_m)
+    for (const GpsTime& t : run.epochs)
+      rows.push_back(plan_test::satellite_rows(store, t, p, 4, cfg.geometry.elev_mask_rad));
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> best_set;
+  for (int a = 0; a < 15; ++a) {
+    for (int b = a + 1; b < 15; ++b) {
+      const std::vector<Eigen::Vector3d> pls = {run.candidates[size_t(a)].ecef_m,
+                                                run.candidates[size_t(b)].ecef_m};
+      double sum = 0.0;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        const Dop d = plan_test::reference_dop(
+            rows[i], run.geometry.points_ecef_m[i / run.epochs.size()], pls);
+        sum += d.valid() ? std::min(d.vdop, 100.0) : 100.0;
+      }
+      if (sum / double(rows.size()) < best) best = sum / double(rows.size()), best_set = {a, b};
+    }
+  }
+  ASSERT_EQ(rows.size(), run.geometry.n_samples());
+  EXPECT_EQ(run.result.best.sites, best_set);
+  EXPECT_NEAR(run.result.best.objective, best, 1e-7 * best);
+
+  std::vector<Transmitter> cands;
+  for (const auto& c : run.candidates)
+    cands.push_back({c.id, c.ecef_m, c.sigma_m});
+  const Evaluator ev(run.geometry, cands, cfg.objective, cfg.geometry, 2);
+  OptimiserOptions plain;
+  plain.k = 2;
+  plain.method = Method::kGreedySwap;
+  plain.restarts = 1;
+  const OptimiserResult one = optimise(ev, plain);
+  EXPECT_GT(one.best.objective, 1.03 * best);  // measured 5.6 % above
+  EXPECT_FALSE(one.exact);
+
+  OptimiserOptions by_default;
+  by_default.k = 2;
+  by_default.method = Method::kGreedySwap;
+  const OptimiserResult d = optimise(ev, by_default);
+  EXPECT_EQ(d.best.sites, best_set);
+  EXPECT_NEAR(d.best.objective, best, 1e-7 * best);
+  EXPECT_FALSE(d.exact);  // found, but greedy + swap proves nothing
+  EXPECT_EQ(d.restarts, by_default.restarts);
+  std::printf(
+      "mean VDOP, k = 2, 15 candidates: optimum %.6f (%s + %s), greedy + swap from one "
+      "start %.6f, default (%d starts) %.6f\n",
+      best, run.candidates[size_t(best_set[0])].id.c_str(),
+      run.candidates[size_t(best_set[1])].id.c_str(), one.best.objective, by_default.restarts,
+      d.best.objective);
 }
 
 TEST(PlanOptimiser, AutoPicksByCombinationCount) {

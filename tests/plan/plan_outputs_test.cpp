@@ -94,12 +94,12 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
     std::stringstream ls(line);
     for (std::string x; std::getline(ls, x, ',');)
       f.push_back(x);
-    ASSERT_EQ(f.size(), 12u);
+    ASSERT_EQ(f.size(), 16u);  // position, PDOP/HDOP/VDOP before/after, shares
     sum += std::stod(f[7]);
     ++rows;
   }
   EXPECT_EQ(rows, 63u);
-  EXPECT_NEAR(sum / double(rows), run.chosen.objective, 1e-5);  // 6 decimals in the file
+  EXPECT_NEAR(sum / double(rows), run.chosen.objective, 1e-8);  // 9 digits in the file
 
   const std::string svg = read(dir / "map_pdop_after.svg");
   EXPECT_NE(svg.find("class=\"colour-bar\""), std::string::npos);
@@ -108,6 +108,52 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
   EXPECT_NE(svg.find("class=\"base\""), std::string::npos);
   EXPECT_NE(read(dir / "map_lt4_before.svg").find("fewer than 4 signals (%)"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+/// Attribute `name` of the first element of `svg` at or after pos.
+std::string attribute(const std::string& svg, size_t pos, const std::string& name) {
+  const size_t a = svg.find(" " + name + "=\"", pos);
+  if (a == std::string::npos) return "";
+  const size_t b = a + name.size() + 3;
+  return svg.substr(b, svg.find('"', b) - b);
+}
+
+// A site label near the right edge ran under the colour bar: every label stays inside the
+// plot area (the first rect with a stroke), with 0.6 em per character, wider than the average
+// glyph of a sans-serif font.
+TEST(PlanMaps, LabelsStayInsideThePlotArea) {
+  MapSpec s;
+  for (int i = 0; i < 5; ++i)
+    s.points_en_m.push_back({10.0 * i, 5.0 * i});
+  s.values = {1, 2, 3, 4, 5};
+  s.cell_m = 0.0;
+  s.v_min = 1.0;
+  s.v_max = 5.0;
+  s.markers = {{{40.0, 20.0}, "lamp_east_on_the_far_wall", MapMarker::Kind::kChosen},
+               {{40.0, -2.0}, "a_long_fixed_site_name", MapMarker::Kind::kFixed},
+               {{0.0, 20.0}, "top_left", MapMarker::Kind::kBase},
+               {{20.0, 10.0}, "middle", MapMarker::Kind::kChosen}};
+  const std::string svg = render_map(s);
+  const size_t frame = svg.find("<rect x=");
+  ASSERT_NE(frame, std::string::npos);
+  const double x0 = std::stod(attribute(svg, frame, "x")),
+               y0 = std::stod(attribute(svg, frame, "y"));
+  const double x1 = x0 + std::stod(attribute(svg, frame, "width"));
+  const double bar = std::stod(attribute(svg, svg.find("class=\"colour-bar\""), "x"));
+  ASSERT_LT(x1, bar);
+  int labels = 0;
+  for (size_t at = svg.find("class=\"marker-label\""); at != std::string::npos;
+       at = svg.find("class=\"marker-label\"", at + 1), ++labels) {
+    const double x = std::stod(attribute(svg, at, "x")), y = std::stod(attribute(svg, at, "y"));
+    const double size = std::stod(attribute(svg, at, "font-size"));
+    const size_t open = svg.find('>', at) + 1;
+    const double width = 0.6 * size * double(svg.find('<', open) - open);
+    const bool end = attribute(svg, at, "text-anchor") == "end";
+    EXPECT_LE(end ? x : x + width, x1) << svg.substr(at, 120);
+    EXPECT_GE(end ? x - width : x, x0) << svg.substr(at, 120);
+    EXPECT_GE(y - size, y0) << svg.substr(at, 120);  // the baseline minus one em
+  }
+  EXPECT_EQ(labels, 4);
 }
 
 // The five-colour viridis palette (#440154, #3b528b, #21918c, #5ec962, #fde725 at 0, 1/4, 1/2,

@@ -2,6 +2,7 @@
 // Shared pieces of the plan tests: the default example's nav file and an independent
 // reference DOP per sample (satellites predicted at the point itself, selection by
 // select_signals(), DOP by dop_from_geometry(): plnav's LS path, not the planner's kernels).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,12 @@ inline plnav::Llh origin() {
   return {48.0800, 11.6380, 603.0};
 }
 
-/// Unit-weight geometry rows of the selected satellites at point p, epoch t.
-inline std::vector<Eigen::Vector4d> satellite_rows(const plnav::EphemerisStore& store,
-                                                   const plnav::GpsTime& t,
-                                                   const Eigen::Vector3d& p, int max_gps,
-                                                   double mask_rad) {
+/// Unit-weight geometry rows of the selected satellites at point p, epoch t. hidden(az, el)
+/// (rad, azimuth from north through east, at the point), when given, removes satellites before
+/// the selection, as an obstruction does.
+inline std::vector<Eigen::Vector4d> satellite_rows(
+    const plnav::EphemerisStore& store, const plnav::GpsTime& t, const Eigen::Vector3d& p,
+    int max_gps, double mask_rad, const std::function<bool(double, double)>& hidden = {}) {
   using namespace plnav;
   std::vector<SignalCandidate> cand;
   std::vector<Eigen::Vector3d> tx;
@@ -39,6 +41,7 @@ inline std::vector<Eigen::Vector4d> satellite_rows(const plnav::EphemerisStore& 
     if (s.sys != GnssSystem::kGps) continue;
     const auto pr = predict_satellite_range(store, {}, s, t, p, 0.0, mo);
     if (!pr) continue;
+    if (hidden && hidden(pr.azimuth_rad, pr.elevation_rad)) continue;
     SignalCandidate c;
     c.id = s;
     c.elevation_rad = pr.elevation_rad;

@@ -70,6 +70,13 @@ struct PlanConfig {
   std::vector<GpsTime> epochs() const;
 };
 
+/// Planner threads: 0 (all cores) up to this many.
+inline constexpr long kMaxPlanThreads = 256;
+/// The one rule for PLAN.yaml optimiser.threads and `plnav plan --threads`: empty when
+/// threads is in [0, kMaxPlanThreads], else the message both print after the key's name
+/// ("must be an integer in [0, 256] (0 = all cores), got -2").
+std::string threads_problem(long threads);
+
 /// Reads PLAN.yaml (throws InputError with file and line).
 PlanConfig load_plan_config(const std::string& path);
 /// Parses PLAN.yaml text; relative paths resolve against base_dir.

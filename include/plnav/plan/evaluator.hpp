@@ -49,11 +49,20 @@ struct SetStats {
   size_t n_samples = 0;
 };
 
+/// The DOP quantities written per point (grid.csv), in the order of Metric: PDOP, HDOP, VDOP,
+/// GDOP. In a weighted geometry (metric sigma3d_m) the same traces of Q are the LS sigmas (m):
+/// 3D, horizontal, vertical and 3D + clock.
+inline constexpr int kPointMetrics = 4;
+
 /// Per point over its epochs: the objective's statistic of the capped values, and the shares.
 struct PointStats {
   double value = 0.0;
   double unsolvable_share = 0.0;
   double lt4_share = 0.0;
+  /// Mean and the objective's statistic over the point's epochs of each DOP quantity, indexed
+  /// by Metric (kPdop .. kGdop), capped and valued at unsolvable_value as the objective.
+  double mean[kPointMetrics] = {0, 0, 0, 0};
+  double stat[kPointMetrics] = {0, 0, 0, 0};
 };
 
 class Evaluator {

@@ -22,6 +22,7 @@
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/sat_id.hpp"
 #include "plnav/gnss/ephemeris.hpp"
+#include "plnav/gnss/sky_sectors.hpp"
 
 namespace plnav::plan {
 
@@ -55,13 +56,6 @@ struct Transmitter {
   double sigma_m = 0.5;  ///< Undifferenced code sigma (m), for the sigma3d_m metric.
 };
 
-/// Optional rover sky mask: true when a satellite at azimuth az_rad (from north through east)
-/// and elevation el_rad is visible from point point_ecef_m. Applied after the elevation mask, to
-/// satellites only (pseudolites are always received). Hook for an obstruction model (e.g. the
-/// simulator's rover sky); empty: elevation mask only.
-using SkyVisibility =
-    std::function<bool(const Eigen::Vector3d& point_ecef_m, double az_rad, double el_rad)>;
-
 /// Signal selection and weighting of the planned LS.
 struct GeometryOptions {
   int max_gps = 4;                          ///< N highest GPS above the mask; 0 = all.
@@ -71,7 +65,12 @@ struct GeometryOptions {
   /// the pseudolite's sigma_m (so Q is the LS position covariance in m^2).
   bool weighted = false;
   double sat_sigma_a_m = 0.3, sat_sigma_b_m = 0.3;
-  SkyVisibility rover_sky;
+  /// The rover's sky mask: azimuth sectors of obstruction over elev_mask_rad, the same at every
+  /// point and epoch (PLAN.yaml signals.rover_sky_mask). A satellite below
+  /// sector_mask_rad(rover_sky, elev_mask_rad, azimuth at the point) is not received, as the
+  /// simulator hides it (sim::SkyMask); pseudolites are always received. Empty: the elevation
+  /// mask only.
+  std::vector<SkySector> rover_sky;
 };
 
 /// A symmetric 4x4 matrix (ENU-free, ECEF position + clock) in 10 numbers, upper triangle by

@@ -21,7 +21,9 @@ struct OptimiserOptions {
   double exhaustive_max_combinations = 5000.0;
   int max_swap_passes = 50;  ///< Swap passes (one best swap each) before giving up.
   /// Greedy + swap runs, started from the 1st, 2nd, ... best single site (1: plain greedy).
-  int restarts = 1;
+  /// Plain greedy + swap stopped 3.7 % and 8.3 % above the optimum of mean VDOP (k = 2, 15 and
+  /// 50 candidates) where 4 starts found it (docs/plan.md "Optimiser").
+  int restarts = 4;
 };
 
 /// One chosen set and its objective.
@@ -32,7 +34,12 @@ struct ChosenSet {
 
 struct OptimiserResult {
   Method method = Method::kAuto;  ///< The method that ran (never kAuto when k > 0).
-  ChosenSet best;                 ///< k sites.
+  /// True when best is proven optimal (every k-subset was evaluated: exhaustive, k = 0 or
+  /// C(n, k) = 1); false for greedy + swap, whose set is a local optimum (no single swap
+  /// improves it), not necessarily the best.
+  bool exact = true;
+  int restarts = 0;  ///< Greedy + swap starts made (0 for exhaustive).
+  ChosenSet best;    ///< k sites.
   /// Greedy: the set after each greedy step (sizes 1..k) and after the swaps; exhaustive: the
   /// best set of size k only.
   std::vector<ChosenSet> steps;

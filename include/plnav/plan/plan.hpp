@@ -29,9 +29,11 @@ struct PlanRun {
   std::vector<RejectedSite> rejected;
   Geometry geometry;
   OptimiserResult result;
-  SetStats none;         ///< Fixed pseudolites only.
-  SetStats chosen;       ///< Plus the chosen sites.
-  int best_single = -1;  ///< Candidate with the best value alone (-1 without candidates).
+  SetStats none;    ///< Fixed pseudolites only.
+  SetStats chosen;  ///< Plus the chosen sites.
+  /// Candidate with the best value alone; -1 without candidates or when no single site
+  /// improves on the fixed pseudolites alone.
+  int best_single = -1;
   SetStats best_single_stats;
   std::vector<PointStats> before, after;      ///< Per area point.
   std::vector<std::string> sats_of_fixed;     ///< RINEX ids of the fixed sites (pl.yaml).
@@ -41,7 +43,9 @@ struct PlanRun {
 
 /// Loads the nav file (and trajectory), builds the geometry and runs the optimiser. Throws
 /// InputError (the plan file and line) for a time span outside the nav validity, for k above
-/// the candidates meeting the distance constraints, and for bad referenced files.
+/// the candidates meeting the distance constraints, for an area where nothing is solvable
+/// (fewer than 4 signals possible at every sample, or the chosen set solves no sample; at the
+/// area line, naming the cause) and for bad referenced files.
 PlanRun run_plan(const PlanConfig& cfg);
 
 /// Writes plan.json, pl.yaml, grid.csv and the SVG maps into out_dir (created); returns the
@@ -54,5 +58,9 @@ std::string plan_pl_yaml(const PlanRun& run);
 std::string plan_json(const PlanRun& run);
 /// The grid.csv text: one row per area point.
 std::string plan_grid_csv(const PlanRun& run);
+/// The summary `plnav plan` prints: problem size, objective, the no-PL, best-single and chosen
+/// sets (mean, p95, max, share with < 4 signals), the method, whether the set is proven optimal,
+/// and the wall times.
+std::string plan_summary(const PlanRun& run);
 
 }  // namespace plnav::plan
