@@ -1,7 +1,9 @@
 // `plnav plan` wall time: the issue's case (100 x 100 grid, 60 epochs, 200 candidates, k = 2,
 // greedy + swap) and the scaling with grid points and candidates. Plain timings (one run each:
 // a case takes seconds), printed as a table.
-//   bench_plan_bench [--quick] [--candidates] [--threads N]
+//   bench_plan_bench [--quick] [--candidates] [--issue] [--threads N] [--restarts R]
+// (--issue: the issue's case only; --restarts: greedy + swap starts, default OptimiserOptions')
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +22,8 @@ namespace {
 
 /// The default example's site: an n x n grid at 2 m, `epochs` epochs 60 s apart from 17:30
 /// GPST on 2022-01-01, `n_cand` candidates on a ring 120-300 m out at 3-30 m height.
+int g_restarts = OptimiserOptions{}.restarts;
+
 PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads, Method method) {
   PlanConfig c;
   c.path = "bench";
@@ -48,6 +52,7 @@ PlanConfig bench_config(int n, int epochs, int n_cand, int k, int threads, Metho
   }
   c.optimiser.k = k;
   c.optimiser.method = method;
+  c.optimiser.restarts = g_restarts;
   c.threads = threads;
   return c;
 }
@@ -72,20 +77,28 @@ void run_case(int n, int epochs, int n_cand, int k, int threads,
 }  // namespace plnav::plan
 
 int main(int argc, char** argv) {
-  bool quick = false, candidates_only = false;
+  bool quick = false, candidates_only = false, issue_only = false;
   int threads = 2;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--candidates")) candidates_only = true;
+    if (!std::strcmp(argv[i], "--issue")) issue_only = true;
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--restarts") && i + 1 < argc)
+      plnav::plan::g_restarts = std::max(1, std::atoi(argv[++i]));
   }
-  std::printf("threads %d; mean PDOP objective; greedy + swap unless marked\n", threads);
+  std::printf("threads %d; mean PDOP objective; greedy + swap (%d starts) unless marked\n", threads,
+              plnav::plan::g_restarts);
   std::printf("%6s %6s %8s %5s %2s %-12s %9s %9s %9s %8s %10s %8s %s\n", "points", "epochs",
               "samples", "cands", "k", "method", "geom_s", "optim_s", "wall_s", "cpu_s", "evals",
               "Meval/s", "mean PDOP none -> chosen");
   using plnav::plan::run_case;
   if (quick) {
     run_case(30, 20, 60, 2, threads);
+    return 0;
+  }
+  if (issue_only) {
+    run_case(100, 60, 200, 2, threads);
     return 0;
   }
   if (!candidates_only) {

@@ -41,13 +41,15 @@ json set_json(const PlanRun& run, const ChosenSet& set) {
 }
 
 json signals_json(const PlanConfig& c) {
+  // Degrees back from radians, rounded to 1e-9 deg so that 15 prints as 15.
+  const auto deg = [](double rad) { return std::round(rad / kDegToRad * 1e9) / 1e9; };
   json sky = json::array();
   for (const SkySector& s : c.geometry.rover_sky)
-    sky.push_back({{"az_from_deg", s.az_from_rad / kDegToRad},
-                   {"az_to_deg", s.az_to_rad / kDegToRad},
-                   {"elevation_deg", s.elevation_rad / kDegToRad}});
+    sky.push_back({{"az_from_deg", deg(s.az_from_rad)},
+                   {"az_to_deg", deg(s.az_to_rad)},
+                   {"elevation_deg", deg(s.elevation_rad)}});
   return {{"max_gps", c.geometry.max_gps},
-          {"elevation_mask_deg", c.geometry.elev_mask_rad / kDegToRad},
+          {"elevation_mask_deg", deg(c.geometry.elev_mask_rad)},
           {"rover_sky_mask", sky}};
 }
 

@@ -71,6 +71,9 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
 
   const auto j = nlohmann::json::parse(read(dir / "plan.json"));
   EXPECT_EQ(j["method"], "exhaustive");
+  EXPECT_EQ(j["optimal"], true);  // every set evaluated
+  EXPECT_EQ(j["signals"]["elevation_mask_deg"], 15.0);
+  EXPECT_TRUE(j["signals"]["rover_sky_mask"].empty());
   EXPECT_EQ(j["candidates"].size(), 11u);
   EXPECT_NEAR(j["chosen_set"]["objective"].get<double>(), run.chosen.objective, 1e-12);
   EXPECT_NEAR(j["improvement_over_no_new_pl"].get<double>(),
