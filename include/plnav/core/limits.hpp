@@ -17,6 +17,31 @@ inline constexpr double kMaxHeight_m = 50000.0;
 /// readers that take 0..360).
 inline constexpr double kMaxAbsLatitude_deg = 90.0;
 inline constexpr double kMaxAbsLongitude_deg = 360.0;
+/// Distance of an ECEF position from the Earth's centre (m): the WGS84 polar radius
+/// (6356752.314 m) plus kMinHeight_m to the equatorial radius (6378137 m) plus kMaxHeight_m.
+/// Outside, a point is not near the ground whatever its latitude: kilometres written where
+/// metres belong (|r| ~ 6.4e3 m), a zero vector, a column of another quantity. The exact
+/// height check (kMinHeight_m, kMaxHeight_m) follows it (yaml::read_position).
+inline constexpr double kMinEcefRadius_m = 6356752.314245 + kMinHeight_m;
+inline constexpr double kMaxEcefRadius_m = 6378137.0 + kMaxHeight_m;
+/// Extent of one planned area about its origin (m): every site, candidate, grid and area point
+/// of a PLAN.yaml lies within 20 km east/north and 5 km up or down of the origin, whose local
+/// ENU tangent plane is the datum of every ENU key; a site farther off is almost always a
+/// swapped lat/lon or a unit slip (lat/lon swapped near Munich lands ~4000 km away).
+inline constexpr double kMaxAreaHorizontal_m = 20000.0;
+inline constexpr double kMaxAreaVertical_m = 5000.0;
+/// Latitude magnitude (deg) of a simulated scenario's origin: the drive is laid out in the ENU
+/// plane of the origin, whose east/north axes turn by tan(lat)/R per metre of easting (meridian
+/// convergence): 0.5 deg per km at 89 deg, and undefined at a pole.
+inline constexpr double kMaxAbsSimOriginLatitude_deg = 89.0;
+/// Ellipsoidal height (m) of the origin of a simulated scenario or a planned site: ground
+/// areas (the highest ground is ~8.8 km); the simulator's troposphere, sky masks and ground
+/// pseudolites model nothing above, and 1e4 km was a unit slip.
+inline constexpr double kMaxSiteOriginHeight_m = 10000.0;
+/// Elevation mask range (deg) of the simulator and the planner: -5 deg lets a receiver on a
+/// mast or a hill track below its horizon; above 89 deg no satellite is left to track.
+inline constexpr double kMinElevationMask_deg = -5.0;
+inline constexpr double kMaxElevationMask_deg = 89.0;
 
 // --- Motion ------------------------------------------------------------------------------
 /// Speed of a land vehicle, UAV or person (m/s); 1000 m/s covers any airliner.
