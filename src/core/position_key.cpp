@@ -32,8 +32,8 @@ void check_point(const Reader& r, const std::string& key, long line, const Posit
                      rules.max_abs_latitude_deg));
   if (!(p.llh.h_m >= rules.min_height_m && p.llh.h_m <= rules.max_height_m))
     fail(
-        fmt::format("the point lies {} m above the ellipsoid, outside [{:g}, {:g}] m: not near "
-                    "the ground (units are deg and m; docs/limits.md)",
+        fmt::format("height {} m above the ellipsoid is outside [{:g}, {:g}] m: not near the "
+                    "ground (units are deg and m; docs/limits.md)",
                     format_number(p.llh.h_m), rules.min_height_m, rules.max_height_m));
   if (!rules.origin_ecef_m) return;
   const Eigen::Vector3d enu = EnuFrame(*rules.origin_ecef_m).enu_from_ecef(p.ecef_m);

@@ -2,13 +2,13 @@
 /// Strict YAML reader for pseudolite configurations: every key is known, every number is a
 /// finite number, every position is on (or near) the ground.
 
-#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/core/position_key.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/gnss/pl_config.hpp"
 
@@ -34,27 +34,13 @@ PseudoliteConfig entry(const yaml::Reader& r, const YAML::Node& n) {
                "must be a RINEX satellite id such as E51, got '" + n["sat"].Scalar() + "'");
   pl.sat = *sat;
 
-  const bool has_llh = static_cast<bool>(n["llh_deg_m"]), has_ecef = static_cast<bool>(n["ecef_m"]);
-  if (has_llh == has_ecef)
-    r.fail(n, "pseudolite " + pl.id + " needs exactly one of 'llh_deg_m' and 'ecef_m'");
-  if (has_llh) {
-    const Eigen::Vector3d v = p.vec3(n["llh_deg_m"], "llh_deg_m");
-    if (std::abs(v.x()) > limits::kMaxAbsLatitude_deg ||
-        std::abs(v.y()) > limits::kMaxAbsLongitude_deg)
-      p.fail_key(n["llh_deg_m"], "llh_deg_m",
-                 "latitude must be within +-90 deg and longitude within +-360 deg");
-    pl.position_llh = {v.x(), v.y(), v.z()};
-    pl.position_ecef_m = ecef_from_llh(pl.position_llh);
-  } else {
-    pl.position_ecef_m = p.vec3(n["ecef_m"], "ecef_m");
-    pl.position_llh = llh_from_ecef(pl.position_ecef_m);
-  }
-  // A ground transmitter, a mast or a tethered balloon; anything else is almost certainly a
-  // unit or axis mix-up (km vs m).
-  if (!(pl.position_llh.h_m >= limits::kMinHeight_m && pl.position_llh.h_m <= limits::kMaxHeight_m))
-    r.fail(n[has_llh ? "llh_deg_m" : "ecef_m"],
-           "pseudolite " + pl.id + " height " + std::to_string(pl.position_llh.h_m) +
-               " m is not near the ground (expected -1000..50000 m; units are m and deg)");
+  // A ground transmitter, a mast or a tethered balloon (limits.hpp heights); anything else is
+  // almost certainly a unit or axis mix-up (km vs m).
+  yaml::PositionRules rules;
+  rules.what = "pseudolite " + pl.id;
+  const yaml::Position pos = yaml::read_position(p, n, yaml::PositionKeys::stem("", false), rules);
+  pl.position_ecef_m = pos.ecef_m;
+  pl.position_llh = pos.llh;
   pl.troposphere = p.boolean(n, "troposphere", pl.troposphere);
   if (n["sigma_m"])
     pl.sigma_m =

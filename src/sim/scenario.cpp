@@ -10,6 +10,7 @@
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/core/position_key.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "scenario_detail.hpp"
 
@@ -44,39 +45,22 @@ GpsTime parse_start(const Reader& r, const YAML::Node& n) {
   return GpsTime::from_week_tow(static_cast<int>(week), tow);
 }
 
-/// A position given as exactly one of position_enu_m (w.r.t. the origin), position_llh_deg_m,
-/// position_ecef_m.
+/// The keys of a base or pseudolite position: position_llh_deg_m, position_ecef_m, or
+/// position_enu_m about the origin (exactly one).
+const yaml::PositionKeys& position_keys() {
+  static const yaml::PositionKeys keys = yaml::PositionKeys::stem("position_", true);
+  return keys;
+}
+
+/// A base or pseudolite position near the ground and within a pseudolite's range of the origin
+/// (a baseline or a transmitter farther off is a unit slip or swapped lat/lon).
 Eigen::Vector3d parse_position(const Reader& r, const YAML::Node& n, const Llh& origin,
                                const std::string& where) {
-  int given = 0;
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  if (n["position_enu_m"]) {
-    ++given;
-    p = EnuFrame(ecef_from_llh(origin))
-            .ecef_from_enu(r.vec3(n["position_enu_m"], "position_enu_m"));
-  }
-  if (n["position_llh_deg_m"]) {
-    ++given;
-    const YAML::Node l = n["position_llh_deg_m"];
-    const Eigen::Vector3d v = r.vec3(l, "position_llh_deg_m");
-    if (std::abs(v[0]) > limits::kMaxAbsLatitude_deg ||
-        std::abs(v[1]) > limits::kMaxAbsLongitude_deg)
-      r.fail_key(l, "position_llh_deg_m", "latitude/longitude out of range");
-    p = ecef_from_llh(Llh{v[0], v[1], v[2]});
-  }
-  if (n["position_ecef_m"]) {
-    ++given;
-    p = r.vec3(n["position_ecef_m"], "position_ecef_m");
-  }
-  if (given != 1)
-    r.fail(n, where + " needs exactly one of position_enu_m, position_llh_deg_m, position_ecef_m");
-  // Whatever the form, the point is near the ground (a km/m mix-up lands far off).
-  const double h_m = llh_from_ecef(p).h_m;
-  if (!(h_m >= limits::kMinHeight_m && h_m <= limits::kMaxHeight_m))
-    r.fail(n, fmt::format("{} lies {:.4g} m above the ellipsoid, outside [{:g}, {:g}] m "
-                          "(docs/limits.md)",
-                          where, h_m, limits::kMinHeight_m, limits::kMaxHeight_m));
-  return p;
+  yaml::PositionRules rules;
+  rules.what = where;
+  rules.origin_ecef_m = ecef_from_llh(origin);
+  rules.max_horizontal_m = limits::kMaxPseudoliteRange_m;
+  return yaml::read_position(r, n, position_keys(), rules).ecef_m;
 }
 
 PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s) {
@@ -86,11 +70,16 @@ PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s)
                      "pseudolites[].sigma_m was removed: the PL pseudorange weight is an "
                      "estimator setting (ls.pl_sigma_m of the experiment, or the estimator's "
                      "receiver class), not part of the simulated world");
-  r.check_keys(
-      n,
-      {"id", "sat", "position_enu_m", "position_llh_deg_m", "position_ecef_m", "troposphere",
-       "clock", "rover_blocked", "survey_error_enu_m", "phase_centre_offset_enu_m"},
-      "pseudolites[]");
+  std::vector<std::string> allowed = {"id",
+                                      "sat",
+                                      "troposphere",
+                                      "clock",
+                                      "rover_blocked",
+                                      "survey_error_enu_m",
+                                      "phase_centre_offset_enu_m"};
+  for (const std::string& k : position_keys().names())
+    allowed.push_back(k);
+  r.check_keys(n, allowed, "pseudolites[]");
   PseudoliteSpec pl;
   pl.line = yaml::line_of(n);
   pl.id = r.string(r.require(n, "id", "pseudolites[]"), "id");
@@ -98,9 +87,9 @@ PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s)
   const auto id = SatId::parse(r.string(sat, "sat"));
   if (!id) r.fail(sat, "sat must be a RINEX satellite id such as E51");
   pl.sat = *id;
-  pl.position_ecef_m = parse_position(r, n, origin, "pseudolite " + pl.id);
-  if (n["troposphere"]) pl.troposphere = r.boolean(n["troposphere"], "troposphere");
   const Reader pr = r.at("pseudolites[" + pl.id + "]");
+  pl.position_ecef_m = parse_position(pr, n, origin, "pseudolite " + pl.id);
+  if (n["troposphere"]) pl.troposphere = r.boolean(n["troposphere"], "troposphere");
   const Range offset = {-10.0, 10.0};
   if (n["survey_error_enu_m"])
     pl.survey_error_enu_m = pr.vec3(n["survey_error_enu_m"], "survey_error_enu_m", offset, "m");
@@ -149,20 +138,20 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
     r.fail(root, fmt::format("settling_s + duration_s = {:g} s is longer than the longest drive "
                              "({:g} s, docs/limits.md)",
                              s.settling_s + s.duration_s, limits::kMaxDuration_s));
-  const YAML::Node org = r.require(root, "origin_llh_deg_m", "the scenario");
-  const Eigen::Vector3d o = r.vec3(org, "origin_llh_deg_m");
-  if (std::abs(o[0]) > 89.0 || std::abs(o[1]) > 360.0 || std::abs(o[2]) > 10000.0)
-    r.fail(org, "origin_llh_deg_m out of range (|lat| <= 89 deg, |h| <= 10 km)");
-  s.origin = Llh{o[0], o[1], o[2]};
+  yaml::PositionRules origin_rules;
+  origin_rules.what = "the scenario";
+  origin_rules.max_abs_latitude_deg = limits::kMaxAbsSimOriginLatitude_deg;
+  origin_rules.max_height_m = limits::kMaxSiteOriginHeight_m;
+  s.origin = yaml::read_position(r, root, {"origin_llh_deg_m", "", ""}, origin_rules).llh;
   // 0.01 Hz (a 100 s interval, above the 30 s of any archive) to 20 Hz; 1e-9 Hz used to fail
   // only in the RINEX writer (INTERVAL beyond F10.3), naming the output instead of this key.
   s.gnss_rate_hz = r.number(root, "gnss_rate_hz", s.gnss_rate_hz, yaml::between(0.01, 20.0), "Hz");
   s.imu_rate_hz = r.positive_or(root, "imu_rate_hz", s.imu_rate_hz);
   if (s.imu_rate_hz < 100.0 || s.imu_rate_hz > 400.0)
     r.fail(root["imu_rate_hz"], "imu_rate_hz must be in [100, 400]");
-  s.elevation_mask_deg = r.number_or(root, "elevation_mask_deg", s.elevation_mask_deg);
-  if (s.elevation_mask_deg < 0.0 || s.elevation_mask_deg >= 90.0)
-    r.fail(root["elevation_mask_deg"], "elevation_mask_deg must be in [0, 90)");
+  // The simulator's masks start at the horizon (a scenario's rover and base are on the ground).
+  s.elevation_mask_deg = r.number(root, "elevation_mask_deg", s.elevation_mask_deg,
+                                  yaml::between(0.0, limits::kMaxElevationMask_deg), "deg");
   if (root["max_gps"]) {
     s.max_gps = static_cast<int>(r.integer(root["max_gps"], "max_gps"));
     if (s.max_gps < 4) r.fail(root["max_gps"], "max_gps must be >= 4");
@@ -177,10 +166,10 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
                                {-limits::kMaxLeverArm_m, limits::kMaxLeverArm_m}, "m");
   s.trajectory = detail::parse_trajectory(r, r.require(root, "trajectory", "the scenario"));
   const YAML::Node base = r.require(root, "base", "the scenario");
-  r.check_keys(base,
-               {"position_enu_m", "position_llh_deg_m", "position_ecef_m", "survey_error_enu_m"},
-               "base");
-  s.base_ecef_m = parse_position(r, base, s.origin, "base");
+  std::vector<std::string> base_keys = position_keys().names();
+  base_keys.push_back("survey_error_enu_m");
+  r.check_keys(base, base_keys, "base");
+  s.base_ecef_m = parse_position(r.at("base"), base, s.origin, "base");
   if (base["survey_error_enu_m"])
     s.base_survey_error_enu_m =
         r.at("base").vec3(base["survey_error_enu_m"], "survey_error_enu_m", {-10.0, 10.0}, "m");

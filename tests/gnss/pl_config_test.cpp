@@ -73,7 +73,9 @@ TEST(PlConfig, EveryKindOfBadFileNamesFileAndLine) {
       {"duplicate sat",
        head + "  - id: PL02\n    sat: E51\n    ecef_m: [4177320, 860957, 4727466]\n", 6,
        "E51 used by two"},
-      {"both positions", head + "    ecef_m: [4177320, 860957, 4727466]\n", 2, "exactly one"},
+      // At the later key, naming both (yaml::read_position).
+      {"both positions", head + "    ecef_m: [4177320, 860957, 4727466]\n", 5,
+       "pseudolites[PL01].llh_deg_m (line 4) and pseudolites[PL01].ecef_m (line 5)"},
       {"no position", "pseudolites:\n  - id: PL01\n    sat: E51\n", 2, "exactly one"},
       {"not a number",
        "pseudolites:\n  - id: PL01\n    sat: E51\n    llh_deg_m: [48.08, abc, 560]\n", 4,
