@@ -14,6 +14,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/core/position_key.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/gnss/atmosphere.hpp"
@@ -107,25 +108,13 @@ class Loader {
   }
 
   void base(const YAML::Node& n) {
-    r_.check_keys(n, {"llh_deg_m", "ecef_m"}, "base");
-    e_.base_line = yaml::line_of(n);
-    if (n["llh_deg_m"] && n["ecef_m"]) r_.fail(n, "base: give llh_deg_m or ecef_m, not both");
-    if (const YAML::Node l = n["llh_deg_m"]) {
-      const Eigen::Vector3d v = r_.vec3(l, "llh_deg_m");
-      if (std::abs(v[0]) > limits::kMaxAbsLatitude_deg ||
-          std::abs(v[1]) > limits::kMaxAbsLongitude_deg || v[2] < limits::kMinHeight_m ||
-          v[2] > limits::kMaxHeight_m)
-        r_.fail(l, "llh_deg_m out of range (lat deg, lon deg, ellipsoidal height m)");
-      e_.base_ecef_m = ecef_from_llh({v[0], v[1], v[2]});
-    } else if (const YAML::Node x = n["ecef_m"]) {
-      const Eigen::Vector3d v = r_.vec3(x, "ecef_m");
-      // A ground station lies within a few km of the ellipsoid (not at the Earth's centre).
-      if (std::abs(v.norm() - 6371000.0) > 30000.0)
-        r_.fail(x, "ecef_m is not a point near the Earth's surface (metres, ECEF)");
-      e_.base_ecef_m = v;
-    } else {
-      r_.fail(n, "base: give llh_deg_m or ecef_m");
-    }
+    const yaml::PositionKeys keys = yaml::PositionKeys::stem("", false);
+    r_.check_keys(n, keys.names(), "base");
+    yaml::PositionRules rules;
+    rules.what = "base";
+    const yaml::Position p = yaml::read_position(r_.at("base"), n, keys, rules);
+    e_.base_ecef_m = p.ecef_m;
+    e_.base_line = p.line;  // later messages (base vs the header) point at the value's key
   }
 
   void ls(const YAML::Node& n) {

@@ -10,6 +10,7 @@
 #include "config_detail.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/core/position_key.hpp"
 
 namespace plnav::plan {
 namespace {
@@ -44,11 +45,13 @@ GpsTime parse_time(const Reader& r, const YAML::Node& n) {
 
 void read_site(const Reader& r, const YAML::Node& n, PlanConfig& c, const std::string& dir) {
   r.check_keys(n, {"origin_llh_deg_m", "nav_file", "base_enu_m"}, "site");
-  const Eigen::Vector3d o = r.vec3(r.require(n, "origin_llh_deg_m", "site"), "origin_llh_deg_m");
-  if (std::abs(o[0]) > 90.0 || std::abs(o[1]) > 360.0 || std::abs(o[2]) > 1.0e4)
-    r.fail(n["origin_llh_deg_m"], "origin_llh_deg_m out of range (deg, deg, m)");
-  c.origin = {o[0], o[1], o[2]};
-  c.origin_ecef_m = ecef_from_llh(c.origin);
+  yaml::PositionRules origin_rules;
+  origin_rules.what = "site";
+  origin_rules.max_height_m = limits::kMaxSiteOriginHeight_m;
+  const yaml::Position o =
+      yaml::read_position(r.at("site"), n, {"origin_llh_deg_m", "", ""}, origin_rules);
+  c.origin = o.llh;
+  c.origin_ecef_m = o.ecef_m;
   const YAML::Node nav = r.require(n, "nav_file", "site");
   c.nav_file = resolve(dir, r.text(nav, "nav_file"));
   c.nav_line = yaml::line_of(nav);
@@ -120,7 +123,9 @@ void read_signals(const Reader& r, const YAML::Node& n, PlanConfig& c) {
     c.geometry.max_gps = static_cast<int>(m);
   }
   c.geometry.elev_mask_rad =
-      r.number(n, "elevation_mask_deg", 15.0, {-5.0, 89.0}, "deg") * kDegToRad;
+      r.number(n, "elevation_mask_deg", 15.0,
+               {limits::kMinElevationMask_deg, limits::kMaxElevationMask_deg}, "deg") *
+      kDegToRad;
   // 0 switches a term off; else at least 1 um (limits.hpp), like every range sigma.
   const yaml::Range sigma = yaml::zero_or(limits::kMinRangeSigma_m, 1e3);
   c.geometry.sat_sigma_a_m = r.number(n, "sat_sigma_a_m", 0.3, sigma, "m");

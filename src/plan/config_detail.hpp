@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "plnav/core/limits.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/plan/config.hpp"
 
@@ -11,9 +12,9 @@ namespace plnav::plan {
 
 /// Sites and area points must lie within this horizontal distance (m) and height (m) of the
 /// origin: the local ENU tangent plane of the area is the datum every ENU key refers to, and a
-/// site kilometres away is almost always a swapped lat/lon or a unit slip.
-inline constexpr double kDatumHorizontal_m = 20000.0;
-inline constexpr double kDatumVertical_m = 5000.0;
+/// site kilometres away is almost always a swapped lat/lon or a unit slip (limits.hpp).
+inline constexpr double kDatumHorizontal_m = limits::kMaxAreaHorizontal_m;
+inline constexpr double kDatumVertical_m = limits::kMaxAreaVertical_m;
 
 /// Throws (at n) when enu lies outside the area's local datum.
 void check_datum(const yaml::Reader& r, const YAML::Node& n, const std::string& what,

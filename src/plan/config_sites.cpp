@@ -6,6 +6,7 @@
 
 #include "config_detail.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/core/position_key.hpp"
 #include "plnav/core/text.hpp"
 
 namespace plnav::plan {
@@ -114,35 +115,22 @@ void check_datum(const Reader& r, const YAML::Node& n, const std::string& what,
 
 SiteSpec read_site_spec(const Reader& r, const YAML::Node& n, const PlanConfig& c,
                         const std::string& what) {
-  r.check_keys(n,
-               {"id", "sat", "position_enu_m", "position_llh_deg_m", "position_ecef_m", "sigma_m"},
-               "a " + what);
+  const yaml::PositionKeys keys = yaml::PositionKeys::stem("position_", true);
+  std::vector<std::string> allowed = {"id", "sat", "sigma_m"};
+  for (const std::string& k : keys.names())
+    allowed.push_back(k);
+  r.check_keys(n, allowed, "a " + what);
   const std::string id = r.text(r.require(n, "id", "a " + what), "id");
-  const int forms = (n["position_enu_m"] ? 1 : 0) + (n["position_llh_deg_m"] ? 1 : 0) +
-                    (n["position_ecef_m"] ? 1 : 0);
-  if (forms != 1)
-    r.fail(n, what + " " + id +
-                  " needs exactly one of position_enu_m, position_llh_deg_m, position_ecef_m");
-  const EnuFrame f(c.origin_ecef_m);
-  // yaml-cpp nodes have reference semantics: assigning one node to another would rewrite the
-  // document, so each form gets its own node.
-  const YAML::Node enu = n["position_enu_m"], llh = n["position_llh_deg_m"],
-                   xyz = n["position_ecef_m"];
-  const YAML::Node pos = enu ? enu : llh ? llh : xyz;
-  Eigen::Vector3d ecef;
-  if (enu) {
-    ecef = f.ecef_from_enu(r.vec3(enu, "position_enu_m"));
-  } else if (llh) {
-    const Eigen::Vector3d l = r.vec3(llh, "position_llh_deg_m");
-    if (std::abs(l[0]) > 90.0 || std::abs(l[1]) > 360.0)
-      r.fail(llh, "position_llh_deg_m: latitude or longitude out of range");
-    ecef = ecef_from_llh({l[0], l[1], l[2]});
-  } else {
-    ecef = r.vec3(xyz, "position_ecef_m");
-  }
-  SiteSpec s = at_enu(c, id, f.enu_from_ecef(ecef), sigma_of(r, n, c), yaml::line_of(n));
-  s.ecef_m = ecef;
-  check_datum(r, pos, what + " " + id, s.enu_m);
+  // Every form lies in the area's local ENU datum (check_datum's limits).
+  yaml::PositionRules rules;
+  rules.what = what + " " + id;
+  rules.origin_ecef_m = c.origin_ecef_m;
+  rules.max_horizontal_m = kDatumHorizontal_m;
+  rules.max_vertical_m = kDatumVertical_m;
+  const yaml::Position pos = yaml::read_position(r, n, keys, rules);
+  SiteSpec s = at_enu(c, id, EnuFrame(c.origin_ecef_m).enu_from_ecef(pos.ecef_m), sigma_of(r, n, c),
+                      yaml::line_of(n));
+  s.ecef_m = pos.ecef_m;
   if (const YAML::Node sat = n["sat"]) {
     s.sat = SatId::parse(r.text(sat, "sat"));
     if (!s.sat) r.fail(sat, "sat must be a RINEX satellite id such as E51");

@@ -3,10 +3,12 @@
 #include <fstream>
 #include <regex>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "plan_test_util.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/core/geodesy.hpp"
 #include "plnav/plan/config.hpp"
 #include "plnav/plan/plan.hpp"
 
@@ -94,6 +96,33 @@ TEST(PlanConfig, BadInputNamesTheLine) {
   expect_error(with_line(7, "  start: \"2022-13-01 18:00:00\""), 7, "time.start must be");
   expect_error(with_line(2, "  origin_llh_deg_m: [48.08, 11.638]"), 2, "list of 3 numbers");
   expect_error("site: [\n", 2, "YAML syntax");  // the unclosed list ends at the end of file
+  // Positions (yaml::read_position): two forms name both keys; origin and mask limits.hpp.
+  expect_error(with_line(19,
+                         "    - {id: A, position_enu_m: [60, 60, 10], position_ecef_m: "
+                         "[4177320, 860957, 4727466]}"),
+               19, "not both position_enu_m (line 19) and position_ecef_m (line 19)");
+  expect_error(with_line(2, "  origin_llh_deg_m: [48.08, 11.638, 12000]"), 2,
+               "site.origin_llh_deg_m: height 12000 m above the ellipsoid is outside [-1000, "
+               "10000] m");
+  expect_error(with_line(2, "  origin_llh_deg_m: [90.5, 11.638, 600]"), 2, "latitude 90.5 deg");
+  expect_error(with_line(12, "  elevation_mask_deg: 89.5"), 12, "elevation_mask_deg: must be");
+}
+
+TEST(PlanConfig, SiteFormsGiveTheSamePoint) {
+  // Site A written in LLH and in ECEF instead of ENU [60, 60, 10]: the same point to the
+  // printed digits (LLH to 1e-10 deg ~ 1e-5 m, ECEF to 1e-6 m), so within 2e-5 m.
+  const EnuFrame f(ecef_from_llh({48.08, 11.638, 603.0}));
+  const Eigen::Vector3d x = f.ecef_from_enu({60.0, 60.0, 10.0});
+  const Llh l = llh_from_ecef(x);
+  for (const std::string& pos :
+       {fmt::format("position_ecef_m: [{:.6f}, {:.6f}, {:.6f}]", x.x(), x.y(), x.z()),
+        fmt::format("position_llh_deg_m: [{:.10f}, {:.10f}, {:.6f}]", l.lat_deg, l.lon_deg,
+                    l.h_m)}) {
+    const PlanConfig c =
+        parse_plan_config(with_line(19, "    - {id: A, " + pos + "}"), "PLAN.yaml", "");
+    EXPECT_LT((c.candidates[0].enu_m - Eigen::Vector3d(60.0, 60.0, 10.0)).norm(), 2e-5) << pos;
+    EXPECT_LT((c.candidates[0].ecef_m - x).norm(), 2e-5) << pos;
+  }
 }
 
 TEST(PlanConfig, TimeSpanOutsideTheNavValidity) {
