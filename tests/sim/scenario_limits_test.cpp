@@ -6,11 +6,13 @@
 #include <fstream>
 #include <regex>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/core/geodesy.hpp"
 #include "plnav/sim/scenario.hpp"
 
 namespace plnav::sim {
@@ -104,6 +106,27 @@ TEST(ScenarioLimits, ValuesInsideTheLimitsStillLoad) {
   const std::string p = (dir / "scenario.yaml").string();
   std::ofstream(p) << t;
   EXPECT_DOUBLE_EQ(load_scenario(p).lever_arm_frd_m.z(), -50.0);
+}
+
+TEST(ScenarioLimits, EveryPositionFormGivesTheSamePoint) {
+  // PL01 written in ECEF and in LLH instead of its ENU offset: the same point to the printed
+  // digits (ECEF to 1e-6 m, LLH to 1e-10 deg ~ 1e-5 m), so within 2e-5 m.
+  const auto dir = test::temp_dir("scenario_forms");
+  const std::string p = (dir / "scenario.yaml").string();
+  std::ofstream(p) << example_text();
+  const Scenario enu = load_scenario(p);
+  const Eigen::Vector3d x = enu.pseudolites[0].position_ecef_m;
+  const Llh l = llh_from_ecef(x);
+  for (const std::string& form :
+       {fmt::format("position_ecef_m: [{:.6f}, {:.6f}, {:.6f}]", x.x(), x.y(), x.z()),
+        fmt::format("position_llh_deg_m: [{:.10f}, {:.10f}, {:.6f}]", l.lat_deg, l.lon_deg,
+                    l.h_m)}) {
+    const std::string t = std::regex_replace(
+        example_text(), std::regex("position_enu_m: \\[-66.0, -24.0, 3.0\\]"), form);
+    ASSERT_NE(t, example_text());  // PL01's ENU line was replaced
+    std::ofstream(p) << t;
+    EXPECT_LT((load_scenario(p).pseudolites[0].position_ecef_m - x).norm(), 2e-5) << form;
+  }
 }
 
 }  // namespace
