@@ -14,10 +14,12 @@
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/table.hpp"
 #include "plnav/io/flagged_epochs.hpp"
+#include "plnav/io/position_layout.hpp"
 
 namespace plnav::io_detail {
 
-enum class FileKind { kLsCsv, kTrajectoryCsv, kTruthCsv, kPlainCsv, kRtklibPos };
+/// kMapped: numbers in the columns of PositionLayout::columns (column_map.cpp).
+enum class FileKind { kLsCsv, kTrajectoryCsv, kTruthCsv, kPlainCsv, kRtklibPos, kMapped };
 
 /// Everything any supported file may say about one epoch.
 struct FileEpoch {
@@ -48,8 +50,15 @@ struct ParseStats {
 
 /// Index of the first line that is neither blank nor a '#' comment; InputError when none.
 size_t first_content_line(const TextLines& t);
-/// Kind of a file from its first content line; InputError ("missing header") when unknown.
-FileKind detect_kind(const TextLines& t);
+/// Kind of a file from its first content line; InputError ("missing header", with the header
+/// lines and layout options that would work, named as `names` says) when unknown.
+FileKind detect_kind(const TextLines& t, const LayoutOptionNames& names = {});
+/// Kind under a layout: kMapped for an explicit column map, or for an explicit frame and a
+/// first content line that is not a recognised header; else detect_kind. A recognised header
+/// must agree with an explicit frame and time scale (checked by parse_plain_csv).
+FileKind detect_kind(const TextLines& t, const PositionLayout& layout);
+/// The "missing header" message for content line index i.
+std::string missing_header_message(const TextLines& t, size_t i, const LayoutOptionNames& names);
 
 std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st);
 /// Rows whose status (lower-cased) is neither "ok" nor "chi2_flagged" are skipped and counted
@@ -59,9 +68,34 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st);
 std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedEpochs flagged,
                                     double max_pdop = 0.0);
 std::vector<FileEpoch> parse_trajectory_csv(const TextLines& t, ParseStats& st);
-/// local_origin: origin of e_m,n_m,u_m / n_m,e_m,d_m columns (required for them).
+/// local_origin: origin of e_m,n_m,u_m / n_m,e_m,d_m columns (required for them). An explicit
+/// layout.frame / layout.time must agree with the header's columns.
 std::vector<FileEpoch> parse_plain_csv(const TextLines& t, ParseStats& st,
-                                       const std::optional<Llh>& local_origin = std::nullopt);
+                                       const std::optional<Llh>& local_origin = std::nullopt,
+                                       const PositionLayout& layout = {});
+/// The position columns a plain CSV header names (-1: absent) and the frame of the first
+/// complete set (ECEF, LLH, ENU, NED in that order; kFromHeader: none).
+struct PlainPositionColumns {
+  int cx[3], cl[3], c_enu[3], c_ned[3];
+  PositionFrame frame;
+};
+PlainPositionColumns plain_position_columns(const TableHeader& h);
+/// A column-mapped table (layout.columns, or the default map for layout.frame).
+std::vector<FileEpoch> parse_mapped_table(const TextLines& t, ParseStats& st,
+                                          const PositionLayout& layout,
+                                          const std::optional<Llh>& local_origin);
+/// Adds layout.time_offset_s to every epoch (after the time-scale conversion).
+void apply_time_offset(std::vector<FileEpoch>& ep, const PositionLayout& layout);
+
+/// A local ENU frame: p_ecef = p_ecef_m + R_ecef_enu * p_enu.
+struct LocalOrigin {
+  Eigen::Vector3d p_ecef_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_ecef_enu = Eigen::Matrix3d::Identity();
+};
+/// The frame of a local origin; InputError at (path, line) naming names.origin when absent or
+/// out of range. frame: "ENU" / "NED" for the message.
+LocalOrigin local_origin(const std::string& path, long line, const std::optional<Llh>& origin,
+                         const char* frame, const LayoutOptionNames& names);
 
 /// Checks a covariance (m^2) is symmetric positive definite with every axis sigma within
 /// limits::kMinPositionSigma_m..kMaxPositionSigma_m; InputError at the line otherwise.

@@ -62,6 +62,25 @@ bool all_found(const int (&cols)[N]) {
   return true;
 }
 
+// An explicit frame or time scale must be what the header's column names say.
+void check_header_layout(const TableHeader& h, const PositionLayout& l, PositionFrame found,
+                         bool gps_s) {
+  if (l.frame != PositionFrame::kFromHeader && l.frame != found)
+    throw InputError(h.path(), h.line(),
+                     fmt::format("{} {} but the header's position columns are {} (a header "
+                                 "decides; or drop the header and give {})",
+                                 l.names.format, position_frame_name(l.frame),
+                                 position_frame_name(found), l.names.columns));
+  const PositionTimeScale ts =
+      gps_s ? PositionTimeScale::kGpsSeconds : PositionTimeScale::kGpsWeekTow;
+  if (l.time != PositionTimeScale::kAuto && l.time != ts)
+    throw InputError(h.path(), h.line(),
+                     fmt::format("{} {} but the header's time columns are {} (gps_s or week,tow "
+                                 "by name; another time scale needs {})",
+                                 l.names.time, position_time_name(l.time), position_time_name(ts),
+                                 l.names.columns));
+}
+
 }  // namespace
 
 void check_covariance(const std::string& path, long line, const Eigen::Matrix3d& c) {
@@ -107,7 +126,7 @@ size_t first_content_line(const TextLines& t) {
   throw InputError(t.path, 0, "no content lines");
 }
 
-FileKind detect_kind(const TextLines& t) {
+FileKind detect_kind(const TextLines& t, const LayoutOptionNames& names) {
   for (const std::string& l : t.lines) {  // RTKLIB: '%' comments before any data
     if (is_blank(l)) continue;
     if (l[0] == '%') return FileKind::kRtklibPos;
@@ -115,6 +134,14 @@ FileKind detect_kind(const TextLines& t) {
   }
   const size_t i = first_content_line(t);
   const std::string& l = t.lines[i];
+  // A headerless RTKLIB .pos starts with a GPST date.
+  const auto tok = split(l, " \t", true);
+  if (tok.size() >= 13 && tok[0].find('/') != std::string_view::npos) return FileKind::kRtklibPos;
+  for (std::string_view f : split_fields(trim(l), detect_separator(trim(l)))) {
+    double x = 0.0;  // numbers in the first line: no header at all
+    if (parse_double(f, x) == FieldStatus::kOk)
+      throw InputError(t.path, static_cast<long>(i) + 1, missing_header_message(t, i, names));
+  }
   const TableHeader h(t.path, static_cast<long>(i) + 1, l);
   if (h.find("status") >= 0 && h.find("gdop") >= 0) return FileKind::kLsCsv;
   if (h.find("roll_deg") >= 0 && h.find("std_n_m") >= 0 && h.find("vn_m_s") >= 0)
@@ -129,12 +156,7 @@ FileKind detect_kind(const TextLines& t) {
       return FileKind::kPlainCsv;
   } catch (const InputError&) {  // numbers in the line: not a header; decided below
   }
-  // A headerless RTKLIB .pos starts with a GPST date.
-  const auto tok = split(l, " \t", true);
-  if (tok.size() >= 13 && tok[0].find('/') != std::string_view::npos) return FileKind::kRtklibPos;
-  throw InputError(t.path, static_cast<long>(i) + 1,
-                   "missing header: not a plnav CSV (ls, trajectory, truth), a plain position CSV "
-                   "with gps_s or week,tow columns, or an RTKLIB .pos");
+  throw InputError(t.path, static_cast<long>(i) + 1, missing_header_message(t, i, names));
 }
 
 std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedEpochs flagged,
@@ -249,8 +271,26 @@ std::vector<FileEpoch> parse_trajectory_csv(const TextLines& t, ParseStats& st) 
   return out;
 }
 
+PlainPositionColumns plain_position_columns(const TableHeader& h) {
+  PlainPositionColumns p{
+      {h.find_any({"x_m", "x"}), h.find_any({"y_m", "y"}), h.find_any({"z_m", "z"})},
+      {h.find_any({"lat_deg", "lat"}), h.find_any({"lon_deg", "lon"}),
+       h.find_any({"h_m", "h", "height_m"})},
+      {h.find_any({"e_m", "east_m"}), h.find_any({"n_m", "north_m"}), h.find_any({"u_m", "up_m"})},
+      {-1, -1, -1},
+      PositionFrame::kFromHeader};
+  p.c_ned[0] = p.c_enu[1], p.c_ned[1] = p.c_enu[0], p.c_ned[2] = h.find_any({"d_m", "down_m"});
+  p.frame = all_found(p.cx)      ? PositionFrame::kEcef
+            : all_found(p.cl)    ? PositionFrame::kLlh
+            : all_found(p.c_enu) ? PositionFrame::kEnu
+            : all_found(p.c_ned) ? PositionFrame::kNed
+                                 : PositionFrame::kFromHeader;
+  return p;
+}
+
 std::vector<FileEpoch> parse_plain_csv(const TextLines& t, ParseStats& st,
-                                       const std::optional<Llh>& local_origin) {
+                                       const std::optional<Llh>& origin,
+                                       const PositionLayout& layout) {
   const size_t hi = first_content_line(t);
   // Comma-separated if the header has a comma, else separated by runs of spaces/tabs.
   const TableHeader h(t.path, static_cast<long>(hi) + 1, t.lines[hi], Separator::kAuto);
@@ -259,36 +299,22 @@ std::vector<FileEpoch> parse_plain_csv(const TextLines& t, ParseStats& st,
   const int ct = h.find_any({"tow", "tow_s", "gps_tow_s"});
   if (cgs < 0 && (cw < 0 || ct < 0))
     throw InputError(t.path, h.line(), "time columns: need gps_s, or week and tow");
-  const int cx[3] = {h.find_any({"x_m", "x"}), h.find_any({"y_m", "y"}), h.find_any({"z_m", "z"})};
-  const int cl[3] = {h.find_any({"lat_deg", "lat"}), h.find_any({"lon_deg", "lon"}),
-                     h.find_any({"h_m", "h", "height_m"})};
-  const int c_enu[3] = {h.find_any({"e_m", "east_m"}), h.find_any({"n_m", "north_m"}),
-                        h.find_any({"u_m", "up_m"})};
-  const int c_ned[3] = {c_enu[1], c_enu[0], h.find_any({"d_m", "down_m"})};
-  const bool ecef = all_found(cx), llh_cols = all_found(cl);
-  const bool enu = !ecef && !llh_cols && all_found(c_enu);
-  const bool ned = !ecef && !llh_cols && !enu && all_found(c_ned);
-  if (!ecef && !llh_cols && !enu && !ned)
+  const PlainPositionColumns pc = plain_position_columns(h);
+  if (pc.frame == PositionFrame::kFromHeader)
     throw InputError(t.path, h.line(),
                      "position columns: need x_m,y_m,z_m (ECEF), lat_deg,lon_deg,h_m, "
                      "e_m,n_m,u_m (local ENU) or n_m,e_m,d_m (local NED)");
-  if ((enu || ned) && !local_origin)
-    throw InputError(t.path, h.line(),
-                     fmt::format("local {} position columns need the origin's latitude, longitude "
-                                 "and height (PositionReadOptions::local_origin, run-file key "
-                                 "positions.origin_llh)",
-                                 enu ? "ENU" : "NED"));
-  Eigen::Vector3d origin_ecef_m = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_ecef_enu = Eigen::Matrix3d::Identity();
-  if (enu || ned) {
-    const Llh& o = *local_origin;
-    if (std::abs(o.lat_deg) > limits::kMaxAbsLatitude_deg ||
-        std::abs(o.lon_deg) > limits::kMaxAbsLongitude_deg || !std::isfinite(o.h_m))
-      throw InputError(t.path, h.line(), "local origin: latitude/longitude out of range");
-    origin_ecef_m = ecef_from_llh(o);
-    check_position(t.path, h.line(), origin_ecef_m);
-    R_ecef_enu = rot_enu_from_ecef(o).transpose();
-  }
+  check_header_layout(h, layout, pc.frame, cgs >= 0);
+  const bool ecef = pc.frame == PositionFrame::kEcef, enu = pc.frame == PositionFrame::kEnu,
+             ned = pc.frame == PositionFrame::kNed;
+  const int(&cx)[3] = pc.cx;
+  const int(&cl)[3] = pc.cl;
+  const int(&c_enu)[3] = pc.c_enu;
+  const int(&c_ned)[3] = pc.c_ned;
+  LocalOrigin lo;
+  if (enu || ned) lo = local_origin(t.path, h.line(), origin, enu ? "ENU" : "NED", layout.names);
+  const Eigen::Vector3d& origin_ecef_m = lo.p_ecef_m;
+  const Eigen::Matrix3d& R_ecef_enu = lo.R_ecef_enu;
   const int s_enu[3] = {h.find("sigma_e_m"), h.find("sigma_n_m"), h.find("sigma_u_m")};
   const int s_xyz[3] = {h.find("sigma_x_m"), h.find("sigma_y_m"), h.find("sigma_z_m")};
   const int s_hu[2] = {h.find("sigma_h_m"), h.find("sigma_u_m")};

@@ -59,6 +59,8 @@ PositionFormat format_of(FileKind k) {
       return PositionFormat::kPlnavLs;
     case FileKind::kRtklibPos:
       return PositionFormat::kRtklibPos;
+    case FileKind::kMapped:
+      return PositionFormat::kColumnMap;
     default:
       return PositionFormat::kPlainCsv;
   }
@@ -82,9 +84,11 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
     throw InputError(path, 0,
                      fmt::format("max PDOP must be >= 0 (0: no limit; got {})", opt.max_pdop));
   const TextLines t = read_lines(path);
-  FileKind kind = io_detail::detect_kind(t);
+  validate_layout(opt.layout);
+  FileKind kind = io_detail::detect_kind(t, opt.layout);
   switch (opt.format) {  // an explicit format must agree with the content
     case PositionFormat::kAuto:
+    case PositionFormat::kColumnMap:
       break;
     case PositionFormat::kPlnavLs:
     case PositionFormat::kRtklibPos:
@@ -94,7 +98,7 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
     case PositionFormat::kPlainCsv:
       if (kind == FileKind::kRtklibPos || kind == FileKind::kLsCsv)
         throw InputError(path, 0, "file content does not match the requested position format");
-      kind = FileKind::kPlainCsv;
+      if (kind != FileKind::kMapped) kind = FileKind::kPlainCsv;
       break;
   }
   if (opt.max_pdop > 0.0 && kind != FileKind::kLsCsv)
@@ -114,9 +118,13 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
     case FileKind::kTruthCsv:
       throw InputError(path, 0, "a truth.csv is not a position-measurement file");
     case FileKind::kPlainCsv:
-      ep = io_detail::parse_plain_csv(t, st, opt.local_origin);
+      ep = io_detail::parse_plain_csv(t, st, opt.local_origin, opt.layout);
+      break;
+    case FileKind::kMapped:
+      ep = io_detail::parse_mapped_table(t, st, opt.layout, opt.local_origin);
       break;
   }
+  io_detail::apply_time_offset(ep, opt.layout);
   if (st.data_lines == 0) throw InputError(path, 0, "no data lines");
   PositionReadReport rep;
   rep.format = format_of(kind);

@@ -138,13 +138,14 @@ std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
                                              const TrajectoryReadOptions& opt,
                                              TrajectoryReadReport* report) {
   const TextLines t = read_lines(path);
-  const io_detail::FileKind kind = io_detail::detect_kind(t);
+  validate_layout(opt.layout);
+  const io_detail::FileKind kind = io_detail::detect_kind(t, opt.layout);
   TrajectoryReadReport rep;
   std::vector<TrajectoryPoint> out;
   if (kind == io_detail::FileKind::kTruthCsv) {
     for (const TruthPoint& q : read_truth_csv(path)) {
       TrajectoryPoint p;
-      p.time = q.time;
+      p.time = q.time + opt.layout.time_offset_s;
       p.p_ecef_m = opt.truth_imu_point ? q.p_imu_ecef_m : q.p_ant_ecef_m;
       p.v_ecef_m_s = opt.truth_imu_point ? q.v_imu_ecef_m_s : q.v_ant_ecef_m_s;
       p.rpy_deg = q.rpy_deg;
@@ -172,8 +173,12 @@ std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
       rep.format = TrajectoryFormat::kPlnavTrajectory;
       break;
     case io_detail::FileKind::kPlainCsv:
-      ep = io_detail::parse_plain_csv(t, st, opt.local_origin);
+      ep = io_detail::parse_plain_csv(t, st, opt.local_origin, opt.layout);
       rep.format = TrajectoryFormat::kPlainCsv;
+      break;
+    case io_detail::FileKind::kMapped:
+      ep = io_detail::parse_mapped_table(t, st, opt.layout, opt.local_origin);
+      rep.format = TrajectoryFormat::kColumnMap;
       break;
     default:
       throw InputError(path, 0,
@@ -181,6 +186,7 @@ std::vector<TrajectoryPoint> read_trajectory(const std::string& path,
                        "CSV or RTKLIB .pos)");
   }
   if (st.data_lines == 0) throw InputError(path, 0, "no data lines");
+  io_detail::apply_time_offset(ep, opt.layout);
   for (const auto& e : ep)
     out.push_back(from_epoch(e));
   rep.data_lines = st.data_lines;

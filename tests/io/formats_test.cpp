@@ -231,8 +231,9 @@ TEST(OwnDataExamples, EveryPositionFormatGivesTheSamePoints) {
       EXPECT_LT((m[k].p_ecef_m - ls[k].p_ecef_m).norm(), 1e-3) << f;
     }
   }
-  const auto enu = read_trajectory(
-      ex("positions_enu.csv"), TrajectoryReadOptions{FlaggedEpochs::kSkip, o.local_origin, false});
+  const auto enu =
+      read_trajectory(ex("positions_enu.csv"),
+                      TrajectoryReadOptions{FlaggedEpochs::kSkip, o.local_origin, false, {}});
   ASSERT_EQ(enu.size(), 5u);
   EXPECT_TRUE(enu[0].has_attitude);
   EXPECT_DOUBLE_EQ(enu[0].rpy_deg.z(), 76.0);

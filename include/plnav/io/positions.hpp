@@ -16,6 +16,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/io/flagged_epochs.hpp"
+#include "plnav/io/position_layout.hpp"
 
 namespace plnav {
 
@@ -38,6 +39,8 @@ enum class PositionFormat {
   kPlnavLs,    ///< `plnav ls` CSV (header gps_week,gps_tow_s,x_m,...,status).
   kRtklibPos,  ///< RTKLIB .pos (llh or xyz; GPST calendar or week/tow time).
   kPlainCsv,   ///< Plain CSV with a header naming time, position and sigma columns.
+  /// Numbers in the columns of PositionReadOptions::layout (a column map; no header needed).
+  kColumnMap,
 };
 
 struct PositionReadOptions {
@@ -65,6 +68,9 @@ struct PositionReadOptions {
   /// are local ENU (columns e_m,n_m,u_m) or NED (n_m,e_m,d_m) metres; required for those, unused
   /// otherwise.
   std::optional<Llh> local_origin;
+  /// Column map, time scale and offset, frame of a file that does not state them in a header
+  /// (position_layout.hpp). layout.time_offset_s applies to every format.
+  PositionLayout layout;
 };
 
 /// What a read did: how many data lines were seen and why some were not returned.

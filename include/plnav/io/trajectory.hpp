@@ -14,6 +14,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/io/flagged_epochs.hpp"
+#include "plnav/io/position_layout.hpp"
 
 namespace plnav {
 
@@ -65,7 +66,8 @@ enum class TrajectoryFormat {
   kPlnavLs,
   kRtklibPos,
   kPlnavTruth,
-  kPlainCsv,  ///< Plain CSV (ECEF, LLH, local ENU/NED; optional roll_deg,pitch_deg,yaw_deg).
+  kPlainCsv,   ///< Plain CSV (ECEF, LLH, local ENU/NED; optional roll_deg,pitch_deg,yaw_deg).
+  kColumnMap,  ///< Numbers in the columns of TrajectoryReadOptions::layout.
 };
 
 /// Options of read_trajectory (the defaults read every format as before).
@@ -77,6 +79,8 @@ struct TrajectoryReadOptions {
   std::optional<Llh> local_origin;
   /// truth.csv: the antenna columns (default) or the IMU columns.
   bool truth_imu_point = false;
+  /// Column map, time scale and offset, frame (as PositionReadOptions::layout).
+  PositionLayout layout;
 };
 
 /// What a read did.
