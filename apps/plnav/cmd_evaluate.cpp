@@ -22,6 +22,7 @@
 #include "plnav/eval/metrics.hpp"
 #include "plnav/eval/plots.hpp"
 #include "plnav/eval/results.hpp"
+#include "plnav/io/position_layout.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/io/truth.hpp"
 
@@ -38,6 +39,11 @@ struct EvaluateArgs {
   std::string experiment = "evaluate";
   std::string from, to;  ///< "WEEK:TOW" (GPS) or seconds from the reference's first epoch.
   std::string origin;    ///< "LAT,LON,H" of local ENU/NED plain CSV files.
+  /// The layouts of the reference and of the estimates (--truth-* / --est-*; docs/io.md).
+  struct Layout {
+    std::string columns, time = "auto", format = "auto";
+    double time_offset_s = 0.0;
+  } truth_layout, est_layout;
   double window_s = 0.0, max_gap_s = 0.0;
   bool common_epochs = false;
   std::string chi2_flagged = to_string(kDefaultFlaggedEpochs);
@@ -60,8 +66,27 @@ std::string alg_of(TrajectoryFormat f) {
   }
 }
 
-TrajectoryReadOptions read_options(const EvaluateArgs& a) {
+/// The layout options of one side ("truth" or "est"), checked, with the options named.
+PositionLayout layout_of(const EvaluateArgs::Layout& l, const std::string& side) {
+  PositionLayout p;
+  p.names = {"--" + side + "-columns",
+             "--" + side + "-time",
+             "--" + side + "-time-offset-s",
+             "--" + side + "-format",
+             "--origin",
+             "0,1,2,3 (TIME,P1,P2,P3, 0-based)"};
+  p.time = *parse_position_time(l.time);  // CLI11 checked the value
+  if (l.format != "auto") p.frame = *parse_position_frame(l.format);
+  p.time_offset_s = l.time_offset_s;
+  if (!l.columns.empty())
+    p.columns = parse_position_columns_list(l.columns, p.time, p.names.columns);
+  validate_layout(p);
+  return p;
+}
+
+TrajectoryReadOptions read_options(const EvaluateArgs& a, bool truth = false) {
   TrajectoryReadOptions o;
+  o.layout = truth ? layout_of(a.truth_layout, "truth") : layout_of(a.est_layout, "est");
   o.chi2_flagged = parse_flagged_epochs(a.chi2_flagged, "--chi2-flagged");
   if (!a.origin.empty()) {
     const std::vector<std::string_view> f = split_fields(a.origin, Separator::kComma);
@@ -76,7 +101,7 @@ TrajectoryReadOptions read_options(const EvaluateArgs& a) {
 }
 
 std::vector<TrajectoryPoint> read_reference(const EvaluateArgs& a) {
-  TrajectoryReadOptions o = read_options(a);
+  TrajectoryReadOptions o = read_options(a, true);
   o.truth_imu_point = a.truth_point == "imu";
   TrajectoryReadReport rep;
   std::vector<TrajectoryPoint> t = read_trajectory(a.truth, o, &rep);
@@ -210,6 +235,21 @@ void run_evaluate(const EvaluateArgs& a) {
             fmt::format("two estimates named '{}' of kind {}: give --name", e.name, e.alg));
     est.push_back(std::move(e));
   }
+  for (const Estimate& e : est) {  // no epoch in the reference's span: print both spans
+    const GpsTime t0 = truth.front().time - 1e-3, t1 = truth.back().time + 1e-3;
+    const long inside = std::count_if(e.points.begin(), e.points.end(),
+                                      [&](const auto& p) { return p.time >= t0 && p.time <= t1; });
+    if (e.points.empty()) continue;
+    try {
+      require_time_overlap("reference", truth.front().time, truth.back().time, "estimate",
+                           e.points.front().time, e.points.back().time, inside, 1,
+                           "Set the time scale and offset of the files: --truth-time / --est-time "
+                           "gps_s | week_tow | unix_utc_s (with --truth-columns / --est-columns), "
+                           "--truth-time-offset-s / --est-time-offset-s (docs/evaluate.md)");
+    } catch (const InputError& x) {
+      throw InputError(e.file, 0, x.what());
+    }
+  }
   keep_time_range(a, truth.front().time, est);
   if (a.common_epochs) keep_common_epochs(est);
   ExperimentResults res;
@@ -280,6 +320,28 @@ void setup_evaluate(CLI::App& app) {
   app.add_option("--to", a->to, "Evaluate epochs up to this time (as --from)");
   app.add_option("--origin", a->origin,
                  "LAT_DEG,LON_DEG,H_M: origin of plain CSV files in local ENU/NED metres");
+  for (const char* side : {"truth", "est"}) {
+    EvaluateArgs::Layout& l = side[0] == 't' ? a->truth_layout : a->est_layout;
+    const std::string s = side, what = s == "truth" ? "the reference" : "every estimate";
+    app.add_option("--" + s + "-columns", l.columns,
+                   "Column map of " + what +
+                       " (a file without a recognised header): 0-based TIME,P1,P2,P3 (WEEK,TOW,"
+                       "P1,P2,P3 with week_tow), the coordinates in the --" +
+                       s + "-format's axis order (docs/io.md)");
+    app.add_option("--" + s + "-time", l.time, "Time scale of " + what + "'s time column(s)")
+        ->check(CLI::IsMember({"auto", "gps_s", "week_tow", "unix_utc_s"}))
+        ->capture_default_str();
+    app.add_option("--" + s + "-time-offset-s", l.time_offset_s,
+                   "Seconds added to " + what + "'s GPS times (after --" + s + "-time)")
+        ->check(CLI::Range(-1e10, 1e10))
+        ->capture_default_str();
+    app.add_option("--" + s + "-format", l.format,
+                   "Frame of " + what +
+                       "'s coordinates: enu | ned (with --origin) | ecef | llh "
+                       "(auto: from the header)")
+        ->check(CLI::IsMember({"auto", "enu", "ned", "ecef", "llh"}))
+        ->capture_default_str();
+  }
   app.callback([a] { run_evaluate(*a); });
 }
 

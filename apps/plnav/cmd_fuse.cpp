@@ -27,6 +27,7 @@
 #include "plnav/gnss/base_position.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/imu/imu_io.hpp"
+#include "plnav/io/position_layout.hpp"
 #include "plnav/io/positions.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
@@ -462,6 +463,22 @@ void run_fuse(const FuseArgs& a) {
     throw InputError(tight ? c.gnss.rover_file : c.positions_file, 0,
                      tight ? "fewer than two LS positions to initialise from"
                            : "fewer than two position epochs");
+  if (!tight && !imu.samples.empty()) {  // both spans printed when they do not overlap
+    const double t0 = imu.samples.front().t_s, t1 = imu.samples.back().t_s;
+    const long inside = std::count_if(fixes.begin(), fixes.end(), [&](const PositionFix& f) {
+      return f.t_s >= t0 && f.t_s <= t1;
+    });
+    try {
+      require_time_overlap("IMU", GpsTime::from_seconds(t0), GpsTime::from_seconds(t1), "position",
+                           GpsTime::from_seconds(fixes.front().t_s),
+                           GpsTime::from_seconds(fixes.back().t_s), inside, 2,
+                           "Set the positions' time scale and offset (positions.time gps_s | "
+                           "week_tow | unix_utc_s, positions.time_offset_s) or the IMU's "
+                           "(imu.time gps | utc, imu.time_offset_s); docs/io.md");
+    } catch (const InputError& e) {
+      throw InputError(c.positions_file, 0, e.what());
+    }
+  }
   std::string init_path;
   std::vector<std::string> init_warnings;
   const NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);

@@ -231,16 +231,52 @@ std::vector<WithholdSpan> withhold_key(const Reader& r, const YAML::Node& map) {
 }
 
 void parse_positions(const Reader& r, const YAML::Node& n, FuseConfig& c) {
-  r.check_keys(n, {"file", "sigma_h_m", "sigma_u_m", "format", "keep_quality", "skip_quality",
-                   "origin_llh", "chi2_flagged", "max_pdop", "withhold", "start_s", "end_s"});
+  r.check_keys(
+      n, {"file", "sigma_h_m", "sigma_u_m", "format", "keep_quality", "skip_quality", "origin_llh",
+          "chi2_flagged", "max_pdop", "withhold", "start_s", "end_s", "columns", "time",
+          "time_offset_s", "separator", "header"});  // NEW KEYS (issue 19)
   c.positions_file = path_key(r, n, "file");
   PositionReadOptions& po = c.positions_read;
-  const std::string f =
-      r.choice(n, "format", "auto", {"auto", "plnav_ls", "rtklib_pos", "plain_csv"});
+  const std::string f = r.choice(n, "format", "auto",
+                                 {"auto", "plnav_ls", "rtklib_pos", "plain_csv", "enu", "ned",
+                                  "ecef", "llh"});  // NEW KEY VALUES (issue 19): enu ned ecef llh
   po.format = f == "plnav_ls"     ? PositionFormat::kPlnavLs
               : f == "rtklib_pos" ? PositionFormat::kRtklibPos
               : f == "plain_csv"  ? PositionFormat::kPlainCsv
                                   : PositionFormat::kAuto;
+  // NEW KEYS (issue 19): the layout (plnav/io/position_layout.hpp)
+  PositionLayout& lay = po.layout;
+  if (const auto fr = parse_position_frame(f))
+    po.format = PositionFormat::kPlainCsv, lay.frame = *fr;
+  lay.time = *parse_position_time(  // NEW KEY (issue 19): positions.time
+      r.choice(n, "time", "auto", {"auto", "gps_s", "week_tow", "unix_utc_s"}));
+  lay.time_offset_s = r.number(n, "time_offset_s", 0.0, {-1e10, 1e10}, "s");  // NEW KEY (issue 19)
+  lay.separator = *parse_separator(  // NEW KEY (issue 19): positions.separator
+      r.choice(n, "separator", "auto", {"comma", "tab", "space", "auto"}));
+  lay.header = r.choice(n, "header", "auto", {"auto", "none"}) == "none"  // NEW KEY (issue 19)
+                   ? HeaderMode::kNone
+                   : HeaderMode::kAuto;
+  if (const YAML::Node cols = n["columns"]) {  // NEW KEY (issue 19): positions.columns
+    const Reader rc = r.at("columns");
+    if (!cols.IsMap())
+      r.fail_key(cols, "columns",
+                 "must be a map {time, [week,] position: [a, b, c][, sigma: [a, b, c]]}");
+    rc.check_keys(cols, {"time", "week", "position", "sigma"});
+    PositionColumns pc;
+    pc.time = static_cast<int>(rc.integer(cols, "time", 0, 0, 999));
+    pc.week = static_cast<int>(rc.integer(cols, "week", -1, 0, 999));
+    for (const char* k : {"position", "sigma"})
+      if (cols[k] && rc.numbers(cols[k], 3, k).size() == 3)  // a list of 3, then each an integer
+        for (int i = 0; i < 3; ++i)
+          (k[0] == 'p' ? pc.position : pc.sigma)[static_cast<size_t>(i)] =
+              static_cast<int>(rc.integer(cols[k][i], k, 0, 999));
+    lay.columns = pc;
+  }
+  try {  // NEW (issue 19): the layout's own checks, at the section's line
+    validate_layout(lay);
+  } catch (const InputError& e) {
+    r.fail(n, e.what());
+  }
   po.keep_quality = int_list(r, n, "keep_quality");
   po.skip_quality = int_list(r, n, "skip_quality");
   if (n["origin_llh"]) {
