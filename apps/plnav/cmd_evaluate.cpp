@@ -74,7 +74,7 @@ PositionLayout layout_of(const EvaluateArgs::Layout& l, const std::string& side)
              "--" + side + "-time-offset-s",
              "--" + side + "-format",
              "--origin",
-             "0,1,2,3 (TIME,P1,P2,P3, 0-based)"};
+             "0,1,2,3 (TIME,P1,P2,P3)"};
   p.time = *parse_position_time(l.time);  // CLI11 checked the value
   if (l.format != "auto") p.frame = *parse_position_frame(l.format);
   p.time_offset_s = l.time_offset_s;

@@ -37,7 +37,17 @@ PositionColumns default_columns(const PositionLayout& l) {
 
 FileKind detect_kind(const TextLines& t, const PositionLayout& l) {
   if (l.columns) return FileKind::kMapped;
-  if (l.frame == PositionFrame::kFromHeader) return detect_kind(t, l.names);
+  if (l.frame == PositionFrame::kFromHeader) {
+    const FileKind k = detect_kind(t, l.names);
+    if (l.time != PositionTimeScale::kAuto && k != FileKind::kPlainCsv)
+      throw InputError(
+          t.path, 0,
+          fmt::format("{} {} is for a plain table of positions; this file is a {} "
+                      "(its time scale is read from its content: drop {})",
+                      l.names.time, position_time_name(l.time),
+                      k == FileKind::kRtklibPos ? "RTKLIB .pos" : "plnav CSV", l.names.time));
+    return k;
+  }
   const std::string_view first = trim(t.lines[first_content_line(t)]);
   if (first[0] != '%' && line_has_number(first, detect_separator(first))) return FileKind::kMapped;
   FileKind k = FileKind::kMapped;

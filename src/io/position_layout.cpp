@@ -150,10 +150,10 @@ void require_time_overlap(const std::string& a_name, const GpsTime& a_first, con
   const double off = b_first - a_first;
   throw InputError(fmt::format(
       "{} of the {} epochs lie in the {} span (at least {} needed): {} {}; {} {} ({} starts "
-      "{:.3f} s {} {}; {:.0f} s is {:.3f} days: a time-scale or offset error?). {}",
+      "{:.3f} s = {:.3f} days {} {}: a time-scale or offset error?). {}",
       count_inside, b_name, a_name, min_inside, a_name, describe_time_span(a_first, a_last), b_name,
-      describe_time_span(b_first, b_last), b_name, std::abs(off), off < 0 ? "before" : "after",
-      a_name, off, off / 86400.0, hint));
+      describe_time_span(b_first, b_last), b_name, std::abs(off), std::abs(off) / 86400.0,
+      off < 0 ? "before" : "after", a_name, hint));
 }
 
 namespace io_detail {

@@ -125,7 +125,8 @@ TEST(EvaluateLayout, NoOverlapPrintsBothSpans) {
   const std::string out = layout_slurp(log);
   EXPECT_NE(out.find("0 of the estimate epochs lie in the reference span"), std::string::npos)
       << out;
-  EXPECT_NE(out.find("estimate starts 86400.000 s after reference"), std::string::npos) << out;
+  EXPECT_NE(out.find("estimate starts 86400.000 s = 1.000 days after reference"), std::string::npos)
+      << out;
   EXPECT_NE(out.find("reference GPS s 1324513000.000 .. 1324513010.000"), std::string::npos) << out;
   EXPECT_NE(out.find("--est-time-offset-s"), std::string::npos) << out;
   // --est-time-offset-s -86400 puts it back: 3D error 5 m.

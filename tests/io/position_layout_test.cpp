@@ -200,6 +200,10 @@ TEST(PositionLayout, BadLayoutsAndLinesAreNamed) {
   r.layout.frame = PositionFrame::kEnu;
   const auto pos = write_file(dir, "a.pos", "% GPST latitude(deg) longitude(deg) height(m)\n");
   expect_input_error([&] { read_positions(pos, r); }, 0, "this file is a RTKLIB .pos");
+  r.layout.frame = PositionFrame::kFromHeader;
+  r.layout.time = PositionTimeScale::kUnixUtc;
+  expect_input_error([&] { read_positions(pos, r); }, 0,
+                     "positions.time unix_utc_s is for a plain");
   // Layout checks (no file).
   PositionLayout l;
   l.columns = PositionColumns{};
