@@ -231,6 +231,18 @@ TEST(OwnDataExamples, EveryPositionFormatGivesTheSamePoints) {
       EXPECT_LT((m[k].p_ecef_m - ls[k].p_ecef_m).norm(), 1e-3) << f;
     }
   }
+  // The headerless indoor-system layout (x north, y east, z up, Unix UTC; docs/io.md "Column
+  // map"): the same points at the same GPS times.
+  PositionReadOptions v = o;
+  v.layout.frame = PositionFrame::kEnu;
+  v.layout.time = PositionTimeScale::kUnixUtc;
+  v.layout.columns = PositionColumns{0, -1, {2, 1, 3}, {-1, -1, -1}};
+  const auto vlp = read_positions(ex("positions_vlp_unix.txt"), v);
+  ASSERT_EQ(vlp.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_NEAR(vlp[k].time - ls[k].time, 0.0, 1e-6);
+    EXPECT_LT((vlp[k].p_ecef_m - ls[k].p_ecef_m).norm(), 1e-3);
+  }
   const auto enu =
       read_trajectory(ex("positions_enu.csv"),
                       TrajectoryReadOptions{FlaggedEpochs::kSkip, o.local_origin, false, {}});
