@@ -3,9 +3,11 @@
 /// Reading position measurements (antenna position + covariance per epoch) from the files a
 /// user or another plnav stage provides: the `plnav ls` CSV, an RTKLIB .pos (llh or xyz form,
 /// time as calendar or "week tow", GPST or UTC) and a plain CSV (comma, tab or space separated)
-/// in ECEF, LLH or local ENU/NED metres with a stated origin, with per-row sigmas or a constant.
-/// Every position must lie within limits::kMinHeight_m..kMaxHeight_m of the ellipsoid and every
-/// sigma within limits::kMinPositionSigma_m..kMaxPositionSigma_m. Formats: docs/io.md.
+/// in ECEF, LLH or local ENU/NED metres with a stated origin, with per-row sigmas or a constant,
+/// and any table of numbers through a column map (PositionReadOptions::layout,
+/// position_layout.hpp). Every position must lie within limits::kMinHeight_m..kMaxHeight_m of the
+/// ellipsoid and every sigma within limits::kMinPositionSigma_m..kMaxPositionSigma_m. Formats:
+/// docs/io.md.
 
 #include <optional>
 #include <string>
