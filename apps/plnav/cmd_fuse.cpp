@@ -202,19 +202,25 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   in.ephemeris = &eph;
   in.klobuchar = nav.klobuchar;
   in.pl_config = pl.pseudolites.empty() ? nullptr : &pl;
-  if (g.has_base_llh) {
+  if (g.has_base_llh || g.has_base_xyz) {
     in.base_ecef_m =
-        ecef_from_llh({g.base_llh_deg_m.x(), g.base_llh_deg_m.y(), g.base_llh_deg_m.z()});
+        g.has_base_xyz
+            ? g.base_xyz_m
+            : ecef_from_llh({g.base_llh_deg_m.x(), g.base_llh_deg_m.y(), g.base_llh_deg_m.z()});
     // A given base far from the header's position is refused (866 km ran to a trajectory
     // 866 km off with only generic warnings).
-    check_base_position(in.base_ecef_m, base.header, g.base_file,
-                        {"gnss.base_llh_deg_m", config_file, g.base_llh_line});
+    check_base_position(
+        in.base_ecef_m, base.header, g.base_file,
+        g.has_base_xyz ? BasePositionSource{"gnss.base_xyz_m", config_file, g.base_xyz_line}
+                       : BasePositionSource{"gnss.base_llh_deg_m", config_file, g.base_llh_line});
   } else if (base.header.has_approx_position) {
     in.base_ecef_m = base.header.approx_position_ecef_m;
-    std::cerr << "plnav fuse: no gnss.base_llh_deg_m; using the base header APPROX POSITION XYZ\n";
+    std::cerr << "plnav fuse: no gnss.base_llh_deg_m or base_xyz_m; using the base header APPROX "
+                 "POSITION XYZ\n";
   } else {
     throw InputError(g.base_file, 0,
-                     "no APPROX POSITION XYZ in the header: give gnss.base_llh_deg_m");
+                     "no APPROX POSITION XYZ in the header: give gnss.base_llh_deg_m or "
+                     "gnss.base_xyz_m");
   }
   LsRunOptions lo;
   lo.codes = parse_code_list(g.code);
@@ -276,7 +282,7 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
       throw InputError("init.llh_deg_m: " + std::to_string(off) +
                        " m from the first position fix, more than limits::kMaxInitOffset_m = " +
                        std::to_string(limits::kMaxInitOffset_m) + " m");
-    init_path = "config (init.llh_deg_m, init.rpy_deg, init.vel_ned_m_s)";
+    init_path = "config (init.llh_deg_m, init.rpy_deg, init.velocity_ned_m_s)";
   } else {
     const std::vector<TrajectoryPoint> ref = read_trajectory(c.reference_file);
     const TrajectoryPoint* at = nullptr;

@@ -209,6 +209,11 @@ std::string Reader::text(const YAML::Node& n, const std::string& what) const {
 
 std::string Reader::choice(const YAML::Node& n, const std::string& what,
                            std::initializer_list<std::string_view> allowed) const {
+  return choice(n, what, std::vector<std::string_view>(allowed));
+}
+
+std::string Reader::choice(const YAML::Node& n, const std::string& what,
+                           const std::vector<std::string_view>& allowed) const {
   const std::string s = text(n, what);
   std::vector<std::string> words;
   for (auto a : allowed) {

@@ -93,10 +93,10 @@ TEST(FuseConfigDefaults, DocumentedValuesAreExactWithOrWithoutASection) {
   }
   // The run log prints the documented value, not a rounded conversion.
   const std::string d = describe(parse("coupling: loose\n"));
-  EXPECT_NE(d.find("roll_pitch_deg: 2,"), std::string::npos) << d;
-  EXPECT_NE(d.find("yaw_deg: 10,"), std::string::npos) << d;
-  EXPECT_NE(d.find("gyro_bias_deg_h: 50,"), std::string::npos) << d;
-  EXPECT_NE(d.find("accel_bias_mg: 5}"), std::string::npos) << d;
+  EXPECT_NE(d.find("roll_pitch_deg: 2\n"), std::string::npos) << d;
+  EXPECT_NE(d.find("yaw_deg: 10\n"), std::string::npos) << d;
+  EXPECT_NE(d.find("gyro_bias_deg_h: 50\n"), std::string::npos) << d;
+  EXPECT_NE(d.find("accel_bias_mg: 5\n"), std::string::npos) << d;
   // Noise: 0.3 deg/sqrt(h) = 0.3 * pi/180 / 60 rad/s/sqrt(Hz).
   EXPECT_NEAR(parse("coupling: loose\n").fgo.noise.gyro_noise_rad_s_sqrt_hz, 0.3 * kDegToRad / 60.0,
               1e-18);
@@ -125,8 +125,8 @@ TEST(FuseConfigBatchScale, KeysReadWithFgoOptionsDefaults) {
   EXPECT_EQ(m.fgo.build_threads, FgoOptions::kMaxBuildThreads);
   // The resolved configuration prints them.
   const std::string text = describe(c);
-  EXPECT_NE(text.find("warm_start_chunk_s: 120.5, warm_start_max_iterations: 2, "
-                      "keep_imu_samples: true, build_threads: 2}"),
+  EXPECT_NE(text.find("  warm_start_chunk_s: 120.5\n  warm_start_max_iterations: 2\n  "
+                      "keep_imu_samples: true\n  build_threads: 2\n"),
             std::string::npos)
       << text;
 }

@@ -111,6 +111,35 @@ TEST(Round3Cli, FuseTightRefusesABaseFarFromTheHeader) {
   EXPECT_FALSE(fs::exists(dir / "out.csv"));
 }
 
+// Issue 19 item 11: gnss.base_xyz_m (ECEF) is checked against the header as base_llh_deg_m is.
+TEST(Round3Cli, FuseTightRefusesABaseXyzFarFromTheHeader) {
+  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  const fs::path data = test::simulated_default();
+  const fs::path dir = test::temp_dir("round3_fuse_base_xyz");
+  const Eigen::Vector3d far = ecef_from_llh({55.88, 11.638, 600.0});  // ~866 km north
+  const std::string yaml = fmt::format(
+      "imu: {{file: {0}/imu.csv}}\n"
+      "lever_arm_frd_m: [0, 0, -0.1249]\n"
+      "coupling: tight\n"
+      "gnss:\n"
+      "  rover: {0}/rover.obs\n"
+      "  base: {0}/base.obs\n"
+      "  nav: {0}/brdc0010.22n\n"
+      "  base_xyz_m: [{1:.4f}, {2:.4f}, {3:.4f}]\n",
+      data.string(), far.x(), far.y(), far.z());
+  test::write_file(dir / "run.yaml", yaml);
+  const fs::path log = dir / "log.txt";
+  EXPECT_NE(sh(fmt::format("{} fuse --config {} --out {}", cli(), (dir / "run.yaml").string(),
+                           (dir / "out.csv").string()),
+               log),
+            0);
+  const std::string m = slurp(log);
+  EXPECT_NE(m.find((dir / "run.yaml").string() + ":8: gnss.base_xyz_m"), std::string::npos) << m;
+  EXPECT_NE(m.find("APPROX POSITION XYZ"), std::string::npos) << m;
+  EXPECT_NE(m.find("55.88"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));
+}
+
 TEST(Round3Cli, LsRefusesABaseFarFromTheHeader) {
   if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
   PLNAV_DATA_OR_SKIP(data, "rtklib_gsi_0759_3040");

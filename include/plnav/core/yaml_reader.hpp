@@ -14,18 +14,32 @@
 ///  - a range check is given with the key, the limits coming from plnav/core/limits.hpp
 ///    (docs/limits.md lists every one of them with its reason).
 ///
-/// How to add a key (e.g. `imu.columns`, `output.fixed_lag`, `init.something`):
+/// How to add a key of a schema-driven file (the `plnav fuse` run file, `fgo:` of experiments:
+/// fgo::fuse_schema in src/fgo/config_schema.cpp and config_tight_schema.cpp; the mechanism is
+/// plnav/core/schema.hpp):
 ///  1. add the field to the options struct with its default written in the documented unit
 ///     (a named constant if the stored value is SI: `kDefaultRollPitch_deg = 2.0`, converted
-///     once where it is read, never a rounded SI literal next to a documented value);
-///  2. add the key name to that section's `check_keys(...)` list (otherwise it is "unknown");
-///  3. read it with the typed call carrying its range and unit, e.g.
-///       const yaml::Reader s = r.at("solver");
-///       o.max_node_interval_s = s.number(n, "max_node_interval_s", o.max_node_interval_s,
-///                                        {limits::kMinNodeInterval_s, 3600.0}, "s");
-///     (a limit that is a physical plausibility bound goes into limits.hpp, additively);
-///  4. add a row to the key table in docs/<topic>.md and, for a new limit, to docs/limits.md;
-///  5. test one good value and one refused value (assert the file:line of the error).
+///     once, never a rounded SI literal next to a documented value);
+///  2. add ONE line to the section's function in the schema, where it should print, e.g.
+///       v.number("max_node_interval_s", o.max_node_interval_s,
+///                {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s",
+///                "extra nodes inside position outages");
+///     with the typed call: number / scaled (documented in deg, mg, ..., stored SI: a
+///     schema::Scale) / integer / boolean / choice ({{"word", Enum::kValue}, ...}) / text /
+///     path / vec3 / int_list, or custom (own read and write lambdas) for an irregular value.
+///     The doc line is required (an empty one fails every test that reads the file). That one
+///     line reads the key (range and unit in the message, FILE:LINE: key.path), admits it in
+///     the section's unknown-key check, prints it in the resolved configuration (describe)
+///     and lists it in the docs table. A check that involves two keys goes after reading
+///     (check_key_pairs in src/fgo/config.cpp). A physical plausibility limit goes into
+///     limits.hpp, additively;
+///  3. run scripts/update-docs-keys.sh (regenerates the docs/fgo.md table; CI compares them)
+///     and, for a new limit, add it to docs/limits.md;
+///  4. test one good value and one refused value (assert the file:line of the error); the
+///     print/parse-back test (tests/fgo/fuse_schema_test.cpp) covers the key once its fixture
+///     sets a non-default value and expect_same compares the field.
+/// Files not yet on a schema (scenario, PLAN.yaml, ...) read keys with the typed calls below
+/// after a check_keys(...) listing every allowed name, and keep their docs tables by hand.
 
 #include <initializer_list>
 #include <limits>
@@ -122,6 +136,8 @@ class Reader {
   /// One of the allowed words.
   std::string choice(const YAML::Node& n, const std::string& what,
                      std::initializer_list<std::string_view> allowed) const;
+  std::string choice(const YAML::Node& n, const std::string& what,
+                     const std::vector<std::string_view>& allowed) const;
   /// A list of exactly size numbers.
   Eigen::VectorXd numbers(const YAML::Node& n, long size, const std::string& what) const;
   Eigen::Vector3d vec3(const YAML::Node& n, const std::string& what) const;

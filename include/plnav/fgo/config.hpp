@@ -16,6 +16,9 @@
 namespace YAML {
 class Node;
 }
+namespace plnav::schema {
+class Visitor;
+}
 
 namespace plnav::fgo {
 
@@ -29,7 +32,12 @@ struct GnssInputs {
   std::vector<std::string> nav_files;
   bool has_base_llh = false;
   Eigen::Vector3d base_llh_deg_m = Eigen::Vector3d::Zero();  ///< Absent: base header position.
-  long base_llh_line = 0;    ///< Line of gnss.base_llh_deg_m in the run file (for messages).
+  long base_llh_line = 0;  ///< Line of gnss.base_llh_deg_m in the run file (for messages).
+  /// gnss.base_xyz_m: the base antenna in ECEF (m), the alternative to base_llh_deg_m (at
+  /// most one of the two is given).
+  bool has_base_xyz = false;
+  Eigen::Vector3d base_xyz_m = Eigen::Vector3d::Zero();
+  long base_xyz_line = 0;    ///< Line of gnss.base_xyz_m in the run file (for messages).
   std::string code = "C1C";  ///< Pseudorange code(s), "C1C" or "C1C,C1X".
   int max_gps = 0;           ///< N highest GPS satellites; 0 = all above the mask.
   double elevation_mask_deg = 15.0;
@@ -115,7 +123,20 @@ double position_whitening_scale(double tau_s, double interval_s);
 /// the GNSS weighting of c.gnss and into c.tight (doppler_sigma_m_s, clock densities,
 /// pseudorange_sigma_scale), and the class names into c.gnss. Keys read afterwards override.
 void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c);
-/// The resolved configuration as YAML-like text (printed at the start of a run).
+/// The resolved configuration as YAML (printed at the start of a run): every key of the run
+/// file with the value that runs (the gnss and tight sections only for coupling: tight, the
+/// positions keys but chi2_flagged only for loose). parse_fuse_config of this text gives c
+/// back (relative file names stay relative to the working directory: parse it from there).
 std::string describe(const FuseConfig& c);
+
+/// The one declaration of every run-file key (name, field, range, unit, doc line; see
+/// plnav/core/schema.hpp and "How to add a key" in plnav/core/yaml_reader.hpp), in file order.
+/// parse_fuse_config reads through it, describe writes through it, and the docs/fgo.md key
+/// tables are generated from it (fuse_keys_markdown).
+void fuse_schema(schema::Visitor& v, FuseConfig& c);
+/// The docs/fgo.md table of keys (between its `<!-- BEGIN GENERATED fuse keys -->` markers;
+/// tight: the `fuse tight keys` table of coupling, tight.* and gnss.*), defaults
+/// documented_fuse_defaults().
+std::string fuse_keys_markdown(bool tight);
 
 }  // namespace plnav::fgo

@@ -1,0 +1,10 @@
+#!/bin/sh
+# Regenerates the key tables of docs/fgo.md from the run-file schema (fgo::fuse_schema):
+# the text between the `<!-- BEGIN GENERATED ... -->` / `<!-- END GENERATED ... -->` markers.
+# Usage: scripts/update-docs-keys.sh [BUILD_DIR]   (default: build)
+set -e
+cd "$(dirname "$0")/.."
+build=${1:-build}
+cmake --build "$build" --target test_fgo -j2
+PLNAV_UPDATE_DOCS=1 "$build/tests/test_fgo" --gtest_filter='FuseSchema.DocsTablesAreTheGeneratedOnes'
+git diff --stat -- docs/fgo.md

@@ -1,0 +1,492 @@
+// The one declaration of every `plnav fuse` run-file key (docs/fgo.md "Run file keys" is
+// generated from it). Add a key here, in one line: see "How to add a key" in
+// plnav/core/yaml_reader.hpp.
+#include <array>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "config_keys.hpp"
+#include "plnav/core/constants.hpp"
+#include "plnav/core/limits.hpp"
+#include "plnav/core/schema.hpp"
+#include "plnav/core/table.hpp"
+#include "plnav/fgo/config.hpp"
+#include "plnav/gnss/ls_epoch.hpp"
+#include "plnav/gnss/receiver_class.hpp"
+#include "plnav/imu/imu_data.hpp"
+
+namespace plnav::fgo::fuse_keys {
+
+using schema::Custom;
+using schema::number_node;
+using yaml::between;
+using yaml::nonneg;
+using yaml::positive;
+using yaml::Range;
+using yaml::zero_or;
+namespace iu = imu_units;
+
+/// Range of solver.position_cov_scale (FgoOptions::validate's upper limit); below 1e-6 a fix
+/// would claim a millionth of its stated variance (1e-300 overflowed the weights).
+constexpr double kMinPositionCovScale = 1e-6;
+constexpr double kMaxPositionCovScale = 1e6;
+/// Smallest prior bias sigmas: 1e-6 deg/h and 1e-6 mg, far below the bias stability of any
+/// strategic-grade gyro (~1e-4 deg/h) or accelerometer (~1e-3 mg).
+constexpr double kMinGyroBiasSigma_deg_h = 1e-6;
+constexpr double kMinAccelBiasSigma_mg = 1e-6;
+/// Smallest standstill thresholds (std of the IMU over the static window): 1e-6 m/s^2 and
+/// 1e-9 rad/s, below the quantisation of any navigation IMU, so a quiet IMU can pass them.
+constexpr double kMinStandstillAccelStd_m_s2 = 1e-6;
+constexpr double kMinStandstillGyroStd_rad_s = 1e-9;
+/// imu.time_offset_s: beyond +-1e10 s (317 years) no GPS time is meant.
+constexpr double kMaxTimeOffset_s = 1e10;
+
+// --- Conversions of the keys documented in data-sheet units (SI stored) ----------------------
+double deg_of_rad(double x) {
+  return x * kRadToDeg;
+}
+double rad_of_deg(double x) {
+  return x * kDegToRad;
+}
+template <double (*to_si)(double)>
+double inverse(double si) {
+  return si / to_si(1.0);
+}
+/// A noise density: the SI value within [kMinNoiseDensity, kMaxNoiseDensity] (1e300 made the
+/// propagated covariance overflow, 1e-300 its information).
+template <double (*to_si)(double)>
+schema::Scale density() {
+  return {to_si, inverse<to_si>, between(limits::kMinNoiseDensity, limits::kMaxNoiseDensity)};
+}
+
+YAML::Node vec3_node(const Eigen::Vector3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  for (int i = 0; i < 3; ++i)
+    n.push_back(number_node(v[i]));
+  return n;
+}
+
+Eigen::Vector3d read_llh(const yaml::Reader& r, const YAML::Node& n, const std::string& key) {
+  const Eigen::Vector3d v = r.vec3(n, key);
+  if (std::abs(v.x()) > limits::kMaxAbsLatitude_deg)
+    r.fail_key(n, key, fmt::format("latitude {:g} deg is outside [-90, 90] deg", v.x()));
+  if (std::abs(v.y()) > limits::kMaxAbsLongitude_deg)
+    r.fail_key(n, key, fmt::format("longitude {:g} deg is outside [-360, 360] deg", v.y()));
+  if (v.z() < limits::kMinHeight_m || v.z() > limits::kMaxHeight_m)
+    r.fail_key(n, key,
+               fmt::format("height {:g} m is outside [{:g}, {:g}] m (docs/limits.md)", v.z(),
+                           limits::kMinHeight_m, limits::kMaxHeight_m));
+  return v;
+}
+
+Custom llh(const std::string& key, Eigen::Vector3d& v, std::string_view doc, bool* has,
+           long* line) {
+  return {"deg, deg, m", kLlhRange, doc,
+          [key, &v, has, line](const yaml::Reader& r, const YAML::Node& map, const YAML::Node& n) {
+            v = read_llh(r, n, key);
+            if (has) *has = true;
+            if (line) *line = r.key_line(map, key);
+          },
+          [&v, has]() -> std::optional<YAML::Node> {
+            if (has && !*has) return std::nullopt;
+            return vec3_node(v);
+          }};
+}
+
+void loss_key(schema::Visitor& v, RobustLoss& loss, std::string_view doc) {
+  v.choice(
+      "robust_loss", loss,
+      {{"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}},
+      doc);
+}
+
+/// solver.position_whitening: {tau_s, interval_s}. The fixes' errors as a first-order
+/// Gauss-Markov process (correlation time tau_s, fixes every interval_s): consecutive errors are
+/// AR(1) with rho = exp(-interval_s / tau_s), and the mean of N >> tau/interval of them has the
+/// variance sigma^2 / N * (1 + rho) / (1 - rho). White position factors claim sigma^2 / N, so the
+/// covariances are inflated by that factor (position_whitening_scale): as if only
+/// N (1 - rho) / (1 + rho) fixes were independent. Returns the effective position_cov_scale.
+double whitening_scale(const yaml::Reader& r, const YAML::Node& n) {
+  if (!n.IsMap()) r.fail_key(n, "position_whitening", "must be a map {tau_s, interval_s}");
+  const yaml::Reader w = r.at("position_whitening");
+  w.check_keys(n, {"tau_s", "interval_s"});
+  const double tau_s = w.number(w.require(n, "tau_s"), "tau_s",
+                                between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
+  const double dt_s = w.number(w.require(n, "interval_s"), "interval_s",
+                               {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s");
+  const double scale = position_whitening_scale(tau_s, dt_s);
+  if (!(scale <= kMaxPositionCovScale))
+    w.fail_key(n, "tau_s",
+               fmt::format("tau_s / interval_s = {:g} inflates the covariances by {:g}, above "
+                           "the {:g} position_cov_scale allows",
+                           tau_s / dt_s, scale, kMaxPositionCovScale));
+  return scale;
+}
+
+std::string file_of(const yaml::Reader& r, const YAML::Node& n, const std::string& what) {
+  const std::string p = r.string(n, what);
+  if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
+  return (std::filesystem::path(r.file()).parent_path() / p).string();
+}
+
+void imu_section(schema::Visitor& v, FuseConfig& c) {
+  ImuTableOptions& o = c.imu_read;
+  v.path("file", c.imu_file, "IMU samples (relative to the YAML file)");
+  v.custom("format",
+           {"", "`plnav_csv`, `rtklibexplorer_sf`, `kf_gins`",
+            "preset of the keys below: `plnav_csv` (t, gyro rad/s, accel m/s², docs/imu.md), "
+            "`rtklibexplorer_sf`, `kf_gins` (increments; docs/io.md); the imu keys below "
+            "override it",
+            [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+              c.imu_format = r.choice(n, "format", {"plnav_csv", "rtklibexplorer_sf", "kf_gins"});
+              c.imu_read = c.imu_format == "rtklibexplorer_sf"
+                               ? ImuTableOptions::rtklibexplorer_sf()
+                           : c.imu_format == "kf_gins" ? ImuTableOptions::kf_gins_increments()
+                                                       : ImuTableOptions::plnav_csv();
+            },
+            [&c] { return std::optional<YAML::Node>(YAML::Node(c.imu_format)); }});
+  v.vec3("mounting_rpy_deg", c.imu_mounting_rpy_deg, {-360.0, 360.0}, "deg",
+         "sensor axes -> FRD body (Z-Y-X, see `rot_body_from_sensor`)");
+  v.choice("kind", o.kind,
+           {{"rates", ImuDataKind::kRates}, {"increments", ImuDataKind::kIncrements}},
+           "`rates`, or `increments` (dθ rad, dv m/s per row); default the format's");
+  v.choice("separator", o.separator,
+           {{"comma", Separator::kComma},
+            {"tab", Separator::kTab},
+            {"space", Separator::kSpace},
+            {"auto", Separator::kAuto}},
+           "field separator (`space`: runs of blanks); default the format's");
+  v.integer("column_count", o.column_count, 0, 1000, "",
+            "fields per line (0 = at least enough for the columns); default the format's");
+  v.custom("columns",
+           {"", "0-based integers in [0, 999]",
+            "`{time: 0, gyro: [1,2,3], accel: [4,5,6]}` (0-based); default the format's",
+            [&o](const yaml::Reader& r, const YAML::Node&, const YAML::Node& cols) {
+              if (!cols.IsMap())
+                r.fail_key(cols, "columns",
+                           "must be a map {time, gyro: [x, y, z], accel: [x, y, z]}");
+              const yaml::Reader rc = r.at("columns");
+              rc.check_keys(cols, {"time", "gyro", "accel"});
+              o.time_column = static_cast<int>(rc.integer(cols, "time", o.time_column, 0, 999));
+              for (const char* k : {"gyro", "accel"}) {
+                if (!cols[k]) continue;
+                const Eigen::VectorXd x = rc.numbers(cols[k], 3, k);
+                std::array<int, 3>& dst = k[0] == 'g' ? o.gyro_columns : o.accel_columns;
+                for (int i = 0; i < 3; ++i) {
+                  if (x[i] < 0 || x[i] > 999 || x[i] != std::floor(x[i]))
+                    rc.fail_key(cols[k], k, "column numbers are integers in [0, 999] (0-based)");
+                  dst[static_cast<size_t>(i)] = static_cast<int>(x[i]);
+                }
+              }
+            },
+            [&o] {
+              YAML::Node n(YAML::NodeType::Map);
+              n.SetStyle(YAML::EmitterStyle::Flow);
+              n["time"] = std::to_string(o.time_column);
+              for (const auto& [k, cols] :
+                   {std::pair{"gyro", o.gyro_columns}, {"accel", o.accel_columns}}) {
+                YAML::Node s(YAML::NodeType::Sequence);
+                s.SetStyle(YAML::EmitterStyle::Flow);
+                for (int x : cols)
+                  s.push_back(std::to_string(x));
+                n[k] = s;
+              }
+              return std::optional<YAML::Node>(n);
+            }});
+  v.choice("gyro_unit", o.gyro_unit,
+           {{"rad_s", GyroUnit::kRadPerSecond}, {"deg_s", GyroUnit::kDegPerSecond}},
+           "gyro column unit; default the format's");
+  v.choice("accel_unit", o.accel_unit,
+           {{"m_s2", AccelUnit::kMetrePerSecond2}, {"g", AccelUnit::kStandardGravity}},
+           "accelerometer column unit; default the format's");
+  v.choice("time", c.imu_time_utc, {{"gps", false}, {"utc", true}},
+           "time scale of the file: `utc` adds GPS-UTC leap seconds at the first sample");
+  v.number("time_offset_s", o.time_offset_s, {-kMaxTimeOffset_s, kMaxTimeOffset_s}, "s",
+           "added to the file's time (e.g. week·604800 for seconds of week)");
+}
+
+void noise_section(schema::Visitor& v, ImuNoise& nz) {
+  v.scaled("gyro_arw_deg_sqrt_h", nz.gyro_noise_rad_s_sqrt_hz,
+           density<iu::rad_s_sqrt_hz_from_deg_sqrt_h>(), positive(), "deg/sqrt(h)",
+           "gyro white noise; every density within [1e-15, 1e3] in SI (docs/limits.md)");
+  v.scaled("accel_vrw_m_s_sqrt_h", nz.accel_noise_m_s2_sqrt_hz,
+           density<iu::m_s2_sqrt_hz_from_m_s_sqrt_h>(), positive(), "m/s/sqrt(h)",
+           "accel white noise");
+  v.scaled("gyro_bias_rw_deg_h_sqrt_h", nz.gyro_bias_rw_rad_s2_sqrt_hz,
+           density<iu::rad_s2_sqrt_hz_from_deg_h_sqrt_h>(), positive(), "deg/h/sqrt(h)",
+           "gyro bias random walk");
+  v.scaled("accel_bias_rw_mg_sqrt_h", nz.accel_bias_rw_m_s3_sqrt_hz,
+           density<iu::m_s3_sqrt_hz_from_mg_sqrt_h>(), positive(), "mg/sqrt(h)",
+           "accel bias random walk");
+}
+
+void positions_section(schema::Visitor& v, FuseConfig& c) {
+  PositionReadOptions& po = c.positions_read;
+  const Range sigma = nonneg(limits::kMaxPositionSigma_m);
+  v.when(c.coupling == Coupling::kLoose, [&] {
+    v.path("file", c.positions_file, "`plnav ls` CSV, RTKLIB .pos or plain CSV (docs/io.md)");
+    v.choice("format", po.format,
+             {{"auto", PositionFormat::kAuto},
+              {"plnav_ls", PositionFormat::kPlnavLs},
+              {"rtklib_pos", PositionFormat::kRtklibPos},
+              {"plain_csv", PositionFormat::kPlainCsv}},
+             "file format (`plain_csv`: ECEF, LLH, ENU or NED columns; docs/io.md)");
+    v.int_list("keep_quality", po.keep_quality, -1000000, 1000000,
+               "keep only these qualities (RTKLIB Q: 1 fixed, 2 float, ...; [] = all); dropped "
+               "epochs counted");
+    v.int_list("skip_quality", po.skip_quality, -1000000, 1000000,
+               "drop these qualities (after keep_quality)");
+    v.custom("origin_llh", {"deg, deg, m", kLlhRange, "origin of a local ENU/NED plain CSV",
+                            [&po](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+                              const Eigen::Vector3d o = read_llh(r, n, "origin_llh");
+                              po.local_origin = Llh{o.x(), o.y(), o.z()};
+                            },
+                            [&po]() -> std::optional<YAML::Node> {
+                              if (!po.local_origin) return std::nullopt;
+                              const Llh& o = *po.local_origin;
+                              return vec3_node({o.lat_deg, o.lon_deg, o.h_m});
+                            }});
+  });
+  v.custom("chi2_flagged",
+           {"", "`use`, `skip`, `downweight`",
+            "`plnav ls` rows flagged by the χ² test: `use` (LS covariance), `skip`, `downweight` "
+            "(covariance × 10); the same option as `plnav run`'s `ls.chi2_flagged` and `plnav "
+            "evaluate --chi2-flagged` (docs/io.md \"χ²-flagged epochs\"); the log counts them. "
+            "Also the LS start values of a tight run",
+            [&po](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              po.chi2_flagged = read_flagged_epochs_key(r, map, "chi2_flagged", po.chi2_flagged);
+            },
+            [&po] { return std::optional<YAML::Node>(YAML::Node(to_string(po.chi2_flagged))); }});
+  v.when(c.coupling == Coupling::kLoose, [&] {
+    v.number("max_pdop", po.max_pdop, nonneg(), "",
+             "> 0: `plnav ls` rows with a larger `pdop` are skipped and counted, as `plnav ls "
+             "--max-pdop` leaves them out; needs a `plnav ls` CSV (other formats have no PDOP: an "
+             "error). 0 (off) by default: the LS covariance already grows with the geometry (σ ∝ "
+             "PDOP), so the smoother weights a poor-geometry fix down by itself; a cap throws the "
+             "fix away, which only pays when the LS covariance cannot be trusted (e.g. exactly "
+             "determined 4-signal fixes with PDOP in the tens, whose residuals no χ² test checks)");
+    v.custom(
+        "withhold",
+        {"s", "list of {start_s >= 0, duration_s > 0}",
+         "`[{start_s, duration_s}, ...]` after the file's first epoch: fixes withheld from the "
+         "smoother and scored against the output (3D mean/max printed)",
+         [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+           if (!n.IsSequence())
+             r.fail_key(n, "withhold", "must be a list of {start_s, duration_s} maps");
+           const yaml::Reader w = r.at("withhold");
+           c.withhold.clear();
+           for (const YAML::Node& e : n) {
+             if (!e.IsMap())
+               w.fail_key(e, "withhold", "each entry must be a map {start_s, duration_s}");
+             w.check_keys(e, {"start_s", "duration_s"});
+             WithholdSpan span;
+             span.start_s =
+                 w.number(w.require(e, "start_s"), "start_s", nonneg(limits::kMaxDuration_s), "s");
+             span.duration_s = w.number(w.require(e, "duration_s"), "duration_s",
+                                        positive(limits::kMaxDuration_s), "s");
+             c.withhold.push_back(span);
+           }
+         },
+         [&c] {
+           YAML::Node list(YAML::NodeType::Sequence);
+           list.SetStyle(YAML::EmitterStyle::Flow);
+           for (const WithholdSpan& s : c.withhold) {
+             YAML::Node e(YAML::NodeType::Map);
+             e.SetStyle(YAML::EmitterStyle::Flow);
+             e["start_s"] = number_node(s.start_s);
+             e["duration_s"] = number_node(s.duration_s);
+             list.push_back(e);
+           }
+           return std::optional<YAML::Node>(list);
+         }});
+    v.number("start_s", c.positions_start_s, nonneg(limits::kMaxDuration_s), "s",
+             "use only epochs this long after the file's first epoch (start a run mid-recording)");
+    v.number("end_s", c.positions_end_s, nonneg(limits::kMaxDuration_s), "s",
+             "use only epochs up to this long after the file's first epoch (0 = to the end)");
+    v.number("sigma_h_m", c.positions_sigma_h_m, sigma, "m",
+             "0: sigmas from the file; else replace the file covariance by diag(h², h², u²) ENU, "
+             "0 or in [1e-4, 1e4] m. `sigma_h_m: 0` takes both sigmas from the file, so "
+             "`sigma_u_m > 0` needs `sigma_h_m > 0` (error otherwise)");
+    v.number("sigma_u_m", c.positions_sigma_u_m, sigma, "m",
+             "vertical sigma of that override; 0 with `sigma_h_m` set means u = h");
+  });
+}
+
+void prior_section(schema::Visitor& v, PriorSigmas& p) {
+  v.number("position_m", p.position_m,
+           between(limits::kMinPositionSigma_m, limits::kMaxPositionSigma_m), "m",
+           "x0 position sigma per axis");
+  v.number("velocity_m_s", p.velocity_m_s,
+           between(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s), "m/s",
+           "x0 velocity sigma");
+  v.scaled("roll_pitch_deg", p.roll_pitch_rad, {rad_of_deg, deg_of_rad},
+           between(limits::kMinAngleSigma_deg, 180.0), "deg", "x0 tilt sigma");
+  v.scaled("yaw_deg", p.yaw_rad, {rad_of_deg, deg_of_rad},
+           between(limits::kMinAngleSigma_deg, 360.0), "deg", "x0 heading sigma");
+  v.scaled("gyro_bias_deg_h", p.gyro_bias_rad_s,
+           {iu::rad_s_from_deg_h, inverse<iu::rad_s_from_deg_h>},
+           between(kMinGyroBiasSigma_deg_h, limits::kMaxGyro_rad_s * kRadToDeg * 3600.0), "deg/h",
+           "x0 gyro bias sigma");
+  v.scaled("accel_bias_mg", p.accel_bias_m_s2, {iu::m_s2_from_mg, inverse<iu::m_s2_from_mg>},
+           between(kMinAccelBiasSigma_mg, limits::kMaxAccel_m_s2 / iu::m_s2_from_mg(1.0)), "mg",
+           "x0 accel bias sigma");
+}
+
+void init_section(schema::Visitor& v, FuseConfig& c) {
+  AutoInitOptions& ai = c.auto_init;
+  // A window below 1 ms holds no IMU sample; 1e-300 s made the quiet-time loop of
+  // initial_state step ~6e300 times (limits::kMinWindow_s).
+  const Range window = between(limits::kMinWindow_s, limits::kMaxDuration_s);
+  v.choice("mode", c.init_mode,
+           {{"auto", InitMode::kAuto},
+            {"config", InitMode::kConfig},
+            {"reference", InitMode::kReference}},
+           "`auto`, `config` (needs `llh_deg_m`, `rpy_deg`) or `reference`");
+  v.custom("llh_deg_m",
+           llh("llh_deg_m", c.init_llh, "antenna position at the first epoch (`config`)"));
+  v.vec3("velocity_ned_m_s", c.init_vel_ned_m_s, {-limits::kMaxSpeed_m_s, limits::kMaxSpeed_m_s},
+         "m/s", "velocity at the first epoch (`config`)");
+  v.vec3("rpy_deg", c.init_rpy_deg, {-360.0, 360.0}, "deg",
+         "roll, pitch, yaw w.r.t. NED (`config`)");
+  v.path("reference_file", c.reference_file,
+         "trajectory with attitude (`reference`, read_trajectory)");
+  v.number("static_window_s", ai.static_window_s, window, "s", "leveling span (`auto`)");
+  v.number("min_displacement_m", ai.min_displacement_m, positive(limits::kMaxInitOffset_m), "m",
+           "heading from this displacement (`auto`)");
+  v.number("standstill_accel_std_m_s2", ai.standstill_accel_std_m_s2,
+           between(kMinStandstillAccelStd_m_s2, 100.0), "m/s^2",
+           "standstill if the specific-force std is below (`auto`)");
+  v.number("standstill_gyro_std_rad_s", ai.standstill_gyro_std_rad_s,
+           between(kMinStandstillGyroStd_rad_s, 10.0), "rad/s",
+           "standstill if the rate std (and mean) is below (`auto`)");
+  v.number("fit_window_s", ai.fit_window_s, between(limits::kMinWindow_s, 3600.0), "s",
+           "moving start: fit span over the first fixes (`auto`)");
+  v.number("max_tilt_deg", ai.max_tilt_deg, positive(180.0), "deg",
+           "mounting check: specific force at most this far from body -z");
+}
+
+void solver_section(schema::Visitor& v, FuseConfig& c) {
+  FgoOptions& o = c.fgo;
+  const Range span = between(limits::kMinWindow_s, limits::kMaxDuration_s);
+  v.number("gate_sigma", o.gate_sigma, nonneg(1e6), "sigma",
+           "outlier gate (Mahalanobis, vs the IMU prediction); 0 = height check only");
+  v.number("gate_accel_sigma_m_s2", o.gate_accel_sigma_m_s2, positive(limits::kMaxAccel_m_s2),
+           "m/s^2", "growth of the gate's prediction covariance");
+  v.choice("mode", c.mode, {{"batch", "batch"}, {"fixed-lag", "fixed-lag"}},
+           "`batch` or `fixed-lag` (`--mode` overrides)");
+  loss_key(v, o.loss, "robust loss on position factors");
+  v.number("loss_scale", o.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
+           "robust-loss threshold (whitened)");
+  v.number("position_cov_scale", o.position_cov_scale,
+           between(kMinPositionCovScale, kMaxPositionCovScale), "",
+           "multiplies every position covariance (printed: the value that runs, also when "
+           "`position_whitening` set it)");
+  v.custom("position_whitening",
+           {"s", "tau_s in [0.001, 604800], interval_s in [0.001, 604800]",
+            "`{tau_s, interval_s}`: time-correlated fixes: sets `position_cov_scale` to "
+            "(1+ρ)/(1−ρ), ρ = exp(−interval_s/tau_s) (AR(1) variance of the mean); not with "
+            "`position_cov_scale`. `plnav run` experiments default to the receiver class's AR(1) "
+            "factor (`ublox`: τ 15 s at 1 Hz, 30.0; docs/run.md)",
+            [&o](const yaml::Reader& r, const YAML::Node& map, const YAML::Node& w) {
+              // The whitening model sets the scale itself: both keys would be ambiguous.
+              if (map["position_cov_scale"])
+                r.fail_key(w, "position_whitening",
+                           "sets position_cov_scale itself: give position_cov_scale or "
+                           "position_whitening, not both");
+              o.position_cov_scale = whitening_scale(r, w);
+            },
+            [] { return std::optional<YAML::Node>(); }, "off"});
+  v.integer("window_nodes", o.window_nodes, 2, 100000, "nodes", "fixed-lag window");
+  v.integer("window_iterations", o.window_iterations, 1, 10000, "",
+            "LM iterations per fixed-lag update");
+  // Below kMinNodeInterval_s the node count explodes (1e-9 s asked for GBs of nodes).
+  v.number("max_node_interval_s", o.max_node_interval_s,
+           {limits::kMinNodeInterval_s, limits::kMaxDuration_s}, "s",
+           "extra nodes inside position outages (below 1 ms the node count explodes)");
+  v.number("max_imu_gap_s", o.max_imu_gap_s, span, "s",
+           "longer IMU gaps are bridged (mean of the two samples) and reported");
+  v.number("max_imu_gap_error_s", o.max_imu_gap_error_s, span, "s", "longer IMU gaps are an error");
+  v.boolean("earth_rotation", o.earth_rotation, "Earth-rotation terms in the IMU factor");
+  v.integer("max_iterations", o.max_iterations, 1, 100000, "", "batch LM iterations");
+  v.boolean("compute_covariance", o.compute_covariance, "position std (batch)");
+  // 0: off; else at least 1 s (a chunk holds a few fixes; 1e-300 s would loop per chunk).
+  v.number("warm_start_chunk_s", o.warm_start_chunk_s, zero_or(1.0, limits::kMaxDuration_s), "s",
+           "batch warm start: solve chunks of this length first (\"Batch scale\"); 0 = off");
+  v.integer("warm_start_max_iterations", o.warm_start_max_iterations, 1, 100000, "",
+            "LM iterations per warm-start chunk");
+  v.boolean("keep_imu_samples", o.keep_imu_samples,
+            "keep the raw IMU samples in each preintegration (only "
+            "`Preintegration::repropagate` reads them; same answer)");
+  v.integer("build_threads", o.build_threads, 0, FgoOptions::kMaxBuildThreads, "",
+            "threads of the batch preintegration build (0 = the hardware's); same bytes as 1");
+}
+
+void output_section(schema::Visitor& v, FuseConfig& c) {
+  v.boolean("imu_rate", c.output_imu_rate,
+            "write states at every IMU sample (propagated from nodes)");
+  v.custom("at",
+           {"", "`nodes`, `positions`, `imu` or a path",
+            "`nodes`, `positions` (every position epoch, withheld ones included), `imu` (= "
+            "`imu_rate`), or a FILE of GPS times (first column, one per line, strictly increasing)",
+            [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& at) {
+              const std::string w = r.string(at, "at");
+              c.output_at = w == "nodes"       ? OutputAt::kNodes
+                            : w == "positions" ? OutputAt::kPositions
+                            : w == "imu"       ? OutputAt::kImu
+                                               : OutputAt::kFile;
+              if (c.output_at == OutputAt::kFile) c.output_at_file = file_of(r, at, "at");
+              if (c.output_at == OutputAt::kImu) c.output_imu_rate = true;
+            },
+            [&c] {
+              return std::optional<YAML::Node>(
+                  YAML::Node(c.output_at == OutputAt::kNodes       ? std::string("nodes")
+                             : c.output_at == OutputAt::kPositions ? std::string("positions")
+                             : c.output_at == OutputAt::kImu       ? std::string("imu")
+                                                                   : c.output_at_file));
+            }});
+  v.choice("fixed_lag", c.output_fixed_lag,
+           {{"causal", FixedLagOutput::kCausal},
+            {"lagged", FixedLagOutput::kLagged},
+            {"both", FixedLagOutput::kBoth}},
+           "fixed lag only: `causal` (state at its own time, data up to it), `lagged` (each node "
+           "as it left the window; latency printed), `both` (causal to `--out`, lagged to "
+           "`<stem>_lagged<ext>`)");
+}
+
+}  // namespace plnav::fgo::fuse_keys
+
+namespace plnav::fgo {
+
+void fuse_schema(schema::Visitor& v, FuseConfig& c) {
+  using namespace fuse_keys;
+  v.section("imu", [&] { imu_section(v, c); });
+  v.section("noise", [&] { noise_section(v, c.fgo.noise); });
+  v.vec3("lever_arm_frd_m", c.fgo.lever_arm_frd_m,
+         {-limits::kMaxLeverArm_m, limits::kMaxLeverArm_m}, "m",
+         "IMU centre -> antenna, FRD body. `plnav fuse` defaults to `[0,0,0]` (a user's rig has "
+         "no known lever arm: measure and give yours); `plnav run`'s experiments default to the "
+         "paper's rover, `[0, 0, -0.1249]` m (antenna 0.1249 m above the IMU centre, the "
+         "simulator's default; docs/run.md). The same key, unit and check in both");
+  v.section("positions", [&] { positions_section(v, c); });
+  v.section("prior", [&] { prior_section(v, c.fgo.prior); });
+  v.section("init", [&] { init_section(v, c); });
+  v.section("solver", [&] { solver_section(v, c); });
+  v.section("output", [&] { output_section(v, c); });
+  fuse_keys::tight_sections(v, c);
+}
+
+std::string fuse_keys_markdown(bool tight) {
+  FuseConfig d = documented_fuse_defaults();
+  schema::Catalogue cat;
+  fuse_schema(cat, d);
+  return cat.markdown([tight](const std::string& path) {
+    const bool tc =
+        path == "coupling" || path.rfind("gnss.", 0) == 0 || path.rfind("tight.", 0) == 0;
+    return tc == tight;
+  });
+}
+
+}  // namespace plnav::fgo

@@ -1,0 +1,202 @@
+// The run-file keys of tight coupling (coupling, gnss, tight): part of fuse_schema.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "config_keys.hpp"
+#include "plnav/core/error.hpp"
+#include "plnav/core/geodesy.hpp"
+#include "plnav/core/limits.hpp"
+#include "plnav/gnss/ls_epoch.hpp"
+#include "plnav/gnss/receiver_class.hpp"
+
+namespace plnav::fgo::fuse_keys {
+
+namespace {
+
+using schema::Custom;
+using yaml::between;
+using yaml::Range;
+using yaml::zero_or;
+
+/// gnss.receiver_class / gnss.base_receiver_class (the base defaults to the rover's class):
+/// their defaults go into c before any other key is read, so explicit keys override them.
+void apply_classes(const yaml::Reader& r, const YAML::Node& n, FuseConfig& c) {
+  const std::string rover = receiver_class_key(r, n, "receiver_class", c.gnss.receiver_class);
+  const std::string base = receiver_class_key(
+      r, n, "base_receiver_class", n["receiver_class"] ? rover : c.gnss.base_receiver_class);
+  apply_receiver_classes(receiver_pair_defaults(receiver_class(rover), receiver_class(base)), c);
+}
+
+YAML::Node flow_list() {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+void gnss_section(schema::Visitor& v, FuseConfig& c) {
+  GnssInputs& g = c.gnss;
+  v.custom("receiver_class",
+           {"",
+            "`ublox`, `sdr`, `geodetic`",
+            "the rover's estimator receiver class (docs/ls.md \"Receiver classes\"): the "
+            "defaults of the keys that say \"class\"; an unknown name is an error at its line "
+            "listing the valid ones. Explicit keys override the class values, wherever they "
+            "stand in the file",
+            [&c](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              apply_classes(r, map, c);
+            },
+            [&g] { return std::optional<YAML::Node>(YAML::Node(g.receiver_class)); },
+            {},
+            true});
+  v.custom("base_receiver_class",
+           {"", "`ublox`, `sdr`, `geodetic`", "the base's class (default: the rover's)",
+            [&c](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              if (!map["receiver_class"]) apply_classes(r, map, c);  // else read with it
+            },
+            [&g] { return std::optional<YAML::Node>(YAML::Node(g.base_receiver_class)); },
+            "the rover's", true});
+  v.path("rover", g.rover_file, "RINEX observation file of the rover");
+  v.path("base", g.base_file, "RINEX observation file of the base (required)");
+  v.path("pl_config", g.pl_config_file, "pseudolite configuration (docs/models.md); empty: none");
+  v.custom("nav", {"path", "a path or a list of paths", "broadcast navigation file(s)",
+                   [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& nav) {
+                     g.nav_files.clear();
+                     if (!nav.IsSequence()) {
+                       g.nav_files.push_back(file_of(r, nav, "nav"));
+                       return;
+                     }
+                     for (const YAML::Node& one : nav)
+                       g.nav_files.push_back(file_of(r, one, "nav"));
+                   },
+                   [&g] {
+                     YAML::Node list = flow_list();
+                     for (const std::string& f : g.nav_files)
+                       list.push_back(f);
+                     return std::optional<YAML::Node>(list);
+                   },
+                   "—"});
+  Custom base_llh = llh("base_llh_deg_m", g.base_llh_deg_m,
+                        "base antenna; absent (and no `base_xyz_m`): the base's APPROX POSITION "
+                        "XYZ; given: refused more than 1 km from it (docs/limits.md)",
+                        &g.has_base_llh, &g.base_llh_line);
+  base_llh.default_text = "header";
+  v.custom("base_llh_deg_m", base_llh);
+  v.custom("base_xyz_m",
+           {"m", "ECEF, a height in [-1000, 50000] m",
+            "base antenna in ECEF, instead of `base_llh_deg_m` (give one of them or neither); "
+            "checked against the header as `base_llh_deg_m` is",
+            [&g](const yaml::Reader& r, const YAML::Node& map, const YAML::Node& n) {
+              if (map["base_llh_deg_m"])
+                r.fail_key(n, "base_xyz_m",
+                           "give base_llh_deg_m or base_xyz_m, not both (one base position)");
+              const Eigen::Vector3d x = r.vec3(n, "base_xyz_m");
+              const double h_m = llh_from_ecef(x).h_m;
+              if (!(h_m >= limits::kMinHeight_m && h_m <= limits::kMaxHeight_m))
+                r.fail_key(n, "base_xyz_m",
+                           fmt::format("is {:g} m above the ellipsoid, outside [{:g}, {:g}] m "
+                                       "(docs/limits.md): not an ECEF position on Earth",
+                                       h_m, limits::kMinHeight_m, limits::kMaxHeight_m));
+              g.base_xyz_m = x;
+              g.has_base_xyz = true;
+              g.base_xyz_line = r.key_line(map, "base_xyz_m");
+            },
+            [&g]() -> std::optional<YAML::Node> {
+              if (!g.has_base_xyz) return std::nullopt;
+              return vec3_node(g.base_xyz_m);
+            }});
+  v.custom("code", {"", "`C1C`, or codes joined by commas", "pseudorange code(s), e.g. `C1C,C1X`",
+                    [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+                      g.code = r.string(n, "code");
+                      // Checked here, so the message names gnss.code and its line.
+                      try {
+                        (void)parse_code_list(g.code, r.path_of("code"));
+                      } catch (const InputError& e) {
+                        r.fail(n, e.what());
+                      }
+                    },
+                    [&g] { return std::optional<YAML::Node>(YAML::Node(g.code)); }});
+  v.integer("max_gps", g.max_gps, 0, 32, "", "N highest GPS satellites (0 = all above the mask)");
+  v.number("elevation_mask_deg", g.elevation_mask_deg, {-90.0, 89.999}, "deg",
+           "satellite elevation mask");
+  v.custom(
+      "pls",
+      {"", "`all`, `none` or a list of ids", "PL ids to use (`[PL01]`), `none` (= `[]`) or `all`",
+       [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& p) {
+         if (p.IsScalar() && (p.Scalar() == "all" || p.Scalar() == "none")) {
+           g.all_pls = p.Scalar() == "all";
+           g.pls.clear();
+         } else if (p.IsSequence()) {
+           g.all_pls = false;
+           g.pls.clear();
+           for (const auto& id : p)
+             g.pls.push_back(r.text(id, "pls"));
+         } else {
+           r.fail_key(p, "pls", "expected a list of PL ids, e.g. [PL01, PL02], all or none");
+         }
+       },
+       [&g] {
+         if (g.all_pls || g.pls.empty())
+           return std::optional<YAML::Node>(YAML::Node(g.all_pls ? "all" : "none"));
+         YAML::Node list = flow_list();
+         for (const std::string& id : g.pls)
+           list.push_back(id);
+         return std::optional<YAML::Node>(list);
+       }});
+  const Range sigma = zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
+  v.number("sat_sigma_a_m", g.sat_sigma_a_m, sigma, "m",
+           "LS weighting (undifferenced), sigma² = a² + b²/sin²(el); default the class pair's");
+  v.number("sat_sigma_b_m", g.sat_sigma_b_m, sigma, "m",
+           "likewise (a and b not both 0); default the class pair's");
+  v.number("pl_sigma_m", g.pl_sigma_m,
+           between(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m",
+           "PL range sigma; default the class pair's");
+}
+
+void tight_section(schema::Visitor& v, TightOptions& t) {
+  const Range density = between(limits::kMinNoiseDensity, limits::kMaxNoiseDensity);
+  const Range range_sigma = between(limits::kMinRangeSigma_m, limits::kMaxClockBias_m);
+  v.number("clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s, density, "m/sqrt(s)",
+           "`sqrt(q_wf)` of the relative clock: rover and base densities added in variance; "
+           "default the class pair's");
+  v.number("clock_random_walk_frequency_m_s_sqrt_s", t.clock_random_walk_frequency_m_s_sqrt_s,
+           density, "m/s/sqrt(s)", "`sqrt(q_rw)`, likewise; default the class pair's");
+  v.number("prior_clock_m", t.prior_clock_m, range_sigma, "m", "first-node clock prior sigma");
+  v.number("prior_clock_drift_m_s", t.prior_clock_drift_m_s,
+           between(limits::kMinVelocitySigma_m_s, limits::kMaxClockDrift_m_s), "m/s",
+           "first-node clock drift prior sigma");
+  v.boolean("estimate_pl_bias", t.estimate_pl_bias,
+            "GPS–PL bias state (also on when the LS estimates one)");
+  v.number("pl_bias_rw_m_sqrt_s", t.pl_bias_rw_m_sqrt_s, density, "m/sqrt(s)", "its random walk");
+  v.number("prior_pl_bias_m", t.prior_pl_bias_m, range_sigma, "m", "its prior sigma about 0");
+  loss_key(v, t.loss, "robust loss on pseudorange and range-rate factors");
+  v.number("loss_scale", t.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
+           "robust-loss threshold (whitened)");
+  v.boolean("doppler", t.use_doppler, "range-rate factors where D1C is at both receivers");
+  v.number("doppler_sigma_m_s", t.doppler_sigma_m_s,
+           between(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s), "m/s",
+           "sigma of a single-differenced range rate: `sqrt(rover moving² + base static²)` of "
+           "the classes");
+  v.number("pseudorange_sigma_scale", t.pseudorange_sigma_scale,
+           between(kMinSigmaScale, kMaxSigmaScale), "",
+           "multiplies every pseudorange sigma: `sqrt(coth(1 s/(2τ)))` of the rover class's "
+           "multipath τ (\"Tight coupling\"); default the class's");
+  v.choice("clock_jumps", t.clock_jumps,
+           {{"repair", ClockJumps::kRepair}, {"off", ClockJumps::kOff}},
+           "1 ms receiver clock jumps (\"Clock jumps\"): `repair` removes them from the "
+           "pseudoranges (and resets the clock state where a step cannot be decided); `off` "
+           "leaves the data as it is: each detected jump is a trust warning");
+}
+
+}  // namespace
+
+void tight_sections(schema::Visitor& v, FuseConfig& c) {
+  v.choice("coupling", c.coupling, {{"loose", Coupling::kLoose}, {"tight", Coupling::kTight}},
+           "`loose` (positions file) or `tight` (the `gnss` section)");
+  v.when(c.coupling == Coupling::kTight, [&] {
+    v.section("gnss", [&] { gnss_section(v, c); });
+    v.section("tight", [&] { tight_section(v, c.tight); });
+  });
+}
+
+}  // namespace plnav::fgo::fuse_keys
