@@ -34,6 +34,15 @@ schema::Custom llh(const std::string& key, Eigen::Vector3d& v, std::string_view 
 void loss_key(schema::Visitor& v, RobustLoss& loss, std::string_view doc);
 /// A file name relative to the YAML file (as schema::YamlRead::path resolves it).
 std::string file_of(const yaml::Reader& r, const YAML::Node& n, const std::string& what);
+/// The inverse of a linear unit conversion to SI (exact enough for schema::scaled_text, which
+/// looks for the text that converts back exactly).
+template <double (*to_si)(double)>
+double inverse(double si) {
+  return si / to_si(1.0);
+}
+/// The imu and noise sections (config_imu_schema.cpp).
+void imu_section(schema::Visitor& v, FuseConfig& c);
+void noise_section(schema::Visitor& v, ImuNoise& nz);
 /// coupling, gnss and tight (config_tight_schema.cpp).
 void tight_sections(schema::Visitor& v, FuseConfig& c);
 
