@@ -2,6 +2,10 @@
 // the fgo: section of an experiment; fuse_tight_config: a coupling: tight run file with the
 // options' own checks) and the IMU error model. Files a config names need not
 // exist; siblings of the seed are linked next to the mutant.
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
 #include "driver.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/gnss/pl_config.hpp"
@@ -19,7 +23,15 @@ int main(int argc, char** argv) {
        "fuse.yaml",
        {source_path(c + "fuse.yaml"), source_path(c + "fuse_tight.yaml"),
         source_path("examples/walk/run.yaml")},
-       [](const std::string& p) { (void)plnav::fgo::load_fuse_config(p); }},
+       [](const std::string& p) {
+         // The resolved configuration of an accepted file is a run file of the same options
+         // (issue 19): printed, read back and printed again, it is the same text.
+         const std::string text = plnav::fgo::describe(plnav::fgo::load_fuse_config(p));
+         const plnav::fgo::FuseConfig back = plnav::fgo::parse_fuse_config(
+             YAML::Load(text), "the printed configuration", plnav::fgo::documented_fuse_defaults());
+         if (plnav::fgo::describe(back) != text)
+           throw std::logic_error("the printed configuration does not read back:\n" + text);
+       }},
       {"fuse_tight_config",
        "fuse.yaml",
        {source_path(c + "fuse_tight.yaml")},

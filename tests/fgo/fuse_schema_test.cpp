@@ -396,7 +396,7 @@ TEST(FuseSchema, EveryKeyHasADocLineAndOnePath) {
   }
 }
 
-std::string slurp(const std::string& path) {
+std::string read_doc(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
@@ -407,7 +407,7 @@ TEST(FuseSchema, DocsTablesAreTheGeneratedOnes) {
   // Regenerate with: PLNAV_UPDATE_DOCS=1 build/tests/test_fgo --gtest_filter='FuseSchema.Docs*'
   // (scripts/update-docs-keys.sh).
   const std::string path = std::string(PLNAV_SOURCE_DIR) + "/docs/fgo.md";
-  std::string doc = slurp(path);
+  std::string doc = read_doc(path);
   ASSERT_FALSE(doc.empty()) << path;
   const std::pair<const char*, bool> tables[] = {{"fuse keys", false}, {"fuse tight keys", true}};
   if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
