@@ -17,6 +17,7 @@
 #endif
 
 #include "command.hpp"
+#include "fuse_output.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -36,6 +37,7 @@ namespace {
 
 using namespace plnav;
 using namespace plnav::fgo;
+using plnav::cli::Fixes;
 
 struct FuseArgs {
   std::string config, imu, positions, mode, out, format = "csv";
@@ -89,11 +91,21 @@ class StageClock {
   Sample last_, total_;
 };
 
-/// The position fixes of a loosely coupled run, split into those the smoother uses and those
-/// positions.withhold keeps back (scored against the output, never used).
-struct Fixes {
-  std::vector<PositionFix> used, withheld;
-};
+/// The origin of positions.start_s, end_s and withhold (continuous GPS s): the file's first
+/// epoch with a position, before the keep_quality, skip_quality, max_pdop and chi2_flagged
+/// filters, so that a filter never moves the windows. kept: the epochs the filters kept.
+double first_epoch_s(const FuseConfig& c, const std::vector<PositionMeasurement>& kept,
+                     const PositionReadReport& report) {
+  if (report.skipped_quality + report.skipped_pdop + report.flagged.skipped == 0)
+    return kept.front().time.seconds();
+  PositionReadOptions all = c.positions_read;
+  all.keep_quality.clear();
+  all.skip_quality.clear();
+  all.max_pdop = 0.0;
+  all.chi2_flagged = FlaggedEpochs::kUse;
+  const std::vector<PositionMeasurement> m = read_positions(c.positions_file, all);
+  return std::min(m.front().time.seconds(), kept.front().time.seconds());
+}
 
 Fixes load_fixes(const FuseConfig& c) {
   PositionReadReport report;
@@ -109,7 +121,7 @@ Fixes load_fixes(const FuseConfig& c) {
     std::cerr << "plnav fuse: " << report.flagged.describe(c.positions_read.chi2_flagged) << "\n";
   Fixes out;
   if (m.empty()) return out;
-  const double t0 = m.front().time.seconds();
+  const double t0 = out.t0_s = first_epoch_s(c, m, report);
   long outside = 0;
   for (const PositionMeasurement& p : m) {
     const double since = p.time.seconds() - t0;
@@ -120,11 +132,18 @@ Fixes load_fixes(const FuseConfig& c) {
     if (!p.has_cov)
       throw InputError(c.positions_file, 0,
                        "positions carry no covariance: set positions.sigma_h_m (and sigma_u_m)");
-    const double dt = p.time.seconds() - t0;
-    const bool held = std::any_of(c.withhold.begin(), c.withhold.end(), [&](const WithholdSpan& w) {
-      return dt >= w.start_s && dt < w.start_s + w.duration_s;
-    });
-    (held ? out.withheld : out.used).push_back({p.time.seconds(), p.p_ecef_m, p.cov_ecef_m2});
+    // Half-open windows [start_s, start_s + duration_s) after the origin t0.
+    const auto held =
+        std::find_if(c.withhold.begin(), c.withhold.end(), [&](const WithholdSpan& w) {
+          return since >= w.start_s && since < w.start_s + w.duration_s;
+        });
+    const PositionFix f{p.time.seconds(), p.p_ecef_m, p.cov_ecef_m2};
+    if (held == c.withhold.end()) {
+      out.used.push_back(f);
+    } else {
+      out.withheld.push_back(f);
+      out.withheld_window.push_back(static_cast<int>(held - c.withhold.begin()));
+    }
   }
   if (outside > 0)
     std::cerr << "plnav fuse: positions.start_s/end_s: " << outside << " epochs outside "
@@ -148,30 +167,6 @@ ImuSamples load_imu(const FuseConfig& c) {
     std::cerr << "plnav fuse: imu.time utc: +" << leap << " s GPS-UTC\n";
   }
   return imu;
-}
-
-/// output.at FILE: one time per line in the first column (continuous GPS seconds); '#' comments.
-std::vector<double> times_from_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path, 0, "cannot open the output.at times file");
-  std::vector<double> t;
-  std::string line;
-  long n = 0;
-  while (std::getline(f, line)) {
-    ++n;
-    const size_t b = line.find_first_not_of(" \t");
-    if (b == std::string::npos || line[b] == '#') continue;
-    const std::string field = line.substr(b, line.find_first_of(" \t,", b) - b);
-    char* end = nullptr;
-    const double v = std::strtod(field.c_str(), &end);
-    if (end == field.c_str() || *end != '\0' || !std::isfinite(v))
-      throw InputError(path, n,
-                       "expected a time (GPS seconds) in the first column, got '" + field + "'");
-    if (!t.empty() && v <= t.back()) throw InputError(path, n, "times must increase strictly");
-    t.push_back(v);
-  }
-  if (t.empty()) throw InputError(path, 0, "no times in the output.at file");
-  return t;
 }
 
 /// The tightly coupled run's measurements: LS over the gnss section's files (its fixes start the
@@ -300,100 +295,6 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
   return s;
 }
 
-TrajectoryPoint to_point(const NavState& s, const FgoOptions& o, const Eigen::Vector3d* std_enu) {
-  TrajectoryPoint p;
-  p.time = GpsTime::from_seconds(s.t_s);
-  p.p_ecef_m = antenna_position(s, o.lever_arm_frd_m);
-  p.v_ecef_m_s = s.v_ecef_m_s;
-  p.rpy_deg = rpy_deg_from_q_eb(s.q_eb, s.p_ecef_m);
-  p.ba_m_s2 = s.ba_m_s2;
-  p.bg_rad_s = s.bg_rad_s;
-  p.has_velocity = p.has_attitude = p.has_bias = true;
-  if (std_enu) {
-    p.p_std_m = *std_enu;
-    p.has_std = true;
-  }
-  return p;
-}
-
-/// output.fixed_lag both: the lagged states go next to --out as <stem>_lagged<ext>; lagged
-/// alone: to --out itself.
-std::string lagged_path(const std::string& out, const FuseConfig& c) {
-  if (c.output_fixed_lag == FixedLagOutput::kLagged) return out;
-  const std::filesystem::path p(out);
-  return (p.parent_path() / (p.stem().string() + "_lagged" + p.extension().string())).string();
-}
-
-/// Withheld fixes against the output (antenna point): the outage-bridging score.
-void score_withheld(const std::vector<PositionFix>& withheld, const std::vector<NavState>& at,
-                    const FgoOptions& o) {
-  double sum = 0.0, worst = 0.0;
-  long n = 0;
-  for (const PositionFix& f : withheld) {
-    const auto it = std::find_if(at.begin(), at.end(),
-                                 [&](const NavState& s) { return std::abs(s.t_s - f.t_s) < 1e-6; });
-    if (it == at.end()) continue;
-    const double e = (antenna_position(*it, o.lever_arm_frd_m) - f.p_ant_ecef_m).norm();
-    sum += e;
-    worst = std::max(worst, e);
-    ++n;
-  }
-  if (n > 0)
-    std::cerr << fmt::format(
-        "plnav fuse: withheld epochs: {} scored, 3D mean {:.3f} m, max {:.3f} m (estimate - "
-        "withheld fix)\n",
-        n, sum / static_cast<double>(n), worst);
-}
-
-/// Writes states at the output.at points: the nodes, the IMU samples, the position epochs (used
-/// and withheld) or the times of a file.
-void write_states(const FuseArgs& a, const FuseConfig& c, const std::vector<ImuSample>& imu,
-                  const std::vector<NavState>& states, const std::vector<Eigen::Vector3d>* std_enu,
-                  const Fixes& lc, const std::string& out) {
-  std::vector<NavState> at;
-  bool with_std = false;
-  if (c.output_at == OutputAt::kImu || (c.output_at == OutputAt::kNodes && c.output_imu_rate)) {
-    at = propagate_imu_rate(imu, states, c.fgo);
-  } else if (c.output_at == OutputAt::kPositions || c.output_at == OutputAt::kFile) {
-    std::vector<double> times;
-    if (c.output_at == OutputAt::kFile) {
-      times = times_from_file(c.output_at_file);
-    } else {
-      for (const auto* v : {&lc.used, &lc.withheld})
-        for (const PositionFix& f : *v)
-          times.push_back(f.t_s);
-      std::sort(times.begin(), times.end());
-    }
-    at = propagate_to_times(imu, states, times, c.fgo);
-  } else {
-    at = states;
-    with_std = std_enu != nullptr && !std_enu->empty();
-  }
-  if (!lc.withheld.empty()) {
-    score_withheld(lc.withheld,
-                   c.output_at == OutputAt::kPositions
-                       ? at
-                       : propagate_to_times(
-                             imu, states,
-                             [&] {
-                               std::vector<double> t;
-                               for (const PositionFix& f : lc.withheld)
-                                 t.push_back(f.t_s);
-                               return t;
-                             }(),
-                             c.fgo),
-                   c.fgo);
-  }
-  std::vector<TrajectoryPoint> traj;
-  for (size_t k = 0; k < at.size(); ++k)
-    traj.push_back(to_point(at[k], c.fgo, with_std ? &(*std_enu)[k] : nullptr));
-  if (a.format == "pos")
-    write_trajectory_pos(out, traj, "plnav fuse");
-  else
-    write_trajectory_csv(out, traj);
-  std::cerr << "plnav fuse: wrote " << traj.size() << " states to " << out << "\n";
-}
-
 /// Heap growth since the last call (from an address in the heap up to the break) is marked for
 /// transparent huge pages, where the kernel grants them on request (THP "madvise" mode, the
 /// Debian default): the run touches ~150 MB, i.e. ~35k 4 KiB page faults, each a trap that costs
@@ -432,13 +333,74 @@ void tune_memory_for_large_runs() {
   advise_huge_pages_on_heap();
 }
 
+/// One solver's result (batch or fixed lag) and, for a tightly coupled run, its clock states.
+struct Solved {
+  std::string mode;
+  SmootherResult r;
+  std::vector<TightNodeInfo> nodes, lagged_nodes;
+};
+
+/// Runs one solver from init and prints its summary (counts, clock jumps, fixed-lag
+/// consistency, warnings) to stderr.
+Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<ImuSample>& imu,
+             const TightData& td, const std::vector<PositionFix>& fixes, const NavState& init,
+             const std::string& init_path, const std::vector<std::string>& init_warnings) {
+  const bool tight = c.coupling == Coupling::kTight;
+  Solved s;
+  s.mode = mode;
+  std::string jump_line;
+  if (c.mode_both) std::cerr << "plnav fuse: solver " << mode << "\n";
+  if (tight) {
+    TightResult tr = mode == "batch" ? run_batch_tight(imu, td.epochs, init, c.fgo, c.tight)
+                                     : run_fixed_lag_tight(imu, td.epochs, init, c.fgo, c.tight);
+    jump_line = exp::clock_jump_summary(tr);
+    s.r = std::move(tr.smoother);
+    s.nodes = std::move(tr.nodes);
+    s.lagged_nodes = std::move(tr.lagged_nodes);
+  } else {
+    s.r = mode == "batch" ? run_batch(imu, fixes, init, c.fgo)
+                          : run_fixed_lag(imu, fixes, init, c.fgo);
+  }
+  s.r.report.init_path = init_path;
+  s.r.report.warnings.insert(s.r.report.warnings.begin(), init_warnings.begin(),
+                             init_warnings.end());
+  const SmootherReport& rep = s.r.report;
+  std::cerr << "plnav fuse: " << rep.positions_used
+            << (tight ? " epochs with signals used, " : " position epochs used, ")
+            << rep.positions_outside_imu << " outside the IMU span skipped, "
+            << rep.positions_duplicate << " duplicates skipped, " << rep.extra_nodes
+            << " extra nodes in outages, " << rep.imu_gaps_bridged << " IMU gaps bridged, "
+            << rep.iterations << " iterations, " << rep.positions_rejected
+            << " gross outliers rejected, " << rep.trust_warnings << " trust warnings\n";
+  if (tight) std::cerr << "plnav fuse: " << jump_line << "\n";
+  if (mode == "fixed-lag") {
+    // The first update of a loosely coupled window holds one position epoch and cannot be
+    // solved: always predicted, not worth a line. More such updates are explained.
+    if (rep.updates_skipped > 1)
+      std::cerr << "plnav fuse: fixed lag: the first " << rep.updates_skipped
+                << " updates were predicted from the IMU without a solve (a window is solved "
+                << (tight ? "from the first epoch with signals" : "once two position epochs are in")
+                << ")\n";
+    std::cerr << fmt::format(
+        "plnav fuse: fixed lag: window normalised chi-square median {:.3g}, max {:.3g}; {} "
+        "updates above the limit (longest run {}); largest move from the IMU prediction {:.3g} "
+        "sigma, {} jumps; {} inconsistency warnings\n",
+        rep.window_chi2_median, rep.window_chi2_max, rep.window_chi2_above,
+        rep.window_chi2_longest_run, rep.window_jump_max_sigma, rep.window_jumps,
+        rep.window_inconsistent);
+  }
+  for (const std::string& w : rep.warnings)
+    std::cerr << "plnav fuse: warning: " << w << "\n";
+  return s;
+}
+
 void run_fuse(const FuseArgs& a) {
   tune_memory_for_large_runs();
   StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
   if (!a.positions.empty()) c.positions_file = a.positions;
-  if (!a.mode.empty()) c.mode = a.mode;
+  if (!a.mode.empty()) c.mode = a.mode, c.mode_both = false;
   if (c.mode != "batch" && c.mode != "fixed-lag")
     throw InputError("--mode: expected batch or fixed-lag");
   if (c.imu_file.empty()) throw InputError(a.config, 0, "no IMU file (imu.file or --imu)");
@@ -471,56 +433,41 @@ void run_fuse(const FuseArgs& a) {
   // recording); the solver's buffers come next.
   advise_huge_pages_on_heap();
 
-  if (c.mode != "fixed-lag" && c.output_fixed_lag != FixedLagOutput::kCausal)
-    throw InputError(a.config, 0, "output.fixed_lag lagged/both needs solver.mode fixed-lag");
-  SmootherResult r;
-  std::string jump_line;
-  if (tight) {
-    const TightResult tr = c.mode == "batch"
-                               ? run_batch_tight(imu.samples, td.epochs, init, c.fgo, c.tight)
-                               : run_fixed_lag_tight(imu.samples, td.epochs, init, c.fgo, c.tight);
-    r = tr.smoother;
-    jump_line = exp::clock_jump_summary(tr);
-  } else {
-    r = c.mode == "batch" ? run_batch(imu.samples, fixes, init, c.fgo)
-                          : run_fixed_lag(imu.samples, fixes, init, c.fgo);
+  if (c.mode != "fixed-lag" && !c.mode_both && c.output_fixed_lag != FixedLagOutput::kCausal)
+    throw InputError(a.config, 0,
+                     "output.fixed_lag lagged/both needs solver.mode fixed-lag (or [batch, "
+                     "fixed-lag])");
+  std::vector<Solved> runs;
+  for (const std::string& mode :
+       c.mode_both ? std::vector<std::string>{"batch", "fixed-lag"} : std::vector{c.mode}) {
+    runs.push_back(solve(c, mode, imu.samples, td, fixes, init, init_path, init_warnings));
+    clock.stage(mode == "batch" ? "batch solve" : "fixed-lag solve");
   }
-  clock.stage(c.mode == "batch" ? "batch solve" : "fixed-lag solve");
-  r.report.init_path = init_path;
-  r.report.warnings.insert(r.report.warnings.begin(), init_warnings.begin(), init_warnings.end());
-  const SmootherReport& rep = r.report;
-  std::cerr << "plnav fuse: " << rep.positions_used
-            << (tight ? " epochs with signals used, " : " position epochs used, ")
-            << rep.positions_outside_imu << " outside the IMU span skipped, "
-            << rep.positions_duplicate << " duplicates skipped, " << rep.extra_nodes
-            << " extra nodes in outages, " << rep.imu_gaps_bridged << " IMU gaps bridged, "
-            << rep.updates_skipped << " fixed-lag updates without solve, " << rep.iterations
-            << " iterations, " << rep.positions_rejected << " gross outliers rejected, "
-            << rep.trust_warnings << " trust warnings\n";
-  if (tight) std::cerr << "plnav fuse: " << jump_line << "\n";
-  if (c.mode == "fixed-lag")
-    std::cerr << fmt::format(
-        "plnav fuse: fixed lag: window normalised chi-square median {:.3g}, max {:.3g}; {} "
-        "updates above the limit (longest run {}); largest move from the IMU prediction {:.3g} "
-        "sigma, {} jumps; {} inconsistency warnings\n",
-        rep.window_chi2_median, rep.window_chi2_max, rep.window_chi2_above,
-        rep.window_chi2_longest_run, rep.window_jump_max_sigma, rep.window_jumps,
-        rep.window_inconsistent);
-  for (const std::string& w : rep.warnings)
-    std::cerr << "plnav fuse: warning: " << w << "\n";
-  if (a.strict && rep.trust_warnings > 0)
-    throw InputError("--strict: " + std::to_string(rep.trust_warnings) +
+  long trust_warnings = 0;
+  for (const Solved& s : runs)
+    trust_warnings += s.r.report.trust_warnings;
+  if (a.strict && trust_warnings > 0)
+    throw InputError("--strict: " + std::to_string(trust_warnings) +
                      " warning(s) say the result may not be trustworthy (listed above); "
                      "nothing written");
 
-  if (c.output_fixed_lag == FixedLagOutput::kCausal) {
-    write_states(a, c, imu.samples, r.states, &r.p_ant_std_enu_m, lc, a.out);
-  } else {
+  for (const Solved& s : runs) {
+    const bool lag = s.mode == "fixed-lag";
+    const std::vector<TightNodeInfo>* clocks = tight ? &s.nodes : nullptr;
+    const std::string out = lag ? cli::fixed_lag_path(a.out, c) : a.out;
+    if (!lag || c.output_fixed_lag == FixedLagOutput::kCausal) {
+      cli::write_states(a.format, c, imu.samples, {&s.r.states, &s.r.p_ant_std_enu_m, clocks}, lc,
+                        out);
+      continue;
+    }
     std::cerr << "plnav fuse: lagged output: each node as it left the window, latency up to "
-              << r.lagged_delay_s << " s\n";
-    write_states(a, c, imu.samples, r.lagged, nullptr, lc, lagged_path(a.out, c));
+              << s.r.lagged_delay_s << " s\n";
+    cli::write_states(a.format, c, imu.samples,
+                      {&s.r.lagged, nullptr, tight ? &s.lagged_nodes : nullptr}, lc,
+                      cli::lagged_path(out, c));
     if (c.output_fixed_lag == FixedLagOutput::kBoth)
-      write_states(a, c, imu.samples, r.states, &r.p_ant_std_enu_m, lc, a.out);
+      cli::write_states(a.format, c, imu.samples, {&s.r.states, &s.r.p_ant_std_enu_m, clocks}, lc,
+                        out);
   }
   clock.stage("write output");
   clock.total();
@@ -530,23 +477,24 @@ void setup_fuse(CLI::App& app) {
   auto a = std::make_shared<FuseArgs>();
   app.add_option("--config", a->config, "YAML run file (docs/fgo.md)")->required();
   app.add_option("--imu", a->imu, "IMU file (overrides imu.file)");
-  app.add_option("--positions", a->positions, "positions file (overrides positions.file)");
-  app.add_option("--mode", a->mode, "batch or fixed-lag (overrides solver.mode)");
-  app.add_option("--out", a->out, "output trajectory file")->required();
-  app.add_option("--format", a->format, "csv (plnav trajectory CSV) or pos (RTKLIB .pos)")
+  app.add_option("--positions", a->positions, "Positions file (overrides positions.file)");
+  app.add_option("--mode", a->mode, "Solver: batch or fixed-lag (overrides solver.mode)");
+  app.add_option("--out", a->out, "Output trajectory file")->required();
+  app.add_option("--format", a->format,
+                 "Output format: csv (plnav trajectory CSV) or pos (RTKLIB .pos)")
       ->check(CLI::IsMember({"csv", "pos"}));
   app.add_flag("--strict", a->strict,
-               "fail (no output) when a warning says the result may not be trustworthy "
+               "Fail (no output) when a warning says the result may not be trustworthy "
                "(no convergence, cost far above its expectation, a fixed-lag window that stays "
                "inconsistent or whose estimate jumps beyond the IMU's reach, an unrepaired "
                "receiver clock jump, heading not observable)");
   app.add_flag("--timing", a->timing,
-               "print the wall and CPU time of each stage (run file, reading, initialisation, "
+               "Print the wall and CPU time of each stage (run file, reading, initialisation, "
                "solve, writing) to stderr");
   app.callback([a] { run_fuse(*a); });
 }
 
 const bool registered = plnav::cli::register_command(
-    {"fuse", "fuse IMU and GNSS/PL positions or pseudoranges (factor graph)", &setup_fuse});
+    {"fuse", "Fuse IMU and GNSS/PL positions or pseudoranges (factor graph)", &setup_fuse});
 
 }  // namespace

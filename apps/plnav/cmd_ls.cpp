@@ -30,7 +30,7 @@ struct LsArgs {
   std::vector<std::string> nav;
   std::string systems = "G", pls = "all", code = "C1C", format = "csv", chi2 = "flag";
   int max_gps = 0, smooth = 0;
-  double elev_mask_deg = 15.0;
+  double elev_mask_deg = kDefaultElevationMaskDeg;
   /// Estimator receiver classes (docs/ls.md "Receiver classes"); base: empty = the rover's.
   std::string receiver_class = std::string(kDefaultReceiverClass), base_receiver_class;
   /// Absent: the class pair's weighting (ReceiverPairDefaults).

@@ -1,7 +1,8 @@
-// `plnav run [EXPERIMENT.yaml] [--out DIR] [--seeds N]`: LS and FGO for every signal
-// configuration of an experiment, evaluated against the truth (docs/run.md). Without an
-// experiment: the shipped default examples/parking_lot/, simulated on the fly when its data
-// files are absent.
+// `plnav run [EXPERIMENT.yaml | SCENARIO.yaml] [--out DIR] [--seeds N]`: LS and FGO for every
+// signal configuration of an experiment, evaluated against the truth (docs/run.md). A scenario
+// file is simulated into <out>/data and run as the experiment the simulator writes. Without a
+// file: the shipped default examples/parking_lot/, simulated on the fly when its data files are
+// absent.
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -45,6 +46,13 @@ std::string executable_path() {
 /// <out>/data when its own folder has no experiment.yaml with data.
 exp::Experiment resolve_experiment(const RunArgs& a, std::string& out,
                                    const exp::ProgressFn& progress) {
+  if (!a.experiment.empty() && exp::run_file_kind(a.experiment) == exp::RunFileKind::kScenario) {
+    const sim::Scenario sc = sim::load_scenario(a.experiment);
+    out = !a.out.empty() ? a.out : "out/" + sc.name;
+    const std::string data = (fs::path(out) / "data").string();
+    progress("simulating the scenario " + a.experiment + " into " + data);
+    return exp::simulate_experiment(a.experiment, std::nullopt, data);
+  }
   if (!a.experiment.empty()) {
     exp::Experiment e = exp::load_experiment(a.experiment);
     out = !a.out.empty() ? a.out : !e.outputs.dir.empty() ? e.outputs.dir : "out/" + e.name;
@@ -155,8 +163,9 @@ CLI::Validator whole_number() {
 void setup_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   app.add_option("experiment", a->experiment,
-                 "Experiment YAML (default: the shipped examples/parking_lot, simulated on the "
-                 "fly when its data are absent)");
+                 "Experiment YAML, or a scenario YAML (simulated into <out>/data first; told "
+                 "apart by its keys). Default: the shipped examples/parking_lot, simulated on "
+                 "the fly when its data are absent");
   app.add_option("--out", a->out, "Output folder (default out/<experiment name>/)");
   app.add_option("--seeds", a->seeds,
                  "Re-simulate the experiment's scenario with N seeds (seed, seed+1, ...) and "
@@ -177,7 +186,8 @@ void setup_run(CLI::App& app) {
 }
 
 const bool registered_run = register_command(
-    {"run", "Run an experiment: LS and FGO per signal configuration, evaluated", &setup_run});
+    {"run", "Run an experiment or a scenario: LS and FGO per signal configuration, evaluated",
+     &setup_run});
 
 }  // namespace
 }  // namespace plnav::cli

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "command.hpp"
 
@@ -34,6 +35,24 @@ int main(int argc, char** argv) {
   std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   for (const auto& c : cmds)
     c.setup(*app.add_subcommand(c.name, c.description));
+  // No command or an unknown first word: CLI11 alone says only "A subcommand is required".
+  // Name the word and list the commands (options before the command are only --help and
+  // --version, which start with '-').
+  const bool known =
+      argc > 1 && (argv[1][0] == '-' ||
+                   std::any_of(cmds.begin(), cmds.end(),
+                               [&](const plnav::cli::Command& c) { return c.name == argv[1]; }));
+  if (!known) {
+    std::cerr << "plnav: "
+              << (argc > 1 ? "unknown command '" + std::string(argv[1]) + "'"
+                           : std::string("a command is required"))
+              << "; the commands are:\n";
+    for (const auto& c : cmds)
+      std::cerr << "  " << c.name << std::string(c.name.size() < 10 ? 10 - c.name.size() : 1, ' ')
+                << c.description << "\n";
+    std::cerr << "(plnav <command> --help for its options)\n";
+    return 1;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

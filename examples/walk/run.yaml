@@ -1,7 +1,8 @@
 # plnav fuse run file: the rtklibexplorer handheld walk (consumer IMU + 4 Hz RTK, real data in
 # tests/data/rtklibexplorer_gnss_imu, see its DATA.md), started 10 s into the walking part
 # (the user walks at ~1.2 m/s from 12.5 s), with the RTK fixes withheld for 10 s every 30 s.
-# The withheld fixes are scored against the output: the outage-bridging error.
+# The withheld fixes are scored against the output: the outage-bridging error, 2D and 3D, in total
+# and per window (windows count from the file's first epoch, half-open; docs/fgo.md).
 #   build/plnav fuse --config examples/walk/run.yaml --out out/walk.csv
 imu:
   file: ../../tests/data/rtklibexplorer_gnss_imu/walk_0827/imu_1730_sf.csv

@@ -132,7 +132,7 @@ class Loader {
     LsRunOptions& o = e_.ls;
     o.selection.max_gps = 4;
     o.selection.all_pls = false;
-    // The paper's and the simulator's mask (issue 8 item 7); `plnav ls` keeps rnx2rtkp's 15 deg.
+    // The one estimator default of ls, fuse and experiments (issue 19 item 12).
     o.selection.elev_mask_rad = kExperimentElevationMaskDeg * kDegToRad;
     o.ls.sat_sigma_a_m = e_.classes.sat_sigma_a_m;
     o.ls.sat_sigma_b_m = e_.classes.sat_sigma_b_m;

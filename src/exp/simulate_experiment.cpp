@@ -5,6 +5,11 @@
 
 #include <filesystem>
 
+#include <yaml-cpp/yaml.h>
+
+#include "plnav/core/error.hpp"
+#include "plnav/core/yaml_reader.hpp"
+
 #include "plnav/sim/scenario.hpp"
 #include "plnav/sim/simulate.hpp"
 
@@ -19,6 +24,19 @@ Experiment simulate_experiment(const std::string& scenario_path, std::optional<u
   const sim::Simulation s = sim::simulate(sc);
   sim::write_simulation(sc, s, out_dir);
   return load_experiment((fs::path(out_dir) / "experiment.yaml").string());
+}
+
+RunFileKind run_file_kind(const std::string& path) {
+  const YAML::Node root = yaml::load_file(path);
+  const auto has = [&](const char* k) { return root.IsMap() && root[k]; };
+  const bool experiment = has("configurations") || has("inputs");
+  const bool scenario = has("nav_file") || has("trajectory");
+  if (experiment != scenario) return experiment ? RunFileKind::kExperiment : RunFileKind::kScenario;
+  throw InputError(path, root.IsMap() ? yaml::line_of(root) : 0,
+                   std::string(experiment ? "has keys of both" : "is neither") +
+                       " an experiment (top-level 'configurations' and 'inputs', docs/run.md) " +
+                       (experiment ? "and" : "nor") +
+                       " a scenario (top-level 'nav_file' and 'trajectory', docs/simulate.md)");
 }
 
 Experiment with_inputs_of(const Experiment& e, const Experiment& recording) {

@@ -123,8 +123,12 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   }
   detail::warm_start(problem, c, opt, res.report, extras);
   detail::solve_batch(problem, c, opt, t_start, res, extras);
+  // make_nodes counted every epoch inside the IMU span: report those whose signals were used
+  // (as run_fixed_lag_tight does).
+  res.report.positions_used = 0;
   for (size_t k = 0; k < n; ++k) {
     res.has_position[k] = out.nodes[k].pseudoranges > 0;
+    res.report.positions_used += res.has_position[k] ? 1 : 0;
     out.nodes[k].clock_m = clock[k][0];
     out.nodes[k].clock_drift_m_s = clock[k][1];
     out.nodes[k].pl_bias_m = bias[k];

@@ -461,7 +461,15 @@ void parse_solver(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   o.gate_sigma = r.number(n, "gate_sigma", o.gate_sigma, nonneg(1e6), "sigma");
   o.gate_accel_sigma_m_s2 = r.number(n, "gate_accel_sigma_m_s2", o.gate_accel_sigma_m_s2,
                                      positive(limits::kMaxAccel_m_s2), "m/s^2");
-  c.mode = r.choice(n, "mode", c.mode, {"batch", "fixed-lag"});
+  if (n["mode"] && n["mode"].IsSequence()) {  // NEW KEY (issue 19): mode [batch, fixed-lag]
+    const YAML::Node m = n["mode"];
+    if (m.size() != 2 || r.choice(m[0], "mode", {"batch", "fixed-lag"}) ==
+                             r.choice(m[1], "mode", {"batch", "fixed-lag"}))
+      r.fail_key(m, "mode", "a list must name both solvers: [batch, fixed-lag]");
+    c.mode = "batch", c.mode_both = true;
+  } else {
+    c.mode = r.choice(n, "mode", c.mode, {"batch", "fixed-lag"});
+  }
   o.loss = loss_of(r, n, "robust_loss", o.loss);
   o.loss_scale =
       r.number(n, "loss_scale", o.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma");
@@ -603,7 +611,8 @@ std::string describe(const FuseConfig& c) {
      << (c.init_mode == InitMode::kAuto     ? "auto"
          : c.init_mode == InitMode::kConfig ? "config"
                                             : "reference")
-     << "}\nsolver: {mode: " << c.mode << ", robust_loss: "
+     << "}\nsolver: {mode: " << (c.mode_both ? "[batch, fixed-lag]" : c.mode)  // NEW (issue 19)
+     << ", robust_loss: "
      << (o.loss == RobustLoss::kNone    ? "none"
          : o.loss == RobustLoss::kHuber ? "huber"
                                         : "cauchy")

@@ -49,6 +49,9 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   detail::validate_epochs(epochs);
   const std::vector<detail::Node> nodes =
       detail::make_nodes(imu, detail::epoch_times(epochs), opt, res.report);
+  // make_nodes counted every epoch inside the IMU span; a TC run reports the epochs whose
+  // signals were used (counted below, as run_batch_tight does), not both.
+  res.report.positions_used = 0;
   detail::ImuCursor cursor(imu);
   const NavState x0 = detail::state_at_first_node(init, nodes[0].t_s, cursor, imu, opt);
   const Eigen::Vector3d origin = x0.p_ecef_m;
@@ -66,6 +69,14 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   bool clock_seen = false;
   auto state_of = [&](const detail::WindowNode& n) {
     return detail::state_from_blocks(n.x, n.t_s, origin);
+  };
+  // The clock of a node as it leaves the window (nodes leave in order: the j-th is node j).
+  auto lagged_info = [&](const detail::WindowNode& n) {
+    TightNodeInfo i = out.nodes[out.lagged_nodes.size()];
+    i.clock_m = n.clock[0];
+    i.clock_drift_m_s = n.clock[1];
+    i.pl_bias_m = n.bias;
+    out.lagged_nodes.push_back(i);
   };
   for (size_t k = 0; k < nodes.size(); ++k) {
     const double t = nodes[k].t_s;
@@ -153,6 +164,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     if (static_cast<int>(win.size()) > opt.window_nodes) {
       const std::unique_ptr<detail::WindowNode> d = sw.marginalise_front();
       res.lagged.push_back(state_of(*d));
+      lagged_info(*d);
       res.lagged_delay_s = std::max(res.lagged_delay_s, t - d->t_s);
     }
     durations_s.push_back(
@@ -165,8 +177,10 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     info.pl_bias_m = latest.bias;
     out.nodes.push_back(info);
   }
-  for (const auto& n : win)
+  for (const auto& n : win) {
     res.lagged.push_back(state_of(*n));
+    lagged_info(*n);
+  }
   if (!win.empty())
     res.lagged_delay_s = std::max(res.lagged_delay_s, win.back()->t_s - win.front()->t_s);
   detail::latency_stats(std::move(durations_s), res.report);

@@ -16,7 +16,7 @@ const std::string& trajectory_csv_header() {
   static const std::string h =
       "gps_week,gps_tow_s,x_m,y_m,z_m,lat_deg,lon_deg,h_m,vx_m_s,vy_m_s,vz_m_s,vn_m_s,ve_m_s,"
       "vd_m_s,roll_deg,pitch_deg,yaw_deg,ba_x_m_s2,ba_y_m_s2,ba_z_m_s2,bg_x_rad_s,bg_y_rad_s,"
-      "bg_z_rad_s,std_n_m,std_e_m,std_u_m";
+      "bg_z_rad_s,std_n_m,std_e_m,std_u_m,clock_m,clock_drift_m_s,signals_used";
   return h;
 }
 
@@ -54,6 +54,8 @@ void write_trajectory_csv(std::ostream& os, const std::vector<TrajectoryPoint>& 
                  p.ba_m_s2.y(), p.ba_m_s2.z(), p.bg_rad_s.x(), p.bg_rad_s.y(), p.bg_rad_s.z())
        << ','
        << fields(p.has_std, "{:.6f},{:.6f},{:.6f}", p.p_std_m.y(), p.p_std_m.x(), p.p_std_m.z())
+       << ','
+       << fields(p.has_clock, "{:.4f},{:.5f},{}", p.clock_m, p.clock_drift_m_s, p.signals_used)
        << '\n';
   }
 }
@@ -85,8 +87,8 @@ void write_trajectory_pos(std::ostream& os, const std::vector<TrajectoryPoint>& 
     os << fmt::format(
         "{}  {:14.9f} {:14.9f} {:10.4f} {:3d} {:3d} {:8.6f} {:8.6f} {:8.6f} "
         "{:8.4f} {:8.4f} {:8.4f} {:6.2f} {:6.1f}",
-        p.time.to_string(3), l.lat_deg, l.lon_deg, l.h_m, p.quality == 0 ? 5 : p.quality, 0, s.y(),
-        s.x(), s.z(), 0.0, 0.0, 0.0, 0.0, 0.0);
+        p.time.to_string(3), l.lat_deg, l.lon_deg, l.h_m, p.quality == 0 ? 5 : p.quality,
+        p.has_clock ? p.signals_used : 0, s.y(), s.x(), s.z(), 0.0, 0.0, 0.0, 0.0, 0.0);
     if (vel) {
       const Eigen::Vector3d v = rot_enu_from_ecef(l) * p.v_ecef_m_s;
       os << fmt::format(

@@ -67,9 +67,10 @@ struct EvaluationSettings {
   long line = 0;                ///< Line of the 'evaluation' key (0 when defaulted).
 };
 
-/// The experiments' satellite elevation mask when ls.elevation_mask_deg is absent (deg): the
-/// paper's and the simulator's 10 deg. `plnav ls` alone keeps rnx2rtkp's 15 deg (docs/ls.md).
-inline constexpr double kExperimentElevationMaskDeg = 10.0;
+/// The experiments' satellite elevation mask when ls.elevation_mask_deg is absent (deg): the one
+/// estimator default of plnav ls and plnav fuse (kDefaultElevationMaskDeg, rnx2rtkp's 15 deg;
+/// issue 19 item 12). The experiment.yaml that `plnav simulate` writes states its mask.
+inline constexpr double kExperimentElevationMaskDeg = kDefaultElevationMaskDeg;
 
 /// The runner's default smoother options for a receiver class pair: the fgo module's defaults
 /// with the automotive MEMS noise densities (ImuErrorModel::automotive, the data-sheet

@@ -18,6 +18,12 @@ namespace plnav::exp {
 Experiment simulate_experiment(const std::string& scenario_path, std::optional<uint64_t> seed,
                                const std::string& out_dir);
 
+/// What a YAML file given to `plnav run` is, told by its top-level keys: an experiment
+/// (`configurations` or `inputs`) or a scenario (`nav_file` or `trajectory`). Throws InputError
+/// naming the file when it is neither (or has keys of both).
+enum class RunFileKind { kExperiment, kScenario };
+RunFileKind run_file_kind(const std::string& path);
+
 /// e with the recording of `recording` (inputs, base position, seed): the settings
 /// (configurations, LS, FGO, evaluation, outputs) stay e's.
 Experiment with_inputs_of(const Experiment& e, const Experiment& recording);

@@ -10,6 +10,7 @@
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "plnav/gnss/receiver_class.hpp"
+#include "plnav/gnss/selection.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/io/positions.hpp"
 
@@ -32,7 +33,7 @@ struct GnssInputs {
   long base_llh_line = 0;    ///< Line of gnss.base_llh_deg_m in the run file (for messages).
   std::string code = "C1C";  ///< Pseudorange code(s), "C1C" or "C1C,C1X".
   int max_gps = 0;           ///< N highest GPS satellites; 0 = all above the mask.
-  double elevation_mask_deg = 15.0;
+  double elevation_mask_deg = kDefaultElevationMaskDeg;  ///< plnav/gnss/selection.hpp
   std::vector<std::string> pls;  ///< PL ids to use; empty with all_pls = false: none.
   bool all_pls = true;
   /// Estimator receiver classes (plnav/gnss/receiver_class.hpp, docs/ls.md "Receiver
@@ -78,6 +79,9 @@ struct FuseConfig {
   std::string positions_file;
   double positions_sigma_h_m = 0.0, positions_sigma_u_m = 0.0;  ///< 0 = from the file
   std::string mode = "batch";                                   ///< batch | fixed-lag
+  /// solver.mode [batch, fixed-lag]: plnav fuse runs both (mode is then "batch"); the fixed
+  /// lag's output goes to <stem>_fixed_lag<ext> next to --out (docs/fgo.md).
+  bool mode_both = false;
   Coupling coupling = Coupling::kLoose;  ///< loose: positions file; tight: gnss section
   GnssInputs gnss;
   TightOptions tight;

@@ -160,6 +160,7 @@ struct FgoOptions {
 
 /// Counts of what the smoother used, skipped and why (reported, never silent).
 struct SmootherReport {
+  /// Position epochs used (a tightly coupled run: epochs with at least one pseudorange used).
   long positions_used = 0;
   /// Fixes not used as gross outliers (height outside limits.hpp, or failing the innovation
   /// gate against the IMU prediction, docs/fgo.md "Outlier gate"); each named in warnings.
@@ -177,8 +178,11 @@ struct SmootherReport {
   long extra_nodes = 0;            ///< Nodes without a position factor (inside outages).
   long imu_gaps_bridged = 0;       ///< IMU gaps longer than max_imu_gap_s (bridged).
   double longest_imu_gap_s = 0.0;
-  long updates_skipped = 0;  ///< Fixed lag: updates before two position epochs were in.
-  int iterations = 0;        ///< Batch: LM iterations; fixed lag: total.
+  /// Fixed lag: updates predicted without a solve because the window cannot be solved yet (LC:
+  /// before two position epochs are in; TC: before the first epoch with signals): expected at
+  /// the start of a run, not a failure.
+  long updates_skipped = 0;
+  int iterations = 0;  ///< Batch: LM iterations; fixed lag: total.
   /// Batch warm start (FgoOptions::warm_start_chunk_s): chunks solved, their LM iterations.
   int warm_start_chunks = 0;
   int warm_start_iterations = 0;

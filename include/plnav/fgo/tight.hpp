@@ -124,6 +124,9 @@ struct TightNodeInfo {
 struct TightResult {
   SmootherResult smoother;
   std::vector<TightNodeInfo> nodes;
+  /// Fixed lag: the clock states of each node as it left the window (with smoother.lagged,
+  /// same order); empty for the batch.
+  std::vector<TightNodeInfo> lagged_nodes;
   long pseudorange_factors = 0, range_rate_factors = 0;
   /// Receiver clock jumps of the epochs (GnssEpoch::clock_jump_ms): repaired, left in the data
   /// (each one also a trust warning), and clock resets at undecidable epochs; with their epoch

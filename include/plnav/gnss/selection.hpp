@@ -23,6 +23,13 @@ struct SignalCandidate {
   double elevation_rad = 0.0;  ///< At the approximate receiver position.
 };
 
+/// The satellite elevation mask of every estimator entry point when none is given (deg):
+/// `plnav ls --elev-mask`, the TC `gnss.elevation_mask_deg` of `plnav fuse` and an experiment's
+/// `ls.elevation_mask_deg`. 15 deg is RTKLIB rnx2rtkp's default elevation mask (an estimator-side
+/// source; the simulator's tracking mask is a truth-side number and is not read here), so that
+/// `plnav ls` and rnx2rtkp select the same satellites by default (docs/ls.md).
+inline constexpr double kDefaultElevationMaskDeg = 15.0;
+
 struct SelectionOptions {
   /// RINEX letters of the satellite systems to use ("G", "GE", ...). Pseudolites are selected by
   /// name, whatever letter their RINEX id carries.
@@ -31,7 +38,7 @@ struct SelectionOptions {
   /// systems are not limited.
   int max_gps = 0;
   /// Satellite elevation mask (rad). Not applied to pseudolites.
-  double elev_mask_rad = 15.0 * kDegToRad;
+  double elev_mask_rad = kDefaultElevationMaskDeg * kDegToRad;
   /// Pseudolites to use by name; all_pls = true uses every configured one.
   bool all_pls = true;
   std::vector<std::string> pls;

@@ -34,11 +34,19 @@ struct TrajectoryPoint {
   double pdop = 0.0, hdop = 0.0, vdop = 0.0;
   /// Solution quality (RTKLIB Q; 0 for plnav output).
   int quality = 0;
+  /// Receiver clock states of a tightly coupled run (plnav fuse coupling: tight), if has_clock:
+  /// with single differences the relative clock c·dt_rb of rover - base (m) and its drift
+  /// (m/s); signals_used = pseudoranges (satellites and PLs) used at the point, 0 between
+  /// epochs. Written as the CSV columns clock_m, clock_drift_m_s, signals_used (docs/io.md);
+  /// the readers leave has_clock false.
+  double clock_m = 0.0, clock_drift_m_s = 0.0;
+  int signals_used = 0;
   bool has_velocity = false;
   bool has_attitude = false;
   bool has_bias = false;
   bool has_std = false;
   bool has_dop = false;
+  bool has_clock = false;
 };
 
 /// Column header of the plnav trajectory CSV (one line, no newline).
