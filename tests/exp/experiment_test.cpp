@@ -74,8 +74,9 @@ TEST(Experiment, OmittedKeysTakeTheDocumentedDefaults) {
              "brdc0010.22n, pl_config: pl.yaml, truth: truth.csv}\n");
   const exp::Experiment e = exp::load_experiment(p.string());
   EXPECT_EQ(e.ls.selection.max_gps, 4);
-  // The paper's and the simulator's 10 deg (issue 8 item 7), not plnav ls's 15 deg.
-  EXPECT_NEAR(e.ls.selection.elev_mask_rad, 10.0 * kDegToRad, 1e-12);
+  // The one estimator default of plnav ls, fuse and experiments, rnx2rtkp's 15 deg (issue 19
+  // item 12; issue 8 item 7 had set 10 deg for experiments only).
+  EXPECT_NEAR(e.ls.selection.elev_mask_rad, 15.0 * kDegToRad, 1e-12);
   EXPECT_FALSE(e.ls.selection.all_pls);
   EXPECT_EQ(e.evaluation.start_s, 0.0);
   EXPECT_FALSE(e.evaluation.duration_s.has_value());
