@@ -1,23 +1,13 @@
 // plnav fuse: IMU + GNSS/PL positions -> fused trajectory (factor graph, docs/fgo.md).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdint>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
-#include <sys/resource.h>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
 
 #include "command.hpp"
 #include "fuse_output.hpp"
+#include "fuse_runtime.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -43,52 +33,6 @@ struct FuseArgs {
   std::string config, imu, positions, mode, out, format = "csv";
   bool strict = false;
   bool timing = false;
-};
-
-/// --timing: wall and process CPU time (user + sys, all threads) and minor page faults of each
-/// stage of a run, so the I/O around the solver can be told apart from the solve on a machine
-/// shared with other jobs (wall alone then measures the other jobs too).
-class StageClock {
- public:
-  explicit StageClock(bool on) : on_(on), last_(now()) {}
-  /// Prints the time since the previous stage ended and starts the next one.
-  void stage(const char* name) {
-    if (!on_) return;
-    const Sample t = now();
-    print(name, t - last_);
-    total_ = total_ + (t - last_);
-    last_ = t;
-  }
-  void total() const {
-    if (on_) print("total (after start)", total_);
-  }
-
- private:
-  struct Sample {
-    double wall_s = 0.0, cpu_s = 0.0;
-    long minor_faults = 0;
-    Sample operator-(const Sample& o) const {
-      return {wall_s - o.wall_s, cpu_s - o.cpu_s, minor_faults - o.minor_faults};
-    }
-    Sample operator+(const Sample& o) const {
-      return {wall_s + o.wall_s, cpu_s + o.cpu_s, minor_faults + o.minor_faults};
-    }
-  };
-  static Sample now() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    const auto sec = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
-    return {
-        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
-        sec(u.ru_utime) + sec(u.ru_stime), u.ru_minflt};
-  }
-  static void print(const char* name, const Sample& d) {
-    std::cerr << fmt::format(
-        "plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s, {} page faults\n", name, d.wall_s,
-        d.cpu_s, d.minor_faults);
-  }
-  bool on_;
-  Sample last_, total_;
 };
 
 /// The origin of positions.start_s, end_s and withhold (continuous GPS s): the file's first
@@ -295,44 +239,6 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
   return s;
 }
 
-/// Heap growth since the last call (from an address in the heap up to the break) is marked for
-/// transparent huge pages, where the kernel grants them on request (THP "madvise" mode, the
-/// Debian default): the run touches ~150 MB, i.e. ~35k 4 KiB page faults, each a trap that costs
-/// ~4 us in a VM, against ~100 faults of 2 MiB. Virtual address layout and results are unchanged.
-void advise_huge_pages_on_heap() {
-#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
-  // 1 MiB is below the mmap threshold set below, so the block (and any heap growth it causes,
-  // at least M_TOP_PAD) comes from the brk heap that the solver's buffers also use.
-  void* probe = std::malloc(1 << 20);
-  if (!probe) return;
-  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto from = (reinterpret_cast<std::uintptr_t>(probe) + page - 1) & ~(page - 1);
-  const auto to = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  std::free(probe);
-  // Best effort: with THP off (or "never") madvise fails or does nothing, and the run is as
-  // before.
-  if (to > from) madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
-#endif
-}
-
-/// The allocator policy of this process, for a run that holds ~10^6 IMU samples and solves a
-/// problem of ~100 MB (glibc only; other C libraries keep theirs, and no result changes):
-/// - glibc serves every block above its mmap threshold (128 KiB at start, raised only when such
-///   a block is freed) with a fresh mmap, so each of the solver's per-iteration buffers
-///   (Jacobian, CHOLMOD workspaces) was page-faulted in again and unmapped when freed. Blocks
-///   below 32 MiB (glibc's maximum threshold) now stay on the heap, and freed heap memory up to
-///   256 MiB is kept for reuse rather than returned (~23k fewer page faults on the 1 h batch).
-/// - The heap grows by at least 256 MiB of address space at a time (not memory: untouched pages
-///   are never resident), so one madvise covers the solver's buffers with huge pages.
-void tune_memory_for_large_runs() {
-#if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_TOP_PAD, 256 << 20);
-#endif
-  advise_huge_pages_on_heap();
-}
-
 /// One solver's result (batch or fixed lag) and, for a tightly coupled run, its clock states.
 struct Solved {
   std::string mode;
@@ -395,8 +301,8 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
 }
 
 void run_fuse(const FuseArgs& a) {
-  tune_memory_for_large_runs();
-  StageClock clock(a.timing);
+  cli::tune_memory_for_large_runs();
+  cli::StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
   if (!a.positions.empty()) c.positions_file = a.positions;
@@ -431,7 +337,7 @@ void run_fuse(const FuseArgs& a) {
   clock.stage("initialisation");
   // The heap may have grown past the region advised at the start while reading (a long
   // recording); the solver's buffers come next.
-  advise_huge_pages_on_heap();
+  cli::advise_huge_pages_on_heap();
 
   if (c.mode != "fixed-lag" && !c.mode_both && c.output_fixed_lag != FixedLagOutput::kCausal)
     throw InputError(a.config, 0,
