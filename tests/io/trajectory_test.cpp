@@ -66,6 +66,30 @@ TEST(Trajectory, CsvRoundTrip) {
   EXPECT_EQ(os.str().substr(0, os.str().find('\n')), trajectory_csv_header());
 }
 
+// Issue 19 item 15: a tightly coupled point's clock columns are written with their decimals; a
+// point without a clock (loosely coupled) leaves them empty; the readers keep reading the file.
+TEST(Trajectory, ClockColumnsWrittenOrEmpty) {
+  std::vector<TrajectoryPoint> in = sample_trajectory();
+  in[0].clock_m = -120683.25412, in[0].clock_drift_m_s = 62.974461, in[0].signals_used = 6;
+  in[0].has_clock = true;
+  std::ostringstream os;
+  write_trajectory_csv(os, in);
+  std::istringstream lines(os.str());
+  std::string header, first, second;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_TRUE(header.ends_with(",std_u_m,clock_m,clock_drift_m_s,signals_used")) << header;
+  EXPECT_TRUE(first.ends_with(",-120683.2541,62.97446,6")) << first;
+  EXPECT_TRUE(second.ends_with("0.900000,,,")) << second;  // std_u_m, then three empty fields
+  const auto dir = test::temp_dir("traj_clock").string();
+  write_trajectory_csv(dir + "/t.csv", in);
+  const auto out = read_trajectory(dir + "/t.csv");
+  ASSERT_EQ(out.size(), in.size());
+  EXPECT_LT((out[0].p_ecef_m - in[0].p_ecef_m).norm(), 1e-4);
+  EXPECT_FALSE(out[0].has_clock);  // documented: the readers ignore the clock columns
+}
+
 TEST(Trajectory, PosRoundTripThroughBothReaders) {
   const auto dir = test::temp_dir("traj_pos").string();
   const auto in = sample_trajectory();
