@@ -203,8 +203,9 @@ void positions_section(schema::Visitor& v, FuseConfig& c) {
     v.custom(
         "withhold",
         {"s", "list of {start_s >= 0, duration_s > 0}",
-         "`[{start_s, duration_s}, ...]` after the file's first epoch: fixes withheld from the "
-         "smoother and scored against the output (3D mean/max printed)",
+         "`[{start_s, duration_s}, ...]`: the fixes in [start_s, start_s + duration_s) after the "
+         "file's first epoch with a position (before the quality filters) are withheld from the "
+         "smoother and scored against the output, in total and per window (\"Withheld windows\")",
          [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
            if (!n.IsSequence())
              r.fail_key(n, "withhold", "must be a list of {start_s, duration_s} maps");
@@ -235,7 +236,8 @@ void positions_section(schema::Visitor& v, FuseConfig& c) {
            return std::optional<YAML::Node>(list);
          }});
     v.number("start_s", c.positions_start_s, nonneg(limits::kMaxDuration_s), "s",
-             "use only epochs this long after the file's first epoch (start a run mid-recording)");
+             "use only epochs this long after the file's first epoch with a position, before the "
+             "quality filters (closed: [start_s, end_s]; \"Withheld windows\")");
     v.number("end_s", c.positions_end_s, nonneg(limits::kMaxDuration_s), "s",
              "use only epochs up to this long after the file's first epoch (0 = to the end)");
     v.number("sigma_h_m", c.positions_sigma_h_m, sigma, "m",
@@ -307,8 +309,33 @@ void solver_section(schema::Visitor& v, FuseConfig& c) {
            "outlier gate (Mahalanobis, vs the IMU prediction); 0 = height check only");
   v.number("gate_accel_sigma_m_s2", o.gate_accel_sigma_m_s2, positive(limits::kMaxAccel_m_s2),
            "m/s^2", "growth of the gate's prediction covariance");
-  v.choice("mode", c.mode, {{"batch", "batch"}, {"fixed-lag", "fixed-lag"}},
-           "`batch` or `fixed-lag` (`--mode` overrides)");
+  v.custom(
+      "mode",
+      {"", "`batch`, `fixed-lag`, `[batch, fixed-lag]`",
+       "`batch`, `fixed-lag`, or `[batch, fixed-lag]`: both from the same start, the fixed "
+       "lag to `<stem>_fixed_lag<ext>` (\"Batch and fixed lag in one run\"); `--mode` "
+       "overrides",
+       [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& m) {
+         const std::initializer_list<std::string_view> solvers = {"batch", "fixed-lag"};
+         if (m.IsSequence()) {
+           if (m.size() != 2 || r.choice(m[0], "mode", solvers) == r.choice(m[1], "mode", solvers))
+             r.fail_key(m, "mode", "a list must name both solvers: [batch, fixed-lag]");
+           c.mode = "batch";
+           c.mode_both = true;
+         } else {
+           c.mode = r.choice(m, "mode", solvers);
+           c.mode_both = false;
+         }
+       },
+       [&c] {
+         if (!c.mode_both) return std::optional<YAML::Node>(YAML::Node(c.mode));
+         YAML::Node list(YAML::NodeType::Sequence);
+         list.SetStyle(YAML::EmitterStyle::Flow);
+         list.push_back("batch");
+         list.push_back("fixed-lag");
+         return std::optional<YAML::Node>(list);
+       },
+       "`batch`"});
   loss_key(v, o.loss, "robust loss on position factors");
   v.number("loss_scale", o.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
            "robust-loss threshold (whitened)");
@@ -385,7 +412,8 @@ void output_section(schema::Visitor& v, FuseConfig& c) {
             {"both", FixedLagOutput::kBoth}},
            "fixed lag only: `causal` (state at its own time, data up to it), `lagged` (each node "
            "as it left the window; latency printed), `both` (causal to `--out`, lagged to "
-           "`<stem>_lagged<ext>`)");
+           "`<stem>_lagged<ext>`; with `solver.mode: [batch, fixed-lag]` the fixed lag's names of "
+           "\"Batch and fixed lag in one run\")");
 }
 
 }  // namespace plnav::fgo::fuse_keys

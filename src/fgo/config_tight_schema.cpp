@@ -118,7 +118,8 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
                     [&g] { return std::optional<YAML::Node>(YAML::Node(g.code)); }});
   v.integer("max_gps", g.max_gps, 0, 32, "", "N highest GPS satellites (0 = all above the mask)");
   v.number("elevation_mask_deg", g.elevation_mask_deg, {-90.0, 89.999}, "deg",
-           "satellite elevation mask");
+           "satellite elevation mask: the one estimator default of `plnav ls`, fuse and "
+           "experiments (`kDefaultElevationMaskDeg`, RTKLIB rnx2rtkp's 15°; docs/ls.md)");
   v.custom(
       "pls",
       {"", "`all`, `none` or a list of ids", "PL ids to use (`[PL01]`), `none` (= `[]`) or `all`",

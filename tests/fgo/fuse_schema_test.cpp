@@ -81,6 +81,7 @@ void expect_same(const FuseConfig& a, const FuseConfig& b) {
   EXPECT_EQ(a.positions_sigma_h_m, b.positions_sigma_h_m);
   EXPECT_EQ(a.positions_sigma_u_m, b.positions_sigma_u_m);
   EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.mode_both, b.mode_both);
   EXPECT_EQ(a.coupling, b.coupling);
   const GnssInputs &ga = a.gnss, &gb = b.gnss;
   EXPECT_EQ(ga.rover_file, gb.rover_file);
@@ -320,15 +321,18 @@ positions:
   separator: space
   header: none
   origin_llh: [48.1, 11.6, 512.25]
+solver: {mode: [batch, fixed-lag]}
 )");
+  EXPECT_TRUE(c.mode_both);
   EXPECT_EQ(c.positions_read.format, PositionFormat::kPlainCsv);
   EXPECT_EQ(c.positions_read.layout.frame, PositionFrame::kNed);
   ASSERT_TRUE(c.positions_read.layout.columns.has_value());
   EXPECT_EQ(c.positions_read.layout.columns->week, 4);
   expect_round_trip(c);
   const std::string text = describe(c);
-  for (const char* want : {"format: ned", "time: week_tow", "time_offset_s: -18.5",
-                           "columns: {time: 0, week: 4, position: [3, 1, 2], sigma: [5, 6, 7]}"})
+  for (const char* want :
+       {"format: ned", "mode: [batch, fixed-lag]", "time: week_tow", "time_offset_s: -18.5",
+        "columns: {time: 0, week: 4, position: [3, 1, 2], sigma: [5, 6, 7]}"})
     EXPECT_NE(text.find(want), std::string::npos) << want << "\n" << text;
 }
 
