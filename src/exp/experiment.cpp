@@ -176,11 +176,16 @@ class Loader {
         if (!system_from_letter(c)) r_.fail(v, std::string("systems: unknown letter '") + c + "'");
       o.selection.systems = s;
     }
-    o.ls.sat_sigma_a_m = r_.nonneg_or(n, "sat_sigma_a_m", o.ls.sat_sigma_a_m);
-    o.ls.sat_sigma_b_m = r_.nonneg_or(n, "sat_sigma_b_m", o.ls.sat_sigma_b_m);
+    // 0 (one term off) or a plausible range sigma (limits.hpp): 1e-300 overflowed the weights.
+    const Reader lr = r_.at("ls");
+    const yaml::Range sigma =
+        yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
+    o.ls.sat_sigma_a_m = lr.number(n, "sat_sigma_a_m", o.ls.sat_sigma_a_m, sigma, "m");
+    o.ls.sat_sigma_b_m = lr.number(n, "sat_sigma_b_m", o.ls.sat_sigma_b_m, sigma, "m");
     if (!(o.ls.sat_sigma_a_m + o.ls.sat_sigma_b_m > 0.0))
       r_.fail(n, "sat_sigma_a_m and sat_sigma_b_m cannot both be 0");
-    o.ls.pl_sigma_m = r_.positive_or(n, "pl_sigma_m", o.ls.pl_sigma_m);
+    o.ls.pl_sigma_m = lr.number(n, "pl_sigma_m", o.ls.pl_sigma_m,
+                                {limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m}, "m");
     if (const YAML::Node v = n["chi2"]) {
       const std::string s = r_.string(v, "chi2");
       if (s == "off")

@@ -26,6 +26,11 @@ constexpr double kMaxScaleFactor_ppm = 1.0e6;
 /// Misalignment (mrad, 1 sigma per element): the model is small-angle (sin x = x to 0.2 % at
 /// 100 mrad = 5.7 deg); beyond that an axis is mounted wrong, which imu.mounting_rpy_deg says.
 constexpr double kMaxMisalignment_mrad = 100.0;
+/// Smallest scale-factor error besides 0 (ppm): 1 ppb, a thousand times below the scale-factor
+/// stability of a ring-laser gyro (~1 ppm).
+constexpr double kMinScaleFactor_ppm = 1e-3;
+/// Smallest misalignment besides 0 (mrad): 1 nrad, far below what any mount holds (~10 urad).
+constexpr double kMinMisalignment_mrad = 1e-6;
 
 using yaml::line_of;
 
@@ -33,29 +38,39 @@ using Setter =
     std::function<void(ImuErrorModel&, const YAML::Node&, const std::string&, const yaml::Reader&)>;
 
 /// The value in SI must not exceed max_si (docs/limits.md): beyond it the simulated IMU
-/// overflows to inf. Checked after the conversion, so it holds whatever unit the key names.
+/// overflows to inf; and it must be 0 (= none) or at least min_si: 1e-300 is no sensor, and a
+/// 1e-310 resolution made every sample inf. Checked after the conversion, so it holds whatever
+/// unit the key names.
 double checked_si(const yaml::Reader& r, const YAML::Node& v, const std::string& key, double si,
-                  double max_si) {
+                  double min_si, double max_si) {
+  const char* text = v.IsScalar() ? v.Scalar().c_str() : "the value";
   if (!(std::abs(si) <= max_si))
     r.fail_key(v, key,
                fmt::format("{} is {:g} in SI units, above the plausible {:g} (docs/limits.md)",
-                           v.IsScalar() ? v.Scalar() : "the value", si, max_si));
+                           text, si, max_si));
+  if (si != 0.0 && std::abs(si) < min_si)
+    r.fail_key(v, key,
+               fmt::format("{} is {:g} in SI units, below the plausible {:g} (0 = none; "
+                           "docs/limits.md)",
+                           text, si, min_si));
   return si;
 }
 
-/// A scalar key >= 0 whose value is converted by `conv` and stored in `field`.
-Setter scalar(double ImuErrorModel::*field, double (*conv)(double), double max_si) {
-  return [field, conv, max_si](ImuErrorModel& m, const YAML::Node& v, const std::string& k,
-                               const yaml::Reader& r) {
-    m.*field = checked_si(r, v, k, conv(r.number(v, k, yaml::nonneg(), "")), max_si);
+/// A scalar key >= 0 whose value is converted by `conv` and stored in `field`; 0 or in
+/// [min_si, max_si] after the conversion.
+Setter scalar(double ImuErrorModel::*field, double (*conv)(double), double min_si, double max_si) {
+  return [field, conv, min_si, max_si](ImuErrorModel& m, const YAML::Node& v, const std::string& k,
+                                       const yaml::Reader& r) {
+    m.*field = checked_si(r, v, k, conv(r.number(v, k, yaml::nonneg(), "")), min_si, max_si);
   };
 }
+/// A fixed bias vector: any sign, |component| <= max_si (a value, not a sigma: no lower limit).
 Setter vector(Eigen::Vector3d ImuErrorModel::*field, double (*conv)(double), double max_si) {
   return [field, conv, max_si](ImuErrorModel& m, const YAML::Node& v, const std::string& k,
                                const yaml::Reader& r) {
     const Eigen::Vector3d x = r.vec3(v, k).unaryExpr(conv);
     for (int i = 0; i < 3; ++i)
-      checked_si(r, v, k, x[i], max_si);
+      checked_si(r, v, k, x[i], 0.0, max_si);
     m.*field = x;
   };
 }
@@ -73,49 +88,57 @@ double rad_from_deg(double x) {
 const std::map<std::string, Setter>& setters() {
   using M = ImuErrorModel;
   static const std::map<std::string, Setter> s = {
-      {"rate_hz", scalar(&M::rate_hz, identity, limits::kMaxImuRate_Hz)},
-      {"gyro_arw_deg_sqrt_h", scalar(&M::gyro_noise_rad_s_sqrt_hz,
-                                     iu::rad_s_sqrt_hz_from_deg_sqrt_h, limits::kMaxNoiseDensity)},
+      {"rate_hz", scalar(&M::rate_hz, identity, limits::kMinImuRate_Hz, limits::kMaxImuRate_Hz)},
+      {"gyro_arw_deg_sqrt_h",
+       scalar(&M::gyro_noise_rad_s_sqrt_hz, iu::rad_s_sqrt_hz_from_deg_sqrt_h,
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
       {"gyro_noise_deg_s_sqrt_hz",
        scalar(&M::gyro_noise_rad_s_sqrt_hz, iu::rad_s_sqrt_hz_from_deg_s_sqrt_hz,
-              limits::kMaxNoiseDensity)},
-      {"accel_vrw_m_s_sqrt_h", scalar(&M::accel_noise_m_s2_sqrt_hz,
-                                      iu::m_s2_sqrt_hz_from_m_s_sqrt_h, limits::kMaxNoiseDensity)},
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
+      {"accel_vrw_m_s_sqrt_h",
+       scalar(&M::accel_noise_m_s2_sqrt_hz, iu::m_s2_sqrt_hz_from_m_s_sqrt_h,
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
       {"accel_noise_ug_sqrt_hz",
        scalar(&M::accel_noise_m_s2_sqrt_hz, iu::m_s2_sqrt_hz_from_ug_sqrt_hz,
-              limits::kMaxNoiseDensity)},
-      {"gyro_bias_deg_h",
-       scalar(&M::gyro_turn_on_bias_rad_s, iu::rad_s_from_deg_h, limits::kMaxGyro_rad_s)},
-      {"accel_bias_mg",
-       scalar(&M::accel_turn_on_bias_m_s2, iu::m_s2_from_mg, limits::kMaxAccel_m_s2)},
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
+      {"gyro_bias_deg_h", scalar(&M::gyro_turn_on_bias_rad_s, iu::rad_s_from_deg_h,
+                                 limits::kMinGyroSigma_rad_s, limits::kMaxGyro_rad_s)},
+      {"accel_bias_mg", scalar(&M::accel_turn_on_bias_m_s2, iu::m_s2_from_mg,
+                               limits::kMinAccelSigma_m_s2, limits::kMaxAccel_m_s2)},
       {"gyro_bias_fixed_deg_h",
        vector(&M::gyro_bias_fixed_rad_s, iu::rad_s_from_deg_h, limits::kMaxGyro_rad_s)},
       {"accel_bias_fixed_mg",
        vector(&M::accel_bias_fixed_m_s2, iu::m_s2_from_mg, limits::kMaxAccel_m_s2)},
       {"gyro_bias_rw_deg_h_sqrt_h",
        scalar(&M::gyro_bias_rw_rad_s2_sqrt_hz, iu::rad_s2_sqrt_hz_from_deg_h_sqrt_h,
-              limits::kMaxNoiseDensity)},
-      {"gyro_bias_rw_rad_s2_sqrt_hz",
-       scalar(&M::gyro_bias_rw_rad_s2_sqrt_hz, identity, limits::kMaxNoiseDensity)},
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
+      {"gyro_bias_rw_rad_s2_sqrt_hz", scalar(&M::gyro_bias_rw_rad_s2_sqrt_hz, identity,
+                                             limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
       {"accel_bias_rw_mg_sqrt_h",
        scalar(&M::accel_bias_rw_m_s3_sqrt_hz, iu::m_s3_sqrt_hz_from_mg_sqrt_h,
-              limits::kMaxNoiseDensity)},
-      {"accel_bias_rw_m_s3_sqrt_hz",
-       scalar(&M::accel_bias_rw_m_s3_sqrt_hz, identity, limits::kMaxNoiseDensity)},
-      {"gyro_bias_instability_deg_h",
-       scalar(&M::gyro_bias_instability_rad_s, iu::rad_s_from_deg_h, limits::kMaxGyro_rad_s)},
-      {"accel_bias_instability_ug",
-       scalar(&M::accel_bias_instability_m_s2, iu::m_s2_from_ug, limits::kMaxAccel_m_s2)},
+              limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
+      {"accel_bias_rw_m_s3_sqrt_hz", scalar(&M::accel_bias_rw_m_s3_sqrt_hz, identity,
+                                            limits::kMinNoiseDensity, limits::kMaxNoiseDensity)},
+      {"gyro_bias_instability_deg_h", scalar(&M::gyro_bias_instability_rad_s, iu::rad_s_from_deg_h,
+                                             limits::kMinGyroSigma_rad_s, limits::kMaxGyro_rad_s)},
+      {"accel_bias_instability_ug", scalar(&M::accel_bias_instability_m_s2, iu::m_s2_from_ug,
+                                           limits::kMinAccelSigma_m_s2, limits::kMaxAccel_m_s2)},
       {"bias_instability_tau_s",
-       scalar(&M::bias_instability_tau_s, identity, limits::kMaxDuration_s)},
-      {"gyro_scale_factor_ppm", scalar(&M::gyro_scale_factor_ppm, identity, kMaxScaleFactor_ppm)},
-      {"accel_scale_factor_ppm", scalar(&M::accel_scale_factor_ppm, identity, kMaxScaleFactor_ppm)},
+       scalar(&M::bias_instability_tau_s, identity, limits::kMinWindow_s, limits::kMaxDuration_s)},
+      {"gyro_scale_factor_ppm",
+       scalar(&M::gyro_scale_factor_ppm, identity, kMinScaleFactor_ppm, kMaxScaleFactor_ppm)},
+      {"accel_scale_factor_ppm",
+       scalar(&M::accel_scale_factor_ppm, identity, kMinScaleFactor_ppm, kMaxScaleFactor_ppm)},
       {"gyro_misalignment_mrad",
-       scalar(&M::gyro_misalignment_rad, rad_from_mrad, 1e-3 * kMaxMisalignment_mrad)},
+       scalar(&M::gyro_misalignment_rad, rad_from_mrad, 1e-3 * kMinMisalignment_mrad,
+              1e-3 * kMaxMisalignment_mrad)},
       {"accel_misalignment_mrad",
-       scalar(&M::accel_misalignment_rad, rad_from_mrad, 1e-3 * kMaxMisalignment_mrad)},
-      {"gyro_lsb_deg_s", scalar(&M::gyro_quantum_rad_s, rad_from_deg, limits::kMaxGyro_rad_s)},
-      {"accel_lsb_mg", scalar(&M::accel_quantum_m_s2, iu::m_s2_from_mg, limits::kMaxAccel_m_s2)},
+       scalar(&M::accel_misalignment_rad, rad_from_mrad, 1e-3 * kMinMisalignment_mrad,
+              1e-3 * kMaxMisalignment_mrad)},
+      {"gyro_lsb_deg_s", scalar(&M::gyro_quantum_rad_s, rad_from_deg, limits::kMinGyroSigma_rad_s,
+                                limits::kMaxGyro_rad_s)},
+      {"accel_lsb_mg", scalar(&M::accel_quantum_m_s2, iu::m_s2_from_mg, limits::kMinAccelSigma_m_s2,
+                              limits::kMaxAccel_m_s2)},
   };
   return s;
 }

@@ -72,7 +72,8 @@ DopplerErrors parse_doppler(const Reader& r, const YAML::Node& n, DopplerErrors 
     d.model = dr.choice(n["model"], "model", {"white", "fll"}) == "white"
                   ? DopplerNoiseModel::kWhite
                   : DopplerNoiseModel::kFll;
-  d.loop_bandwidth_hz = dr.number(n, "loop_bandwidth_hz", d.loop_bandwidth_hz, positive(1e3), "Hz");
+  d.loop_bandwidth_hz = dr.number(n, "loop_bandwidth_hz", d.loop_bandwidth_hz,
+                                  yaml::between(limits::kMinLoopBandwidth_Hz, 1e3), "Hz");
   d.integration_s = dr.number(n, "integration_s", d.integration_s, {1e-4, 1.0}, "s");
   d.threshold_dbhz =
       dr.number(n, "threshold_dbhz", d.threshold_dbhz, nonneg(limits::kMaxCn0_dBHz), "dB-Hz");
@@ -84,10 +85,12 @@ DopplerErrors parse_doppler(const Reader& r, const YAML::Node& n, DopplerErrors 
                  w);
     const Reader mr = r.at(w);
     DopplerMultipathParams& p = d.multipath;
-    const Range speed = nonneg(limits::kMaxSpeed_m_s);
+    // 0 = no static term; else a plausible velocity sigma (limits.hpp).
+    const Range speed = yaml::zero_or(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s);
     p.static_sigma_m_s = mr.number(m, "static_sigma_m_s", p.static_sigma_m_s, speed, "m/s");
     p.speed_gain = mr.number(m, "speed_gain", p.speed_gain, nonneg(10.0), "");
-    p.decorrelation_m = mr.number(m, "decorrelation_m", p.decorrelation_m, positive(1e3), "m");
+    p.decorrelation_m = mr.number(m, "decorrelation_m", p.decorrelation_m,
+                                  yaml::between(limits::kMinDecorrelationLength_m, 1e3), "m");
     p.static_tau_s = mr.number(m, "static_tau_s", p.static_tau_s,
                                yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
     p.min_elevation_deg =
@@ -117,8 +120,11 @@ void parse_clock_keys(const Reader& r, const YAML::Node& n, ReceiverErrors& e,
                    : b == "ms_jumps" ? ClockBehaviour::kMsJumps
                                      : ClockBehaviour::kSteered;
   }
-  cc.h0_s = cr.number(n, "h0_s", cc.h0_s, nonneg(1e-10), "s");
-  cc.hm2_per_s = cr.number(n, "hm2_per_s", cc.hm2_per_s, nonneg(1e-10), "1/s");
+  // 0 = that noise term off; else at least kMinAllanCoefficient, so that the densities derived
+  // from them stay above kMinNoiseDensity.
+  const Range allan = yaml::zero_or(limits::kMinAllanCoefficient, 1e-10);
+  cc.h0_s = cr.number(n, "h0_s", cc.h0_s, allan, "s");
+  cc.hm2_per_s = cr.number(n, "hm2_per_s", cc.hm2_per_s, allan, "1/s");
   const ClockDensities d = clock_densities_from_allan(cc.h0_s, cc.hm2_per_s);
   // A random walk above kMaxNoiseDensity makes the simulated clock overflow to inf; 0 = off.
   const Range density = yaml::zero_or(limits::kMinNoiseDensity, limits::kMaxNoiseDensity);
@@ -130,10 +136,13 @@ void parse_clock_keys(const Reader& r, const YAML::Node& n, ReceiverErrors& e,
   c.bias_m = cr.number(n, "bias_m", 0.0, {-limits::kMaxClockBias_m, limits::kMaxClockBias_m}, "m");
   c.drift_m_s = cr.number(n, "drift_m_s", 0.0,
                           {-limits::kMaxClockDrift_m_s, limits::kMaxClockDrift_m_s}, "m/s");
-  cc.initial_bias_max_m = cr.number(n, "initial_bias_max_m", cc.initial_bias_max_m,
-                                    nonneg(limits::kMaxClockBias_m), "m");
-  cc.initial_drift_sigma_m_s = cr.number(n, "initial_drift_sigma_m_s", cc.initial_drift_sigma_m_s,
-                                         nonneg(limits::kMaxClockDrift_m_s), "m/s");
+  // 0 = the clock starts at 0 bias / drift; else a plausible range / velocity sigma.
+  cc.initial_bias_max_m =
+      cr.number(n, "initial_bias_max_m", cc.initial_bias_max_m,
+                yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxClockBias_m), "m");
+  cc.initial_drift_sigma_m_s =
+      cr.number(n, "initial_drift_sigma_m_s", cc.initial_drift_sigma_m_s,
+                yaml::zero_or(limits::kMinVelocitySigma_m_s, limits::kMaxClockDrift_m_s), "m/s");
   cc.steering_tau_s = cr.number(n, "steering_tau_s", cc.steering_tau_s,
                                 yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
   if (cc.behaviour == ClockBehaviour::kMsJumps) {
@@ -187,8 +196,9 @@ ReceiverErrors parse_receiver(const Reader& r, const YAML::Node& n, ReceiverErro
     r.check_keys(nl, {"probability", "excess_mean_m", "cn0_loss_db"}, w);
     const Reader nr = r.at(w);
     e.nlos.probability = nr.number(nl, "probability", e.nlos.probability, {0.0, 1.0}, "");
-    e.nlos.excess_mean_m = nr.number(nl, "excess_mean_m", e.nlos.excess_mean_m,
-                                     positive(limits::kMaxPseudorangeSigma_m), "m");
+    e.nlos.excess_mean_m =
+        nr.number(nl, "excess_mean_m", e.nlos.excess_mean_m,
+                  yaml::between(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m");
     e.nlos.cn0_loss_db = nr.number(nl, "cn0_loss_db", e.nlos.cn0_loss_db, nonneg(60.0), "dB");
   }
   e.sat_multipath =

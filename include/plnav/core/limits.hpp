@@ -65,6 +65,26 @@ inline constexpr double kMinVelocitySigma_m_s = 1e-6;
 inline constexpr double kMinNoiseDensity = 1e-15;
 /// Smallest attitude sigma (deg): 1e-6 deg (3.6 mas), far below any attitude source (~1e-3 deg).
 inline constexpr double kMinAngleSigma_deg = 1e-6;
+/// Smallest gyro bias sigma, bias instability or resolution (LSB) an IMU error model may state
+/// besides 0 (= none), rad/s: 1e-12 rad/s (2e-7 deg/h), below the bias stability of any gyro
+/// (strategic grade ~1e-4 deg/h); a 1e-310 rad/s LSB made every simulated sample inf.
+inline constexpr double kMinGyroSigma_rad_s = 1e-12;
+/// The same for the accelerometer (m/s^2): 1e-9 m/s^2 (0.1 ng), below the bias stability of any
+/// navigation accelerometer (~1 ug = 1e-5 m/s^2).
+inline constexpr double kMinAccelSigma_m_s2 = 1e-9;
+/// Smallest Allan-variance coefficient h0 (s) or h-2 (1/s) of a simulated receiver clock
+/// besides 0 (= off): 1e-46, twenty orders below a TCXO's (h0 2e-19 s, h-2 2e-20 /s) and far
+/// below an OCXO's (2e-25, 6e-25); the random-walk densities it gives (c sqrt(h0/2) = 2e-15
+/// m/sqrt(s), c pi sqrt(2 h-2) = 1.3e-14 m/s/sqrt(s)) stay above kMinNoiseDensity.
+inline constexpr double kMinAllanCoefficient = 1e-46;
+/// Smallest tracking-loop (FLL/PLL) noise bandwidth (Hz) a simulated receiver may state: 1 mHz,
+/// a loop that needs ~1000 s to settle; receivers use 0.5-10 Hz. The FLL Doppler sigma grows
+/// with sqrt(bandwidth): 1e-300 Hz gave a sigma of 1e-150 Hz, far below kMinDopplerSigma_Hz.
+inline constexpr double kMinLoopBandwidth_Hz = 1e-3;
+/// Smallest multipath decorrelation distance (m) of a simulated antenna: 1 mm, 1/190 of the GPS
+/// L1 wavelength over which a multipath pattern decorrelates; the correlation time is this
+/// distance over the speed, and 1e-300 m made it ~1e-300 s (below kMinWindow_s).
+inline constexpr double kMinDecorrelationLength_m = 1e-3;
 /// Smallest Doppler sigma (Hz) a scenario may state besides 0 (= noiseless): 1e-6 Hz ~ 0.2 um/s.
 inline constexpr double kMinDopplerSigma_Hz = 1e-6;
 /// Largest Doppler sigma (Hz) and carrier-to-noise density (dB-Hz) a scenario may state.
@@ -82,6 +102,13 @@ inline constexpr double kMaxClockDrift_m_s = 1.0e4;
 /// metres) or a surveyed point there; a kilometre apart is a wrong station or a sign slip, and
 /// 866 km ran to a trajectory 866 km off with only generic warnings.
 inline constexpr double kMaxBaseHeaderOffset_m = 1000.0;
+/// Largest distance (m) between the base position a run uses (given, or the header's APPROX
+/// POSITION XYZ) and a single-point solution (SPP) of the base's own observations: 100 m. An
+/// SPP from broadcast orbits and clocks with Klobuchar and Saastamoinen is within ~10 m (the
+/// median over epochs with PDOP <= 10 that the check takes, docs/ls.md "Base position"); a base
+/// 100 m off is a wrong point (another station or pillar, a typo, a wrong header) and shifts
+/// every single-difference solution by as much.
+inline constexpr double kMaxBaseSppOffset_m = 100.0;
 
 // --- Time ----------------------------------------------------------------------------------
 /// Longest recording or simulated drive (s): 7 days.
