@@ -229,6 +229,13 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   lo.ls.pl_sigma_m = g.pl_sigma_m;
   lo.estimate_pl_bias = c.tight.estimate_pl_bias;
   lo.keep_rows = true;
+  // The base position used against an SPP of the base's own observations (issue 20 item 4).
+  const BaseSpp spp = check_base_against_spp(
+      in.base_ecef_m, base, in, lo,
+      g.has_base_llh ? BasePositionSource{"gnss.base_llh_deg_m", config_file, g.base_llh_line}
+                     : BasePositionSource{"APPROX POSITION XYZ", g.base_file,
+                                          rinex_header_line(g.base_file, "APPROX POSITION XYZ")});
+  std::cerr << base_spp_note("plnav fuse", in.base_ecef_m, spp);
   const LsRun run = run_least_squares(in, lo);
   TightData d;
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
@@ -414,29 +421,47 @@ void advise_huge_pages_on_heap() {
 #endif
 }
 
-/// The allocator policy of this process, for a run that holds ~10^6 IMU samples and solves a
-/// problem of ~100 MB (glibc only; other C libraries keep theirs, and no result changes):
+/// The allocator policy of this process, for a run that holds ~10^6-10^7 IMU samples and solves
+/// a problem of ~100 MB-1 GB (glibc only; other C libraries keep theirs, and no result changes):
 /// - glibc serves every block above its mmap threshold (128 KiB at start, raised only when such
 ///   a block is freed) with a fresh mmap, so each of the solver's per-iteration buffers
 ///   (Jacobian, CHOLMOD workspaces) was page-faulted in again and unmapped when freed. Blocks
 ///   below 32 MiB (glibc's maximum threshold) now stay on the heap, and freed heap memory up to
-///   256 MiB is kept for reuse rather than returned (~23k fewer page faults on the 1 h batch).
-/// - The heap grows by at least 256 MiB of address space at a time (not memory: untouched pages
-///   are never resident), so one madvise covers the solver's buffers with huge pages.
-void tune_memory_for_large_runs() {
+///   the pad is kept for reuse rather than returned (~23k fewer page faults on the 1 h batch).
+/// - The heap grows by at least `pad_bytes` of address space at a time (not memory: untouched
+///   pages are never resident), so one madvise covers the IMU samples and the solver's buffers
+///   with huge pages, and a block above the mmap threshold that fits in that pad (the IMU
+///   vector) is carved from the heap instead of a fresh, unadvised mmap. The pad follows the
+///   input (fuse_heap_pad_bytes): a fixed 256 MiB held the 1 h run (40 MB of samples, 40 MiB of
+///   batch) but not the 10 h one, whose 403 MB sample vector and half of its batch then took
+///   4 KiB pages (137k page faults against 141 at 1 h; 10 h cost 13.0x the 1 h in CPU).
+void tune_memory_for_large_runs(size_t pad_bytes) {
 #if defined(__GLIBC__)
+  const int pad = static_cast<int>(pad_bytes);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  mallopt(M_TOP_PAD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, pad);
+  mallopt(M_TOP_PAD, pad);
 #endif
   advise_huge_pages_on_heap();
 }
 
+/// The heap pad for a run on these inputs: the IMU file's size (a text IMU line of ~140 bytes
+/// becomes a 56-byte sample and ~55 bytes of batch per sample at 200 Hz and 1 Hz nodes), at
+/// least 256 MiB, at most 1.5 GiB (mallopt takes an int; beyond it the heap grows in 1.5 GiB
+/// steps, the later ones without huge pages).
+size_t fuse_heap_pad_bytes(const std::string& imu_file) {
+  constexpr size_t kMinPad = size_t{256} << 20, kMaxPad = size_t{3} << 29;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(imu_file, ec);
+  if (ec) return kMinPad;
+  return std::clamp(static_cast<size_t>(size), kMinPad, kMaxPad);
+}
+
 void run_fuse(const FuseArgs& a) {
-  tune_memory_for_large_runs();
   StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
+  tune_memory_for_large_runs(fuse_heap_pad_bytes(c.imu_file));
   if (!a.positions.empty()) c.positions_file = a.positions;
   if (!a.mode.empty()) c.mode = a.mode;
   if (c.mode != "batch" && c.mode != "fixed-lag")

@@ -182,6 +182,16 @@ void run_ls(const LsArgs& a) {
       throw InputError(a.base, 0,
                        "no APPROX POSITION XYZ in the header: give --base-llh or --base-xyz");
     }
+    // The position used (given or the header's) against an SPP of the base's own observations
+    // (issue 20 item 4): a wrong header or a wrong given point is refused, naming both.
+    const BasePositionSource src =
+        !a.base_llh.empty() ? BasePositionSource{"--base-llh", "", 0}
+        : !a.base_xyz.empty()
+            ? BasePositionSource{"--base-xyz", "", 0}
+            : BasePositionSource{"APPROX POSITION XYZ", a.base,
+                                 rinex_header_line(a.base, "APPROX POSITION XYZ")};
+    const BaseSpp spp = check_base_against_spp(in.base_ecef_m, *base, in, opt, src);
+    std::cerr << base_spp_note("plnav ls", in.base_ecef_m, spp);
   }
   const LsRun run = run_least_squares(in, opt);
   if (run.epochs_without_iono > 0)  // also in the summary below, with the count
