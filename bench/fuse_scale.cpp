@@ -7,6 +7,10 @@
 // whole process' wall time, then the ratio of each median to the first length's. The goal is
 // 10 h <= 11x the 1 h (README "Performance"). Prints figures; not a test.
 //
+// --timing gives user and system time per stage (plnav from issue 20 on); their medians and
+// ratios are printed too: the system time of the first touch of fresh memory is the machine's
+// (bench_first_touch), not plnav's.
+//
 // Usage: bench_fuse_scale PLNAV [hours=1,10] [runs=3] [dir=DIR] [reuse=0|1]
 //   PLNAV    the plnav binary (build/plnav)
 //   hours    comma-separated lengths of the drive in hours; ratios are to the first
@@ -14,6 +18,7 @@
 //   dir      where the files go (default /tmp/plnav_fuse_scale; ~1 GB for 10 h)
 //   reuse=1  keep the files of an earlier call in dir (same hours) instead of writing them
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -75,8 +80,9 @@ void write_inputs(const fs::path& dir, double duration_s) {
 
 struct Run {
   double process_wall_s = 0.0;
-  std::map<std::string, std::pair<double, double>> stage;  ///< name -> (wall s, CPU s)
-  std::vector<std::string> order;                          ///< stage names as printed
+  /// name -> {wall, CPU, user, sys} (s); user and sys are 0 from a plnav without them.
+  std::map<std::string, std::array<double, 4>> stage;
+  std::vector<std::string> order;  ///< stage names as printed
 };
 
 /// One plnav fuse run in dir; its --timing lines parsed.
@@ -100,9 +106,12 @@ Run run_fuse(const std::string& plnav, const fs::path& dir) {
     if (at == std::string::npos || w == std::string::npos) continue;
     std::string name = line.substr(at + tag.size(), w - at - tag.size());
     name.erase(name.find_last_not_of(' ') + 1);
-    double wall = 0.0, cpu = 0.0;
+    double wall = 0.0, cpu = 0.0, user = 0.0, sys = 0.0;
     if (std::sscanf(line.c_str() + w, " wall %lf s, CPU %lf s", &wall, &cpu) == 2) {
-      r.stage[name] = {wall, cpu};
+      const size_t u = line.find("(user ");
+      if (u != std::string::npos)
+        std::sscanf(line.c_str() + u, "(user %lf s, sys %lf s", &user, &sys);
+      r.stage[name] = {wall, cpu, user, sys};
       r.order.push_back(name);
     }
   }
@@ -176,36 +185,42 @@ int main(int argc, char** argv) {
 
   // Stage names in the order plnav prints them, then the whole process.
   std::vector<std::string> names = res[0][0].order;
-  std::map<std::string, std::vector<double>> med_wall, med_cpu;
+  // Per stage and length: the medians of wall, CPU, user and sys time over the runs.
+  std::map<std::string, std::vector<std::array<double, 4>>> med;
   for (size_t i = 0; i < hours.size(); ++i) {
     for (const std::string& n : names) {
-      std::vector<double> w, c;
-      for (const Run& r : res[i]) {
-        w.push_back(r.stage.count(n) ? r.stage.at(n).first : 0.0);
-        c.push_back(r.stage.count(n) ? r.stage.at(n).second : 0.0);
+      std::array<double, 4> m{};
+      for (int q = 0; q < 4; ++q) {
+        std::vector<double> v;
+        for (const Run& r : res[i])
+          v.push_back(r.stage.count(n) ? r.stage.at(n)[q] : 0.0);
+        m[q] = median(v);
       }
-      med_wall[n].push_back(median(w));
-      med_cpu[n].push_back(median(c));
+      med[n].push_back(m);
     }
     std::vector<double> pw;
     for (const Run& r : res[i])
       pw.push_back(r.process_wall_s);
-    med_wall["process"].push_back(median(pw));
-    med_cpu["process"].push_back(0.0);
+    med["process"].push_back({median(pw), 0.0, 0.0, 0.0});
   }
   names.push_back("process");
-  std::printf("median of %d runs per length (wall s / CPU s; ratio to %g h)\n", runs, hours[0]);
+  std::printf(
+      "median of %d runs per length: wall / CPU (user + sys) s; in parentheses the ratio "
+      "to %g h of wall / CPU / user / sys\n",
+      runs, hours[0]);
+  const auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 0.0; };
   for (const std::string& n : names) {
     std::printf("%-20s", n.c_str());
     for (size_t i = 0; i < hours.size(); ++i) {
-      const double w = med_wall[n][i], c = med_cpu[n][i];
+      const std::array<double, 4>& m = med[n][i];
+      const std::array<double, 4>& m0 = med[n][0];
       if (n == "process")
-        std::printf("  %g h: wall %.3f", hours[i], w);
+        std::printf("  %g h: wall %.3f", hours[i], m[0]);
       else
-        std::printf("  %g h: %.3f / %.3f", hours[i], w, c);
+        std::printf("  %g h: %.3f / %.3f (%.3f + %.3f)", hours[i], m[0], m[1], m[2], m[3]);
       if (i > 0)
-        std::printf(" (%.2fx / %.2fx)", w / med_wall[n][0],
-                    n == "process" ? 0.0 : c / std::max(1e-9, med_cpu[n][0]));
+        std::printf(" (%.2fx / %.2fx / %.2fx / %.2fx)", ratio(m[0], m0[0]), ratio(m[1], m0[1]),
+                    ratio(m[2], m0[2]), ratio(m[3], m0[3]));
     }
     std::printf("\n");
   }

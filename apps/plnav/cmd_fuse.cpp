@@ -63,13 +63,13 @@ class StageClock {
 
  private:
   struct Sample {
-    double wall_s = 0.0, cpu_s = 0.0;
+    double wall_s = 0.0, user_s = 0.0, sys_s = 0.0;
     long minor_faults = 0;
     Sample operator-(const Sample& o) const {
-      return {wall_s - o.wall_s, cpu_s - o.cpu_s, minor_faults - o.minor_faults};
+      return {wall_s - o.wall_s, user_s - o.user_s, sys_s - o.sys_s, minor_faults - o.minor_faults};
     }
     Sample operator+(const Sample& o) const {
-      return {wall_s + o.wall_s, cpu_s + o.cpu_s, minor_faults + o.minor_faults};
+      return {wall_s + o.wall_s, user_s + o.user_s, sys_s + o.sys_s, minor_faults + o.minor_faults};
     }
   };
   static Sample now() {
@@ -78,12 +78,13 @@ class StageClock {
     const auto sec = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
     return {
         std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
-        sec(u.ru_utime) + sec(u.ru_stime), u.ru_minflt};
+        sec(u.ru_utime), sec(u.ru_stime), u.ru_minflt};
   }
   static void print(const char* name, const Sample& d) {
     std::cerr << fmt::format(
-        "plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s, {} page faults\n", name, d.wall_s,
-        d.cpu_s, d.minor_faults);
+        "plnav fuse: timing: {:<19} wall {:.3f} s, CPU {:.3f} s, {} page faults (user {:.3f} s, "
+        "sys {:.3f} s)\n",
+        name, d.wall_s, d.user_s + d.sys_s, d.minor_faults, d.user_s, d.sys_s);
   }
   bool on_;
   Sample last_, total_;
