@@ -73,12 +73,15 @@ int main(int argc, char** argv) {
   const NavState init = bench::truth_state(traj, traj.start_time_s());
   TightOptions tight;
 
+  // Process CPU time as well: on a shared machine the wall time measures the other jobs too.
   auto t = Clock::now();
+  std::clock_t c = std::clock();
   const SmootherResult lc = run_batch(sim.samples, fixes, init, opt);
-  const double lc_s = secs(t);
+  const double lc_s = secs(t), lc_cpu_s = double(std::clock() - c) / CLOCKS_PER_SEC;
   t = Clock::now();
+  c = std::clock();
   const TightResult tc = run_batch_tight(sim.samples, epochs, init, opt, tight);
-  const double tc_s = secs(t);
+  const double tc_s = secs(t), tc_cpu_s = double(std::clock() - c) / CLOCKS_PER_SEC;
   auto err = [&](const std::vector<NavState>& states) {
     double e = 0.0;
     for (const NavState& s : states)
@@ -95,7 +98,8 @@ int main(int argc, char** argv) {
       "iterations, total %.3f s, 3D mean error %.3f m\n",
       tc.smoother.states.size(), tc.pseudorange_factors, tc.smoother.report.build_s,
       tc.smoother.report.solve_s, tc.smoother.report.iterations, tc_s, err(tc.smoother.states));
-  std::printf("TC / LC wall time: %.2f\n", tc_s / lc_s);
+  std::printf("TC / LC wall time: %.2f; CPU time: %.3f / %.3f s = %.2f\n", tc_s / lc_s, tc_cpu_s,
+              lc_cpu_s, tc_cpu_s / lc_cpu_s);
   // TC fixed lag over the first 10 minutes: mean update time.
   const size_t n_fl = std::min<size_t>(epochs.size(), 600);
   const std::vector<GnssEpoch> first(epochs.begin(), epochs.begin() + long(n_fl));
