@@ -131,6 +131,16 @@ LoadedRecording load_recording(const Experiment& e) {
       throw InputError(e.path, 0,
                        "no 'base' position and no APPROX POSITION XYZ in " + e.inputs.base_obs);
     }
+    // The position used against an SPP of the base's own observations, as plnav ls and fuse do.
+    LsInputs in;
+    in.ephemeris = rec.ephemeris.get();
+    in.klobuchar = rec.nav.klobuchar;
+    (void)check_base_against_spp(
+        rec.base_ecef_m, *rec.base, in, e.ls,
+        e.base_ecef_m
+            ? BasePositionSource{"base", e.path, e.base_line}
+            : BasePositionSource{"APPROX POSITION XYZ", e.inputs.base_obs,
+                                 rinex_header_line(e.inputs.base_obs, "APPROX POSITION XYZ")});
   }
   check_experiment_data(e, rec);
   return rec;

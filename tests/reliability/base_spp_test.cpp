@@ -11,9 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_lines.hpp"
 #include "exp/exp_fixture.hpp"
+#include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/exp/experiment.hpp"
+#include "plnav/exp/runner.hpp"
 #include "plnav/gnss/base_position.hpp"
 #include "plnav/gnss/ephemeris.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
@@ -181,6 +185,37 @@ TEST(BaseSpp, FuseTightRefusesABaseFarFromItsSpp) {
   const auto [rc3, m3] = run_logged(fuse, dir / "log3");
   EXPECT_EQ(rc3, 0) << m3;
   EXPECT_NE(m3.find("plnav fuse: base position"), std::string::npos) << m3;
+}
+
+// plnav run: the experiment's 'base' 300 m from the simulated base (within the header check's
+// 1 km) is refused at the base value's line; the emitted experiment itself loads.
+TEST(BaseSpp, ExperimentRefusesABaseFarFromItsSpp) {
+  const fs::path data = test::simulated_default();
+  std::string text = test::emitted();
+  const size_t at = text.find("base:\n  ecef_m:");
+  ASSERT_NE(at, std::string::npos) << text;
+  const size_t end = text.find('\n', at);  // end of the 'base:' line
+  const RinexObs base = read_rinex_obs((data / "base.obs").string());
+  const EnuFrame f(base.header.approx_position_ecef_m);
+  const Eigen::Vector3d far = f.ecef_from_enu(Eigen::Vector3d(300.0, 0.0, 0.0));
+  text = text.substr(0, end + 1) +
+         fmt::format("  ecef_m: [{:.4f}, {:.4f}, {:.4f}]\n", far[0], far[1], far[2]) +
+         text.substr(text.find('\n', end + 1) + 1);
+  const fs::path file = data / "base_spp_far.yaml";  // relative paths: next to the data
+  test::write_file(file, text);
+  const long line = test::line_of(text, fmt::format("  ecef_m: [{:.4f}", far[0]));
+  try {
+    (void)exp::load_recording(exp::load_experiment(file.string()));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& ex) {
+    EXPECT_EQ(ex.file(), file.string());
+    EXPECT_EQ(ex.line(), line) << ex.what();
+    EXPECT_NE(std::string(ex.what()).find("single-point solution (SPP)"), std::string::npos)
+        << ex.what();
+  }
+  fs::remove(file);
+  EXPECT_NO_THROW(
+      (void)exp::load_recording(exp::load_experiment((data / "experiment.yaml").string())));
 }
 
 }  // namespace
