@@ -175,6 +175,14 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   lo.ls.pl_sigma_m = g.pl_sigma_m;
   lo.estimate_pl_bias = c.tight.estimate_pl_bias;
   lo.keep_rows = true;
+  // The base position used against an SPP of the base's own observations (issue 20 item 4).
+  const BaseSpp spp = check_base_against_spp(
+      in.base_ecef_m, base, in, lo,
+      g.has_base_xyz   ? BasePositionSource{"gnss.base_xyz_m", config_file, g.base_xyz_line}
+      : g.has_base_llh ? BasePositionSource{"gnss.base_llh_deg_m", config_file, g.base_llh_line}
+                       : BasePositionSource{"APPROX POSITION XYZ", g.base_file,
+                                            rinex_header_line(g.base_file, "APPROX POSITION XYZ")});
+  std::cerr << base_spp_note("plnav fuse", in.base_ecef_m, spp);
   const LsRun run = run_least_squares(in, lo);
   TightData d;
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
@@ -308,10 +316,10 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
 }
 
 void run_fuse(const FuseArgs& a) {
-  cli::tune_memory_for_large_runs();
   cli::StageClock clock(a.timing);
   FuseConfig c = load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
+  cli::tune_memory_for_large_runs(cli::fuse_heap_pad_bytes(c.imu_file));
   if (!a.positions.empty()) c.positions_file = a.positions;
   if (!a.mode.empty()) c.mode = a.mode, c.mode_both = false;
   if (c.mode != "batch" && c.mode != "fixed-lag")

@@ -76,10 +76,12 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
                      return std::optional<YAML::Node>(list);
                    },
                    "—"});
-  Custom base_llh = llh("base_llh_deg_m", g.base_llh_deg_m,
-                        "base antenna; absent (and no `base_xyz_m`): the base's APPROX POSITION "
-                        "XYZ; given: refused more than 1 km from it (docs/limits.md)",
-                        &g.has_base_llh, &g.base_llh_line);
+  Custom base_llh =
+      llh("base_llh_deg_m", g.base_llh_deg_m,
+          "base antenna; absent (and no `base_xyz_m`): the base's APPROX POSITION "
+          "XYZ; given: refused more than 1 km from it (docs/limits.md); either is refused more "
+          "than 100 m from an SPP of the base's own observations (docs/ls.md)",
+          &g.has_base_llh, &g.base_llh_line);
   base_llh.default_text = "header";
   v.custom("base_llh_deg_m", base_llh);
   v.custom("base_xyz_m",
