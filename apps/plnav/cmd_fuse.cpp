@@ -268,7 +268,9 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
   s.t_s = first->t_s;
   Eigen::Vector3d p_ant, v_ecef, rpy;
   if (c.init_mode == InitMode::kConfig) {
-    p_ant = ecef_from_llh({c.init_llh.x(), c.init_llh.y(), c.init_llh.z()});
+    // Without init.llh_deg_m (a local-frame user has none): the antenna at the first fix.
+    p_ant = c.init_llh_given ? ecef_from_llh({c.init_llh.x(), c.init_llh.y(), c.init_llh.z()})
+                             : first->p_ant_ecef_m;
     v_ecef = rot_ned_from_ecef(llh_from_ecef(p_ant)).transpose() * c.init_vel_ned_m_s;
     rpy = c.init_rpy_deg;
     const double off = (p_ant - first->p_ant_ecef_m).norm();
@@ -276,7 +278,9 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
       throw InputError("init.llh_deg_m: " + std::to_string(off) +
                        " m from the first position fix, more than limits::kMaxInitOffset_m = " +
                        std::to_string(limits::kMaxInitOffset_m) + " m");
-    init_path = "config (init.llh_deg_m, init.rpy_deg, init.vel_ned_m_s)";
+    init_path = std::string("config (") +
+                (c.init_llh_given ? "init.llh_deg_m" : "position from the first fix") +
+                ", init.rpy_deg, init.velocity_ned_m_s)";
   } else {
     const std::vector<TrajectoryPoint> ref = read_trajectory(c.reference_file);
     const TrajectoryPoint* at = nullptr;
@@ -464,6 +468,7 @@ void run_fuse(const FuseArgs& a) {
                            : "fewer than two position epochs");
   std::string init_path;
   std::vector<std::string> init_warnings;
+  c.fgo.heading_min_motion_m = c.auto_init.min_displacement_m;
   const NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);
   std::cerr << "plnav fuse: initialisation: " << init_path << "\n";
   clock.stage("initialisation");

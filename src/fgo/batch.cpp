@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iomanip>
 #include <sstream>
 #include <thread>
 
@@ -259,10 +260,11 @@ void solve_batch(ceres::Problem& problem, const BatchChain& c, const FgoOptions&
     res.states.push_back(state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m));
     res.has_position.push_back(c.nodes[k].fix >= 0);
   }
-  trust_checks(summary, res);
+  trust_checks(summary, opt, res);
 }
 
-void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res) {
+void trust_checks(const ceres::Solver::Summary& summary, const FgoOptions& opt,
+                  SmootherResult& res) {
   SmootherReport& rep = res.report;
   auto warn = [&](const std::string& w) {
     rep.warnings.push_back("not trustworthy: " + w);
@@ -294,10 +296,15 @@ void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res) {
       moved_m =
           std::max(moved_m, (R * (s.p_ecef_m - res.states.front().p_ecef_m)).head<2>().norm());
   }
-  if (moved_m < kMinHeadingMotion_m)
-    warn("heading not observable: the trajectory never moves " +
-         std::to_string(kMinHeadingMotion_m) + " m horizontally (largest " +
-         std::to_string(moved_m) + " m); the heading is the initial one");
+  // The same distance the initialisation takes a heading from (init.min_displacement_m): an
+  // indoor run that sets it to 0.5 m is not flagged for never moving 5 m.
+  if (moved_m < opt.heading_min_motion_m) {
+    std::ostringstream os;
+    os << "heading not observable: the trajectory never moves " << opt.heading_min_motion_m
+       << " m horizontally from its start (init.min_displacement_m; largest "
+       << std::setprecision(3) << moved_m << " m); the heading is the initial one";
+    warn(os.str());
+  }
 }
 
 void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,

@@ -393,14 +393,16 @@ constexpr double kMinStandstillAccelStd_m_s2 = 1e-6;
 constexpr double kMinStandstillGyroStd_rad_s = 1e-9;
 
 void parse_init(const Reader& r, const YAML::Node& n, FuseConfig& c) {
-  r.check_keys(n, {"mode", "llh_deg_m", "velocity_ned_m_s", "rpy_deg", "reference_file",
-                   "static_window_s", "min_displacement_m", "standstill_accel_std_m_s2",
-                   "standstill_gyro_std_rad_s", "fit_window_s", "max_tilt_deg"});
+  r.check_keys(
+      n, {"mode", "llh_deg_m", "velocity_ned_m_s", "rpy_deg", "reference_file", "static_window_s",
+          "min_displacement_m", "standstill_accel_std_m_s2", "standstill_gyro_std_rad_s",
+          "fit_window_s", "max_tilt_deg", "heading_deg"});  // NEW KEY (issue 19): heading_deg
   const std::string m = r.choice(n, "mode", "auto", {"auto", "config", "reference"});
   c.init_mode = m == "auto"     ? InitMode::kAuto
                 : m == "config" ? InitMode::kConfig
                                 : InitMode::kReference;
   c.init_llh = llh_key(r, n, "llh_deg_m", c.init_llh);
+  c.init_llh_given = static_cast<bool>(n["llh_deg_m"]);  // NEW (issue 19): config w/o llh
   c.init_vel_ned_m_s = r.vec3(n, "velocity_ned_m_s", c.init_vel_ned_m_s,
                               {-limits::kMaxSpeed_m_s, limits::kMaxSpeed_m_s}, "m/s");
   c.init_rpy_deg = r.vec3(n, "rpy_deg", c.init_rpy_deg, {-360.0, 360.0}, "deg");
@@ -422,8 +424,8 @@ void parse_init(const Reader& r, const YAML::Node& n, FuseConfig& c) {
   ai.fit_window_s =
       r.number(n, "fit_window_s", ai.fit_window_s, between(limits::kMinWindow_s, 3600.0), "s");
   ai.max_tilt_deg = r.number(n, "max_tilt_deg", ai.max_tilt_deg, positive(180.0), "deg");
-  if (c.init_mode == InitMode::kConfig && !n["llh_deg_m"])
-    r.fail(n, "init.mode config needs init.llh_deg_m and init.rpy_deg");
+  // NEW KEY (issue 19): init.heading_deg, deg from north, [-360, 360], default none (loose).
+  if (n["heading_deg"]) ai.heading_deg = r.number(n, "heading_deg", 0.0, between(-360, 360), "deg");
   if (c.init_mode == InitMode::kReference && c.reference_file.empty())
     r.fail(n, "init.mode reference needs init.reference_file");
 }

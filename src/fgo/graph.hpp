@@ -198,10 +198,10 @@ void warm_start(ceres::Problem& problem, BatchChain& chain, const FgoOptions& op
                 SmootherReport& report, const NodeExtraBlocks& extras = {});
 /// Trust warnings of a solve (docs/fgo.md "Warnings"), each counted in report.trust_warnings:
 /// iteration cap hit (NO_CONVERGENCE), normalised chi-square 2 * cost / (residuals -
-/// parameters) above kMaxNormalisedChi2, horizontal motion below kMinHeadingMotion_m.
+/// parameters) above kMaxNormalisedChi2, horizontal motion below opt.heading_min_motion_m.
 inline constexpr double kMaxNormalisedChi2 = 5.0;
-inline constexpr double kMinHeadingMotion_m = 5.0;
-void trust_checks(const ceres::Solver::Summary& summary, SmootherResult& res);
+void trust_checks(const ceres::Solver::Summary& summary, const FgoOptions& opt,
+                  SmootherResult& res);
 /// Antenna position std per node (res.p_ant_std_enu_m) via ceres::Covariance, or a warning.
 /// With extras (the TC's clock blocks) the band recursion band_pose_covariances is tried first.
 void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,

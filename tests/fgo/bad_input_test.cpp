@@ -1,5 +1,6 @@
 // Bad input to the smoothers and the run file: a clear InputError or a counted skip, never an
 // abort.
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -128,12 +129,17 @@ TEST(FuseBadInput, FewerThanTwoPositionEpochs) {
   expect_input_error([&] { run_fixed_lag(c.imu, c.fixes, c.init, c.opt); }, "fewer than two");
 }
 
-TEST(FuseBadInput, CannotInitialiseWithoutMotion) {
+TEST(FuseBadInput, FixesThatNeverMoveAreAStaticStartNotAnError) {
+  // Issue 19 item 13: a receiver that never moves levels, holds zero velocity and leaves the
+  // heading loose with a warning (it was "cannot initialise the heading", an InputError).
   Case c;
   for (PositionFix& f : c.fixes)
     f.p_ant_ecef_m = c.fixes.front().p_ant_ecef_m;
-  expect_input_error([&] { auto_initial_state(c.imu, c.fixes, test::kLever, {}); },
-                     "cannot initialise the heading");
+  const AutoInit ai = auto_initialise(c.imu, c.fixes, test::kLever, {});
+  EXPECT_FALSE(ai.heading_observed);
+  ASSERT_FALSE(ai.warnings.empty());
+  EXPECT_NE(ai.warnings.front().find("init.min_displacement_m = 5 m"), std::string::npos)
+      << ai.warnings.front();
 }
 
 std::string write_yaml(const std::string& name, const std::string& text) {
@@ -166,6 +172,28 @@ TEST(FuseConfig, UnitsConvertedOnceAtLoad) {
   EXPECT_EQ(c.mode, "fixed-lag");
   EXPECT_FALSE(c.fgo.earth_rotation);
   EXPECT_DOUBLE_EQ(c.fgo.lever_arm_frd_m.z(), -0.3);
+}
+
+TEST(FuseConfig, InitConfigWithoutLlhStartsAtTheFirstFix) {
+  // Issue 19 item 8: a local-frame user has no LLH start; attitude from the run file.
+  const FuseConfig c = load_fuse_config(
+      write_yaml("config_no_llh", "init:\n  mode: config\n  rpy_deg: [0, 0, 45]\n"));
+  EXPECT_EQ(c.init_mode, InitMode::kConfig);
+  EXPECT_FALSE(c.init_llh_given);
+  EXPECT_DOUBLE_EQ(c.init_rpy_deg.z(), 45.0);
+  const FuseConfig d = load_fuse_config(
+      write_yaml("config_llh", "init:\n  mode: config\n  llh_deg_m: [48, 11, 500]\n"));
+  EXPECT_TRUE(d.init_llh_given);
+}
+
+TEST(FuseConfig, InitHeadingDeg) {
+  const FuseConfig c = load_fuse_config(write_yaml("heading", "init:\n  heading_deg: -30\n"));
+  EXPECT_DOUBLE_EQ(c.auto_init.heading_deg, -30.0);
+  EXPECT_TRUE(std::isnan(
+      load_fuse_config(write_yaml("no_heading", "init:\n  mode: auto\n")).auto_init.heading_deg));
+  expect_input_error(
+      [&] { load_fuse_config(write_yaml("bad_heading", "init:\n  heading_deg: 400\n")); },
+      "run.yaml:2: init.heading_deg");
 }
 
 }  // namespace

@@ -58,6 +58,30 @@ TEST(TrustWarnings, HeadingNotObservableWithoutMotion) {
   const SmootherResult r = run_batch(imu, fixes, test::truth_state(still, still.start_time_s()),
                                      test::automotive_options());
   EXPECT_TRUE(has_warning(r.report, "heading not observable"));
+  // The distance is FgoOptions::heading_min_motion_m (init.min_displacement_m), printed as a
+  // number a user typed ("5 m", not "5.000000 m").
+  EXPECT_TRUE(has_warning(r.report, "never moves 5 m horizontally")) << r.report.warnings.front();
+}
+
+TEST(TrustWarnings, HeadingCheckUsesTheInitDisplacement) {
+  // Issue 19 item 7: an indoor run that moves 3 m with init.min_displacement_m 0.5 has a
+  // heading (it converges in the turns); at the default 5 m it is flagged.
+  TrajectoryStart st;
+  st.origin = {48.08, 11.64, 520.0};
+  st.t0_s = 1.4e9;
+  using M = ManoeuvreSegment;
+  const Trajectory small(st, {M::hold(3.0), M::speed_change(1.0, 2.0), M::turn_in(180.0, 4.0),
+                              M::speed_change(0.0, 2.0), M::hold(5.0)});
+  const auto imu = exact_imu_samples(small, small.start_time_s(), small.end_time_s(), 100.0);
+  const auto fixes =
+      test::make_fixes(small, small.start_time_s(), small.end_time_s() - 1.0, 1.0, 0.0);
+  FgoOptions opt = test::automotive_options();
+  const NavState x0 = test::truth_state(small, small.start_time_s());
+  EXPECT_TRUE(has_warning(run_batch(imu, fixes, x0, opt).report, "never moves 5 m"));
+  opt.heading_min_motion_m = 0.5;
+  const SmootherResult r = run_batch(imu, fixes, x0, opt);
+  EXPECT_FALSE(has_warning(r.report, "heading not observable"));
+  EXPECT_EQ(r.report.trust_warnings, 0);
 }
 
 }  // namespace

@@ -83,6 +83,8 @@ struct FuseConfig {
   TightOptions tight;
   InitMode init_mode = InitMode::kAuto;
   Eigen::Vector3d init_llh = Eigen::Vector3d::Zero();  ///< lat deg, lon deg, h m
+  /// init.llh_deg_m given; init.mode config without it starts at the first fix in the IMU span.
+  bool init_llh_given = false;
   Eigen::Vector3d init_vel_ned_m_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d init_rpy_deg = Eigen::Vector3d::Zero();
   std::string reference_file;

@@ -4,6 +4,7 @@
 /// an in-motion fit over the first fixes, docs/fgo.md "Initialisation"), or from a given
 /// attitude (roll/pitch/yaw w.r.t. local NED, degrees).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,13 @@ struct AutoInitOptions {
   /// In-motion fit: a least-squares quadratic per ENU axis over the fixes within fit_window_s of
   /// the first one (at least 4 fixes).
   double fit_window_s = 6.0;
-  /// Standstill heading: from the displacement between the first fix and the first one at
-  /// least this far from it (m).
+  /// Standstill heading: only fixes at least this far (m, horizontal) from the start position
+  /// give a heading candidate; a trajectory that never moves this far has no observable heading
+  /// (a static start, and the end-of-run check FgoOptions::heading_min_motion_m).
   double min_displacement_m = 5.0;
+  /// Heading (deg from north, of the FRD body x) for a start whose fixes never move
+  /// min_displacement_m (run-file init.heading_deg); NaN = not given: the heading is left loose.
+  double heading_deg = std::numeric_limits<double>::quiet_NaN();
   /// Mounting check: the mean specific force may be tilted at most this far from body -z (deg)
   /// before the mounting is reported as wrong (a vehicle on a 30 % slope is tilted 17 deg).
   double max_tilt_deg = 60.0;
@@ -36,7 +41,8 @@ struct AutoInitOptions {
 };
 
 /// Which initialisation path auto_initialise took.
-enum class InitPath { kStandstill, kMoving, kUncertain };
+/// kStatic: the IMU at rest and the fixes never move min_displacement_m (heading unobservable).
+enum class InitPath { kStandstill, kMoving, kUncertain, kStatic };
 
 /// Result of the automatic initialisation: the state at the first fix inside the IMU span and
 /// the prior sigmas that the data supports (position, velocity, roll/pitch, yaw; the bias sigmas
@@ -47,22 +53,29 @@ struct AutoInit {
   InitPath path = InitPath::kStandstill;
   std::string description;  ///< One line for the log and SmootherReport::init_path.
   std::vector<std::string> warnings;
+  /// false: no fix moved min_displacement_m, the heading is AutoInitOptions::heading_deg or
+  /// loose (prior yaw sigma 180 deg).
+  bool heading_observed = true;
 };
 
 /// Automatic initialisation at the first position epoch inside the IMU span (docs/fgo.md):
 ///  - standstill (IMU quiet and no significant motion in the fit): roll/pitch by leveling,
-///    zero velocity, heading from the first displacement of min_displacement_m;
+///    zero velocity, heading from the fixes after the IMU leaves rest against the IMU
+///    dead-reckoned from rest (robust median of candidates, jumps rejected, sigma from the
+///    scatter); a warning when the candidates disagree;
+///  - static (standstill, and the fixes never move min_displacement_m): leveled, zero velocity,
+///    heading init.heading_deg or loose; a warning, not an error;
 ///  - moving (fitted horizontal speed > 3 sigma and > 0.5 m/s): velocity and acceleration from
-///    a quadratic fit of the first fixes, heading from the velocity (body x along the track),
-///    roll/pitch from the mean specific force corrected for the fitted acceleration; sigmas from
-///    the fit's parameter covariance (residual variance, floored at the stated fix variance);
+///    a weighted quadratic fit of the first fixes (fixes > 4 sigma off it left out), heading from
+///    the velocity (body x along the track), roll/pitch from the mean specific force corrected
+///    for the fitted acceleration; sigmas from the fit's parameter covariance (residual
+///    variance, floored at the stated fix variances);
 ///  - uncertain (IMU not quiet, no significant motion): leveling with a wide roll/pitch sigma,
-///    heading from the first displacement.
+///    heading as for a standstill.
 /// Also checks the mounting: a mean specific force more than max_tilt_deg from body -z, or
 /// (in motion, when the first minute has turns) a lateral specific force that does not follow
 /// speed * yaw rate, is an InputError naming the imu.mounting_rpy_deg that fits.
-/// Throws InputError without IMU samples, with fewer than two fixes in the IMU span, or when
-/// no heading can be found (the positions never move).
+/// Throws InputError without IMU samples or with fewer than two fixes in the IMU span.
 AutoInit auto_initialise(const std::vector<ImuSample>& imu, const std::vector<PositionFix>& fixes,
                          const Eigen::Vector3d& lever_arm_frd_m, const AutoInitOptions& opt,
                          const PriorSigmas& defaults = {});

@@ -119,7 +119,11 @@ struct FgoOptions {
   /// its step per iteration. Start nearly Gauss-Newton; LM shrinks the region when needed.
   double initial_trust_region_radius = 1e10;
   bool compute_covariance = false;  ///< Position std via ceres::Covariance.
-  int window_nodes = 10;            ///< Fixed-lag window length (nodes, >= 2).
+  /// Heading check after a batch solve: a trajectory that never moves this far (m, horizontal,
+  /// from its first state) has no observable heading (a trust warning). plnav fuse sets it to
+  /// init.min_displacement_m, the distance the initialisation takes a heading from.
+  double heading_min_motion_m = 5.0;
+  int window_nodes = 10;  ///< Fixed-lag window length (nodes, >= 2).
   /// LM iterations per fixed-lag update (rejected steps before the first accepted one do not
   /// count, up to 8 more; docs/fgo.md "Fixed lag").
   int window_iterations = 4;
