@@ -47,6 +47,10 @@ struct MotionFit {
 /// the test repeated. Trying each fix (not the largest residual) keeps a jump from hiding by
 /// pulling the fit towards itself, which it does with the few fixes of a start.
 constexpr double kJumpChi2Drop = 16.2;
+/// Prior sigma of a heading nothing observes (static start without init.heading_deg): 60 deg
+/// puts every heading within 3 sigma, yet keeps the batch well conditioned: with 180 deg the
+/// LM crawled along the free yaw (a 60 s static record: 37 iterations, 9 with 60 deg).
+constexpr double kLooseHeadingSigma_deg = 60.0;
 /// Heading candidates whose robust spread exceeds this disagree: a warning.
 constexpr double kHeadingSpreadWarn_rad = 10.0 * kDegToRad;
 
@@ -216,7 +220,8 @@ AutoInit auto_initialise(const std::vector<ImuSample>& imu, const std::vector<Po
       hd << ")";
     } else {
       out.heading_observed = false;
-      out.prior.yaw_rad = std::isfinite(opt.heading_deg) ? defaults.yaw_rad : kPi;
+      out.prior.yaw_rad =
+          std::isfinite(opt.heading_deg) ? defaults.yaw_rad : kLooseHeadingSigma_deg * kDegToRad;
       hd << "heading not observable: the fixes never move init.min_displacement_m = "
          << opt.min_displacement_m << " m from the start (largest " << h.largest_move_m << " m";
       if (h.rejected > 0) hd << ", " << h.rejected << " jumps the IMU does not confirm";
@@ -224,7 +229,8 @@ AutoInit auto_initialise(const std::vector<ImuSample>& imu, const std::vector<Po
          << (std::isfinite(opt.heading_deg)
                  ? "init.heading_deg = " + std::to_string(std::lround(opt.heading_deg)) +
                        " deg (sigma prior.yaw_deg)"
-                 : std::string("left loose (sigma 180 deg; give init.heading_deg)"));
+                 : "left loose (sigma " + std::to_string(std::lround(kLooseHeadingSigma_deg)) +
+                       " deg; give init.heading_deg)");
       out.warnings.push_back("initialisation: " + hd.str());
     }
     if (quiet) {

@@ -153,7 +153,7 @@ TEST(AutoInitRobust, StaticReceiverLevelsAndLeavesTheHeadingLoose) {
   EXPECT_EQ(ai.path, InitPath::kStatic);
   EXPECT_FALSE(ai.heading_observed);
   EXPECT_TRUE(has(ai.warnings, "heading not observable")) << ai.description;
-  EXPECT_NEAR(ai.prior.yaw_rad, kPi, 1e-12);
+  EXPECT_NEAR(ai.prior.yaw_rad, 60.0 * kDegToRad, 1e-12);  // loose: every heading within 3 sigma
   EXPECT_LT(ai.state.v_ecef_m_s.norm(), 1e-9);
   const NavState truth = test::truth_state(traj, ai.state.t_s);
   const Eigen::Vector3d e = rpy_deg_from_q_eb(ai.state.q_eb, truth.p_ecef_m) -
@@ -179,8 +179,10 @@ TEST(AutoInitRobust, StaticReceiverLevelsAndLeavesTheHeadingLoose) {
   for (int ax = 0; ax < 3; ++ax)
     EXPECT_LT(std::abs(err[ax]), 4.0 * r.p_ant_std_enu_m.back()[ax] + 0.15) << ax;
   bool warned = false;
-  for (const std::string& w : r.report.warnings)
+  for (const std::string& w : r.report.warnings) {
     warned |= w.find("heading not observable") != std::string::npos;
+    EXPECT_EQ(w.find("iteration cap"), std::string::npos) << w;  // the loose yaw converges
+  }
   EXPECT_TRUE(warned);
 }
 

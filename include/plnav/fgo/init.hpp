@@ -30,7 +30,8 @@ struct AutoInitOptions {
   /// (a static start, and the end-of-run check FgoOptions::heading_min_motion_m).
   double min_displacement_m = 5.0;
   /// Heading (deg from north, of the FRD body x) for a start whose fixes never move
-  /// min_displacement_m (run-file init.heading_deg); NaN = not given: the heading is left loose.
+  /// min_displacement_m (run-file init.heading_deg); NaN = not given: the heading is left loose
+  /// (0 with a 60 deg sigma).
   double heading_deg = std::numeric_limits<double>::quiet_NaN();
   /// Mounting check: the mean specific force may be tilted at most this far from body -z (deg)
   /// before the mounting is reported as wrong (a vehicle on a 30 % slope is tilted 17 deg).
@@ -54,7 +55,7 @@ struct AutoInit {
   std::string description;  ///< One line for the log and SmootherReport::init_path.
   std::vector<std::string> warnings;
   /// false: no fix moved min_displacement_m, the heading is AutoInitOptions::heading_deg or
-  /// loose (prior yaw sigma 180 deg).
+  /// loose (prior yaw sigma 60 deg).
   bool heading_observed = true;
 };
 
