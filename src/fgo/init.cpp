@@ -49,7 +49,7 @@ struct MotionFit {
 constexpr double kJumpChi2Drop = 16.2;
 /// Prior sigma of a heading nothing observes (static start without init.heading_deg): 60 deg
 /// puts every heading within 3 sigma, yet keeps the batch well conditioned: with 180 deg the
-/// LM crawled along the free yaw (a 60 s static record: 37 iterations, 9 with 60 deg).
+/// LM crawled along the free yaw (a 60 s static record: 37 iterations, 14 with 60 deg).
 constexpr double kLooseHeadingSigma_deg = 60.0;
 /// Heading candidates whose robust spread exceeds this disagree: a warning.
 constexpr double kHeadingSpreadWarn_rad = 10.0 * kDegToRad;
