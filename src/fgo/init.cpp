@@ -231,7 +231,7 @@ AutoInit auto_initialise(const std::vector<ImuSample>& imu, const std::vector<Po
                        " deg (sigma prior.yaw_deg)"
                  : "left loose (sigma " + std::to_string(std::lround(kLooseHeadingSigma_deg)) +
                        " deg; give init.heading_deg)");
-      out.warnings.push_back("initialisation: " + hd.str());
+      if (quiet) out.warnings.push_back("initialisation: " + hd.str());  // else: the one below
     }
     if (quiet) {
       out.path = h.observable ? InitPath::kStandstill : InitPath::kStatic;

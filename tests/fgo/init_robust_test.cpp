@@ -186,6 +186,22 @@ TEST(AutoInitRobust, StaticReceiverLevelsAndLeavesTheHeadingLoose) {
   EXPECT_TRUE(warned);
 }
 
+TEST(AutoInitRobust, IdlingStaticReceiverIsUncertainWithTheHeadingLoose) {
+  // A vehicle waiting at a gate with the engine running: 0.5 m/s^2 of 30 Hz vibration (the IMU
+  // is not quiet), fixes that never move. It was "cannot initialise the heading" (InputError).
+  const Trajectory traj = start_at(0.0, {ManoeuvreSegment::hold(30.0)});
+  SimulatedImu sim = automotive_imu(traj, 14);
+  for (ImuSample& s : sim.samples)
+    s.accel_m_s2.z() += 0.5 * std::sin(2.0 * kPi * 30.0 * (s.t_s - traj.start_time_s()));
+  const auto fixes =
+      test::make_fixes(traj, traj.start_time_s(), traj.end_time_s() - 0.5, 1.0, 1.0, 7);
+  const AutoInit ai = auto_initialise(sim.samples, fixes, kLever, {});
+  std::printf("auto init: %s\n", ai.description.c_str());
+  EXPECT_EQ(ai.path, InitPath::kUncertain);
+  EXPECT_FALSE(ai.heading_observed);
+  EXPECT_TRUE(has(ai.warnings, "heading not observable")) << ai.description;
+}
+
 TEST(AutoInitRobust, StaticReceiverTakesInitHeadingDeg) {
   const Trajectory traj = start_at(0.0, {ManoeuvreSegment::hold(20.0)});
   const SimulatedImu sim = automotive_imu(traj, 13);
