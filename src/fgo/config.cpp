@@ -42,8 +42,6 @@ void check_key_pairs(const yaml::Reader& top, const YAML::Node& root, const Fuse
   }
   if (const YAML::Node n = root["init"]) {
     const yaml::Reader r = top.at("init");
-    if (c.init_mode == InitMode::kConfig && !n["llh_deg_m"])
-      r.fail(n, "init.mode config needs init.llh_deg_m and init.rpy_deg");
     if (c.init_mode == InitMode::kReference && c.reference_file.empty())
       r.fail(n, "init.mode reference needs init.reference_file");
   }

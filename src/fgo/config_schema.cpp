@@ -278,9 +278,14 @@ void init_section(schema::Visitor& v, FuseConfig& c) {
            {{"auto", InitMode::kAuto},
             {"config", InitMode::kConfig},
             {"reference", InitMode::kReference}},
-           "`auto`, `config` (needs `llh_deg_m`, `rpy_deg`) or `reference`");
+           "`auto`, `config` (`rpy_deg`, `velocity_ned_m_s`, and `llh_deg_m` or the first fix) "
+           "or `reference`");
   v.custom("llh_deg_m",
-           llh("llh_deg_m", c.init_llh, "antenna position at the first epoch (`config`)"));
+           llh("llh_deg_m", c.init_llh,
+               "antenna position at the first epoch (`config`); absent: the first fix inside the "
+               "IMU span (a local-frame user has no LLH start; the log says `config (position from "
+               "the first fix, ...)`)",
+               &c.init_llh_given));
   v.vec3("velocity_ned_m_s", c.init_vel_ned_m_s, {-limits::kMaxSpeed_m_s, limits::kMaxSpeed_m_s},
          "m/s", "velocity at the first epoch (`config`)");
   v.vec3("rpy_deg", c.init_rpy_deg, {-360.0, 360.0}, "deg",
@@ -289,7 +294,9 @@ void init_section(schema::Visitor& v, FuseConfig& c) {
          "trajectory with attitude (`reference`, read_trajectory)");
   v.number("static_window_s", ai.static_window_s, window, "s", "leveling span (`auto`)");
   v.number("min_displacement_m", ai.min_displacement_m, positive(limits::kMaxInitOffset_m), "m",
-           "heading from this displacement (`auto`)");
+           "fixes this far from the start give the heading (`auto`); a run that never moves this "
+           "far has no observable heading (init warning, end-of-run trust warning); indoors e.g. "
+           "0.5");
   v.number("standstill_accel_std_m_s2", ai.standstill_accel_std_m_s2,
            between(kMinStandstillAccelStd_m_s2, 100.0), "m/s^2",
            "standstill if the specific-force std is below (`auto`)");
@@ -300,6 +307,20 @@ void init_section(schema::Visitor& v, FuseConfig& c) {
            "moving start: fit span over the first fixes (`auto`)");
   v.number("max_tilt_deg", ai.max_tilt_deg, positive(180.0), "deg",
            "mounting check: specific force at most this far from body -z");
+  v.custom("heading_deg",
+           {"deg", "[-360, 360]",
+            "heading (from north) of a receiver that never moves `min_displacement_m` (`auto`, "
+            "static start; sigma `prior.yaw_deg`); absent: the heading is left loose (0, sigma 60 "
+            "deg)",
+            [&ai](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              ai.heading_deg =
+                  r.number(map, "heading_deg", 0.0, yaml::between(-360.0, 360.0), "deg");
+            },
+            [&ai]() -> std::optional<YAML::Node> {
+              if (std::isnan(ai.heading_deg)) return std::nullopt;
+              return number_node(ai.heading_deg);
+            },
+            "none"});
 }
 
 void solver_section(schema::Visitor& v, FuseConfig& c) {

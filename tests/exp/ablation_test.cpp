@@ -74,12 +74,15 @@ TEST(Ablations, DefaultRunHasBothRowsInTableOrder) {
     EXPECT_EQ(r.tc_no_doppler.summary.find(" 0 pseudorange"), std::string::npos);
     // The Doppler reaches the smoothers: their velocity is closer to the truth. Seed 1 of the
     // u-blox-class default (issue 18: the simulator's Doppler has a speed-dependent multipath
-    // rate, twice as large for PLs, which the estimator's one range-rate sigma does not know):
-    // LC+D / FGO 0.83 (GPS), 0.44 (GPS+2PL), 0.44 (GPS+PL01), but 1.31 with PL02 alone (its
-    // near-field range rate, weighted like a satellite's, pulls the per-epoch velocity LS; the
-    // TC, which sees it next to the IMU, gains); TC / TC-D 0.84, 0.50, 0.56, 0.74. Bound 0.9: a
-    // Doppler that did not reach the smoother leaves the ratio at 1 (tc_no_doppler equals FGO
-    // to 1 %); PL02's LC+D velocity is printed, not bounded.
+    // rate, twice as large for PLs, which the estimator's one range-rate sigma does not know),
+    // with issue 19's robust auto-init heading: LC+D / FGO 0.93 (GPS), 0.54 (GPS+2PL), 0.49
+    // (GPS+PL01), but 1.39 with PL02 alone (its near-field range rate, weighted like a
+    // satellite's, pulls the per-epoch velocity LS; the TC, which sees it next to the IMU,
+    // gains); TC / TC-D 0.93, 0.55, 0.60, 0.77. (Before the init fix the GPS rows were 0.83 /
+    // 0.84: part of the Doppler's gain there made up for a poor initial heading, which the runs
+    // without Doppler no longer have.) Bound 0.97: a Doppler that did not reach the smoother
+    // leaves the ratio at 1 (tc_no_doppler equals FGO to 1 %), the worst bounded row is 0.93;
+    // PL02's LC+D velocity is printed, not bounded.
     const double v_lc = mean_velocity_error(r.lc, run);
     const double v_lcd = mean_velocity_error(r.lc_doppler, run);
     const double v_tcd = mean_velocity_error(r.tc_no_doppler, run);
@@ -87,9 +90,9 @@ TEST(Ablations, DefaultRunHasBothRowsInTableOrder) {
     std::printf("%s: mean velocity error FGO %.3f, LC+D %.3f, TC %.3f, TC-D %.3f m/s\n",
                 r.config.name.c_str(), v_lc, v_lcd, v_tc, v_tcd);
     if (r.config.name != "GPS+PL02") {
-      EXPECT_LT(v_lcd, 0.9 * v_lc) << r.config.name;
+      EXPECT_LT(v_lcd, 0.97 * v_lc) << r.config.name;
     }
-    EXPECT_LT(v_tc, 0.9 * v_tcd) << r.config.name;
+    EXPECT_LT(v_tc, 0.97 * v_tcd) << r.config.name;
   }
   ExperimentResults res;
   res.experiment = "parking_lot";

@@ -157,18 +157,23 @@ TEST(FgoOptions, CovarianceScaleReachesTheSmoother) {
   // reach the exact limit FGO = LS and the automotive MEMS factors are tight at 1 Hz, so only
   // a clear shrink, below 0.8 of the default, is asserted).
   const exp::ConfigurationRun tight = run_2pl_scaled("1.0e-6");
-  // x 1e4 (sigmas x 100): the positions barely constrain the IMU drift over the ~110 s run, and
-  // the smoothed error grows (seed 1: 3D MAE 3.6 m -> 5.3 m).
+  // x 1e4 (sigmas x 100): the positions barely constrain the IMU, so the smoothed trajectory
+  // leaves the LS positions and follows the IMU from its start (seed 1: median |FGO - LS|
+  // 3.27 m -> 5.66 m). Its error need not grow: with issue 19's robust initial heading the
+  // ~110 s run bridges on the IMU alone (3D MAE 4.91 -> 4.47 m; it was 3.6 -> 5.3 m with the
+  // old heading), so the distance from LS, not the error, is the measure here.
   const exp::ConfigurationRun weak = run_2pl_scaled("1.0e4");
   ASSERT_FALSE(def.lc.traj.empty());
   ASSERT_FALSE(tight.lc.traj.empty());
   ASSERT_FALSE(weak.lc.traj.empty());
-  const double d_def = median_fgo_minus_ls_m(def), d_tight = median_fgo_minus_ls_m(tight);
+  const double d_def = median_fgo_minus_ls_m(def), d_tight = median_fgo_minus_ls_m(tight),
+               d_weak = median_fgo_minus_ls_m(weak);
   std::cout << "median |FGO - LS|: default " << d_def << " m, position_cov_scale 1e-6 " << d_tight
-            << " m; FGO 3D MAE: default " << def.lc.metrics.mae_3d_m << " m, scale 1e4 "
-            << weak.lc.metrics.mae_3d_m << " m\n";
+            << " m, 1e4 " << d_weak << " m; FGO 3D MAE: default " << def.lc.metrics.mae_3d_m
+            << " m, scale 1e4 " << weak.lc.metrics.mae_3d_m << " m\n";
   EXPECT_LT(d_tight, 0.8 * d_def);
-  EXPECT_GT(weak.lc.metrics.mae_3d_m, def.lc.metrics.mae_3d_m + 0.5);
+  // A scale that did not reach the smoother leaves the median at the default's.
+  EXPECT_GT(d_weak, 1.3 * d_def);
   // LS does not depend on the fgo keys.
   EXPECT_EQ(tight.ls_metrics.mae_3d_m, def.ls_metrics.mae_3d_m);
 }

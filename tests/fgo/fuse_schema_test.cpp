@@ -1,6 +1,7 @@
 // The run-file schema (fuse_schema, issue 19): the printed resolved configuration is complete
 // YAML that parses back to the same options (LC and TC), every key has a doc line, and the
 // docs/fgo.md key tables are the ones generated from the schema.
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -82,6 +83,10 @@ void expect_same(const FuseConfig& a, const FuseConfig& b) {
   EXPECT_EQ(a.positions_sigma_u_m, b.positions_sigma_u_m);
   EXPECT_EQ(a.mode, b.mode);
   EXPECT_EQ(a.mode_both, b.mode_both);
+  EXPECT_EQ(a.init_llh_given, b.init_llh_given);
+  EXPECT_EQ(std::isnan(a.auto_init.heading_deg), std::isnan(b.auto_init.heading_deg));
+  if (!std::isnan(a.auto_init.heading_deg))
+    EXPECT_EQ(a.auto_init.heading_deg, b.auto_init.heading_deg);
   EXPECT_EQ(a.coupling, b.coupling);
   const GnssInputs &ga = a.gnss, &gb = b.gnss;
   EXPECT_EQ(ga.rover_file, gb.rover_file);
@@ -322,6 +327,7 @@ positions:
   header: none
   origin_llh: [48.1, 11.6, 512.25]
 solver: {mode: [batch, fixed-lag]}
+init: {mode: auto, heading_deg: 93.5}
 )");
   EXPECT_TRUE(c.mode_both);
   EXPECT_EQ(c.positions_read.format, PositionFormat::kPlainCsv);
@@ -330,9 +336,9 @@ solver: {mode: [batch, fixed-lag]}
   EXPECT_EQ(c.positions_read.layout.columns->week, 4);
   expect_round_trip(c);
   const std::string text = describe(c);
-  for (const char* want :
-       {"format: ned", "mode: [batch, fixed-lag]", "time: week_tow", "time_offset_s: -18.5",
-        "columns: {time: 0, week: 4, position: [3, 1, 2], sigma: [5, 6, 7]}"})
+  for (const char* want : {"format: ned", "mode: [batch, fixed-lag]", "heading_deg: 93.5",
+                           "time: week_tow", "time_offset_s: -18.5",
+                           "columns: {time: 0, week: 4, position: [3, 1, 2], sigma: [5, 6, 7]}"})
     EXPECT_NE(text.find(want), std::string::npos) << want << "\n" << text;
 }
 
@@ -417,9 +423,9 @@ TEST(FuseSchema, EveryKeyHasADocLineAndOnePath) {
   FuseConfig tight = documented_fuse_defaults();
   tight.coupling = Coupling::kTight;
   const YAML::Node printed[] = {YAML::Load(describe(d)), YAML::Load(describe(tight))};
-  const std::set<std::string> only_when_given = {"gnss.base_llh_deg_m", "gnss.base_xyz_m",
-                                                 "positions.origin_llh", "positions.columns",
-                                                 "solver.position_whitening"};
+  const std::set<std::string> only_when_given = {
+      "gnss.base_llh_deg_m", "gnss.base_xyz_m",  "positions.origin_llh",     "positions.columns",
+      "init.llh_deg_m",      "init.heading_deg", "solver.position_whitening"};
   for (const schema::KeyRow& r : cat.rows()) {
     if (only_when_given.count(r.path)) continue;
     const size_t dot = r.path.find('.');
