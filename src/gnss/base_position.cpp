@@ -39,7 +39,9 @@ constexpr int kMinBaseSppEpochs = 3;
 /// Epochs with a larger PDOP are not used: their SPP can be tens of metres off.
 constexpr double kMaxBaseSppPdop = 10.0;
 
-double median_of(std::vector<double> v) {
+/// The median of one coordinate over the SPP epochs (the mean of the two middle values for an
+/// even count).
+double axis_median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -85,7 +87,7 @@ BaseSpp base_spp(const RinexObs& base, const LsInputs& in, const LsRunOptions& r
   }
   if (out.epochs_used < kMinBaseSppEpochs) return out;
   for (int i = 0; i < 3; ++i)
-    out.p_ecef_m[i] = median_of(xyz[i]);
+    out.p_ecef_m[i] = axis_median(xyz[i]);
   out.valid = true;
   return out;
 }

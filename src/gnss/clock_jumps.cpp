@@ -14,7 +14,8 @@ namespace {
 /// possible, a second's worth is not.
 constexpr double kMaxStep_ms = 1000.0;
 
-double median_of(std::vector<double> v) {
+/// The upper median (for an even count the larger middle value; no averaging of two steps).
+double upper_median(std::vector<double> v) {
   const size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
   return v[mid];
@@ -72,7 +73,7 @@ ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& 
   std::vector<double> x(offsets_m);
   for (double& v : x)
     v -= static_cast<double>(total_ms_) * kClockJump_m;
-  const double median = median_of(x);
+  const double median = upper_median(x);
   if (history_.empty()) {  // the first epoch is the reference
     d.kind = ClockJumpKind::kNone;
     restart({t_s, median, position_budget_m});
