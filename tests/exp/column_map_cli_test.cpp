@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/run_plnav.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -25,11 +26,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-int plnav_layout_cli(const std::string& args, const fs::path& log) {
-  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
-  return std::system(fmt::format("{} {} > {} 2>&1", exe.string(), args, log.string()).c_str());
-}
 
 // Origin of the local files: near the simulated parking lot, not at its first point (so the
 // coordinates are not all small), stated with the decimals a user would write.
@@ -112,9 +108,9 @@ TEST(ColumnMap, HeaderlessLocalUtcFileFusesAndEvaluatesAsItsPlainCsv) {
   test::write_file(c.dir / "csv.yaml",
                    layout_run_file(imu, fmt::format("  file: {}\n", c.pos_csv.string())));
   for (const char* r : {"local", "csv"})
-    ASSERT_EQ(plnav_layout_cli(fmt::format("fuse --config {0}/{1}.yaml --out {0}/{1}_out.csv",
-                                           c.dir.string(), r),
-                               c.dir / (std::string(r) + "_fuse.log")),
+    ASSERT_EQ(test::run_plnav_logged(fmt::format("fuse --config {0}/{1}.yaml --out {0}/{1}_out.csv",
+                                                 c.dir.string(), r),
+                                     c.dir / (std::string(r) + "_fuse.log")),
               0)
         << test::read_file(c.dir / (std::string(r) + "_fuse.log"));
   const auto a = read_trajectory((c.dir / "local_out.csv").string());
@@ -154,7 +150,7 @@ TEST(ColumnMap, HeaderlessLocalUtcFileFusesAndEvaluatesAsItsPlainCsv) {
       {fmt::format("--truth {} --est {}", c.ref_csv.string(), c.pos_csv.string()), "fixes_csv"},
   };
   for (const Eval& e : evals)
-    ASSERT_EQ(plnav_layout_cli(
+    ASSERT_EQ(test::run_plnav_logged(
                   fmt::format("evaluate {} --json {}/{}.json", e.args, c.dir.string(), e.name),
                   c.dir / (std::string(e.name) + ".log")),
               0)
@@ -205,7 +201,7 @@ TEST(ColumnMap, PositionsOutsideTheImuSpanPrintBothSpans) {
   test::write_file(
       c.dir / "late.yaml",
       layout_run_file(imu, fmt::format("  file: {}\n", (c.dir / "late.csv").string())));
-  EXPECT_NE(plnav_layout_cli(
+  EXPECT_NE(test::run_plnav_logged(
                 fmt::format("fuse --config {0}/late.yaml --out {0}/late.csv", c.dir.string()),
                 c.dir / "late.log"),
             0);

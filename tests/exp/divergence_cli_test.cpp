@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/run_plnav.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
@@ -19,11 +20,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run_plnav(const std::string& args, const fs::path& log) {
-  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
-  return std::system(fmt::format("{} {} > {} 2>&1", exe.string(), args, log.string()).c_str());
-}
 
 /// The LS CSV with an ECEF offset of (30, 40, 0) m (50 m) on the rows from t_step_tow_s on.
 std::string with_step(const std::string& csv, double t_step_tow_s, double* first_tow_s) {
@@ -66,13 +62,13 @@ TEST(FuseDivergence, PositionStepOf50mWarnsWithTheTimeAndFailsStrict) {
   std::string base = m[1];
   base.erase(std::remove(base.begin(), base.end(), ' '), base.end());
   const fs::path ls = dir / "ls.csv";
-  ASSERT_EQ(
-      run_plnav(fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
+  ASSERT_EQ(test::run_plnav_logged(
+                fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
                             "{0}/brdc0010.22n --pl-config {0}/pl.yaml --pls PL01,PL02 --max-gps 4 "
                             "--elev-mask 10 --out {2}",
                             sim.string(), base, ls.string()),
                 dir / "ls.log"),
-      0)
+            0)
       << test::read_file(dir / "ls.log");
   const std::string csv = test::read_file(ls);
   double t0_tow_s = 0.0;
@@ -92,12 +88,13 @@ TEST(FuseDivergence, PositionStepOf50mWarnsWithTheTimeAndFailsStrict) {
                        (dir / "fused.csv").string());
   };
   // Clean: no false alarm of either check.
-  ASSERT_EQ(run_plnav(run_file(ls), dir / "clean.log"), 0) << test::read_file(dir / "clean.log");
+  ASSERT_EQ(test::run_plnav_logged(run_file(ls), dir / "clean.log"), 0)
+      << test::read_file(dir / "clean.log");
   const std::string clean = test::read_file(dir / "clean.log");
   EXPECT_NE(clean.find(" 0 jumps; 0 inconsistency warnings"), std::string::npos) << clean;
   // Step: a warning at the first bad update, counted, --strict fails and writes nothing.
   fs::remove(dir / "fused.csv");
-  EXPECT_NE(run_plnav(run_file(dir / "ls_step.csv"), dir / "step.log"), 0);
+  EXPECT_NE(test::run_plnav_logged(run_file(dir / "ls_step.csv"), dir / "step.log"), 0);
   const std::string log = test::read_file(dir / "step.log");
   EXPECT_FALSE(fs::exists(dir / "fused.csv"));
   EXPECT_NE(log.find("--strict"), std::string::npos) << log;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
 #include "exp_fixture.hpp"
 
@@ -23,11 +24,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-int run_plnav(const std::string& args, const fs::path& log) {
-  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
-  return std::system(fmt::format("{} {} > {} 2>&1", exe.string(), args, log.string()).c_str());
-}
 
 struct Counts {
   long flagged = -1, used = -1, skipped = -1, down = -1;
@@ -57,9 +53,9 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
   if (!fs::exists(fs::path(PLNAV_BINARY_DIR) / "plnav")) GTEST_SKIP() << "CLI not built";
   const fs::path dir = test::temp_dir("flagged_cli");
   const fs::path sim = dir / "sim";
-  ASSERT_EQ(run_plnav(fmt::format("simulate {} --out {}", test::default_scenario().string(),
-                                  sim.string()),
-                      dir / "sim.log"),
+  ASSERT_EQ(test::run_plnav_logged(fmt::format("simulate {} --out {}",
+                                               test::default_scenario().string(), sim.string()),
+                                   dir / "sim.log"),
             0)
       << test::read_file(dir / "sim.log");
   // The experiment's LS settings (docs/run.md): base position, 4 highest GPS, 10 deg mask.
@@ -69,13 +65,13 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
   std::string base = m[1];
   base.erase(std::remove(base.begin(), base.end(), ' '), base.end());
   const fs::path ls = dir / "ls.csv";
-  ASSERT_EQ(
-      run_plnav(fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
+  ASSERT_EQ(test::run_plnav_logged(
+                fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
                             "{0}/brdc0010.22n --pl-config {0}/pl.yaml --pls PL01 --max-gps 4 "
                             "--elev-mask 10 --out {2}",
                             sim.string(), base, ls.string()),
                 dir / "ls.log"),
-      0)
+            0)
       << test::read_file(dir / "ls.log");
   const std::string csv = test::read_file(ls);
   const long flagged = count_of(csv, ",chi2_flagged,"), ok = count_of(csv, ",ok,");
@@ -92,9 +88,10 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
                      fmt::format("imu: {{file: {}}}\npositions: {{file: {}, chi2_flagged: {}}}\n"
                                  "lever_arm_frd_m: [0, 0, -0.1249]\n",
                                  (sim / "imu.csv").string(), ls.string(), mode));
-    ASSERT_EQ(run_plnav(fmt::format("fuse --config {} --out {}", (dir / "fuse.yaml").string(),
-                                    (dir / "fused.csv").string()),
-                        dir / "fuse.log"),
+    ASSERT_EQ(test::run_plnav_logged(
+                  fmt::format("fuse --config {} --out {}", (dir / "fuse.yaml").string(),
+                              (dir / "fused.csv").string()),
+                  dir / "fuse.log"),
               0)
         << test::read_file(dir / "fuse.log");
     const auto fuse = counts_in(test::read_file(dir / "fuse.log"), mode);
@@ -108,9 +105,10 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
 
     // plnav evaluate on the same file: the evaluated epochs are the kept ones.
     const fs::path json = dir / "r.json";
-    ASSERT_EQ(run_plnav(fmt::format("evaluate --truth {} --est {} --chi2-flagged {} --json {}",
-                                    (sim / "truth.csv").string(), ls.string(), mode, json.string()),
-                        dir / "eval.log"),
+    ASSERT_EQ(test::run_plnav_logged(
+                  fmt::format("evaluate --truth {} --est {} --chi2-flagged {} --json {}",
+                              (sim / "truth.csv").string(), ls.string(), mode, json.string()),
+                  dir / "eval.log"),
               0)
         << test::read_file(dir / "eval.log");
     const auto eval = counts_in(test::read_file(dir / "eval.log"), mode);
@@ -126,9 +124,9 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
         "fgo: {tc: false}\nconfigurations:\n  - {name: GPS+PL01, pls: [PL01]}\n" +
         "outputs: {plots: false, kml: false, trajectories: false}\n";
     test::write_file(sim / "exp.yaml", e);
-    ASSERT_EQ(run_plnav(fmt::format("run {} --out {}", (sim / "exp.yaml").string(),
-                                    (dir / "run").string()),
-                        dir / "run.log"),
+    ASSERT_EQ(test::run_plnav_logged(fmt::format("run {} --out {}", (sim / "exp.yaml").string(),
+                                                 (dir / "run").string()),
+                                     dir / "run.log"),
               0)
         << test::read_file(dir / "run.log");
     const auto run = counts_in(test::read_file(dir / "run.log"), mode);
@@ -170,10 +168,11 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
                    fmt::format("imu: {{file: {}}}\npositions: {{file: {}, chi2_flagged: use, "
                                "max_pdop: {}}}\nlever_arm_frd_m: [0, 0, -0.1249]\n",
                                (sim / "imu.csv").string(), ls.string(), cap));
-  ASSERT_EQ(run_plnav(fmt::format("fuse --config {} --out {}", (dir / "fuse.yaml").string(),
-                                  (dir / "fused.csv").string()),
-                      dir / "fuse.log"),
-            0)
+  ASSERT_EQ(
+      test::run_plnav_logged(fmt::format("fuse --config {} --out {}", (dir / "fuse.yaml").string(),
+                                         (dir / "fused.csv").string()),
+                             dir / "fuse.log"),
+      0)
       << test::read_file(dir / "fuse.log");
   const std::string log = test::read_file(dir / "fuse.log");
   EXPECT_NE(log.find(fmt::format("{} above positions.max_pdop {}", above, cap)), std::string::npos)
