@@ -20,6 +20,7 @@
 #include "command.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/exp/campaign.hpp"
+#include "plnav/exp/experiment.hpp"
 #include "plnav/exp/simulate_experiment.hpp"
 #include "plnav/sim/scenario.hpp"
 
@@ -120,6 +121,8 @@ void run(const RunArgs& a) {
   const exp::Experiment e = resolve_experiment(a, out, progress);
   progress(fmt::format("experiment '{}' ({}), {} configuration(s), output {}", e.name, e.path,
                        e.configurations.size(), out));
+  // Every key with the value that runs (docs/run.md "Keys"); it loads back as an experiment.
+  if (!a.quiet) std::cerr << "plnav run: resolved experiment\n" << exp::describe_experiment(e);
   exp::CampaignOptions opt;
   opt.seeds = a.seeds;
   opt.seed_offset = a.seed_offset;

@@ -1,20 +1,23 @@
 /// @file experiment.cpp
-/// Strict loader of experiment files (keys and defaults: docs/run.md). Every error names the
-/// experiment file and the line of the offending key, as the scenario loader does (it shares
-/// the scenario loader's strict YAML reader).
+/// Strict loader of experiment files (keys and defaults: docs/run.md). The keys are read
+/// through their one declaration (experiment_keys::experiment_schema, experiment_schema.cpp);
+/// the `ls:` section through its reader below and the fgo module's sections through
+/// fgo::parse_fuse_config, both called from their keys. Every error names the experiment file
+/// and the line of the offending key.
 
 #include "plnav/exp/experiment.hpp"
 
+#include <algorithm>
 #include <filesystem>
-#include <set>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "experiment_keys.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
-#include "plnav/core/position_key.hpp"
+#include "plnav/core/schema.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/gnss/atmosphere.hpp"
@@ -27,11 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using yaml::Reader;
 
-std::string resolve(const std::string& dir, const std::string& p) {
-  const fs::path path(p);
-  return (path.is_absolute() ? path : fs::path(dir) / path).lexically_normal().string();
-}
-
 class Loader {
  public:
   Loader(const std::string& path, bool check_files) : r_(path), check_files_(check_files) {
@@ -43,80 +41,27 @@ class Loader {
   Experiment load() {
     const YAML::Node root = yaml::load_file(r_.file());
     if (!root.IsMap()) throw InputError(r_.file(), 0, "an experiment file must be a map of keys");
-    r_.check_keys(root,
-                  {"name", "inputs", "base", "ls", "fgo", "evaluation", "configurations", "outputs",
-                   "scenario", "seed", "receiver_class", "base_receiver_class"},
-                  "the experiment");
-    e_.name = r_.string(r_.require(root, "name", "the experiment"), "name");
-    if (e_.name.empty() || e_.name.find('/') != std::string::npos)
-      r_.fail(root["name"], "name must be a non-empty word without '/'");
-    inputs(r_.require(root, "inputs", "the experiment"));
+    r_.check_keys(root, experiment_keys::top_level_names(), "the experiment");
+    r_.require(root, "name", "the experiment");
+    const YAML::Node inputs = r_.require(root, "inputs", "the experiment");
+    e_.configurations = default_configurations();  // the default of the configurations key
+    experiment_keys::ReadHooks hooks;
+    hooks.check_files = check_files_;
+    hooks.ls = [this](const YAML::Node& n) { ls(n); };
+    hooks.fgo = [this](const YAML::Node& n) { fgo(n); };
+    schema::YamlRead read(root, r_.file());
+    read.run([&](schema::Visitor& v) { experiment_keys::experiment_schema(v, e_, hooks); });
+    // Absent sections: their class-pair defaults (the classes are read by now).
+    if (!root["ls"]) ls(root["ls"]);
+    if (!root["fgo"]) fgo(root["fgo"]);
+    for (const char* key : {"rover_obs", "nav", "truth"})
+      r_.require(inputs, key, "inputs");
     e_.inputs_line = r_.key_line(root, "inputs");
-    if (root["base"]) base(root["base"]);
-    // The classes first: they are the defaults of the ls and fgo keys read below.
-    const std::string rover =
-        receiver_class_key(r_, root, "receiver_class", std::string(kDefaultReceiverClass));
-    const std::string base = receiver_class_key(r_, root, "base_receiver_class", rover);
-    e_.classes = receiver_pair_defaults(receiver_class(rover), receiver_class(base));
-    ls(root["ls"]);
-    fgo(root["fgo"]);
-    evaluation(root["evaluation"]);
     e_.evaluation.line = r_.key_line(root, "evaluation");
-    configurations(root["configurations"]);
-    outputs(root["outputs"]);
-    if (const YAML::Node s = root["scenario"]) {
-      e_.scenario = file_path(s, "scenario");
-      e_.scenario_line = yaml::line_of(s);
-    }
-    if (const YAML::Node s = root["seed"]) {
-      const long v = r_.integer(s, "seed");
-      if (v < 0) r_.fail(s, "seed must be >= 0");
-      e_.seed = static_cast<uint64_t>(v);
-    }
     return e_;
   }
 
  private:
-  /// A path key: resolved against the experiment's folder; must exist when checking files.
-  std::string file_path(const YAML::Node& n, const std::string& key) {
-    const std::string p = r_.string(n, key);
-    if (p.empty()) r_.fail(n, key + " must be a file name");
-    const std::string full = resolve(e_.dir, p);
-    std::error_code ec;  // the throwing overload names no key (e.g. "File name too long")
-    if (check_files_ && !fs::is_regular_file(full, ec))
-      r_.fail(n,
-              key + ": file '" + full + "' does not exist" + (ec ? " (" + ec.message() + ")" : ""));
-    return full;
-  }
-
-  void inputs(const YAML::Node& n) {
-    r_.check_keys(n, {"rover_obs", "base_obs", "nav", "pl_config", "imu", "truth"}, "inputs");
-    ExperimentInputs& in = e_.inputs;
-    in.rover_obs = file_path(r_.require(n, "rover_obs", "inputs"), "rover_obs");
-    if (n["base_obs"]) in.base_obs = file_path(n["base_obs"], "base_obs");
-    const YAML::Node nav = r_.require(n, "nav", "inputs");
-    if (nav.IsSequence()) {
-      if (nav.size() == 0) r_.fail(nav, "nav must name at least one file");
-      for (const auto& f : nav)
-        in.nav.push_back(file_path(f, "nav"));
-    } else {
-      in.nav.push_back(file_path(nav, "nav"));
-    }
-    if (n["pl_config"]) in.pl_config = file_path(n["pl_config"], "pl_config");
-    if (n["imu"]) in.imu = file_path(n["imu"], "imu");
-    in.truth = file_path(r_.require(n, "truth", "inputs"), "truth");
-  }
-
-  void base(const YAML::Node& n) {
-    const yaml::PositionKeys keys = yaml::PositionKeys::stem("", false);
-    r_.check_keys(n, keys.names(), "base");
-    yaml::PositionRules rules;
-    rules.what = "base";
-    const yaml::Position p = yaml::read_position(r_.at("base"), n, keys, rules);
-    e_.base_ecef_m = p.ecef_m;
-    e_.base_line = p.line;  // later messages (base vs the header) point at the value's key
-  }
-
   void ls(const YAML::Node& n) {
     LsRunOptions& o = e_.ls;
     o.selection.max_gps = 4;
@@ -210,28 +155,28 @@ class Loader {
       e_.fgo.enabled = r_.boolean(n, "fgo (true, false or a map)");
       return;
     }
-    r_.check_keys(
-        n, {"init", "tc", "ablations", "noise", "lever_arm_frd_m", "prior", "solver", "tight"},
-        "fgo");
-    if (const YAML::Node v = n["tc"]) e_.fgo.tc = r_.boolean(v, "tc (true or false)");
-    if (const YAML::Node v = n["ablations"])
-      e_.fgo.ablations = r_.boolean(v, "ablations (true or false)");
-    if (const YAML::Node v = n["init"]) {
-      const std::string s = r_.string(v, "init");
-      if (s == "truth")
-        e_.fgo.init_from_truth = true;
-      else if (s == "auto")
-        e_.fgo.init_from_truth = false;
-      else
-        r_.fail(v, "fgo init must be truth or auto");
+    // fgo's own keys (init, tc, ablations) through their declarations; the option sections
+    // (the fgo file's init section is a different thing) through the fgo module. The values
+    // are shared nodes, so both keep their lines.
+    std::vector<std::string> names(experiment_keys::kFuseSections.begin(),
+                                   experiment_keys::kFuseSections.end());
+    {
+      schema::Catalogue cat;
+      experiment_keys::fgo_own_keys(cat, e_.fgo);
+      for (const schema::KeyRow& row : cat.rows())
+        names.push_back(row.path);
     }
-    // The option sections without 'init' (the fgo file's init section is a different thing);
-    // the values are shared nodes, so the fgo parser's errors keep their lines.
-    YAML::Node options(YAML::NodeType::Map);
-    for (const auto& kv : n)
-      if (kv.first.Scalar() != "init" && kv.first.Scalar() != "tc" &&
-          kv.first.Scalar() != "ablations")
-        options[kv.first] = kv.second;
+    r_.check_keys(n, names, "fgo");
+    YAML::Node own(YAML::NodeType::Map), options(YAML::NodeType::Map);
+    for (const auto& kv : n) {
+      const auto& sections = experiment_keys::kFuseSections;
+      const bool fuse =
+          std::find(sections.begin(), sections.end(), kv.first.Scalar()) != sections.end();
+      (fuse ? options : own)[kv.first] = kv.second;
+    }
+    schema::YamlRead(own, r_.file(), "fgo").run([this](schema::Visitor& v) {
+      experiment_keys::fgo_own_keys(v, e_.fgo);
+    });
     if (options.size() == 0) return;
     fgo::FuseConfig defaults;
     defaults.fgo = e_.fgo.options;
@@ -250,62 +195,6 @@ class Loader {
       r_.fail(n["solver"]["mode"], "fgo solver.mode: plnav run uses the batch smoother");
     e_.fgo.options = c.fgo;
     e_.fgo.tight = c.tight;
-  }
-
-  void evaluation(const YAML::Node& n) {
-    EvaluationSettings& ev = e_.evaluation;
-    if (!n) return;
-    r_.check_keys(n, {"start_s", "duration_s", "reference", "plot_window_s"}, "evaluation");
-    const Reader er = r_.at("evaluation");
-    ev.start_s = er.number(n, "start_s", 0.0, yaml::nonneg(limits::kMaxDuration_s), "s");
-    if (n["duration_s"])
-      ev.duration_s =
-          er.number(n["duration_s"], "duration_s", yaml::positive(limits::kMaxDuration_s), "s");
-    if (const YAML::Node v = n["reference"]) {
-      const std::string s = r_.string(v, "reference");
-      if (s == "antenna")
-        ev.reference = TruthReference::kAntenna;
-      else if (s == "imu")
-        ev.reference = TruthReference::kImu;
-      else
-        r_.fail(v, "reference must be antenna or imu");
-    }
-    ev.plot_window_s =
-        er.number(n, "plot_window_s", ev.plot_window_s, yaml::nonneg(limits::kMaxDuration_s), "s");
-  }
-
-  void configurations(const YAML::Node& n) {
-    if (!n) {
-      e_.configurations = default_configurations();
-      return;
-    }
-    if (!n.IsSequence() || n.size() == 0) r_.fail(n, "configurations must be a non-empty list");
-    std::set<std::string> names;
-    for (const auto& c : n) {
-      r_.check_keys(c, {"name", "pls"}, "a configuration");
-      SignalConfiguration sc;
-      sc.line = yaml::line_of(c);
-      sc.name = r_.string(r_.require(c, "name", "a configuration"), "name");
-      if (sc.name.empty() || sc.name.find_first_of("/ ,") != std::string::npos)
-        r_.fail(c["name"], "configuration name must be a word without '/', ' ' or ','");
-      if (!names.insert(sc.name).second) r_.fail(c, "configuration '" + sc.name + "' twice");
-      if (const YAML::Node p = c["pls"]) {
-        if (!p.IsSequence()) r_.fail(p, "pls must be a list of pseudolite ids, e.g. [PL01]");
-        for (const auto& id : p)
-          sc.pls.push_back(r_.string(id, "pls"));
-      }
-      e_.configurations.push_back(sc);
-    }
-  }
-
-  void outputs(const YAML::Node& n) {
-    if (!n) return;
-    r_.check_keys(n, {"dir", "plots", "kml", "trajectories"}, "outputs");
-    OutputSettings& o = e_.outputs;
-    if (n["dir"]) o.dir = resolve(e_.dir, r_.string(n["dir"], "dir"));
-    if (n["plots"]) o.plots = r_.boolean(n["plots"], "plots");
-    if (n["kml"]) o.kml = r_.boolean(n["kml"], "kml");
-    if (n["trajectories"]) o.trajectories = r_.boolean(n["trajectories"], "trajectories");
   }
 
   Reader r_;

@@ -148,6 +148,20 @@ struct Experiment {
 /// applied: what a run log prints so that the estimator's assumptions are visible.
 std::string describe_estimator_defaults(const Experiment& e);
 
+/// The resolved experiment as YAML (printed where `plnav run` starts): every key of the file
+/// with the value that runs — paths resolved (absolute when the experiment's folder is), the
+/// receiver-class defaults and the fgo module's defaults applied, `fgo` as its map of
+/// fgo.init/tc/ablations and the noise, lever_arm_frd_m, prior, solver and tight sections (the
+/// whitening model as the position_cov_scale it set), `base` as ecef_m. load_experiment of this
+/// text gives e back, every field (tests/exp/experiment_schema_test.cpp).
+std::string describe_experiment(const Experiment& e);
+
+/// The docs/run.md table of experiment keys (between its `<!-- BEGIN GENERATED experiment keys
+/// -->` markers), generated from the keys' one declaration (src/exp/experiment_schema.cpp);
+/// defaults those of a file without the key (receiver class ublox). Throws std::logic_error for
+/// a key without a doc line.
+std::string experiment_keys_markdown();
+
 /// The four configurations of the paper: GPS, GPS+2PL (PL01, PL02), GPS+PL01, GPS+PL02.
 std::vector<SignalConfiguration> default_configurations();
 
