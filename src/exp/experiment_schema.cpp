@@ -108,7 +108,12 @@ void inputs_section(schema::Visitor& v, Experiment& e, const ReadHooks& h) {
 void evaluation_section(schema::Visitor& v, EvaluationSettings& ev) {
   v.number("start_s", ev.start_s, yaml::nonneg(limits::kMaxDuration_s), "s",
            "window start after the first rover epoch (settling)");
-  v.custom("duration_s", {"s", "(0, 604800]", "window length",
+  // The docs range of the optional duration, from the limit it is checked against.
+  static const std::string duration_range = [] {
+    const std::string r = yaml::positive(limits::kMaxDuration_s).describe("");
+    return r.rfind("in ", 0) == 0 ? r.substr(3) : r;
+  }();
+  v.custom("duration_s", {"s", duration_range, "window length",
                           [&ev](const Reader& r, const YAML::Node&, const YAML::Node& d) {
                             ev.duration_s = r.number(d, "duration_s",
                                                      yaml::positive(limits::kMaxDuration_s), "s");
