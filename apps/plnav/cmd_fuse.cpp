@@ -163,16 +163,11 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
                      "gnss.base_xyz_m");
   }
   LsRunOptions lo;
-  lo.codes = parse_code_list(g.code);
-  lo.selection.max_gps = g.max_gps;
-  lo.selection.elev_mask_rad = g.elevation_mask_deg * kDegToRad;
+  apply_ls_keys(g.ls, lo, "gnss.code");  // the LS keys: one schema with plnav ls and experiments
   lo.selection.all_pls = g.all_pls;
   lo.selection.pls = g.pls;
   if (!g.all_pls && !g.pls.empty() && !in.pl_config)
     throw InputError(config_file, 0, "gnss.pls names pseudolites but gnss.pl_config is missing");
-  lo.ls.sat_sigma_a_m = g.sat_sigma_a_m;
-  lo.ls.sat_sigma_b_m = g.sat_sigma_b_m;
-  lo.ls.pl_sigma_m = g.pl_sigma_m;
   lo.estimate_pl_bias = c.tight.estimate_pl_bias;
   lo.keep_rows = true;
   // The base position used against an SPP of the base's own observations (issue 20 item 4).

@@ -16,9 +16,11 @@
 #include "plnav/gnss/base_position.hpp"
 #include "plnav/gnss/ls_epoch.hpp"
 #include "plnav/gnss/ls_output.hpp"
+#include "plnav/gnss/ls_schema.hpp"
 #include "plnav/gnss/receiver_class.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
+#include "schema_cli.hpp"
 
 namespace plnav::cli {
 namespace {
@@ -28,15 +30,14 @@ struct LsArgs {
   std::string iono_coeffs;  ///< "a0,a1,a2,a3,b0,b1,b2,b3" (IS-GPS-200 units) or empty.
   double max_pdop = 0.0;    ///< > 0: epochs with a larger PDOP keep no position.
   std::vector<std::string> nav;
-  std::string systems = "G", pls = "all", code = "C1C", format = "csv", chi2 = "flag";
-  int max_gps = 0, smooth = 0;
-  double elev_mask_deg = kDefaultElevationMaskDeg;
+  std::string pls = "all", format = "csv";
+  /// The LS options (plnav/gnss/ls_schema.hpp): --code, --max-gps, --elev-mask, --sigma-a,
+  /// --sigma-b, --pl-sigma, --systems, --chi2, --chi2-pfa, --pl-bias, --smooth.
+  SchemaCli ls_options{&ls_cli_name};
   /// Estimator receiver classes (docs/ls.md "Receiver classes"); base: empty = the rover's.
   std::string receiver_class = std::string(kDefaultReceiverClass), base_receiver_class;
-  /// Absent: the class pair's weighting (ReceiverPairDefaults).
-  std::optional<double> sigma_a_m, sigma_b_m, pl_sigma_m;
-  double chi2_pfa = 1e-3, match_tol_s = 0.1;
-  bool no_iono = false, no_tropo = false, pl_bias = false, sd_atmosphere = false;
+  double match_tol_s = 0.1;
+  bool no_iono = false, no_tropo = false, sd_atmosphere = false;
   bool scale_cov = false;
 };
 
@@ -72,13 +73,6 @@ Eigen::Vector3d parse_xyz(const std::string& text) {
   return p;
 }
 
-Chi2Mode parse_chi2(const std::string& s) {
-  if (s == "off") return Chi2Mode::kOff;
-  if (s == "flag") return Chi2Mode::kFlag;
-  if (s == "reject") return Chi2Mode::kReject;
-  throw InputError("--chi2: expected off, flag or reject, got '" + s + "'");
-}
-
 /// --receiver-class / --base-receiver-class: the weighting defaults of the pair (SPP: the
 /// rover's class alone, i.e. the pair of two of them).
 ReceiverPairDefaults class_defaults(const LsArgs& a) {
@@ -99,39 +93,23 @@ ReceiverPairDefaults class_defaults(const LsArgs& a) {
 
 LsRunOptions run_options(const LsArgs& a) {
   LsRunOptions o;
-  o.codes = parse_code_list(a.code);
-  for (char c : a.systems) {
-    if (!system_from_letter(c)) throw InputError(fmt::format("--systems: unknown letter '{}'", c));
-  }
-  if (a.systems.empty()) throw InputError("--systems: empty");
-  o.selection.systems = a.systems;
-  if (a.max_gps < 0) throw InputError("--max-gps: must be >= 0 (0 = all)");
-  o.selection.max_gps = a.max_gps;
-  o.selection.elev_mask_rad = a.elev_mask_deg * kDegToRad;
+  // The options not given keep the estimator's defaults (the sigmas: the class pair's).
+  LsKeys k;
+  set_class_defaults(k, class_defaults(a));
+  a.ls_options.apply([&k](schema::Visitor& v) { ls_schema(v, k); });
+  if (!(k.sat_sigma_a_m + k.sat_sigma_b_m > 0.0))
+    throw InputError("--sigma-a, --sigma-b: must not both be 0");
+  apply_ls_keys(k, o, "--code");
   parse_pl_selection(a.pls, o.selection);
-  const ReceiverPairDefaults cls = class_defaults(a);
-  o.ls.sat_sigma_a_m = a.sigma_a_m.value_or(cls.sat_sigma_a_m);
-  o.ls.sat_sigma_b_m = a.sigma_b_m.value_or(cls.sat_sigma_b_m);
-  o.ls.pl_sigma_m = a.pl_sigma_m.value_or(cls.pl_sigma_m);
-  if (!(o.ls.sat_sigma_a_m >= 0.0) || !(o.ls.sat_sigma_b_m >= 0.0) ||
-      !(o.ls.sat_sigma_a_m + o.ls.sat_sigma_b_m > 0.0) || !(o.ls.pl_sigma_m > 0.0)) {
-    throw InputError("sigmas must be positive");
-  }
-  o.ls.chi2_mode = parse_chi2(a.chi2);
-  if (!(a.chi2_pfa > 0.0 && a.chi2_pfa < 1.0)) throw InputError("--chi2-pfa: must be in (0, 1)");
-  o.ls.chi2_false_alarm = a.chi2_pfa;
   o.ls.scale_by_variance_factor = a.scale_cov;
   if (!(a.match_tol_s >= 0.0)) throw InputError("--match-tol: must be >= 0");
   o.match_tolerance_s = a.match_tol_s;
-  if (a.smooth < 0) throw InputError("--smooth: must be >= 0");
-  o.smoothing_epochs = a.smooth;
   o.models.ionosphere = !a.no_iono;
   if (!a.iono_coeffs.empty()) {
     if (a.no_iono) throw InputError("--iono-coeffs and --no-iono: give one of them");
     o.klobuchar_override = parse_klobuchar(a.iono_coeffs, "--iono-coeffs");
   }
   o.models.troposphere = !a.no_tropo;
-  o.estimate_pl_bias = a.pl_bias;
   o.sd_model_atmosphere = a.sd_atmosphere;
   return o;
 }
@@ -215,7 +193,7 @@ void run_ls(const LsArgs& a) {
     if (base) info.input_files.push_back(a.base);
     info.input_files.insert(info.input_files.end(), a.nav.begin(), a.nav.end());
     info.mode = base ? "dgps" : "single";
-    info.elev_mask_deg = a.elev_mask_deg;
+    info.elev_mask_deg = opt.selection.elev_mask_rad * kRadToDeg;
     write_ls_pos(os, run, info, oo);
   }
   os.flush();
@@ -252,15 +230,13 @@ void setup_ls(CLI::App& app) {
                  "Epochs with a larger PDOP keep no position (status pdop_above_max; 0: no limit)")
       ->capture_default_str();
   app.add_option("--pl-config", a->pl_config, "Pseudolite YAML configuration");
-  app.add_option("--systems", a->systems, "Satellite systems (RINEX letters)")
-      ->capture_default_str();
-  app.add_option("--max-gps", a->max_gps, "Use the N highest GPS satellites (0 = all)")
-      ->capture_default_str();
+  // The LS options, from their one declaration (docs/ls.md "LS options"); the sigmas'
+  // defaults shown are the default class's.
+  {
+    LsKeys shown;
+    a->ls_options.add(app, [&shown](schema::Visitor& v) { ls_schema(v, shown); });
+  }
   app.add_option("--pls", a->pls, "Pseudolites: PL01,PL02 | all | none")->capture_default_str();
-  app.add_option("--elev-mask", a->elev_mask_deg, "Satellite elevation mask (deg)")
-      ->capture_default_str();
-  app.add_option("--code", a->code, "Pseudorange code(s) by preference, e.g. C1C or C1C,C1X")
-      ->capture_default_str();
   app.add_option("--format", a->format, "Output: csv | pos")->capture_default_str();
   app.add_option("--out", a->out, "Output file (default stdout)");
   app.add_option("--receiver-class", a->receiver_class,
@@ -269,24 +245,13 @@ void setup_ls(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--base-receiver-class", a->base_receiver_class,
                  "Receiver class of the base (default: the rover's)");
-  app.add_option("--sigma-a", a->sigma_a_m,
-                 "Satellite sigma a (m): s^2 = a^2 + b^2/sin^2(el); default: the class's");
-  app.add_option("--sigma-b", a->sigma_b_m, "Satellite sigma b (m); default: the class's");
-  app.add_option("--pl-sigma", a->pl_sigma_m,
-                 "Pseudolite sigma (m), unless the PL config sets one; default: the class's");
-  app.add_option("--chi2", a->chi2, "Residual test: off | flag | reject")->capture_default_str();
-  app.add_option("--chi2-pfa", a->chi2_pfa, "False-alarm probability of the chi2 test")
-      ->capture_default_str();
   app.add_option("--match-tol", a->match_tol_s, "Rover/base epoch match tolerance (s)")
-      ->capture_default_str();
-  app.add_option("--smooth", a->smooth, "Carrier-smooth the code over N epochs (0 = off)")
       ->capture_default_str();
   app.add_flag("--no-iono", a->no_iono, "SPP: no Klobuchar ionosphere");
   app.add_option("--iono-coeffs", a->iono_coeffs,
                  "Klobuchar a0,a1,a2,a3,b0,b1,b2,b3 (IS-GPS-200 units: s, s/semicircle, ...), "
                  "used instead of the nav header's ION ALPHA/BETA (for a nav file without them)");
   app.add_flag("--no-tropo", a->no_tropo, "SPP: no Saastamoinen troposphere");
-  app.add_flag("--pl-bias", a->pl_bias, "Estimate a GPS-PL inter-system bias (unsynchronised PLs)");
   app.add_flag("--sd-atmosphere", a->sd_atmosphere,
                "Single differences: apply the modelled rover-base atmosphere difference");
   app.add_flag("--scale-cov", a->scale_cov,

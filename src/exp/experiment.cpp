@@ -15,9 +15,11 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
 #include "plnav/core/position_key.hpp"
+#include "plnav/core/schema.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/gnss/atmosphere.hpp"
+#include "plnav/gnss/ls_schema.hpp"
 #include "plnav/gnss/pl_config.hpp"
 #include "plnav/imu/imu_error_model.hpp"
 
@@ -118,84 +120,36 @@ class Loader {
   }
 
   void ls(const YAML::Node& n) {
-    LsRunOptions& o = e_.ls;
-    o.selection.max_gps = 4;
-    o.selection.all_pls = false;
-    // The one estimator default of ls, fuse and experiments (issue 19 item 12).
-    o.selection.elev_mask_rad = kExperimentElevationMaskDeg * kDegToRad;
-    o.ls.sat_sigma_a_m = e_.classes.sat_sigma_a_m;
-    o.ls.sat_sigma_b_m = e_.classes.sat_sigma_b_m;
-    o.ls.pl_sigma_m = e_.classes.pl_sigma_m;
-    if (!n) return;
-    r_.check_keys(n,
-                  {"max_gps", "elevation_mask_deg", "code", "systems", "sat_sigma_a_m",
-                   "sat_sigma_b_m", "pl_sigma_m", "chi2", "chi2_false_alarm", "estimate_pl_bias",
-                   "smoothing_epochs", "chi2_flagged", "iono_coeffs"},
-                  "ls");
-    e_.chi2_flagged = read_flagged_epochs_key(r_.at("ls"), n, "chi2_flagged", e_.chi2_flagged);
-    if (const YAML::Node v = n["iono_coeffs"]) {  // Klobuchar a0..a3, b0..b3 (IS-GPS-200 units)
-      const Eigen::VectorXd c = r_.numbers(v, 8, "iono_coeffs");
-      try {
-        o.klobuchar_override = klobuchar_from_values({c.data(), c.data() + c.size()});
-      } catch (const InputError& ex) {
-        r_.fail(v, std::string("ls.iono_coeffs: ") + ex.what());
-      }
+    // The LS keys: one schema with plnav ls and fuse (plnav/gnss/ls_schema.hpp).
+    LsKeys k;
+    set_class_defaults(k, e_.classes);
+    if (n) {
+      schema::YamlRead(n, r_.file(), "ls").run([&](schema::Visitor& v) {
+        ls_schema(v, k);
+        v.custom("chi2_flagged", {"", "", "use of χ²-flagged epochs (docs/run.md)",
+                                  [&](const Reader& r, const YAML::Node& map, const YAML::Node&) {
+                                    e_.chi2_flagged = read_flagged_epochs_key(
+                                        r, map, "chi2_flagged", e_.chi2_flagged);
+                                  },
+                                  [] { return std::optional<YAML::Node>(); }});
+        v.custom(
+            "iono_coeffs",  // Klobuchar a0..a3, b0..b3 (IS-GPS-200 units)
+            {"", "", "Klobuchar coefficients instead of the nav file's",
+             [&](const Reader& r, const YAML::Node&, const YAML::Node& val) {
+               const Eigen::VectorXd c = r.numbers(val, 8, "iono_coeffs");
+               try {
+                 e_.ls.klobuchar_override = klobuchar_from_values({c.data(), c.data() + c.size()});
+               } catch (const InputError& ex) {
+                 r.fail(val, std::string("ls.iono_coeffs: ") + ex.what());
+               }
+             },
+             [] { return std::optional<YAML::Node>(); }});
+      });
+      if (!(k.sat_sigma_a_m + k.sat_sigma_b_m > 0.0))
+        r_.fail(n, "sat_sigma_a_m and sat_sigma_b_m cannot both be 0");
     }
-    if (const YAML::Node v = n["max_gps"]) {
-      const long m = r_.integer(v, "max_gps");
-      if (m < 0 || m > 32) r_.fail(v, "max_gps must be in 0..32 (0 = all)");
-      o.selection.max_gps = static_cast<int>(m);
-    }
-    if (const YAML::Node v = n["elevation_mask_deg"]) {
-      const double m = r_.number(v, "elevation_mask_deg");
-      if (m < -5.0 || m >= 90.0) r_.fail(v, "elevation_mask_deg must be in [-5, 90)");
-      o.selection.elev_mask_rad = m * kDegToRad;
-    }
-    if (const YAML::Node v = n["code"]) {
-      try {
-        o.codes = parse_code_list(r_.string(v, "code"), "ls.code");
-      } catch (const InputError& ex) {
-        r_.fail(v, ex.what());
-      }
-    }
-    if (const YAML::Node v = n["systems"]) {
-      const std::string s = r_.string(v, "systems");
-      if (s.empty()) r_.fail(v, "systems must be RINEX letters, e.g. G or GE");
-      for (char c : s)
-        if (!system_from_letter(c)) r_.fail(v, std::string("systems: unknown letter '") + c + "'");
-      o.selection.systems = s;
-    }
-    // 0 (one term off) or a plausible range sigma (limits.hpp): 1e-300 overflowed the weights.
-    const Reader lr = r_.at("ls");
-    const yaml::Range sigma =
-        yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
-    o.ls.sat_sigma_a_m = lr.number(n, "sat_sigma_a_m", o.ls.sat_sigma_a_m, sigma, "m");
-    o.ls.sat_sigma_b_m = lr.number(n, "sat_sigma_b_m", o.ls.sat_sigma_b_m, sigma, "m");
-    if (!(o.ls.sat_sigma_a_m + o.ls.sat_sigma_b_m > 0.0))
-      r_.fail(n, "sat_sigma_a_m and sat_sigma_b_m cannot both be 0");
-    o.ls.pl_sigma_m = lr.number(n, "pl_sigma_m", o.ls.pl_sigma_m,
-                                {limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m}, "m");
-    if (const YAML::Node v = n["chi2"]) {
-      const std::string s = r_.string(v, "chi2");
-      if (s == "off")
-        o.ls.chi2_mode = Chi2Mode::kOff;
-      else if (s == "flag")
-        o.ls.chi2_mode = Chi2Mode::kFlag;
-      else if (s == "reject")
-        o.ls.chi2_mode = Chi2Mode::kReject;
-      else
-        r_.fail(v, "chi2 must be off, flag or reject");
-    }
-    o.ls.chi2_false_alarm = r_.positive_or(n, "chi2_false_alarm", o.ls.chi2_false_alarm);
-    if (o.ls.chi2_false_alarm >= 1.0)
-      r_.fail(n["chi2_false_alarm"], "chi2_false_alarm must be < 1");
-    if (const YAML::Node v = n["estimate_pl_bias"])
-      o.estimate_pl_bias = r_.boolean(v, "estimate_pl_bias");
-    if (const YAML::Node v = n["smoothing_epochs"]) {
-      const long s = r_.integer(v, "smoothing_epochs");
-      if (s < 0) r_.fail(v, "smoothing_epochs must be >= 0");
-      o.smoothing_epochs = static_cast<int>(s);
-    }
+    apply_ls_keys(k, e_.ls, "ls.code");
+    e_.ls.selection.all_pls = false;  // the configurations name their PLs
   }
 
   /// 'fgo:' is a flag or a map of the runner's 'init' plus the fgo module's run-file option

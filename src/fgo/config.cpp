@@ -47,7 +47,7 @@ void check_key_pairs(const yaml::Reader& top, const YAML::Node& root, const Fuse
   }
   if (const YAML::Node n = root["gnss"]) {
     const yaml::Reader r = top.at("gnss");
-    if (!(c.gnss.sat_sigma_a_m + c.gnss.sat_sigma_b_m > 0.0))
+    if (!(c.gnss.ls.sat_sigma_a_m + c.gnss.ls.sat_sigma_b_m > 0.0))
       r.fail(n, r.path_of("sat_sigma_a_m") + ", sat_sigma_b_m: must not both be 0");
   }
 }
@@ -61,9 +61,7 @@ double position_whitening_scale(double tau_s, double interval_s) {
 void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c) {
   c.gnss.receiver_class = d.rover_class;
   c.gnss.base_receiver_class = d.base_class;
-  c.gnss.sat_sigma_a_m = d.sat_sigma_a_m;
-  c.gnss.sat_sigma_b_m = d.sat_sigma_b_m;
-  c.gnss.pl_sigma_m = d.pl_sigma_m;
+  set_class_defaults(c.gnss.ls, d);
   c.tight.doppler_sigma_m_s = d.sd_doppler_sigma_m_s;
   c.tight.clock_white_frequency_m_sqrt_s = d.sd_clock_white_frequency_m_sqrt_s;
   c.tight.clock_random_walk_frequency_m_s_sqrt_s = d.sd_clock_random_walk_frequency_m_s_sqrt_s;

@@ -107,21 +107,7 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
               if (!g.has_base_xyz) return std::nullopt;
               return vec3_node(g.base_xyz_m);
             }});
-  v.custom("code", {"", "`C1C`, or codes joined by commas", "pseudorange code(s), e.g. `C1C,C1X`",
-                    [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
-                      g.code = r.string(n, "code");
-                      // Checked here, so the message names gnss.code and its line.
-                      try {
-                        (void)parse_code_list(g.code, r.path_of("code"));
-                      } catch (const InputError& e) {
-                        r.fail(n, e.what());
-                      }
-                    },
-                    [&g] { return std::optional<YAML::Node>(YAML::Node(g.code)); }});
-  v.integer("max_gps", g.max_gps, 0, 32, "", "N highest GPS satellites (0 = all above the mask)");
-  v.number("elevation_mask_deg", g.elevation_mask_deg, {-90.0, 89.999}, "deg",
-           "satellite elevation mask: the one estimator default of `plnav ls`, fuse and "
-           "experiments (`kDefaultElevationMaskDeg`, RTKLIB rnx2rtkp's 15°; docs/ls.md)");
+  ls_selection_keys(v, g.ls);  // code, max_gps, elevation_mask_deg (docs/ls.md "LS options")
   v.custom(
       "pls",
       {"", "`all`, `none` or a list of ids", "PL ids to use (`[PL01]`), `none` (= `[]`) or `all`",
@@ -146,14 +132,7 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
            list.push_back(id);
          return std::optional<YAML::Node>(list);
        }});
-  const Range sigma = zero_or(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m);
-  v.number("sat_sigma_a_m", g.sat_sigma_a_m, sigma, "m",
-           "LS weighting (undifferenced), sigma² = a² + b²/sin²(el); default the class pair's");
-  v.number("sat_sigma_b_m", g.sat_sigma_b_m, sigma, "m",
-           "likewise (a and b not both 0); default the class pair's");
-  v.number("pl_sigma_m", g.pl_sigma_m,
-           between(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m",
-           "PL range sigma; default the class pair's");
+  ls_weighting_keys(v, g.ls);  // sat_sigma_a_m, sat_sigma_b_m, pl_sigma_m
 }
 
 void tight_section(schema::Visitor& v, TightOptions& t) {

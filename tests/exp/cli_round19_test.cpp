@@ -116,7 +116,7 @@ TEST(Round19Cli, UnknownCommandIsNamedAndHelpIsCapitalised) {
 
 // Item 12: one elevation-mask default for plnav ls, the TC run file and experiments.
 TEST(Round19Cli, OneElevationMaskDefault) {
-  const double fuse_deg = fgo::documented_fuse_defaults().gnss.elevation_mask_deg;
+  const double fuse_deg = fgo::documented_fuse_defaults().gnss.ls.elevation_mask_deg;
   EXPECT_EQ(fuse_deg, kDefaultElevationMaskDeg);
   EXPECT_NEAR(SelectionOptions{}.elev_mask_rad, fuse_deg * kDegToRad, 1e-15);  // plnav ls
   // An experiment without ls.elevation_mask_deg (the emitted one minus that line), next to it

@@ -73,7 +73,9 @@ TEST(Experiment, OmittedKeysTakeTheDocumentedDefaults) {
              "name: minimal\ninputs: {rover_obs: rover.obs, base_obs: base.obs, nav: "
              "brdc0010.22n, pl_config: pl.yaml, truth: truth.csv}\n");
   const exp::Experiment e = exp::load_experiment(p.string());
-  EXPECT_EQ(e.ls.selection.max_gps, 4);
+  // Every GPS satellite above the mask: the one LS schema's default of plnav ls, fuse and
+  // experiments (docs/ls.md "LS options"; experiments defaulted to 4 before).
+  EXPECT_EQ(e.ls.selection.max_gps, 0);
   // The one estimator default of plnav ls, fuse and experiments, rnx2rtkp's 15 deg (issue 19
   // item 12; issue 8 item 7 had set 10 deg for experiments only).
   EXPECT_NEAR(e.ls.selection.elev_mask_rad, 15.0 * kDegToRad, 1e-12);

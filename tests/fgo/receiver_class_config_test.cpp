@@ -25,8 +25,8 @@ TEST(FuseReceiverClass, DefaultsAreTheUbloxPair) {
   for (const FuseConfig& c : {documented_fuse_defaults(), parse_run("coupling: tight\n")}) {
     EXPECT_EQ(c.gnss.receiver_class, "ublox");
     EXPECT_EQ(c.gnss.base_receiver_class, "ublox");
-    EXPECT_EQ(c.gnss.sat_sigma_a_m, d.sat_sigma_a_m);
-    EXPECT_EQ(c.gnss.pl_sigma_m, d.pl_sigma_m);
+    EXPECT_EQ(c.gnss.ls.sat_sigma_a_m, d.sat_sigma_a_m);
+    EXPECT_EQ(c.gnss.ls.pl_sigma_m, d.pl_sigma_m);
     EXPECT_EQ(c.tight.doppler_sigma_m_s, d.sd_doppler_sigma_m_s);
     EXPECT_EQ(c.tight.clock_white_frequency_m_sqrt_s, d.sd_clock_white_frequency_m_sqrt_s);
     EXPECT_EQ(c.tight.pseudorange_sigma_scale, d.pseudorange_sigma_scale);
@@ -46,8 +46,8 @@ TEST(FuseReceiverClass, ClassPairSetsDefaultsAndExplicitKeysWin) {
   EXPECT_EQ(c.gnss.receiver_class, "sdr");
   EXPECT_EQ(c.gnss.base_receiver_class, "geodetic");
   EXPECT_EQ(c.tight.doppler_sigma_m_s, 0.5);
-  EXPECT_EQ(c.gnss.pl_sigma_m, 3.0);
-  EXPECT_NEAR(c.gnss.sat_sigma_a_m,
+  EXPECT_EQ(c.gnss.ls.pl_sigma_m, 3.0);
+  EXPECT_NEAR(c.gnss.ls.sat_sigma_a_m,
               std::sqrt(0.5 * (sdr.sat_sigma_a_m * sdr.sat_sigma_a_m +
                                geo.sat_sigma_a_m * geo.sat_sigma_a_m)),
               1e-15);

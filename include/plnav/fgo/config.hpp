@@ -9,6 +9,7 @@
 #include "plnav/fgo/init.hpp"
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
+#include "plnav/gnss/ls_schema.hpp"
 #include "plnav/gnss/receiver_class.hpp"
 #include "plnav/gnss/selection.hpp"
 #include "plnav/imu/imu_io.hpp"
@@ -38,10 +39,7 @@ struct GnssInputs {
   /// most one of the two is given).
   bool has_base_xyz = false;
   Eigen::Vector3d base_xyz_m = Eigen::Vector3d::Zero();
-  long base_xyz_line = 0;    ///< Line of gnss.base_xyz_m in the run file (for messages).
-  std::string code = "C1C";  ///< Pseudorange code(s), "C1C" or "C1C,C1X".
-  int max_gps = 0;           ///< N highest GPS satellites; 0 = all above the mask.
-  double elevation_mask_deg = kDefaultElevationMaskDeg;  ///< plnav/gnss/selection.hpp
+  long base_xyz_line = 0;        ///< Line of gnss.base_xyz_m in the run file (for messages).
   std::vector<std::string> pls;  ///< PL ids to use; empty with all_pls = false: none.
   bool all_pls = true;
   /// Estimator receiver classes (plnav/gnss/receiver_class.hpp, docs/ls.md "Receiver
@@ -50,10 +48,10 @@ struct GnssInputs {
   /// doppler_sigma_m_s, clock densities and pseudorange_sigma_scale; explicit keys override.
   std::string receiver_class = std::string(kDefaultReceiverClass);
   std::string base_receiver_class = std::string(kDefaultReceiverClass);
-  /// LS weighting (undifferenced, m): default the class pair's (ReceiverPairDefaults).
-  double sat_sigma_a_m = default_receiver_pair().sat_sigma_a_m;
-  double sat_sigma_b_m = default_receiver_pair().sat_sigma_b_m;
-  double pl_sigma_m = default_receiver_pair().pl_sigma_m;
+  /// The shared LS keys (plnav/gnss/ls_schema.hpp: code, max_gps, elevation_mask_deg, the
+  /// weighting; the sigmas default to the class pair's). Its run keys (chi2, ...) keep their
+  /// defaults: TC runs the LS with the same defaults as plnav ls and experiments.
+  LsKeys ls;
 };
 
 /// Where `plnav fuse` writes states (output.at; docs/fgo.md).
