@@ -82,11 +82,12 @@ class SchemaCli {
     Register(SchemaCli& s, CLI::App& app) : s_(s), app_(app) {}
     void number(std::string_view n, double& f, const yaml::Range& r, std::string_view unit,
                 std::string_view doc) override {
-      add(n, doc, unit, schema::number_text(f), r.describe(unit));
+      add(n, doc, "", schema::number_text(f), r.describe(unit), "FLOAT");
     }
     void integer(std::string_view n, int& f, long min, long max, std::string_view unit,
                  std::string_view doc) override {
-      add(n, doc, unit, std::to_string(f), fmt::format("in {}..{}", min, max));
+      add(n, doc, "", std::to_string(f),
+          fmt::format("in {}..{}{}{}", min, max, unit.empty() ? "" : " ", unit), "INT");
     }
     void boolean(std::string_view n, bool&, std::string_view doc) override {
       Given& g = s_.given_[key(n)];
@@ -98,14 +99,14 @@ class SchemaCli {
       if (def.empty())
         if (const auto node = k.write ? k.write() : std::nullopt; node && node->IsScalar())
           def = node->Scalar();
-      add(n, k.doc, k.unit, def, std::string(k.range));
+      add(n, k.doc, k.unit, def, std::string(k.range), "TEXT");
     }
     void choice_index(std::string_view n, const std::vector<std::string_view>& words, int& index,
                       std::string_view doc) override {
       std::string list;
       for (std::string_view w : words)
         list += (list.empty() ? "" : " | ") + std::string(w);
-      add(n, doc, "", index >= 0 ? std::string(words[size_t(index)]) : "", list);
+      add(n, doc, "", index >= 0 ? std::string(words[size_t(index)]) : "", list, "WORD");
     }
 
    private:
@@ -115,13 +116,13 @@ class SchemaCli {
       return s;
     }
     void add(std::string_view n, std::string_view doc, std::string_view unit,
-             const std::string& def, const std::string& range) {
+             const std::string& def, const std::string& range, const char* type) {
       Given& g = s_.given_[key(n)];
       g.cli = s_.naming_(key(n));
       std::string help = capital(doc);
       if (!unit.empty()) help += " (" + std::string(unit) + ")";
       if (!range.empty()) help += "; " + range;
-      g.option = app_.add_option(g.cli, g.text, help);
+      g.option = app_.add_option(g.cli, g.text, help)->type_name(type);
       if (!def.empty()) g.option->default_str(def);
     }
     SchemaCli& s_;
