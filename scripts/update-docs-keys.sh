@@ -1,6 +1,7 @@
 #!/bin/sh
-# Regenerates the key tables of docs/fgo.md from the run-file schema (fgo::fuse_schema) and the
-# experiment key table of docs/run.md from the experiment schema (src/exp/experiment_schema.cpp):
+# Regenerates the key tables of docs/fgo.md from the run-file schema (fgo::fuse_schema), the
+# experiment key table of docs/run.md from the experiment schema (src/exp/experiment_schema.cpp),
+# the LS options table of docs/ls.md from the LS schema (ls_schema, plnav/gnss/ls_schema.hpp):
 # the text between the `<!-- BEGIN GENERATED ... -->` / `<!-- END GENERATED ... -->` markers.
 # Usage: scripts/update-docs-keys.sh [BUILD_DIR]   (default: build)
 set -e
@@ -8,5 +9,5 @@ cd "$(dirname "$0")/.."
 build=${1:-build}
 cmake --build "$build" --target test_fgo test_exp -j2
 PLNAV_UPDATE_DOCS=1 "$build/tests/test_fgo" --gtest_filter='FuseSchema.DocsTablesAreTheGeneratedOnes'
-PLNAV_UPDATE_DOCS=1 "$build/tests/test_exp" --gtest_filter='ExperimentSchema.DocsTableIsTheGeneratedOne'
-git diff --stat -- docs/fgo.md docs/run.md
+PLNAV_UPDATE_DOCS=1 "$build/tests/test_exp" --gtest_filter='ExperimentSchema.DocsTableIsTheGeneratedOne:LsSchema.DocsTableIsTheGeneratedOne'
+git diff --stat -- docs/fgo.md docs/run.md docs/ls.md
