@@ -1,10 +1,16 @@
 #pragma once
 /// @file config_detail.hpp
-/// Pieces of the PLAN.yaml reader shared by config.cpp and config_sites.cpp.
+/// Pieces of the PLAN.yaml schema shared by config.cpp (parsing, the checks of two keys),
+/// config_schema.cpp (site, area, time, signals, objective, optimiser) and config_sites.cpp
+/// (pseudolite sites, candidate segments and polygons).
 
+#include <initializer_list>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "plnav/core/limits.hpp"
+#include "plnav/core/schema.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/plan/config.hpp"
 
@@ -16,6 +22,12 @@ namespace plnav::plan {
 inline constexpr double kDatumHorizontal_m = limits::kMaxAreaHorizontal_m;
 inline constexpr double kDatumVertical_m = limits::kMaxAreaVertical_m;
 
+/// Sizes the planner refuses before allocating (not physical, so not in limits.hpp): a typo in
+/// a spacing or a step must not ask for gigabytes.
+inline constexpr double kMaxGridPoints = 4.0e6;   ///< area.grid points
+inline constexpr double kMaxEpochs = 1.0e5;       ///< time.duration_s / time.step_s
+inline constexpr size_t kMaxCandidates = 100000;  ///< candidate sites of all forms together
+
 /// Throws (at n) when enu lies outside the area's local datum.
 void check_datum(const yaml::Reader& r, const YAML::Node& n, const std::string& what,
                  const Eigen::Vector3d& enu_m);
@@ -24,7 +36,32 @@ void check_datum(const yaml::Reader& r, const YAML::Node& n, const std::string& 
 SiteSpec read_site_spec(const yaml::Reader& r, const YAML::Node& n, const PlanConfig& c,
                         const std::string& what);
 
-/// The candidates section (k, distances, sites, segments, polygons).
-void read_candidates(const yaml::Reader& r, const YAML::Node& n, PlanConfig& c);
+/// signals.fixed_pseudolites (a list of site entries).
+schema::Custom fixed_pseudolites_key(PlanConfig& c);
+/// The keys of the candidates section (k, distances, sites, segments, polygons).
+void candidates_section(schema::Visitor& v, PlanConfig& c);
+/// After reading: distances, duplicate ids, k against the candidates (at the candidates map).
+void check_candidates(const yaml::Reader& r, const YAML::Node& n, PlanConfig& c);
 
+namespace plan_keys {
+
+/// A flow YAML list of shortest round-trip numbers.
+inline YAML::Node flow_numbers(std::initializer_list<double> xs) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  for (double x : xs)
+    n.push_back(schema::number_node(x));
+  return n;
+}
+inline YAML::Node flow_vec3(const Eigen::Vector3d& v) {
+  return flow_numbers({v.x(), v.y(), v.z()});
+}
+/// An empty flow map or list.
+inline YAML::Node flow_node(YAML::NodeType::value type) {
+  YAML::Node n(type);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+}  // namespace plan_keys
 }  // namespace plnav::plan

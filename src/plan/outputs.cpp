@@ -201,6 +201,16 @@ std::string plan_grid_csv(const PlanRun& run) {
   return o;
 }
 
+std::string plan_resolved_yaml(const PlanRun& run) {
+  PlanConfig c = run.config;
+  // Absolute file names: the copy in the output folder runs from anywhere.
+  for (std::string* p : {&c.nav_file, &c.trajectory_file})
+    if (!p->empty()) *p = std::filesystem::absolute(*p).lexically_normal().string();
+  return "# The plan configuration that ran (plnav plan; keys: docs/plan.md): every key with its\n"
+         "# value, defaults filled in. `plnav plan resolved.yaml` runs the same plan.\n" +
+         describe(c);
+}
+
 std::vector<std::string> write_plan_outputs(const PlanRun& run, const std::string& out_dir) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -208,8 +218,9 @@ std::vector<std::string> write_plan_outputs(const PlanRun& run, const std::strin
   const auto path = [&](const std::string& n) {
     return (std::filesystem::path(out_dir) / n).string();
   };
-  std::vector<std::string> files = {"plan.json", "pl.yaml", "grid.csv"};
+  std::vector<std::string> files = {"plan.json", "pl.yaml", "grid.csv", "resolved.yaml"};
   write_file(path("plan.json"), plan_json(run));
+  write_file(path("resolved.yaml"), plan_resolved_yaml(run));
   write_file(path("pl.yaml"), plan_pl_yaml(run));
   write_file(path("grid.csv"), plan_grid_csv(run));
 

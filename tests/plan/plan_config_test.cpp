@@ -89,7 +89,7 @@ TEST(PlanConfig, BadInputNamesTheLine) {
                "empty area");
   expect_error(with_line(5, "  points_enu_m: []"), 5, "empty area");
   expect_error(with_line(8, "  duration_s: ten"), 8, "must be a finite number");
-  expect_error(with_line(23, "objective: {metric: tdop}"), 23, "metric must be");
+  expect_error(with_line(23, "objective: {metric: tdop}"), 23, "objective.metric: must be");
   expect_error(with_line(14, "    - {id: PL01, sat: E51, sigma_m: 1.8}"), 14, "needs exactly one");
   expect_error(with_line(20, "    - {id: A, position_enu_m: [-60, 60, 10]}"), 20,
                "duplicate pseudolite id 'A'");

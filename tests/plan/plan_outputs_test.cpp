@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "plan_config_same.hpp"
 #include "plan_test_util.hpp"
 #include "plnav/gnss/pl_config.hpp"
 #include "plnav/plan/maps.hpp"
@@ -55,7 +56,10 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("plnav_plan_out_" + std::to_string(::getpid()));
   const auto files = write_plan_outputs(run, dir.string());
-  EXPECT_EQ(files.size(), 7u);
+  EXPECT_EQ(files.size(), 8u);
+  // resolved.yaml: the configuration that ran, parsed back from the written file (the nav file
+  // is named absolutely in both).
+  plan_test::expect_same(load_plan_config((dir / "resolved.yaml").string()), run.config);
 
   // pl.yaml: the fixed PL, then the chosen sites, loadable and at the chosen positions.
   const PlConfig pl = load_pl_config((dir / "pl.yaml").string());

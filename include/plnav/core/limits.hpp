@@ -38,6 +38,10 @@ inline constexpr double kMaxAbsSimOriginLatitude_deg = 89.0;
 /// areas (the highest ground is ~8.8 km); the simulator's troposphere, sky masks and ground
 /// pseudolites model nothing above, and 1e4 km was a unit slip.
 inline constexpr double kMaxSiteOriginHeight_m = 10000.0;
+/// Rover antenna height (m) of a planned grid: the ENU up of the grid plane at the origin,
+/// within +-1 km (a mast, a roof deck, a hillside area below or above the origin); farther is a
+/// unit slip (mm or ft written as m) long before the area's 5 km vertical datum limit.
+inline constexpr double kMaxPlanAntennaHeight_m = 1000.0;
 /// Elevation mask range (deg) of the simulator and the planner: -5 deg lets a receiver on a
 /// mast or a hill track below its horizon; above 89 deg no satellite is left to track.
 inline constexpr double kMinElevationMask_deg = -5.0;
@@ -80,6 +84,14 @@ inline constexpr double kMaxNoiseDensity = 1e3;
 /// a thousand times below carrier-phase noise (~1 mm); a smaller sigma claims what no
 /// receiver measures, and 1e-300 made the weights 1/sigma^2 overflow to inf inside Ceres.
 inline constexpr double kMinRangeSigma_m = 1e-6;
+/// Code sigma (m) of a planned pseudolite (PLAN.yaml signals.pl_sigma_m, a site's sigma_m): at
+/// least 1 mm, the carrier-phase level that no code measurement reaches; a smaller one makes one
+/// pseudolite row outweigh every satellite row (0.3 m) by more than 1e5 in sigma3d_m.
+inline constexpr double kMinPlanPseudoliteSigma_m = 1e-3;
+/// Largest sigma (m) of any planned signal (PLAN.yaml signals.sat_sigma_a_m, sat_sigma_b_m,
+/// pl_sigma_m, a site's sigma_m): 1 km, where a row weighs 1e-6 of a 1 m row and adds nothing
+/// to the planned LS; a larger one is a unit slip.
+inline constexpr double kMaxPlanSigma_m = 1e3;
 /// Smallest velocity / range-rate sigma (m/s): 1 um/s, a thousand times below the Doppler
 /// noise of a geodetic receiver (~1 mm/s).
 inline constexpr double kMinVelocitySigma_m_s = 1e-6;

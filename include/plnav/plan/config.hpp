@@ -1,9 +1,10 @@
 #pragma once
 /// @file config.hpp
 /// PLAN.yaml: the site, the area, the time span, the signals, the candidate pseudolite sites,
-/// the objective and the optimiser. Every key, unit and default: docs/plan.md. Unknown or
-/// duplicate keys, values of the wrong type or range, a site outside the local ENU datum of the
-/// area, k larger than the candidates and an empty area are InputErrors naming file and line.
+/// the objective and the optimiser. Every key, unit and default: docs/plan.md (its key table is
+/// generated from plan_schema). Unknown or duplicate keys, values of the wrong type or range, a
+/// site outside the local ENU datum of the area, k larger than the candidates and an empty area
+/// are InputErrors naming file and line.
 
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/sat_id.hpp"
+#include "plnav/core/schema.hpp"
 #include "plnav/plan/evaluator.hpp"
 #include "plnav/plan/geometry.hpp"
 #include "plnav/plan/optimiser.hpp"
@@ -28,6 +30,28 @@ struct SiteSpec {
   double sigma_m = 0.5;                             ///< Undifferenced code sigma (m).
   std::optional<SatId> sat;                         ///< RINEX id of its signal, when given.
   long line = 0;                                    ///< Line of its entry.
+  /// The position as written, printed back by describe(): its key (`position_enu_m`,
+  /// `position_llh_deg_m` or `position_ecef_m`) and its three numbers in that key's unit.
+  std::string position_key;
+  Eigen::Vector3d position_given = Eigen::Vector3d::Zero();
+};
+
+/// candidates.segments[]: sites evenly spaced from from_enu_m to to_enu_m, both ends included.
+struct SegmentSpec {
+  std::string id;
+  Eigen::Vector3d from_enu_m = Eigen::Vector3d::Zero(), to_enu_m = Eigen::Vector3d::Zero();
+  double spacing_m = 0.0;  ///< Largest gap between neighbours (m).
+  double sigma_m = 0.5;    ///< Code sigma of its sites (m; default signals.pl_sigma_m).
+  long line = 0;
+};
+
+/// candidates.polygons[]: a lattice at spacing_m inside the polygon, at height up_m.
+struct PolygonSpec {
+  std::string id;
+  std::vector<Eigen::Vector2d> vertices_en_m;  ///< ENU east, north (m), at least 3.
+  double up_m = 0.0, spacing_m = 0.0;          ///< ENU up of the sites, lattice step (m).
+  double sigma_m = 0.5;                        ///< Code sigma of its sites (m).
+  long line = 0;
 };
 
 enum class AreaKind : uint8_t { kGrid, kPoints, kTrajectory };
@@ -57,9 +81,13 @@ struct PlanConfig {
   double pl_sigma_m = 0.5;  ///< Default sigma of pseudolites (m).
   std::vector<SiteSpec> fixed;
   // candidates
-  std::vector<SiteSpec> candidates;  ///< Sites, segments and polygons sampled, in file order.
-  double min_distance_m = 0.0;       ///< To every area point (near-far); >= 0.1 always applies.
-  double max_distance_m = 0.0;       ///< 0: no limit.
+  /// Sites, then the samples of the segments, then of the polygons (the optimiser's order).
+  std::vector<SiteSpec> candidates;
+  std::vector<SiteSpec> candidate_sites;  ///< candidates.sites as given.
+  std::vector<SegmentSpec> segments;      ///< candidates.segments as given.
+  std::vector<PolygonSpec> polygons;      ///< candidates.polygons as given.
+  double min_distance_m = 0.0;  ///< To every area point (near-far); >= 0.1 always applies.
+  double max_distance_m = 0.0;  ///< 0: no limit.
   long k_line = 0;
   // objective, optimiser
   Objective objective;
@@ -82,5 +110,19 @@ PlanConfig load_plan_config(const std::string& path);
 /// Parses PLAN.yaml text; relative paths resolve against base_dir.
 PlanConfig parse_plan_config(const std::string& yaml_text, const std::string& source_name,
                              const std::string& base_dir);
+
+/// The one declaration of every PLAN.yaml key (name, field, range, unit, doc line; see
+/// plnav/core/schema.hpp), in file order. parse_plan_config reads through it (plus the checks
+/// that involve two keys), describe writes through it, and the docs/plan.md key table is
+/// generated from it (plan_keys_markdown). base_dir anchors relative paths when reading.
+void plan_schema(schema::Visitor& v, PlanConfig& c, const std::string& base_dir = {});
+/// The resolved plan configuration as PLAN.yaml text: every key with the value that runs
+/// (defaults filled in, each site's sigma_m written out, the area's one form, no time section
+/// with area.use_file_times). parse_plan_config of this text gives c back, field for field
+/// (paths as stored: relative ones stay relative to the working directory).
+std::string describe(const PlanConfig& c);
+/// The docs/plan.md key table (between `<!-- BEGIN GENERATED plan keys -->` and its END
+/// marker), defaults those of a default PlanConfig.
+std::string plan_keys_markdown();
 
 }  // namespace plnav::plan

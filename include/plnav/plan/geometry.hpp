@@ -22,6 +22,7 @@
 #include "plnav/core/gps_time.hpp"
 #include "plnav/core/sat_id.hpp"
 #include "plnav/gnss/ephemeris.hpp"
+#include "plnav/gnss/selection.hpp"
 #include "plnav/gnss/sky_sectors.hpp"
 
 namespace plnav::plan {
@@ -58,8 +59,9 @@ struct Transmitter {
 
 /// Signal selection and weighting of the planned LS.
 struct GeometryOptions {
-  int max_gps = 4;                          ///< N highest GPS above the mask; 0 = all.
-  double elev_mask_rad = 15.0 * kDegToRad;  ///< Satellite elevation mask.
+  int max_gps = 4;  ///< N highest GPS above the mask; 0 = all.
+  /// Satellite elevation mask (PLAN.yaml signals.elevation_mask_deg): by default `plnav ls`'s.
+  double elev_mask_rad = kDefaultElevationMaskDeg * kDegToRad;
   /// False: DOP rows (unit weight). True: rows weighted as plnav's single-difference LS:
   /// sigma = sqrt(2) sigma_1, sigma_1^2 = a^2 + b^2 / sin^2(max(el, 5 deg)) for satellites and
   /// the pseudolite's sigma_m (so Q is the LS position covariance in m^2).

@@ -48,12 +48,15 @@ struct PlanRun {
 /// area line, naming the cause) and for bad referenced files.
 PlanRun run_plan(const PlanConfig& cfg);
 
-/// Writes plan.json, pl.yaml, grid.csv and the SVG maps into out_dir (created); returns the
-/// file names written.
+/// Writes plan.json, pl.yaml, grid.csv, resolved.yaml and the SVG maps into out_dir (created);
+/// returns the file names written.
 std::vector<std::string> write_plan_outputs(const PlanRun& run, const std::string& out_dir);
 
 /// The pl.yaml text (load_pl_config format): the fixed pseudolites, then the chosen sites.
 std::string plan_pl_yaml(const PlanRun& run);
+/// The resolved.yaml text: describe(run.config) with the file names made absolute, so that
+/// load_plan_config of the written file gives run.config back (up to those names).
+std::string plan_resolved_yaml(const PlanRun& run);
 /// The plan.json text.
 std::string plan_json(const PlanRun& run);
 /// The grid.csv text: one row per area point.
