@@ -213,7 +213,7 @@ void candidates_section(schema::Visitor& v, PlanConfig& c) {
             [&c](const Reader& r, const YAML::Node&, const YAML::Node& k) {
               // Checked against the candidates once they are read (check_candidates).
               c.optimiser.k =
-                  static_cast<int>(r.integer(k, "k", -1000000, static_cast<long>(kMaxCandidates)));
+                  static_cast<int>(r.integer(k, "k", 0, static_cast<long>(kMaxCandidates)));
               c.k_line = yaml::line_of(k);
             },
             [&c] { return std::optional<YAML::Node>(std::to_string(c.optimiser.k)); }, "required"});

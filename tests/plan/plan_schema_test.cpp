@@ -141,6 +141,15 @@ TEST(PlanSchema, PointAndTrajectoryAreasPrintAndParseBack) {
       << tt;
 }
 
+// The shipped example (a segment, a polygon, a base, relative nav path) prints and parses back.
+TEST(PlanSchema, ExamplePlanPrintsAndParsesBack) {
+  const PlanConfig c =
+      load_plan_config(std::string(PLNAV_SOURCE_DIR) + "/examples/parking_lot_plan/plan.yaml");
+  EXPECT_EQ(c.segments.size(), 1u);
+  EXPECT_EQ(c.polygons.size(), 1u);
+  expect_round_trip(c);
+}
+
 /// Whether a YAML map holds a value at a dotted path (recursion on const nodes: assigning a
 /// yaml-cpp Node would write into the tree).
 bool has_path(const YAML::Node& n, const std::string& path) {

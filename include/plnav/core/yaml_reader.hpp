@@ -15,8 +15,9 @@
 ///    (docs/limits.md lists every one of them with its reason).
 ///
 /// How to add a key of a schema-driven file (the `plnav fuse` run file, `fgo:` of experiments:
-/// fgo::fuse_schema in src/fgo/config_schema.cpp and config_tight_schema.cpp; the mechanism is
-/// plnav/core/schema.hpp):
+/// fgo::fuse_schema in src/fgo/config_schema.cpp and config_tight_schema.cpp; PLAN.yaml:
+/// plan::plan_schema in src/plan/config_schema.cpp and config_sites.cpp, docs/plan.md; the
+/// mechanism is plnav/core/schema.hpp):
 ///  1. add the field to the options struct with its default written in the documented unit
 ///     (a named constant if the stored value is SI: `kDefaultRollPitch_deg = 2.0`, converted
 ///     once, never a rounded SI literal next to a documented value);
@@ -38,7 +39,7 @@
 ///  4. test one good value and one refused value (assert the file:line of the error); the
 ///     print/parse-back test (tests/fgo/fuse_schema_test.cpp) covers the key once its fixture
 ///     sets a non-default value and expect_same compares the field.
-/// Files not yet on a schema (scenario, PLAN.yaml, ...) read keys with the typed calls below
+/// Files not yet on a schema (scenario, ...) read keys with the typed calls below
 /// after a check_keys(...) listing every allowed name, and keep their docs tables by hand.
 
 #include <initializer_list>
