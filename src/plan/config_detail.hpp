@@ -27,6 +27,16 @@ inline constexpr double kDatumVertical_m = limits::kMaxAreaVertical_m;
 inline constexpr double kMaxGridPoints = 4.0e6;   ///< area.grid points
 inline constexpr double kMaxEpochs = 1.0e5;       ///< time.duration_s / time.step_s
 inline constexpr size_t kMaxCandidates = 100000;  ///< candidate sites of all forms together
+/// Ranges of the planner's own keys (docs/plan.md's table prints them): an epoch step of 1 ms
+/// to a day; near-far distance up to 100 km and signal budget up to 10,000 km (beyond either no
+/// candidate of a 20 km area is left, or every one is); an unsolvable value that stays a
+/// finite cap of DOPs and metre sigmas; C(n, k) up to 1e12 enumerated (days of CPU at most).
+inline constexpr double kMinStep_s = 1e-3, kMaxStep_s = 86400.0;
+inline constexpr double kMaxMinDistance_m = 1e5, kMaxMaxDistance_m = 1e7;
+inline constexpr double kMinUnsolvableValue = 1e-6, kMaxUnsolvableValue = 1e9;
+inline constexpr double kMaxExhaustiveCombinations = 1e12;
+/// signals.max_gps: the GPS constellation has at most 32 PRNs.
+inline constexpr int kMaxGpsSatellites = 32;
 
 /// Throws (at n) when enu lies outside the area's local datum.
 void check_datum(const yaml::Reader& r, const YAML::Node& n, const std::string& what,

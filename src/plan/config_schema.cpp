@@ -202,14 +202,14 @@ void time_section(schema::Visitor& v, PlanConfig& c) {
   v.number("duration_s", c.duration_s, yaml::nonneg(limits::kMaxDuration_s), "s",
            "span; every epoch needs >= 4 GPS satellites with a valid record, else \"time span "
            "outside the nav validity\" (at the `time` line)");
-  v.number("step_s", c.step_s, {1e-3, 86400.0}, "s", "epoch step (at most 100000 epochs)");
+  v.number("step_s", c.step_s, {kMinStep_s, kMaxStep_s}, "s", "epoch step (at most 100000 epochs)");
 }
 
 void signals_section(schema::Visitor& v, PlanConfig& c) {
   GeometryOptions& g = c.geometry;
   // 0 switches a term off; else at least 1 um (limits.hpp), like every range sigma.
   const yaml::Range sat_sigma = yaml::zero_or(limits::kMinRangeSigma_m, limits::kMaxPlanSigma_m);
-  v.integer("max_gps", g.max_gps, 0, 32, "",
+  v.integer("max_gps", g.max_gps, 0, kMaxGpsSatellites, "",
             "the N highest GPS satellites above the mask, 0 = all");
   v.scaled("elevation_mask_deg", g.elev_mask_rad, kDeg,
            {limits::kMinElevationMask_deg, limits::kMaxElevationMask_deg}, "deg",
@@ -258,8 +258,8 @@ void objective_section(schema::Visitor& v, Objective& o) {
            {{"mean", Statistic::kMean}, {"p95", Statistic::kP95}, {"max", Statistic::kMax}},
            "over all samples: `mean`, `p95` (nearest rank: the ceil(0.95 n)-th smallest) or "
            "`max`");
-  v.number("unsolvable_value", o.unsolvable_value, {1e-6, 1e9}, "metric unit",
-           "value of a sample without a solution, and the cap of every value");
+  v.number("unsolvable_value", o.unsolvable_value, {kMinUnsolvableValue, kMaxUnsolvableValue},
+           "metric unit", "value of a sample without a solution, and the cap of every value");
 }
 
 void optimiser_section(schema::Visitor& v, PlanConfig& c) {
@@ -269,8 +269,8 @@ void optimiser_section(schema::Visitor& v, PlanConfig& c) {
             {"exhaustive", Method::kExhaustive},
             {"greedy_swap", Method::kGreedySwap}},
            "`auto`: exhaustive up to `exhaustive_max_combinations` sets, else greedy + swap");
-  v.number("exhaustive_max_combinations", o.exhaustive_max_combinations, {0.0, 1e12}, "",
-           "`auto`: exhaustive up to this C(n, k)");
+  v.number("exhaustive_max_combinations", o.exhaustive_max_combinations,
+           {0.0, kMaxExhaustiveCombinations}, "", "`auto`: exhaustive up to this C(n, k)");
   v.integer("max_swap_passes", o.max_swap_passes, 0, 1000000, "", "swap passes per greedy run");
   v.integer("restarts", o.restarts, 1, 1000000, "",
             "greedy + swap runs from the 1st, 2nd, ... best single site");

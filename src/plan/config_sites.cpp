@@ -217,10 +217,10 @@ void candidates_section(schema::Visitor& v, PlanConfig& c) {
               c.k_line = yaml::line_of(k);
             },
             [&c] { return std::optional<YAML::Node>(std::to_string(c.optimiser.k)); }, "required"});
-  v.number("min_distance_m", c.min_distance_m, {0.0, 1e5}, "m",
+  v.number("min_distance_m", c.min_distance_m, {0.0, kMaxMinDistance_m}, "m",
            "near-far: a candidate must be at least this far from **every** area point (0.1 m "
            "always applies); closer candidates are left out and listed in `plan.json`");
-  v.number("max_distance_m", c.max_distance_m, {0.0, 1e7}, "m",
+  v.number("max_distance_m", c.max_distance_m, {0.0, kMaxMaxDistance_m}, "m",
            "signal budget: at most this far from every area point (0 = no limit; else above "
            "`min_distance_m`)");
   v.custom("sites", {"", "list of site entries", sites_doc,
