@@ -1,11 +1,8 @@
 // Helpers of the run-file schema (config_keys.hpp).
-#include <cmath>
 #include <filesystem>
 
-#include <fmt/format.h>
-
 #include "config_keys.hpp"
-#include "plnav/core/limits.hpp"
+#include "plnav/core/position_key.hpp"
 #include "plnav/core/schema.hpp"
 
 namespace plnav::fgo::fuse_keys {
@@ -21,24 +18,32 @@ YAML::Node vec3_node(const Eigen::Vector3d& v) {
   return n;
 }
 
-Eigen::Vector3d read_llh(const yaml::Reader& r, const YAML::Node& n, const std::string& key) {
-  const Eigen::Vector3d v = r.vec3(n, key);
-  if (std::abs(v.x()) > limits::kMaxAbsLatitude_deg)
-    r.fail_key(n, key, fmt::format("latitude {:g} deg is outside [-90, 90] deg", v.x()));
-  if (std::abs(v.y()) > limits::kMaxAbsLongitude_deg)
-    r.fail_key(n, key, fmt::format("longitude {:g} deg is outside [-360, 360] deg", v.y()));
-  if (v.z() < limits::kMinHeight_m || v.z() > limits::kMaxHeight_m)
-    r.fail_key(n, key,
-               fmt::format("height {:g} m is outside [{:g}, {:g}] m (docs/limits.md)", v.z(),
-                           limits::kMinHeight_m, limits::kMaxHeight_m));
-  return v;
+Eigen::Vector3d read_llh(const yaml::Reader& r, const YAML::Node& map, const std::string& key) {
+  return yaml::read_position(r, map, {key, "", ""}).llh_deg_m();
+}
+
+void read_base_position(const yaml::Reader& r, const YAML::Node& gnss, GnssInputs& g) {
+  yaml::PositionRules rules;
+  rules.required = false;
+  rules.what = "the base";
+  const yaml::Position p =
+      yaml::read_position(r, gnss, {"base_llh_deg_m", "base_xyz_m", ""}, rules);
+  if (p.form == yaml::PositionForm::kLlh) {
+    g.base_llh_deg_m = p.llh_deg_m();
+    g.has_base_llh = true;
+    g.base_llh_line = p.line;
+  } else if (p.form == yaml::PositionForm::kEcef) {
+    g.base_xyz_m = p.ecef_m;
+    g.has_base_xyz = true;
+    g.base_xyz_line = p.line;
+  }
 }
 
 Custom llh(const std::string& key, Eigen::Vector3d& v, std::string_view doc, bool* has,
            long* line) {
   return {"deg, deg, m", kLlhRange, doc,
-          [key, &v, has, line](const yaml::Reader& r, const YAML::Node& map, const YAML::Node& n) {
-            v = read_llh(r, n, key);
+          [key, &v, has, line](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+            v = read_llh(r, map, key);
             if (has) *has = true;
             if (line) *line = r.key_line(map, key);
           },

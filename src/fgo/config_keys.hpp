@@ -17,15 +17,19 @@ namespace plnav::fgo::fuse_keys {
 /// a thousandth of the class's code sigma (1e-300 made Ceres' first evaluation fail).
 inline constexpr double kMinSigmaScale = 1e-3;
 inline constexpr double kMaxSigmaScale = 1e6;
-/// The docs range of an LLH key (read_llh's checks).
+/// The docs range of an LLH key (yaml::read_position's checks of a geodetic position).
 inline constexpr std::string_view kLlhRange =
     "\\|lat\\| <= 90, \\|lon\\| <= 360, h in [-1000, 50000]";
 
 /// [x, y, z] as a flow YAML list of shortest round-trip numbers.
 YAML::Node vec3_node(const Eigen::Vector3d& v);
-/// lat deg, lon deg, ellipsoidal height m within limits.hpp (a latitude beyond 90 deg aborted
+/// [lat deg, lon deg, ellipsoidal height m] of key in map, read by yaml::read_position (the one
+/// position reader; geodetic form only) within limits.hpp (a latitude beyond 90 deg aborted
 /// Ceres, a height of 1e9 m made the initial state meaningless).
-Eigen::Vector3d read_llh(const yaml::Reader& r, const YAML::Node& n, const std::string& key);
+Eigen::Vector3d read_llh(const yaml::Reader& r, const YAML::Node& map, const std::string& key);
+/// gnss.base_llh_deg_m or gnss.base_xyz_m (exactly one, or neither) of the gnss section, read
+/// by yaml::read_position: both given is an InputError at the later key's line.
+void read_base_position(const yaml::Reader& r, const YAML::Node& gnss, GnssInputs& g);
 /// An LLH key stored in v; has (if given) says whether the file gave it (absent: not
 /// printed), line receives the key's line.
 schema::Custom llh(const std::string& key, Eigen::Vector3d& v, std::string_view doc,

@@ -172,8 +172,8 @@ void positions_section(schema::Visitor& v, FuseConfig& c) {
                "drop these qualities (after keep_quality)");
     v.custom("origin_llh", {"deg, deg, m", kLlhRange,
                             "origin of a local ENU/NED plain CSV or `format: enu`/`ned` table",
-                            [&po](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
-                              const Eigen::Vector3d o = read_llh(r, n, "origin_llh");
+                            [&po](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+                              const Eigen::Vector3d o = read_llh(r, map, "origin_llh");
                               po.local_origin = Llh{o.x(), o.y(), o.z()};
                             },
                             [&po]() -> std::optional<YAML::Node> {

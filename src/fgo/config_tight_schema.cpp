@@ -76,32 +76,26 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
                      return std::optional<YAML::Node>(list);
                    },
                    "—"});
-  Custom base_llh =
-      llh("base_llh_deg_m", g.base_llh_deg_m,
-          "base antenna; absent (and no `base_xyz_m`): the base's APPROX POSITION "
-          "XYZ; given: refused more than 1 km from it (docs/limits.md); either is refused more "
-          "than 100 m from an SPP of the base's own observations (docs/ls.md)",
-          &g.has_base_llh, &g.base_llh_line);
-  base_llh.default_text = "header";
-  v.custom("base_llh_deg_m", base_llh);
+  // One base position in either form, read by yaml::read_position (two forms refused).
+  v.custom("base_llh_deg_m",
+           {"deg, deg, m", kLlhRange,
+            "base antenna; absent (and no `base_xyz_m`): the base's APPROX POSITION "
+            "XYZ; given: refused more than 1 km from it (docs/limits.md); either is refused more "
+            "than 100 m from an SPP of the base's own observations (docs/ls.md)",
+            [&g](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              read_base_position(r, map, g);
+            },
+            [&g]() -> std::optional<YAML::Node> {
+              if (!g.has_base_llh) return std::nullopt;
+              return vec3_node(g.base_llh_deg_m);
+            },
+            "header"});
   v.custom("base_xyz_m",
            {"m", "ECEF, a height in [-1000, 50000] m",
             "base antenna in ECEF, instead of `base_llh_deg_m` (give one of them or neither); "
             "checked against the header as `base_llh_deg_m` is",
-            [&g](const yaml::Reader& r, const YAML::Node& map, const YAML::Node& n) {
-              if (map["base_llh_deg_m"])
-                r.fail_key(n, "base_xyz_m",
-                           "give base_llh_deg_m or base_xyz_m, not both (one base position)");
-              const Eigen::Vector3d x = r.vec3(n, "base_xyz_m");
-              const double h_m = llh_from_ecef(x).h_m;
-              if (!(h_m >= limits::kMinHeight_m && h_m <= limits::kMaxHeight_m))
-                r.fail_key(n, "base_xyz_m",
-                           fmt::format("is {:g} m above the ellipsoid, outside [{:g}, {:g}] m "
-                                       "(docs/limits.md): not an ECEF position on Earth",
-                                       h_m, limits::kMinHeight_m, limits::kMaxHeight_m));
-              g.base_xyz_m = x;
-              g.has_base_xyz = true;
-              g.base_xyz_line = r.key_line(map, "base_xyz_m");
+            [&g](const yaml::Reader& r, const YAML::Node& map, const YAML::Node&) {
+              read_base_position(r, map, g);
             },
             [&g]() -> std::optional<YAML::Node> {
               if (!g.has_base_xyz) return std::nullopt;

@@ -28,6 +28,30 @@ void expect_error(const std::string& text, long line, const std::string& key) {
   }
 }
 
+// Issue 19: the run file's positions go through the one position reader (yaml::read_position),
+// with its messages: the key path, the line of the key and the limit.
+TEST(FuseConfigLimits, PositionKeysGoThroughTheOnePositionReader) {
+  expect_error("init:\n  mode: config\n  llh_deg_m: [48, 361, 600]\n", 3,
+               "init.llh_deg_m: longitude 361 deg is outside [-360, 360] deg");
+  expect_error("positions:\n  origin_llh: [91, 11, 600]\n", 2,
+               "positions.origin_llh: latitude 91 deg is outside [-90, 90] deg");
+  expect_error("positions:\n  origin_llh: [48, 11, 60000]\n", 2,
+               "positions.origin_llh: height 60000 m above the ellipsoid");
+  // Two base forms: refused at the later key, naming both keys and lines.
+  expect_error(
+      "gnss:\n  base_xyz_m: [4177000, 856000, 4728000]\n  base_llh_deg_m: [48, 11, "
+      "600]\n",
+      3, "not both gnss.base_xyz_m (line 2) and gnss.base_llh_deg_m (line 3)");
+  // km written as m: 6378 m from the Earth's centre (the ECEF radius check of read_position).
+  expect_error("gnss:\n  base_xyz_m: [4177, 856, 4728]\n", 2,
+               "gnss.base_xyz_m: 6366.64 m from the Earth's centre");
+  // The values read are the file's, in both forms.
+  const FuseConfig c = parse("gnss:\n  base_llh_deg_m: [48.1, 11.6, 600.5]\n");
+  EXPECT_EQ(c.gnss.base_llh_deg_m, Eigen::Vector3d(48.1, 11.6, 600.5));
+  EXPECT_EQ(c.gnss.base_llh_line, 2);
+  EXPECT_FALSE(c.gnss.has_base_xyz);
+}
+
 TEST(FuseConfigLimits, OutOfRangeKeysNameLineAndPath) {
   // 1e-9 s asked for ~1e9 nodes per second of data (GBs); limits::kMinNodeInterval_s = 1 ms.
   expect_error("solver:\n  mode: batch\n  max_node_interval_s: 1e-9\n", 3,
