@@ -342,7 +342,9 @@ std::vector<FileEpoch> parse_plain_csv(const TextLines& t, ParseStats& st,
       e.p_ecef_m = origin_ecef_m + R_ecef_enu * p_enu_m;
     } else {
       const double lat = r.num(cl[0]), lon = r.num(cl[1]);
-      if (std::abs(lat) > 90.0 || std::abs(lon) > 360.0) r.fail("latitude/longitude out of range");
+      if (std::abs(lat) > limits::kMaxAbsLatitude_deg ||
+          std::abs(lon) > limits::kMaxAbsLongitude_deg)
+        r.fail("latitude/longitude out of range");
       e.p_ecef_m = ecef_from_llh(Llh{lat, lon, r.num(cl[2])});
     }
     check_position(t.path, r.line(), e.p_ecef_m);

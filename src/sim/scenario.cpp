@@ -90,7 +90,7 @@ PseudoliteSpec parse_pl(const Reader& r, const YAML::Node& n, const Scenario& s)
   const Reader pr = r.at("pseudolites[" + pl.id + "]");
   pl.position_ecef_m = parse_position(pr, n, origin, "pseudolite " + pl.id);
   if (n["troposphere"]) pl.troposphere = r.boolean(n["troposphere"], "troposphere");
-  const Range offset = {-10.0, 10.0};
+  const Range offset = {-limits::kMaxSimSurveyError_m, limits::kMaxSimSurveyError_m};
   if (n["survey_error_enu_m"])
     pl.survey_error_enu_m = pr.vec3(n["survey_error_enu_m"], "survey_error_enu_m", offset, "m");
   if (n["phase_centre_offset_enu_m"])
@@ -143,12 +143,13 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
   origin_rules.max_abs_latitude_deg = limits::kMaxAbsSimOriginLatitude_deg;
   origin_rules.max_height_m = limits::kMaxSiteOriginHeight_m;
   s.origin = yaml::read_position(r, root, {"origin_llh_deg_m", "", ""}, origin_rules).llh;
-  // 0.01 Hz (a 100 s interval, above the 30 s of any archive) to 20 Hz; 1e-9 Hz used to fail
-  // only in the RINEX writer (INTERVAL beyond F10.3), naming the output instead of this key.
-  s.gnss_rate_hz = r.number(root, "gnss_rate_hz", s.gnss_rate_hz, yaml::between(0.01, 20.0), "Hz");
-  s.imu_rate_hz = r.positive_or(root, "imu_rate_hz", s.imu_rate_hz);
-  if (s.imu_rate_hz < 100.0 || s.imu_rate_hz > 400.0)
-    r.fail(root["imu_rate_hz"], "imu_rate_hz must be in [100, 400]");
+  // Rates the simulator's models are built for (limits.hpp, docs/limits.md).
+  s.gnss_rate_hz =
+      r.number(root, "gnss_rate_hz", s.gnss_rate_hz,
+               yaml::between(limits::kMinSimGnssRate_Hz, limits::kMaxSimGnssRate_Hz), "Hz");
+  s.imu_rate_hz =
+      r.number(root, "imu_rate_hz", s.imu_rate_hz,
+               yaml::between(limits::kMinSimImuRate_Hz, limits::kMaxSimImuRate_Hz), "Hz");
   // The simulator's masks start at the horizon (a scenario's rover and base are on the ground).
   s.elevation_mask_deg = r.number(root, "elevation_mask_deg", s.elevation_mask_deg,
                                   yaml::between(0.0, limits::kMaxElevationMask_deg), "deg");
@@ -172,7 +173,8 @@ Scenario parse_root(const Reader& r, const YAML::Node& root) {
   s.base_ecef_m = parse_position(r.at("base"), base, s.origin, "base");
   if (base["survey_error_enu_m"])
     s.base_survey_error_enu_m =
-        r.at("base").vec3(base["survey_error_enu_m"], "survey_error_enu_m", {-10.0, 10.0}, "m");
+        r.at("base").vec3(base["survey_error_enu_m"], "survey_error_enu_m",
+                          {-limits::kMaxSimSurveyError_m, limits::kMaxSimSurveyError_m}, "m");
   if (const YAML::Node pls = root["pseudolites"]) {
     if (!pls.IsSequence()) r.fail(pls, "pseudolites must be a list");
     for (const auto& p : pls)

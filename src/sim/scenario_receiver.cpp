@@ -72,9 +72,12 @@ DopplerErrors parse_doppler(const Reader& r, const YAML::Node& n, DopplerErrors 
     d.model = dr.choice(n["model"], "model", {"white", "fll"}) == "white"
                   ? DopplerNoiseModel::kWhite
                   : DopplerNoiseModel::kFll;
-  d.loop_bandwidth_hz = dr.number(n, "loop_bandwidth_hz", d.loop_bandwidth_hz,
-                                  yaml::between(limits::kMinLoopBandwidth_Hz, 1e3), "Hz");
-  d.integration_s = dr.number(n, "integration_s", d.integration_s, {1e-4, 1.0}, "s");
+  d.loop_bandwidth_hz =
+      dr.number(n, "loop_bandwidth_hz", d.loop_bandwidth_hz,
+                yaml::between(limits::kMinLoopBandwidth_Hz, limits::kMaxLoopBandwidth_Hz), "Hz");
+  d.integration_s =
+      dr.number(n, "integration_s", d.integration_s,
+                yaml::between(limits::kMinLoopIntegration_s, limits::kMaxLoopIntegration_s), "s");
   d.threshold_dbhz =
       dr.number(n, "threshold_dbhz", d.threshold_dbhz, nonneg(limits::kMaxCn0_dBHz), "dB-Hz");
   if (const YAML::Node m = n["multipath"]) {
@@ -89,8 +92,9 @@ DopplerErrors parse_doppler(const Reader& r, const YAML::Node& n, DopplerErrors 
     const Range speed = yaml::zero_or(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s);
     p.static_sigma_m_s = mr.number(m, "static_sigma_m_s", p.static_sigma_m_s, speed, "m/s");
     p.speed_gain = mr.number(m, "speed_gain", p.speed_gain, nonneg(10.0), "");
-    p.decorrelation_m = mr.number(m, "decorrelation_m", p.decorrelation_m,
-                                  yaml::between(limits::kMinDecorrelationLength_m, 1e3), "m");
+    p.decorrelation_m = mr.number(
+        m, "decorrelation_m", p.decorrelation_m,
+        yaml::between(limits::kMinDecorrelationLength_m, limits::kMaxDecorrelationLength_m), "m");
     p.static_tau_s = mr.number(m, "static_tau_s", p.static_tau_s,
                                yaml::between(limits::kMinWindow_s, limits::kMaxDuration_s), "s");
     p.min_elevation_deg =
@@ -205,8 +209,8 @@ ReceiverErrors parse_receiver(const Reader& r, const YAML::Node& n, ReceiverErro
       parse_gm(r, n["satellite_multipath"], e.sat_multipath, where + ".satellite_multipath");
   e.pl_multipath =
       parse_gm(r, n["pseudolite_multipath"], e.pl_multipath, where + ".pseudolite_multipath");
-  e.phase_multipath_ratio =
-      r.at(where).number(n, "phase_multipath_ratio", e.phase_multipath_ratio, nonneg(10.0), "");
+  e.phase_multipath_ratio = r.at(where).number(n, "phase_multipath_ratio", e.phase_multipath_ratio,
+                                               nonneg(limits::kMaxPhaseMultipathRatio), "");
   parse_clock_keys(r, n["clock"], e, where + ".clock");
   return e;
 }

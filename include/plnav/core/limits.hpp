@@ -106,10 +106,23 @@ inline constexpr double kMinAllanCoefficient = 1e-46;
 /// a loop that needs ~1000 s to settle; receivers use 0.5-10 Hz. The FLL Doppler sigma grows
 /// with sqrt(bandwidth): 1e-300 Hz gave a sigma of 1e-150 Hz, far below kMinDopplerSigma_Hz.
 inline constexpr double kMinLoopBandwidth_Hz = 1e-3;
+/// Largest tracking-loop bandwidth (Hz): 1 kHz, a hundred times the widest receiver loop
+/// (~10 Hz); beyond, the loop tracks noise, not a signal.
+inline constexpr double kMaxLoopBandwidth_Hz = 1e3;
+/// Coherent integration time of a simulated tracking loop (s): 0.1 ms (a tenth of a GPS C/A
+/// code period) to 1 s (far beyond the 20 ms data-bit limit of a data channel).
+inline constexpr double kMinLoopIntegration_s = 1e-4;
+inline constexpr double kMaxLoopIntegration_s = 1.0;
 /// Smallest multipath decorrelation distance (m) of a simulated antenna: 1 mm, 1/190 of the GPS
 /// L1 wavelength over which a multipath pattern decorrelates; the correlation time is this
 /// distance over the speed, and 1e-300 m made it ~1e-300 s (below kMinWindow_s).
 inline constexpr double kMinDecorrelationLength_m = 1e-3;
+/// Largest multipath decorrelation distance (m): 1 km, beyond any reflector geometry near an
+/// antenna (the pattern repeats over ~0.19 m of travel).
+inline constexpr double kMaxDecorrelationLength_m = 1e3;
+/// Largest ratio of carrier-phase to code multipath: 10; phase multipath is a small fraction
+/// (~0.01) of code multipath (a quarter wavelength at most against metres).
+inline constexpr double kMaxPhaseMultipathRatio = 10.0;
 /// Smallest Doppler sigma (Hz) a scenario may state besides 0 (= noiseless): 1e-6 Hz ~ 0.2 um/s.
 inline constexpr double kMinDopplerSigma_Hz = 1e-6;
 /// Largest Doppler sigma (Hz) and carrier-to-noise density (dB-Hz) a scenario may state.
@@ -146,5 +159,20 @@ inline constexpr double kMinNodeInterval_s = 1e-3;
 /// IMU sample rate range (Hz).
 inline constexpr double kMinImuRate_Hz = 1.0;
 inline constexpr double kMaxImuRate_Hz = 10000.0;
+
+// Truth side (src/sim): what the simulator's models are built for, not what a user's data
+// may hold.
+/// IMU rate of a simulated scenario (Hz): the span of navigation IMUs the simulator models
+/// (ADIS16465, automotive presets); the exact increments were checked at 200 and 400 Hz
+/// (docs/imu.md); outside it the scenario describes another sensor class.
+inline constexpr double kMinSimImuRate_Hz = 100.0;
+inline constexpr double kMaxSimImuRate_Hz = 400.0;
+/// GNSS epoch rate of a simulated scenario (Hz): 0.01 Hz (a 100 s interval, above the 30 s of
+/// any archive) to 20 Hz; 1e-9 Hz failed only in the RINEX writer (INTERVAL beyond F10.3).
+inline constexpr double kMinSimGnssRate_Hz = 0.01;
+inline constexpr double kMaxSimGnssRate_Hz = 20.0;
+/// Survey error and phase-centre offset of a simulated base or pseudolite (m, each ENU
+/// component): a surveyed antenna is off by cm to m; 10 m is a wrong point, not a survey.
+inline constexpr double kMaxSimSurveyError_m = 10.0;
 
 }  // namespace plnav::limits
