@@ -175,9 +175,10 @@ void YamlRead::scaled(std::string_view name, double& si_field, const Scale& scal
   const double si = scale.to_si(x);
   if (!scale.si.contains(si))
     r.fail_key(v, str(name),
-               fmt::format("{:g} is {:g} in SI units, outside the plausible [{:g}, {:g}] "
+               fmt::format("{:g} is {:g} in SI units, {} the plausible {}[{:g}, {:g}] "
                            "(docs/limits.md)",
-                           x, si, scale.si.min, scale.si.max));
+                           x, si, si > scale.si.max ? "above" : "below",
+                           scale.si.zero_too ? "0 or " : "", scale.si.min, scale.si.max));
   si_field = si;
 }
 

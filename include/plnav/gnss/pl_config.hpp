@@ -35,6 +35,9 @@ struct PseudoliteConfig {
   std::optional<double> sigma_m;  ///< Measurement sigma (m); absent: the solver's default.
   double clock_bias_m = 0.0;      ///< Transmitter clock c * dt_pl (m), positive = ahead of GPS.
   long line = 0;                  ///< Line of the entry in its file (1-based), for messages.
+  /// The file gave `ecef_m` (else `llh_deg_m`): pl_config_yaml prints that form, so the
+  /// position reads back bit for bit.
+  bool position_given_as_ecef = false;
 };
 
 /// A pseudolite configuration file.
@@ -55,5 +58,11 @@ struct PlConfig {
 PlConfig load_pl_config(const std::string& path);
 /// Parses configuration text; source_name is used in error messages as the file name.
 PlConfig parse_pl_config(const std::string& yaml_text, const std::string& source_name);
+/// cfg as pl.yaml text (every key of every entry, the position in the form it was read in):
+/// parse_pl_config reads it back to the same entries (all fields but `line`).
+std::string pl_config_yaml(const PlConfig& cfg);
+/// The markdown table (| key | unit | default | range | meaning |) of an entry's keys, from the
+/// declarations the reader uses (docs/models.md's generated table).
+std::string pl_config_keys_markdown();
 
 }  // namespace plnav

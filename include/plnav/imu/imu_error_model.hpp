@@ -151,5 +151,11 @@ uint64_t splitmix64(uint64_t x);
 ImuErrorModel imu_error_model_from_yaml(const YAML::Node& node, const std::string& file);
 /// Loads a YAML file whose top level is such a map.
 ImuErrorModel load_imu_error_model(const std::string& path);
+/// The model as a YAML map of every key in its primary unit (no preset, no alternatives): it
+/// parses back through imu_error_model_from_yaml to the same fields (the printed form).
+std::string imu_error_model_yaml(const ImuErrorModel& m);
+/// The markdown table (| key | unit | default | range | meaning |) of the keys, from the same
+/// declarations the reader uses (docs/imu.md's generated table; defaults: preset `none`).
+std::string imu_error_model_keys_markdown();
 
 }  // namespace plnav
