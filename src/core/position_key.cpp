@@ -111,8 +111,8 @@ Position read_position(const Reader& r, const YAML::Node& map, const PositionKey
     const double radius_m = v.norm();
     if (!(radius_m >= limits::kMinEcefRadius_m && radius_m <= limits::kMaxEcefRadius_m))
       fail(fmt::format(
-          "{} m from the Earth's centre ({} m above the ellipsoid) is not near the ground "
-          "(expected [{:.0f}, {:.0f}] m; km instead of m? docs/limits.md)",
+          "{} m from the Earth's centre is not near the ground ({} m above the ellipsoid; "
+          "expected [{:.0f}, {:.0f}] m; km instead of m? docs/limits.md)",
           format_number(radius_m), format_number(llh_from_ecef(v).h_m), limits::kMinEcefRadius_m,
           limits::kMaxEcefRadius_m));
     p.ecef_m = v;
