@@ -215,7 +215,7 @@ TEST(PlanSchema, DocsTableIsTheGeneratedOne) {
       << "docs/plan.md's 'plan keys' table is not the schema's: run scripts/update-docs-keys.sh";
 }
 
-void expect_error(const std::string& text, long line, const std::string& what) {
+void expect_schema_error(const std::string& text, long line, const std::string& what) {
   try {
     (void)parse(text);
     ADD_FAILURE() << "no error for: " << what << "\n" << text;
@@ -232,24 +232,26 @@ TEST(PlanSchema, UnknownKeysAndLimits) {
       "  grid: {east_m: [-40, 40], north_m: [-40, 40], "
       "spacing_m: 20}\n",
       true);
-  expect_error(base + "objective: {metrc: pdop}\n", 10, "unknown key 'metrc' in objective");
-  expect_error(base + "bogus: 1\n", 10, "unknown top-level key 'bogus'");
+  expect_schema_error(base + "objective: {metrc: pdop}\n", 10, "unknown key 'metrc' in objective");
+  expect_schema_error(base + "bogus: 1\n", 10, "unknown top-level key 'bogus'");
   std::string t = base;
   t.replace(t.find("spacing_m: 20"), 13, "spacing: 20");
-  expect_error(t, 5, "unknown key 'spacing' in area.grid");
+  expect_schema_error(t, 5, "unknown key 'spacing' in area.grid");
   t = base;
   t.replace(t.find("spacing_m: 20"), 13, "spacing_m: 20, antenna_height_m: 1000.5");
-  expect_error(t, 5, "area.grid.antenna_height_m: must be");
-  expect_error(base + "signals: {pl_sigma_m: 0.0009}\n", 10, "signals.pl_sigma_m: must be");
-  expect_error(base + "signals: {sat_sigma_a_m: 1001}\n", 10, "signals.sat_sigma_a_m: must be");
+  expect_schema_error(t, 5, "area.grid.antenna_height_m: must be");
+  expect_schema_error(base + "signals: {pl_sigma_m: 0.0009}\n", 10, "signals.pl_sigma_m: must be");
+  expect_schema_error(base + "signals: {sat_sigma_a_m: 1001}\n", 10,
+                      "signals.sat_sigma_a_m: must be");
   t = base;
   t.replace(t.find("position_enu_m"), 14, "sigma_m: 1001, position_enu_m");
-  expect_error(t, 9, "sigma_m: must be");
+  expect_schema_error(t, 9, "sigma_m: must be");
   // Required keys and the checks of two keys keep their messages.
   t = base;
   t.replace(t.find("  k: 1\n"), 7, "");
-  expect_error(t, 8, "missing key 'k' in candidates");
-  expect_error(base + "signals: {sat_sigma_a_m: 0, sat_sigma_b_m: 0}\n", 10, "cannot both be 0");
+  expect_schema_error(t, 8, "missing key 'k' in candidates");
+  expect_schema_error(base + "signals: {sat_sigma_a_m: 0, sat_sigma_b_m: 0}\n", 10,
+                      "cannot both be 0");
 }
 
 }  // namespace
