@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/docs_table.hpp"
 #include "common/text_lines.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/constants.hpp"
@@ -316,18 +317,9 @@ TEST(ExperimentSchema, KeyErrorsKeepFileLineAndKeyPath) {
 TEST(ExperimentSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh (PLNAV_UPDATE_DOCS=1 build/tests/test_exp
   // --gtest_filter='ExperimentSchema.Docs*').
-  const std::string path = std::string(PLNAV_SOURCE_DIR) + "/docs/run.md";
-  std::string doc = test::read_file(path);
-  ASSERT_FALSE(doc.empty()) << path;
   std::string table;
   ASSERT_NO_THROW(table = exp::experiment_keys_markdown());  // a key without a doc line throws
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    doc = schema::replace_generated(doc, "experiment keys", table);
-    std::ofstream(path) << doc;
-  }
-  EXPECT_EQ(schema::generated_part(doc, "experiment keys"), table)
-      << "docs/run.md's 'experiment keys' table is not the schema's: run "
-         "scripts/update-docs-keys.sh";
+  test::expect_docs_table("run.md", "experiment keys", table);
   // Every section's keys are rows, the fgo module's with the experiment's defaults.
   for (const char* row :
        {"| `name` |", "| `inputs.rover_obs` |", "| `inputs.nav` |", "| `base` |", "| `ls` |",

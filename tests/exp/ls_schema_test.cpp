@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "../../apps/plnav/schema_cli.hpp"
+#include "common/docs_table.hpp"
 #include "common/text_lines.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/error.hpp"
@@ -150,15 +151,7 @@ TEST(LsSchema, AKeyOutOfRangeIsRefusedByEachReaderWithItsPlace) {
 TEST(LsSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with: PLNAV_UPDATE_DOCS=1 build/tests/test_exp --gtest_filter='LsSchema.Docs*'
   // (scripts/update-docs-keys.sh).
-  const std::string path = std::string(PLNAV_SOURCE_DIR) + "/docs/ls.md";
-  std::string doc = test::read_file(path);
-  ASSERT_FALSE(doc.empty()) << path;
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    doc = schema::replace_generated(doc, "ls keys", ls_keys_markdown());
-    test::write_file(path, doc);
-  }
-  EXPECT_EQ(schema::generated_part(doc, "ls keys"), ls_keys_markdown())
-      << "docs/ls.md's 'ls keys' table is not the schema's: run scripts/update-docs-keys.sh";
+  test::expect_docs_table("ls.md", "ls keys", ls_keys_markdown());
 }
 
 }  // namespace

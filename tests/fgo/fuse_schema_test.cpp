@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/docs_table.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/schema.hpp"
@@ -442,29 +443,11 @@ TEST(FuseSchema, EveryKeyHasADocLineAndOnePath) {
   }
 }
 
-std::string read_doc(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(FuseSchema, DocsTablesAreTheGeneratedOnes) {
   // Regenerate with: PLNAV_UPDATE_DOCS=1 build/tests/test_fgo --gtest_filter='FuseSchema.Docs*'
   // (scripts/update-docs-keys.sh).
-  const std::string path = std::string(PLNAV_SOURCE_DIR) + "/docs/fgo.md";
-  std::string doc = read_doc(path);
-  ASSERT_FALSE(doc.empty()) << path;
-  const std::pair<const char*, bool> tables[] = {{"fuse keys", false}, {"fuse tight keys", true}};
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    for (const auto& [name, tight] : tables)
-      doc = schema::replace_generated(doc, name, fuse_keys_markdown(tight));
-    std::ofstream(path) << doc;
-  }
-  for (const auto& [name, tight] : tables)
-    EXPECT_EQ(schema::generated_part(doc, name), fuse_keys_markdown(tight))
-        << "docs/fgo.md's '" << name
-        << "' table is not the schema's: run scripts/update-docs-keys.sh";
+  test::expect_docs_table("fgo.md", "fuse keys", fuse_keys_markdown(false));
+  test::expect_docs_table("fgo.md", "fuse tight keys", fuse_keys_markdown(true));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/docs_table.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/schema.hpp"
 #include "plnav/gnss/pl_config.hpp"
@@ -86,23 +87,7 @@ TEST(PlConfigSchema, MessagesNameFileLineAndKey) {
 
 TEST(PlConfigSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh.
-  const std::string path =
-      (std::filesystem::path(PLNAV_SOURCE_DIR) / "docs" / "models.md").string();
-  std::string doc;
-  {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    doc = s.str();
-  }
-  ASSERT_FALSE(doc.empty()) << path;
-  const std::string table = pl_config_keys_markdown();
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    doc = schema::replace_generated(doc, "pl.yaml keys", table);
-    std::ofstream(path) << doc;
-  }
-  EXPECT_EQ(schema::generated_part(doc, "pl.yaml keys"), table)
-      << "docs/models.md's pl.yaml table is not the schema's: run scripts/update-docs-keys.sh";
+  test::expect_docs_table("models.md", "pl.yaml keys", pl_config_keys_markdown());
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/docs_table.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/schema.hpp"
 #include "plnav/imu/imu_data.hpp"
@@ -85,22 +86,7 @@ TEST(ImuErrorSchema, EveryKeyIsInTheTableAndRefusedWhenUnknown) {
 TEST(ImuErrorSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh (PLNAV_UPDATE_DOCS=1 build/tests/test_imu
   // --gtest_filter='ImuErrorSchema.Docs*').
-  const std::string path = (std::filesystem::path(PLNAV_SOURCE_DIR) / "docs" / "imu.md").string();
-  std::string doc;
-  {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    doc = s.str();
-  }
-  ASSERT_FALSE(doc.empty()) << path;
-  const std::string table = imu_error_model_keys_markdown();
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    doc = schema::replace_generated(doc, "imu error model keys", table);
-    std::ofstream(path) << doc;
-  }
-  EXPECT_EQ(schema::generated_part(doc, "imu error model keys"), table)
-      << "docs/imu.md's key table is not the schema's: run scripts/update-docs-keys.sh";
+  test::expect_docs_table("imu.md", "imu error model keys", imu_error_model_keys_markdown());
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/docs_table.hpp"
 #include "plan_config_same.hpp"
 #include "plan_test_util.hpp"
 #include "plnav/core/constants.hpp"
@@ -194,25 +195,10 @@ TEST(PlanSchema, KeyWithoutADocLineIsRefused) {
   EXPECT_THROW(cat.number("undocumented_m", x, {}, "m", ""), std::logic_error);
 }
 
-std::string read_doc(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(PlanSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh (PLNAV_UPDATE_DOCS=1 build/tests/test_plan
   // --gtest_filter='PlanSchema.Docs*').
-  const std::string path = std::string(PLNAV_SOURCE_DIR) + "/docs/plan.md";
-  std::string doc = read_doc(path);
-  ASSERT_FALSE(doc.empty()) << path;
-  if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
-    doc = schema::replace_generated(doc, "plan keys", plan_keys_markdown());
-    std::ofstream(path) << doc;
-  }
-  EXPECT_EQ(schema::generated_part(doc, "plan keys"), plan_keys_markdown())
-      << "docs/plan.md's 'plan keys' table is not the schema's: run scripts/update-docs-keys.sh";
+  test::expect_docs_table("plan.md", "plan keys", plan_keys_markdown());
 }
 
 void expect_schema_error(const std::string& text, long line, const std::string& what) {
