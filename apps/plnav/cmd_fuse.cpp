@@ -36,22 +36,6 @@ struct FuseArgs {
   bool timing = false;
 };
 
-/// The origin of positions.start_s, end_s and withhold (continuous GPS s): the file's first
-/// epoch with a position, before the keep_quality, skip_quality, max_pdop and chi2_flagged
-/// filters, so that a filter never moves the windows. kept: the epochs the filters kept.
-double first_epoch_s(const FuseConfig& c, const std::vector<PositionMeasurement>& kept,
-                     const PositionReadReport& report) {
-  if (report.skipped_quality + report.skipped_pdop + report.flagged.skipped == 0)
-    return kept.front().time.seconds();
-  PositionReadOptions all = c.positions_read;
-  all.keep_quality.clear();
-  all.skip_quality.clear();
-  all.max_pdop = 0.0;
-  all.chi2_flagged = FlaggedEpochs::kUse;
-  const std::vector<PositionMeasurement> m = read_positions(c.positions_file, all);
-  return std::min(m.front().time.seconds(), kept.front().time.seconds());
-}
-
 Fixes load_fixes(const FuseConfig& c) {
   PositionReadReport report;
   const std::vector<PositionMeasurement> m =
@@ -66,7 +50,9 @@ Fixes load_fixes(const FuseConfig& c) {
     std::cerr << "plnav fuse: " << report.flagged.describe(c.positions_read.chi2_flagged) << "\n";
   Fixes out;
   if (m.empty()) return out;
-  const double t0 = out.t0_s = first_epoch_s(c, m, report);
+  // The origin of positions.start_s, end_s and withhold: the file's first epoch with a
+  // position, before the filters, so that a filter never moves the windows.
+  const double t0 = out.t0_s = report.first_position_time->seconds();
   long outside = 0;
   for (const PositionMeasurement& p : m) {
     const double since = p.time.seconds() - t0;

@@ -46,6 +46,9 @@ struct ParseStats {
   long skipped_status = 0;  ///< LS rows whose status is neither ok nor chi2_flagged.
   long skipped_pdop = 0;    ///< LS rows with a position whose PDOP is above max_pdop.
   FlaggedEpochCounts flagged;
+  /// Time of the first LS row with a position, before the max_pdop and chi2_flagged skips
+  /// (parse_ls_csv; other parsers skip no row with a position).
+  std::optional<GpsTime> first_position_time;
 };
 
 /// Index of the first line that is neither blank nor a '#' comment; InputError when none.

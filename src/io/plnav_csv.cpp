@@ -186,6 +186,7 @@ std::vector<FileEpoch> parse_ls_csv(const TextLines& t, ParseStats& st, FlaggedE
     e.line = r.line();
     e.time = week_tow(r, cw, ct, t.path);
     order.check(t.path, r.line(), e.time);
+    if (!st.first_position_time) st.first_position_time = e.time;
     e.p_ecef_m = Eigen::Vector3d(r.num(cp[0]), r.num(cp[1]), r.num(cp[2]));
     check_position(t.path, r.line(), e.p_ecef_m);
     double llh[3];

@@ -124,9 +124,14 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
       ep = io_detail::parse_mapped_table(t, st, opt.layout, opt.local_origin);
       break;
   }
-  io_detail::apply_time_offset(ep, opt.layout);
   if (st.data_lines == 0) throw InputError(path, 0, "no data lines");
   PositionReadReport rep;
+  // Before the quality filter below (and, for an LS CSV, before its PDOP and chi2 skips).
+  if (st.first_position_time)
+    rep.first_position_time = *st.first_position_time + opt.layout.time_offset_s;
+  else if (!ep.empty())
+    rep.first_position_time = ep.front().time + opt.layout.time_offset_s;
+  io_detail::apply_time_offset(ep, opt.layout);
   rep.format = format_of(kind);
   rep.data_lines = st.data_lines;
   rep.skipped_status = st.skipped_status;

@@ -84,6 +84,9 @@ struct PositionReadReport {
   long skipped_quality = 0;    ///< Rows dropped by keep_quality / skip_quality.
   long skipped_pdop = 0;       ///< plnav ls rows with a PDOP above max_pdop.
   FlaggedEpochCounts flagged;  ///< chi2_flagged rows and what chi2_flagged did with them.
+  /// GPS time (after time_offset_s) of the file's first epoch with a position, before the
+  /// keep_quality, skip_quality, max_pdop and chi2_flagged filters; none without such an epoch.
+  std::optional<GpsTime> first_position_time;
 };
 
 /// Reads positions, sorted by time as in the file. Throws plnav::InputError naming the file and
