@@ -83,7 +83,7 @@ void expect_same(const exp::Experiment& a, const exp::Experiment& b) {
   EXPECT_EQ(a.fgo.init_from_truth, b.fgo.init_from_truth);
   EXPECT_EQ(a.fgo.tc, b.fgo.tc);
   EXPECT_EQ(a.fgo.ablations, b.fgo.ablations);
-  test::expect_same_fgo_options(a.fgo.options, b.fgo.options);
+  ::plnav::test::expect_same_fgo_options(a.fgo.options, b.fgo.options);
   expect_same_tight(a.fgo.tight, b.fgo.tight);
   EXPECT_EQ(a.evaluation.start_s, b.evaluation.start_s);
   EXPECT_EQ(a.evaluation.duration_s, b.evaluation.duration_s);
@@ -289,7 +289,7 @@ TEST(ExperimentSchema, DocsTableIsTheGeneratedOne) {
   // --gtest_filter='ExperimentSchema.Docs*').
   std::string table;
   ASSERT_NO_THROW(table = exp::experiment_keys_markdown());  // a key without a doc line throws
-  test::expect_docs_table("run.md", "experiment keys", table);
+  ::plnav::test::expect_docs_table("run.md", "experiment keys", table);
   // Every section's keys are rows, the fgo module's with the experiment's defaults.
   for (const char* row :
        {"| `name` |", "| `inputs.rover_obs` |", "| `inputs.nav` |", "| `base` |", "| `ls` |",

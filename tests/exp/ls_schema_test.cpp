@@ -151,7 +151,7 @@ TEST(LsSchema, AKeyOutOfRangeIsRefusedByEachReaderWithItsPlace) {
 TEST(LsSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with: PLNAV_UPDATE_DOCS=1 build/tests/test_exp --gtest_filter='LsSchema.Docs*'
   // (scripts/update-docs-keys.sh).
-  test::expect_docs_table("ls.md", "ls keys", ls_keys_markdown());
+  ::plnav::test::expect_docs_table("ls.md", "ls keys", ls_keys_markdown());
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ void expect_same(const FuseConfig& a, const FuseConfig& b) {
   EXPECT_EQ(aa.min_displacement_m, ab.min_displacement_m);
   EXPECT_EQ(aa.max_tilt_deg, ab.max_tilt_deg);
   EXPECT_EQ(a.output_imu_rate, b.output_imu_rate);
-  test::expect_same_fgo_options(a.fgo, b.fgo);
+  ::plnav::test::expect_same_fgo_options(a.fgo, b.fgo);
 }
 
 /// A loose run with a non-default value in (nearly) every key: an increments file, tab
@@ -419,8 +419,8 @@ TEST(FuseSchema, EveryKeyHasADocLineAndOnePath) {
 TEST(FuseSchema, DocsTablesAreTheGeneratedOnes) {
   // Regenerate with: PLNAV_UPDATE_DOCS=1 build/tests/test_fgo --gtest_filter='FuseSchema.Docs*'
   // (scripts/update-docs-keys.sh).
-  test::expect_docs_table("fgo.md", "fuse keys", fuse_keys_markdown(false));
-  test::expect_docs_table("fgo.md", "fuse tight keys", fuse_keys_markdown(true));
+  ::plnav::test::expect_docs_table("fgo.md", "fuse keys", fuse_keys_markdown(false));
+  ::plnav::test::expect_docs_table("fgo.md", "fuse tight keys", fuse_keys_markdown(true));
 }
 
 }  // namespace

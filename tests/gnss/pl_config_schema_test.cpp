@@ -87,7 +87,7 @@ TEST(PlConfigSchema, MessagesNameFileLineAndKey) {
 
 TEST(PlConfigSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh.
-  test::expect_docs_table("models.md", "pl.yaml keys", pl_config_keys_markdown());
+  ::plnav::test::expect_docs_table("models.md", "pl.yaml keys", pl_config_keys_markdown());
 }
 
 }  // namespace

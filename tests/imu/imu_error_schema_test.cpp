@@ -86,7 +86,8 @@ TEST(ImuErrorSchema, EveryKeyIsInTheTableAndRefusedWhenUnknown) {
 TEST(ImuErrorSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh (PLNAV_UPDATE_DOCS=1 build/tests/test_imu
   // --gtest_filter='ImuErrorSchema.Docs*').
-  test::expect_docs_table("imu.md", "imu error model keys", imu_error_model_keys_markdown());
+  ::plnav::test::expect_docs_table("imu.md", "imu error model keys",
+                                   imu_error_model_keys_markdown());
 }
 
 }  // namespace

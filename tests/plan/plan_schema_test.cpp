@@ -198,7 +198,7 @@ TEST(PlanSchema, KeyWithoutADocLineIsRefused) {
 TEST(PlanSchema, DocsTableIsTheGeneratedOne) {
   // Regenerate with scripts/update-docs-keys.sh (PLNAV_UPDATE_DOCS=1 build/tests/test_plan
   // --gtest_filter='PlanSchema.Docs*').
-  test::expect_docs_table("plan.md", "plan keys", plan_keys_markdown());
+  ::plnav::test::expect_docs_table("plan.md", "plan keys", plan_keys_markdown());
 }
 
 void expect_schema_error(const std::string& text, long line, const std::string& what) {
