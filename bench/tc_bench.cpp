@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     e.has_fix = true;
     e.fix_p_ant_ecef_m = fixes.back().p_ant_ecef_m;
     for (const Eigen::Vector3d& x : sats) {
-      SdPseudorange p;
+      PseudorangeRow p;
       p.tx_ecef_m = x;
       p.constant_m = -(x - base).norm();
       p.observed_m = (x - s.p_ecef_m).norm() + p.constant_m + 50.0 +

@@ -110,7 +110,7 @@ std::vector<TrajectoryPoint> run_lc(const Experiment& e, const LoadedRecording& 
 
 /// Per fix, the Doppler LS velocity of the TC epoch with the same time tag (ms) at the fix's
 /// LS position, when it has at least four range rates and the fit succeeds.
-VelocityCounts attach_velocities(const std::vector<fgo::GnssEpoch>& epochs,
+VelocityCounts attach_velocities(const std::vector<GnssEpoch>& epochs,
                                  std::vector<fgo::PositionFix>& fixes) {
   VelocityCounts n;
   n.fixes = static_cast<long>(fixes.size());
@@ -121,7 +121,7 @@ VelocityCounts attach_velocities(const std::vector<fgo::GnssEpoch>& epochs,
       ++j;
     std::vector<RangeRateObservation> obs;
     if (j < epochs.size() && std::round(epochs[j].t_s * 1e3) == key) {
-      for (const fgo::SdRangeRate& r : epochs[j].range_rates)
+      for (const RangeRateRow& r : epochs[j].range_rates)
         obs.push_back({r.tx_ecef_m, r.tx_vel_m_s, r.observed_m_s, r.constant_m_s, r.sigma_m_s});
     }
     // The LS covariance of the fix (before any whitening scale): the line-of-sight error it
@@ -186,7 +186,7 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
   fgo::TightOptions tight = e.fgo.tight;
   tight.estimate_pl_bias = tight.estimate_pl_bias || lo.estimate_pl_bias;  // as the LS does
   TcInputCounts counts;
-  const std::vector<fgo::GnssEpoch> epochs = tc_epochs(ls, in, lo, tight, &counts);
+  const std::vector<GnssEpoch> epochs = tc_epochs(ls, in, lo, tight, &counts);
   if (below_4) *below_4 = counts.epochs_below_4;
   const Start start = initial_state(e, rec, fixes);
   fgo::FgoOptions tc_options = start.options;
@@ -234,7 +234,7 @@ std::vector<TrajectoryPoint> run_lc_doppler_stage(const Experiment& e, const Loa
   // The range rates as the TC gets them (one assembly path, tc_inputs.cpp).
   fgo::TightOptions tight = e.fgo.tight;
   tight.use_doppler = true;
-  const std::vector<fgo::GnssEpoch> epochs = tc_epochs(ls, in, lo, tight);
+  const std::vector<GnssEpoch> epochs = tc_epochs(ls, in, lo, tight);
   const VelocityCounts n = attach_velocities(epochs, fixes);
   if (counts) *counts = n;
   return run_lc(

@@ -1,5 +1,5 @@
 /// @file tc_inputs.cpp
-/// LS rows (LsEpochResult::rows) -> fgo::SdPseudorange; D1C -> fgo::SdRangeRate.
+/// LS rows (LsEpochResult::rows) -> PseudorangeRow; D1C -> RangeRateRow.
 
 #include "plnav/exp/tc_inputs.hpp"
 
@@ -26,11 +26,14 @@ double obs_value(const ObsEpoch& e, const SatId& sat, int column) {
   return std::nan("");
 }
 
-fgo::SdPseudorange pseudorange_of(const LsMeasurement& m, const LsInputs& in,
-                                  const LsRunOptions& opt) {
-  fgo::SdPseudorange p;
+PseudorangeRow pseudorange_of(const LsMeasurement& m, const LsInputs& in, const LsRunOptions& opt) {
+  PseudorangeRow p;
   p.signal = m.id.to_string();
   p.pseudolite = m.kind == TransmitterKind::kPseudolite;
+  if (p.pseudolite) {
+    p.bias = RowBias::kPlHardware;
+    p.bias_name = "PL";
+  }
   if (p.pseudolite && in.pl_config) {
     if (const PseudoliteConfig* pl = in.pl_config->find_sat(m.id)) p.signal = pl->id;
   }
@@ -64,7 +67,7 @@ class JumpRepair {
  public:
   JumpRepair(const fgo::TightOptions& tc, const Eigen::Vector3d& base_ecef_m)
       : repair_(tc.clock_jumps == fgo::ClockJumps::kRepair), p_(base_ecef_m) {}
-  void apply(fgo::GnssEpoch& e, TcInputCounts& cnt) {
+  void apply(GnssEpoch& e, TcInputCounts& cnt) {
     double budget_m = kNoFixBudget_m;
     if (e.has_fix) {
       p_ = e.fix_p_ant_ecef_m;
@@ -74,7 +77,7 @@ class JumpRepair {
     if (have_fix_) budget_m = kStaleFixSpeed_m_s * (e.t_s - t_fix_);
     std::vector<double> offsets;
     offsets.reserve(e.pseudoranges.size());
-    for (const fgo::SdPseudorange& s : e.pseudoranges)
+    for (const PseudorangeRow& s : e.pseudoranges)
       offsets.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_).norm());
     const ClockJumpDecision d = det_.add(e.t_s, offsets, budget_m);
     if (d.kind == ClockJumpKind::kJump || d.kind == ClockJumpKind::kUndecidable)
@@ -83,7 +86,7 @@ class JumpRepair {
     if (!repair_) return;
     e.clock_jump_repaired = d.kind == ClockJumpKind::kJump;
     e.clock_reset = d.kind == ClockJumpKind::kUndecidable;
-    for (fgo::SdPseudorange& s : e.pseudoranges)
+    for (PseudorangeRow& s : e.pseudoranges)
       s.observed_m -= static_cast<double>(d.total_ms) * kClockJump_m;
   }
 
@@ -97,8 +100,8 @@ class JumpRepair {
 
 }  // namespace
 
-std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
-                                      const fgo::TightOptions& tc, TcInputCounts* counts) {
+std::vector<GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
+                                 const fgo::TightOptions& tc, TcInputCounts* counts) {
   if (!in.base || !run.single_difference)
     throw InputError("tight coupling needs a base station (single differences): no base file");
   if (!opt.keep_rows) throw InputError("tight coupling: the LS run did not keep its rows");
@@ -106,7 +109,7 @@ std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, cons
   TcInputCounts local;
   TcInputCounts& cnt = counts ? *counts : local;
   const ObsCode d1c = obs_code("D1C");
-  std::vector<fgo::GnssEpoch> out;
+  std::vector<GnssEpoch> out;
   out.reserve(run.epochs.size());
   JumpRepair jumps(tc, in.base_ecef_m);
   for (const LsEpochResult& r : run.epochs) {
@@ -114,7 +117,7 @@ std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, cons
       ++cnt.skipped["no_base_epoch"];
       continue;
     }
-    fgo::GnssEpoch e;
+    GnssEpoch e;
     e.t_s = r.time.seconds();
     if (has_position(r.status)) {
       e.has_fix = true;
@@ -132,7 +135,7 @@ std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, cons
         ++cnt.skipped["doppler_missing"];
         continue;
       }
-      fgo::SdRangeRate rr;
+      RangeRateRow rr;
       rr.signal = e.pseudoranges.back().signal;
       rr.tx_ecef_m = m.tx_ecef_m;
       rr.sigma_m_s = tc.doppler_sigma_m_s;

@@ -25,11 +25,11 @@ long window_dof(const SlidingWindow& w) {
   return rows - static_cast<long>(nodes.size()) * w.dim();
 }
 
-double epoch_position_var_m2(const std::vector<SdPseudorange>& prs,
+double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs,
                              const Eigen::Vector3d& p_ant_ecef_m) {
   if (prs.size() < 4) return -1.0;
   Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
-  for (const SdPseudorange& r : prs) {
+  for (const PseudorangeRow& r : prs) {
     const Eigen::Vector3d los = p_ant_ecef_m - r.tx_ecef_m;
     const double range_m = los.norm(), sigma_m = r.sigma_m;
     if (!(range_m > 0.0) || !(sigma_m > 0.0)) return -1.0;

@@ -59,7 +59,7 @@ class JumpReach {
 /// have at p_ant_ecef_m (position + clock, the rows' sigma_m as the factors weight them): the
 /// new node's measurement
 /// variance of the jump check. < 0 with fewer than 4 pseudoranges or a singular geometry.
-double epoch_position_var_m2(const std::vector<SdPseudorange>& prs,
+double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs,
                              const Eigen::Vector3d& p_ant_ecef_m);
 
 /// Residual rows (factors whose nodes are all in the window, and the prior terms) minus the

@@ -36,14 +36,14 @@ void validate_epochs(const std::vector<GnssEpoch>& epochs) {
       throw InputError(where + ": time not strictly increasing");
     if (e.has_fix && !e.fix_p_ant_ecef_m.allFinite())
       throw InputError(where + ": LS position is not finite");
-    for (const SdPseudorange& s : e.pseudoranges) {
+    for (const PseudorangeRow& s : e.pseudoranges) {
       if (!s.tx_ecef_m.allFinite() || !std::isfinite(s.observed_m) ||
           !std::isfinite(s.constant_m) || !(s.range_scale > 0.0) || !std::isfinite(s.range_scale))
         throw InputError(where + ", signal " + s.signal + ": pseudorange term not finite");
       if (!(s.sigma_m > 0.0) || !std::isfinite(s.sigma_m))
         throw InputError(where + ", signal " + s.signal + ": sigma must be > 0");
     }
-    for (const SdRangeRate& s : e.range_rates) {
+    for (const RangeRateRow& s : e.range_rates) {
       if (!s.tx_ecef_m.allFinite() || !s.tx_vel_m_s.allFinite() || !std::isfinite(s.observed_m_s) ||
           !std::isfinite(s.constant_m_s))
         throw InputError(where + ", signal " + s.signal + ": range-rate term not finite");
@@ -72,7 +72,7 @@ std::vector<Anchor> anchors_of(const std::vector<GnssEpoch>& epochs) {
 bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant, double* clock_m) {
   std::vector<double> r;
   r.reserve(e.pseudoranges.size());
-  for (const SdPseudorange& s : e.pseudoranges)
+  for (const PseudorangeRow& s : e.pseudoranges)
     r.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_ant).norm());
   if (r.empty()) return false;
   const size_t mid = r.size() / 2;
@@ -110,14 +110,14 @@ EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origi
                                 const Eigen::Vector3d& omega_b, const FgoOptions& opt,
                                 const TightOptions& tight) {
   EpochFactors f;
-  for (const SdPseudorange& s : e.pseudoranges) {
+  for (const PseudorangeRow& s : e.pseudoranges) {
     SdPseudorangeData d;
     d.tx_local_m = s.tx_ecef_m - origin;
     d.observed_m = s.observed_m;
     d.constant_m = s.constant_m;
     d.range_scale = s.range_scale;
     d.sigma_m = s.sigma_m * tight.pseudorange_sigma_scale;
-    const bool bias = s.pseudolite && tight.estimate_pl_bias;
+    const bool bias = s.bias == RowBias::kPlHardware && tight.estimate_pl_bias;
     if (bias) {
       f.pseudoranges.push_back(std::make_unique<SdPseudorangeBiasFactor>(d, opt.lever_arm_frd_m));
     } else {
@@ -126,7 +126,7 @@ EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origi
     f.on_bias.push_back(bias);
   }
   if (!tight.use_doppler) return f;
-  for (const SdRangeRate& s : e.range_rates) {
+  for (const RangeRateRow& s : e.range_rates) {
     SdRangeRateData d;
     d.tx_local_m = s.tx_ecef_m - origin;
     d.tx_vel_m_s = s.tx_vel_m_s;

@@ -65,7 +65,7 @@ inline TcRun run_tc(const exp::Experiment& e, const exp::LoadedRecording& rec,
   fgo::TightOptions tight = e.fgo.tight;
   tight.clock_jumps = mode;
   TcRun r;
-  const std::vector<fgo::GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, tight, &r.counts);
+  const std::vector<GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, tight, &r.counts);
   const TruthPoint& t0 = rec.truth.front();
   fgo::NavState init;
   init.t_s = t0.time.seconds();

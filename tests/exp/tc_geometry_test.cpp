@@ -60,18 +60,18 @@ TEST(TightCoupling, ExactlyDeterminedBadFixesDoNotPullTc) {
   std::mt19937 gen(11);
   std::normal_distribution<double> nd(0.0, 0.5);
   auto bad = [](int k) { return k >= 40 && k < 46; };
-  std::vector<fgo::GnssEpoch> with, without;
+  std::vector<GnssEpoch> with, without;
   std::vector<fgo::PositionFix> fixes_with, fixes_without;
   double max_bad_fix_m = 0.0, max_pdop = 0.0;
   for (int k = 0; k <= 80; ++k) {
     const double t = t0 + k;
     const Vector3d p_ant = fgo::antenna_position(fgo::test::truth_state(traj, t), kLever);
-    fgo::GnssEpoch e;
+    GnssEpoch e;
     e.t_s = t;
     std::vector<LsMeasurement> rows;
     const std::vector<Vector3d>& sats = bad(k) ? c.cluster : c.open;
     for (size_t i = 0; i < sats.size(); ++i) {
-      fgo::SdPseudorange p;
+      PseudorangeRow p;
       p.tx_ecef_m = sats[i];
       p.constant_m = -(sats[i] - c.base).norm();
       p.observed_m = (sats[i] - p_ant).norm() + p.constant_m + 100.0 + 0.5 * k + nd(gen) +

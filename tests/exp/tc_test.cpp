@@ -137,7 +137,7 @@ TEST(TightCoupling, GarageFixedLagTcBeatsLcDeadReckoning) {
   init.p_ecef_m = t0.p_imu_ecef_m;
   init.v_ecef_m_s = t0.v_imu_ecef_m_s;
   init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
-  const std::vector<fgo::GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, e.fgo.tight);
+  const std::vector<GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, e.fgo.tight);
   const auto lc_fl = fgo::run_fixed_lag(rec.imu, fixes, init, opt);
   const auto tc_fl = fgo::run_fixed_lag_tight(rec.imu, epochs, init, opt, e.fgo.tight);
   const auto tc_batch = fgo::run_batch_tight(rec.imu, epochs, init, opt, e.fgo.tight);

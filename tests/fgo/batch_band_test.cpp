@@ -86,7 +86,7 @@ TEST(BatchBand, TightlyCoupledMatchesCeresSolve) {
     e.has_fix = true;
     e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
     for (const Vector3d& x : sats) {
-      SdPseudorange p;
+      PseudorangeRow p;
       p.tx_ecef_m = x;
       p.constant_m = -(x - base).norm();
       p.sigma_m = 0.7;

@@ -87,8 +87,9 @@ void expect_same(const FuseConfig& a, const FuseConfig& b) {
   EXPECT_EQ(a.mode_both, b.mode_both);
   EXPECT_EQ(a.init_llh_given, b.init_llh_given);
   EXPECT_EQ(std::isnan(a.auto_init.heading_deg), std::isnan(b.auto_init.heading_deg));
-  if (!std::isnan(a.auto_init.heading_deg))
+  if (!std::isnan(a.auto_init.heading_deg)) {
     EXPECT_EQ(a.auto_init.heading_deg, b.auto_init.heading_deg);
+  }
   EXPECT_EQ(a.coupling, b.coupling);
   const GnssInputs &ga = a.gnss, &gb = b.gnss;
   EXPECT_EQ(ga.rover_file, gb.rover_file);

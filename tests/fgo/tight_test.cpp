@@ -67,9 +67,13 @@ std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, doubl
                            (tb - ta);
     const std::vector<int> idx = signals(k);
     for (int i : idx) {
-      SdPseudorange p;
+      PseudorangeRow p;
       p.signal = std::to_string(i);
       p.pseudolite = sky.pl[size_t(i)];
+      if (p.pseudolite) {
+        p.bias = RowBias::kPlHardware;
+        p.bias_name = "PL";
+      }
       p.tx_ecef_m = sky.tx[size_t(i)];
       p.range_scale = p.pseudolite ? 1.0 + kPlTropoPerM : 1.0;
       p.constant_m = -p.range_scale * (p.tx_ecef_m - sky.base).norm();
@@ -78,7 +82,7 @@ std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, doubl
       p.sigma_m = p.pseudolite ? 0.7 : 0.5;
       e.pseudoranges.push_back(p);
       if (!doppler) continue;
-      SdRangeRate r;
+      RangeRateRow r;
       r.signal = p.signal;
       r.tx_ecef_m = p.tx_ecef_m;  // fixed transmitters: no velocity, no base-side term
       r.observed_m_s = (p.tx_ecef_m - p_ant).normalized().dot(-v_ant) +
@@ -254,7 +258,7 @@ TEST(TightWarmStart, ChunkedRunConvergesAsWellAsTheDirectSolve) {
   std::mt19937 gen(11);
   std::normal_distribution<double> nd(0.0, 1.0);
   for (GnssEpoch& e : epochs)
-    for (SdPseudorange& p : e.pseudoranges)
+    for (PseudorangeRow& p : e.pseudoranges)
       p.observed_m += p.sigma_m * nd(gen);
   FgoOptions opt = test::automotive_options();
   opt.noise = m.noise();

@@ -35,7 +35,7 @@ std::vector<ClockJumpEvent> ls_series_jumps(const LsRun& run) {
 /// single differences equal the clean ones.
 void check_pair(const std::string& name, RealPair p) {
   const EphemerisStore store(p.nav);
-  auto run = [&](const RinexObs& rover, std::vector<fgo::GnssEpoch>& epochs,
+  auto run = [&](const RinexObs& rover, std::vector<GnssEpoch>& epochs,
                  exp::TcInputCounts& counts) {
     LsInputs in;
     in.rover = &rover;
@@ -49,7 +49,7 @@ void check_pair(const std::string& name, RealPair p) {
     epochs = exp::tc_epochs(ls, in, opt, fgo::TightOptions{}, &counts);
     return ls;
   };
-  std::vector<fgo::GnssEpoch> clean, jumped;
+  std::vector<GnssEpoch> clean, jumped;
   exp::TcInputCounts cc, cj;
   const LsRun ls_clean = run(p.rover, clean, cc);
   EXPECT_TRUE(ls_series_jumps(ls_clean).empty())
@@ -85,7 +85,7 @@ void check_pair(const std::string& name, RealPair p) {
   for (size_t k = 0; k < clean.size(); ++k) {
     ASSERT_EQ(clean[k].pseudoranges.size(), jumped[k].pseudoranges.size()) << name << " " << k;
     for (size_t i = 0; i < clean[k].pseudoranges.size(); ++i, ++compared) {
-      const fgo::SdPseudorange &a = clean[k].pseudoranges[i], &b = jumped[k].pseudoranges[i];
+      const PseudorangeRow &a = clean[k].pseudoranges[i], &b = jumped[k].pseudoranges[i];
       EXPECT_NEAR(b.observed_m, a.observed_m, 1e-6);
       if (!clean[k].has_fix) continue;
       const Eigen::Vector3d& p = clean[k].fix_p_ant_ecef_m;

@@ -31,8 +31,8 @@ struct TcInputCounts {
 /// rates when tc.use_doppler, with sigma tc.doppler_sigma_m_s. Receiver clock jumps are
 /// detected causally (ClockJumpDetector on each epoch's coarse clocks at the latest LS fix) and,
 /// with tc.clock_jumps repair, removed from the pseudoranges (GnssEpoch::clock_jump_*).
-std::vector<fgo::GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
-                                      const fgo::TightOptions& tc, TcInputCounts* counts = nullptr);
+std::vector<GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
+                                 const fgo::TightOptions& tc, TcInputCounts* counts = nullptr);
 
 /// The TC run's clock-jump line for a summary: "clock jumps: 2 repaired (t = ... +1 ms, ...)",
 /// "clock jumps: 1 NOT repaired (tight.clock_jumps: off) (t = ...)", plus the clock resets;

@@ -18,51 +18,9 @@
 
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/gnss/receiver_class.hpp"
+#include "plnav/gnss/signal_rows.hpp"
 
 namespace plnav::fgo {
-
-/// One single-differenced (rover − base) pseudorange of an epoch, all rover-independent terms
-/// evaluated (see SdPseudorangeData in tc_factors.hpp for the model).
-struct SdPseudorange {
-  std::string signal;       ///< "G05", "PL01": for messages and counts.
-  bool pseudolite = false;  ///< Pseudolite rows get the GPS–PL bias when it is estimated.
-  Eigen::Vector3d tx_ecef_m = Eigen::Vector3d::Zero();  ///< Transmitter (reception frame), m.
-  double observed_m = 0.0;                              ///< P_rover − P_base (m).
-  double constant_m = 0.0;   ///< Known terms: −(base range incl. Sagnac) (+ atmosphere) (m).
-  double range_scale = 1.0;  ///< 1 + PL troposphere per metre; 1 for satellites.
-  double sigma_m = 1.0;      ///< Sigma of the single difference (m): LS weighting.
-};
-
-/// One single-differenced range rate (m/s): observed = u·(v_tx − v_ant) − constant + drift.
-struct SdRangeRate {
-  std::string signal;
-  Eigen::Vector3d tx_ecef_m = Eigen::Vector3d::Zero();   ///< Transmitter position (m).
-  Eigen::Vector3d tx_vel_m_s = Eigen::Vector3d::Zero();  ///< ECEF velocity (m/s); PL: 0.
-  double observed_m_s = 0.0;                             ///< −λ (D_rover − D_base) (m/s).
-  double constant_m_s = 0.0;                             ///< u_base · v_tx (m/s).
-  double sigma_m_s = 0.1;
-};
-
-/// All signals of one epoch (rover time tag, continuous GPS seconds).
-struct GnssEpoch {
-  double t_s = 0.0;
-  std::vector<SdPseudorange> pseudoranges;
-  std::vector<SdRangeRate> range_rates;
-  /// An LS antenna position of this epoch when there is one: only to start the solver.
-  bool has_fix = false;
-  Eigen::Vector3d fix_p_ant_ecef_m = Eigen::Vector3d::Zero();
-  /// Receiver clock jump found at this epoch by the measurement path (exp::tc_epochs,
-  /// plnav/gnss/clock_jumps.hpp; docs/fgo.md "Clock jumps"): the single differences stepped by
-  /// clock_jump_ms · c·1 ms against the previous epoch. clock_jump_repaired: observed_m of this
-  /// and every later epoch already has the accumulated steps removed (tight.clock_jumps repair);
-  /// false: left in the data (off), a trust warning of the smoother.
-  int clock_jump_ms = 0;
-  bool clock_jump_repaired = false;
-  /// The step could not be decided (a gap too long for the drift, or signals that disagree):
-  /// with repair the smoothers do not link this node's clock to the previous node's (the clock
-  /// restarts from this epoch's signals).
-  bool clock_reset = false;
-};
 
 /// tight.clock_jumps: what the measurement path does with a detected receiver clock jump.
 enum class ClockJumps {

@@ -4,7 +4,7 @@
 /// (docs/fgo.md "Ablations": the LC baseline that uses the same Doppler as the tight coupling).
 ///
 /// Model of one range rate (m/s), the same as the tightly coupled range-rate factor
-/// (fgo::SdRangeRate, tc_factors.hpp):
+/// (RangeRateRow, tc_factors.hpp):
 ///   observed = u·(v_tx − v_ant) − constant + ḋ + e,   e ~ N(0, sigma²),
 /// u the unit vector from the antenna position (fixed: the epoch's LS position) to the
 /// transmitter (ECEF), v_tx the transmitter velocity (ECEF; 0 for a pseudolite), constant the
