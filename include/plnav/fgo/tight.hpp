@@ -46,6 +46,10 @@ struct TightOptions {
   /// GPS–PL inter-system bias state (unsynchronised pseudolites): random walk density
   /// (m/sqrt(s)) and prior sigma (m) about zero.
   bool estimate_pl_bias = false;
+  /// Undifferenced (no base): estimate every pseudolite's clock as its own random-walk state
+  /// (RowBias::kPlClock). False: the PL clocks are known (pl.yaml clock_bias_m), and a PL
+  /// without a clock value is an error.
+  bool estimate_pl_clock = true;
   double pl_bias_rw_m_sqrt_s = 0.01;
   double prior_pl_bias_m = 100.0;
   /// Robust loss on the pseudorange (and range-rate) factors; its threshold in sigma. Huber
