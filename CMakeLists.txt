@@ -22,7 +22,7 @@ option(PLNAV_PCH "Precompile the common headers of the tests and the CLI" ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(PLNAV_SANITIZE)
   # UBSan's alignment, null, vptr and object-size checks instrument every Eigen member access and
-  # made the sanitizer build five times slower to compile (src/fgo/factors.cpp: 110 s against 20 s
+  # made the sanitizer build five times slower to compile (src/fgo/factors/factors.cpp: 110 s against 20 s
   # at -O1). They are left out: ASan itself reports a null dereference, Eigen's alignment is fixed
   # by EIGEN_MALLOC_ALREADY_ALIGNED below, and plnav has no dynamic_cast-dependent code. The
   # checks that find plnav's kind of bug stay on: signed overflow, shifts, bounds, division by

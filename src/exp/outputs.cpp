@@ -60,7 +60,7 @@ std::vector<std::pair<const FusedRun*, std::string>> fused_of(const Configuratio
 
 /// A diagnostic figure rounded to 6 significant digits: results.json must be the same bytes for
 /// every --jobs (docs/run.md), and the covariance's fallback (ceres::Covariance, SuiteSparse QR,
-/// src/fgo/batch.cpp) differs in the last bits between threads.
+/// src/fgo/batch/batch.cpp) differs in the last bits between threads.
 double diagnostic(double x) {
   if (!std::isfinite(x) || x == 0.0) return x;
   const double scale = std::pow(10.0, 5 - static_cast<int>(std::floor(std::log10(std::abs(x)))));

@@ -1,4 +1,4 @@
-// The block-tridiagonal marginal covariance (src/fgo/band_covariance.cpp) against
+// The block-tridiagonal marginal covariance (src/fgo/band/band_covariance.cpp) against
 // ceres::Covariance (SPARSE_QR) on the same chain problem: the first 20 s of a simulated drive, 2 m
 // fixes plus Doppler-like velocity factors; and its refusal of a non-banded problem.
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
-#include "fgo/graph.hpp"
+#include "fgo/graph/graph.hpp"
 #include "sim_drive.hpp"
 
 namespace plnav::fgo {

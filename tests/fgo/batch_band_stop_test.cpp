@@ -9,7 +9,7 @@
 
 #include <ceres/ceres.h>
 
-#include "fgo/batch_band.hpp"
+#include "fgo/band/batch_band.hpp"
 
 namespace plnav::fgo {
 namespace {

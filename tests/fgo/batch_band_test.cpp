@@ -1,4 +1,4 @@
-// The batch's banded Levenberg-Marquardt (src/fgo/batch_band.cpp) against ceres::Solve on the
+// The batch's banded Levenberg-Marquardt (src/fgo/band/batch_band.cpp) against ceres::Solve on the
 // same graphs: it follows Ceres' step control, so from the same start it must take the same
 // number of steps (warm-start chunks and full solve) and stop at the same point. The reference
 // is Ceres' SPARSE_NORMAL_CHOLESKY solve (FgoOptions::batch_band_solver = false); the simulated
@@ -9,8 +9,8 @@
 
 #include <ceres/ceres.h>
 
-#include "fgo/batch_band.hpp"
-#include "fgo/graph.hpp"
+#include "fgo/band/batch_band.hpp"
+#include "fgo/graph/graph.hpp"
 #include "long_drive.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"

@@ -1,11 +1,11 @@
-// Batch warm start (src/fgo/batch_warm_start.cpp, issue 10): a chunk whose solve Ceres reports
-// not usable is counted, named in one trust warning (so `plnav fuse --strict` fails), keeps its
-// start values, and does not stop the other chunks from being solved.
+// Batch warm start (src/fgo/batch/batch_warm_start.cpp, issue 10): a chunk whose solve Ceres
+// reports not usable is counted, named in one trust warning (so `plnav fuse --strict` fails), keeps
+// its start values, and does not stop the other chunks from being solved.
 #include <gtest/gtest.h>
 
 #include <ceres/ceres.h>
 
-#include "fgo/graph.hpp"
+#include "fgo/graph/graph.hpp"
 #include "sim_drive.hpp"
 
 namespace plnav::fgo {

@@ -1,6 +1,6 @@
-// The fixed-lag cost check (docs/fgo.md "Warnings", src/fgo/fixed_lag_check.cpp): the window's
-// normalised chi-square per update. Honest noise: ~1, no warning; 2 m noise claimed as 0.2 m:
-// chi-square ~100 on the positions for every update, more than window_nodes in a row, one
+// The fixed-lag cost check (docs/fgo.md "Warnings", src/fgo/fixed_lag/fixed_lag_check.cpp): the
+// window's normalised chi-square per update. Honest noise: ~1, no warning; 2 m noise claimed as 0.2
+// m: chi-square ~100 on the positions for every update, more than window_nodes in a row, one
 // counted trust warning. A 50 m step in the fixes from t0 + 20 s on: the gate rejects the first
 // ones, then the window stops fitting (the chi-square run, named from the first bad update on)
 // and the newest node jumps towards them (the jump check).

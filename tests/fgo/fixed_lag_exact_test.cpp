@@ -1,8 +1,8 @@
 // Fixed-lag marginalisation checked exactly (issue 9 item 5). On a chain whose factors are
 // linear in the states, Gaussian elimination of the oldest node into a LinearPrior is exact, so
-// the sliding window (src/fgo/window.hpp, the same code the smoothers run) must reproduce the
-// batch solution over the factors seen so far: every window mean, the marginal covariance of its
-// oldest and newest node, and the prior's information (the Schur complement of all marginalised
+// the sliding window (src/fgo/fixed_lag/window.hpp, the same code the smoothers run) must reproduce
+// the batch solution over the factors seen so far: every window mean, the marginal covariance of
+// its oldest and newest node, and the prior's information (the Schur complement of all marginalised
 // factors onto the front node). The closed forms come from the full information matrix.
 #include <random>
 
@@ -11,7 +11,7 @@
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Dense>
 
-#include "fgo/window.hpp"
+#include "fgo/fixed_lag/window.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -211,7 +211,7 @@ TEST(FixedLagExact, LinearChainMarginalsEqualBatch) {
   opt.window_nodes = kWindow;
   // A linear problem: Gauss-Newton is exact in one step; LM's damping (1 / radius) leaves a
   // relative error ~1e-10 that a second iteration removes. Tolerances tight enough that the
-  // window's LM (src/fgo/window_solve.cpp) stops only at the exact solution.
+  // window's LM (src/fgo/band/window_solve.cpp) stops only at the exact solution.
   opt.window_iterations = 20;
   opt.window_function_tolerance = 1e-16;
   opt.gradient_tolerance = 1e-16;

@@ -11,7 +11,7 @@
 
 #include "plnav/core/error.hpp"
 
-#include "fgo/window.hpp"
+#include "fgo/fixed_lag/window.hpp"
 
 namespace plnav::fgo {
 namespace {

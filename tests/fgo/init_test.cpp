@@ -2,7 +2,7 @@
 // the initial state attached to the first node at the right time, the mounting checks.
 #include <gtest/gtest.h>
 
-#include "fgo/graph.hpp"
+#include "fgo/graph/graph.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/init.hpp"
 #include "sim_drive.hpp"
@@ -106,7 +106,7 @@ TEST(AutoInit, MovingStartBatchAndFixedLagMatchTruthInitialisedRuns) {
   // smoothed output, as in noisy_test.cpp), heading < 3 deg after 20 s. Measured: batch 1.65,
   // fixed lag (window 10, lagged) 2.45 deg; MAE ratios 1.12 / 1.06. The fixed lag was at 7.4
   // deg (6.8 from the truth) while its window solve stopped with every step rejected in 14 of
-  // 60 updates (src/fgo/window_solve.cpp: the trust radius now carries over between updates).
+  // 60 updates (src/fgo/band/window_solve.cpp: the trust radius now carries over between updates).
   EXPECT_LE(eba, 1.2 * ebt);
   EXPECT_LE(efa, 1.2 * eft);
   EXPECT_LT(hba, 3.0);

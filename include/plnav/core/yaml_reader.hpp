@@ -15,7 +15,7 @@
 ///    (docs/limits.md lists every one of them with its reason).
 ///
 /// How to add a key of a schema-driven file (the `plnav fuse` run file, `fgo:` of experiments:
-/// fgo::fuse_schema in src/fgo/config_schema.cpp and config_tight_schema.cpp; PLAN.yaml:
+/// fgo::fuse_schema in src/fgo/config/config_schema.cpp and config_tight_schema.cpp; PLAN.yaml:
 /// plan::plan_schema in src/plan/config_schema.cpp and config_sites.cpp, docs/plan.md; the
 /// mechanism is plnav/core/schema.hpp):
 ///  1. add the field to the options struct with its default written in the documented unit
@@ -32,7 +32,7 @@
 ///     line reads the key (range and unit in the message, FILE:LINE: key.path), admits it in
 ///     the section's unknown-key check, prints it in the resolved configuration (describe)
 ///     and lists it in the docs table. A check that involves two keys goes after reading
-///     (check_key_pairs in src/fgo/config.cpp). A physical plausibility limit goes into
+///     (check_key_pairs in src/fgo/config/config.cpp). A physical plausibility limit goes into
 ///     limits.hpp, additively;
 ///  3. run scripts/update-docs-keys.sh (regenerates the docs/fgo.md table; CI compares them)
 ///     and, for a new limit, add it to docs/limits.md;

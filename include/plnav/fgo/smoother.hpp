@@ -155,7 +155,7 @@ struct FgoOptions {
   ceres::LinearSolverType batch_linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   /// Batch and warm-start solves by Levenberg-Marquardt on the chain's band structure (block
   /// tridiagonal Cholesky node by node, Ceres' LM step control: the same optimum;
-  /// src/fgo/batch_band.hpp, docs/fgo.md "Batch scale") instead of ceres::Solve. It is
+  /// src/fgo/band/batch_band.hpp, docs/fgo.md "Batch scale") instead of ceres::Solve. It is
   /// single-threaded and ignores batch_linear_solver and num_threads; false: ceres::Solve.
   bool batch_band_solver = true;
   /// Throws InputError naming the offending option (zero/negative/non-finite sigmas, ...).
@@ -255,7 +255,8 @@ SmootherResult run_batch(const std::vector<ImuSample>& imu, const std::vector<Po
 /// Fixed-lag (sliding-window) smoother, fed node by node in time order. The window holds the
 /// last window_nodes nodes; when a node leaves it, its factors (prior, position, IMU and bias
 /// factors to the next node) are linearised at the current estimate and the node is eliminated
-/// by the Schur complement into a linear prior on the next node (LinearPrior, src/fgo/window.hpp).
+/// by the Schur complement into a linear prior on the next node (LinearPrior,
+/// src/fgo/fixed_lag/window.hpp).
 class FixedLagSmoother {
  public:
   /// init: prior mean of the first node (its time is ignored: the first node's time is used).

@@ -10,8 +10,8 @@
 
 #include <ceres/ceres.h>
 
-#include "batch_band.hpp"
-#include "graph.hpp"
+#include "../band/batch_band.hpp"
+#include "../graph/graph.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Internal: Levenberg-Marquardt for the batch (and its warm-start chunks) on the chain's band
-// structure (src/fgo/batch_band.cpp, docs/fgo.md "Batch scale").
+// structure (src/fgo/band/batch_band.cpp, docs/fgo.md "Batch scale").
 #include <unordered_map>
 #include <vector>
 

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 
+#include "../graph/tc_graph.hpp"
 #include "fixed_lag_check.hpp"
 #include "plnav/core/error.hpp"
-#include "tc_graph.hpp"
 #include "window.hpp"
 
 namespace plnav::fgo {

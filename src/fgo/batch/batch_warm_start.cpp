@@ -14,7 +14,7 @@
 
 #include <ceres/ceres.h>
 
-#include "graph.hpp"
+#include "../graph/graph.hpp"
 
 namespace plnav::fgo::detail {
 

@@ -5,8 +5,8 @@
 
 #include <ceres/ceres.h>
 
+#include "../graph/graph.hpp"
 #include "fixed_lag_check.hpp"
-#include "graph.hpp"
 #include "plnav/core/error.hpp"
 #include "window.hpp"
 

@@ -84,8 +84,8 @@ NavState state_at_first_node(const NavState& init, double t0_s, ImuCursor& curso
                              const std::vector<ImuSample>& imu, const FgoOptions& opt);
 NavState predict(const NavState& s, const Preintegration& p, const FgoOptions& opt, double t_j);
 
-/// Gross-outlier gate (src/fgo/gate.cpp, docs/fgo.md "Outlier gate"): per fix, true when it is
-/// rejected (height outside limits.hpp, or farther than opt.gate_sigma Mahalanobis sigma from an
+/// Gross-outlier gate (src/fgo/graph/gate.cpp, docs/fgo.md "Outlier gate"): per fix, true when it
+/// is rejected (height outside limits.hpp, or farther than opt.gate_sigma Mahalanobis sigma from an
 /// IMU prediction started at init, unless two consecutive fixes agree with a constant-velocity
 /// prediction and with each other; such a first fix is decided by the next one: one epoch of
 /// look-ahead for those fixes only, the rest is causal); counts them in report.positions_rejected
@@ -185,7 +185,7 @@ bool band_solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockI
 void solve_batch(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
                  std::chrono::steady_clock::time_point t_start, SmootherResult& res,
                  const NodeExtraBlocks& extras = {});
-/// Batch warm start (FgoOptions::warm_start_chunk_s, src/fgo/batch_warm_start.cpp): solves
+/// Batch warm start (FgoOptions::warm_start_chunk_s, src/fgo/batch/batch_warm_start.cpp): solves
 /// consecutive chunks of the chain's nodes in their own problems (the residual blocks of
 /// `problem` whose node blocks all lie in the chunk and the node before it, which is held
 /// constant), re-predicting each chunk's attitudes and biases from the solved node before it.
@@ -208,7 +208,7 @@ void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const Fg
                       SmootherResult& res, const NodeExtraBlocks* extras = nullptr);
 /// The 6x6 tangent covariance of every node's pose block, (J^T J)^-1 of the whole problem (loss
 /// applied, as ceres::Covariance), by the block-tridiagonal recursion
-/// (src/fgo/band_covariance.cpp). False (out unspecified) when a parameter block belongs to no
+/// (src/fgo/band/band_covariance.cpp). False (out unspecified) when a parameter block belongs to no
 /// node, a residual couples nodes more than one apart, or a Schur complement is not positive
 /// definite: the caller then uses ceres::Covariance.
 bool band_pose_covariances(ceres::Problem& problem, const BatchChain& chain,

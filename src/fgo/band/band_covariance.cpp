@@ -7,7 +7,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Cholesky>
 
-#include "graph.hpp"
+#include "../graph/graph.hpp"
 
 namespace plnav::fgo::detail {
 

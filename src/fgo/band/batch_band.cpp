@@ -14,7 +14,7 @@
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 
-#include "loss_correction.hpp"
+#include "../factors/loss_correction.hpp"
 
 namespace plnav::fgo::detail {
 

@@ -13,7 +13,7 @@
 #include <ceres/loss_function.h>
 #include <Eigen/Cholesky>
 
-#include "graph.hpp"
+#include "../graph/graph.hpp"
 #include "plnav/core/error.hpp"
 
 namespace plnav::fgo::detail {
@@ -66,9 +66,9 @@ class LinearPrior final : public ceres::CostFunction {
 };
 
 /// The window's nodes, their factors and prior, and a Levenberg-Marquardt solve on the band
-/// structure (src/fgo/window_solve.cpp): every factor touches one node or two consecutive ones,
-/// so the normal equations are block tridiagonal (one dim() x dim() block per node) and a block
-/// Cholesky solves them in O(window) with no per-update setup. The marginalisation linearises
+/// structure (src/fgo/band/window_solve.cpp): every factor touches one node or two consecutive
+/// ones, so the normal equations are block tridiagonal (one dim() x dim() block per node) and a
+/// block Cholesky solves them in O(window) with no per-update setup. The marginalisation linearises
 /// the front node's factors only (a Schur complement of two nodes' blocks), so an update costs
 /// O(window) in all.
 class SlidingWindow {

@@ -6,9 +6,9 @@
 
 #include <ceres/ceres.h>
 
-#include "graph.hpp"
+#include "../graph/graph.hpp"
+#include "../graph/tc_graph.hpp"
 #include "plnav/core/error.hpp"
-#include "tc_graph.hpp"
 
 namespace plnav::fgo {
 

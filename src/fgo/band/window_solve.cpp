@@ -30,8 +30,8 @@
 
 #include <Eigen/Cholesky>
 
-#include "loss_correction.hpp"
-#include "window.hpp"
+#include "../factors/loss_correction.hpp"
+#include "../fixed_lag/window.hpp"
 
 namespace plnav::fgo::detail {
 
