@@ -1,0 +1,171 @@
+// LC-SPP on the real rtklibexplorer walk, through the CLI as a user runs it: `plnav ls` SPP of the
+// rover RINEX (no base), then `plnav fuse` loosely coupled (examples/walk/lc_spp.yaml and
+// lc_spp_withhold.yaml), scored against the walk's RTK reference (all 536 epochs, Q 1 and 2).
+// These figures are the comparison base of the undifferenced tight coupling (issue 21,
+// examples/walk/tc_ud.yaml); examples/walk/README.md states them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "common/run_plnav.hpp"
+#include "common/test_data.hpp"
+#include "plnav/core/geodesy.hpp"
+#include "plnav/io/trajectory.hpp"
+
+namespace plnav {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kWalkExamples = fs::path(PLNAV_SOURCE_DIR) / "examples" / "walk";
+/// RTKLIB's fallback Klobuchar set (DATA.md "Ionosphere coefficients"), as in lc_spp.yaml's
+/// `plnav ls` command line.
+const char* const kIonoCoeffs =
+    "1.118e-08,-7.451e-09,-5.961e-08,1.192e-07,1.167e+05,-2.294e+05,-1.311e+05,1.049e+06";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// A copy of an example run file in dir with its relative paths made absolute (the IMU file of
+/// tests/data, the positions file `spp_csv`).
+fs::path example_copy(const std::string& name, const fs::path& data, const fs::path& spp_csv,
+                      const fs::path& dir) {
+  std::string t = slurp(kWalkExamples / name);
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    const size_t at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << name << ": " << from;
+    t.replace(at, from.size(), to);
+  };
+  swap("../../tests/data/rtklibexplorer_gnss_imu/walk_0827/imu_1730_sf.csv",
+       (data / "imu_1730_sf.csv").string());
+  swap("../../out/walk_spp.csv", spp_csv.string());
+  const fs::path out = dir / name;
+  std::ofstream(out) << t;
+  return out;
+}
+
+struct Score {
+  long n = 0;
+  double mean3_m = 0.0, max3_m = 0.0, mean2_m = 0.0, max2_m = 0.0;
+  /// Horizontal velocity error RMS against the reference's vn, ve; -1 when est has no velocity.
+  double vh_rms_m_s = -1.0;
+};
+
+/// Scores est against ref at the epochs both have (within 5 ms: the estimate at the receiver's
+/// .748 s tags, the reference at .749 s; 1 ms is 2 mm at walking speed), keeping those with
+/// from_s <= t - t0_s < to_s.
+Score score(const std::vector<TrajectoryPoint>& est, const std::vector<TrajectoryPoint>& ref,
+            double t0_s, double from_s, double to_s) {
+  Score s;
+  double sum_v2 = 0.0;
+  size_t j = 0;
+  for (const auto& e : est) {
+    const double t = e.time.seconds() - t0_s;
+    if (t < from_s || t >= to_s) continue;
+    while (j < ref.size() && ref[j].time - e.time < -0.005)
+      ++j;
+    if (j == ref.size() || std::abs(ref[j].time - e.time) > 0.005) continue;
+    const Eigen::Matrix3d r = rot_enu_from_ecef(llh_from_ecef(ref[j].p_ecef_m));
+    const Eigen::Vector3d d = r * (e.p_ecef_m - ref[j].p_ecef_m);
+    const Eigen::Vector3d dv = r * (e.v_ecef_m_s - ref[j].v_ecef_m_s);
+    s.mean3_m += d.norm();
+    s.mean2_m += d.head<2>().norm();
+    s.max3_m = std::max(s.max3_m, d.norm());
+    s.max2_m = std::max(s.max2_m, d.head<2>().norm());
+    if (e.has_velocity) sum_v2 += dv.head<2>().squaredNorm();
+    ++s.n;
+  }
+  if (s.n > 0) {
+    s.mean3_m /= s.n;
+    s.mean2_m /= s.n;
+    if (est.front().has_velocity) s.vh_rms_m_s = std::sqrt(sum_v2 / s.n);
+  }
+  return s;
+}
+
+void log_score(const char* what, const Score& s) {
+  std::printf("[ LC figure ] %-28s %3ld epochs: 3D mean %.3f max %.3f, 2D mean %.3f max %.3f m",
+              what, s.n, s.mean3_m, s.max3_m, s.mean2_m, s.max2_m);
+  if (s.vh_rms_m_s >= 0.0) std::printf(", horizontal velocity RMS %.3f m/s", s.vh_rms_m_s);
+  std::printf("\n");
+}
+
+TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
+  PLNAV_DATA_OR_SKIP(data, "rtklibexplorer_gnss_imu/walk_0827");
+  const fs::path dir = test::temp_dir("walk_lc_spp");
+  const fs::path spp = dir / "walk_spp.csv";
+  ASSERT_EQ(test::run_plnav_logged(
+                fmt::format("ls --rover {} --nav {} --iono-coeffs {} --out {}",
+                            (data / "gnss_1730.obs").string(), (data / "gnss_1730.nav").string(),
+                            kIonoCoeffs, spp.string()),
+                dir / "ls.log"),
+            0)
+      << slurp(dir / "ls.log");
+  for (const char* name : {"lc_spp.yaml", "lc_spp_withhold.yaml"}) {
+    const fs::path cfg = example_copy(name, data, spp, dir);
+    ASSERT_EQ(test::run_plnav_logged(fmt::format("fuse --config {} --out {}", cfg.string(),
+                                                 (dir / (std::string(name) + ".csv")).string()),
+                                     dir / "fuse.log"),
+              0)
+        << slurp(dir / "fuse.log");
+  }
+  const auto ls = read_trajectory(spp.string());
+  const auto lc = read_trajectory((dir / "lc_spp.yaml.csv").string());
+  const auto held = read_trajectory((dir / "lc_spp_withhold.yaml.csv").string());
+  const auto ref = read_trajectory((data / "gnss_1730_sf.pos").string());
+  ASSERT_EQ(ref.size(), 536u);
+  ASSERT_TRUE(lc.front().has_velocity && ref.front().has_velocity);
+  // The withhold windows count from the positions file's first epoch (plnav fuse's origin).
+  const double t0 = ls.front().time.seconds();
+  const Score s_ls = score(ls, ref, t0, 0.0, 1e9);
+  const Score s_lc = score(lc, ref, t0, 0.0, 1e9);
+  log_score("SPP (plnav ls)", s_ls);
+  log_score("LC-SPP, all epochs", s_lc);
+  Score in_win[3], lc_win[3];
+  const double win_start_s[3] = {50.0, 80.0, 110.0};  // lc_spp_withhold.yaml, 10 s each
+  for (int k = 0; k < 3; ++k) {
+    in_win[k] = score(held, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
+    lc_win[k] = score(lc, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
+    log_score(fmt::format("LC-SPP withheld, window {}", k + 1).c_str(), in_win[k]);
+  }
+
+  // 528 SPP epochs; the IMU starts 1.2 s after the GNSS, so the fusion has 523 (DATA.md).
+  EXPECT_EQ(s_ls.n, 528);
+  EXPECT_EQ(s_lc.n, 523);
+  // Measured 2026-12-23: LC-SPP 3D mean 20.85 m, max 22.65 m; 2D mean 8.55 m, max 10.08 m;
+  // horizontal velocity RMS 0.319 m/s (SPP: 20.88 / 28.24, 8.49 / 10.95 m). The SPP error is a
+  // bias of metres (4 satellites, exactly determined, a 2004 fallback ionosphere; DATA.md),
+  // which no fusion can see; the IMU removes the noise about it. So: the fused mean stays
+  // within 5 % of the SPP mean (the bias), the fused maxima fall below SPP's (3D by > 3 m:
+  // SPP's max is bias + 7 m of noise), and the figures stay within 10 % of the measured ones
+  // (fixed files; the bound of every README figure), so that the tight coupling's acceptance
+  // ("TC-UD 3D mean <= LC-SPP's, 2D max <= LC-SPP's, velocity RMS <= 0.5x") compares with
+  // what is stated.
+  EXPECT_NEAR(s_lc.mean3_m, s_ls.mean3_m, 0.05 * s_ls.mean3_m);
+  EXPECT_LT(s_lc.max3_m, s_ls.max3_m - 3.0);
+  EXPECT_LT(s_lc.max2_m, s_ls.max2_m);
+  EXPECT_LE(s_lc.mean3_m, 22.9);
+  EXPECT_LE(s_lc.max2_m, 11.1);
+  EXPECT_LE(s_lc.vh_rms_m_s, 0.35);
+  // Withheld 10 s every 30 s: IMU-only across 10 s at walking speed adds decimetres to the bias
+  // (measured window 3D means 22.55, 19.95, 19.47 m against 22.37, 20.13, 19.81 m with the
+  // fixes): each window within 1 m of the run with all fixes, and within 10 % of its figure.
+  const double measured_win_3d_m[3] = {22.55, 19.95, 19.47};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(in_win[k].n, 40) << k;
+    EXPECT_NEAR(in_win[k].mean3_m, lc_win[k].mean3_m, 1.0) << k;
+    EXPECT_LE(in_win[k].mean3_m, 1.1 * measured_win_3d_m[k]) << k;
+  }
+}
+
+}  // namespace
+}  // namespace plnav
