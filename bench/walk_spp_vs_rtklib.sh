@@ -3,7 +3,7 @@
 # rover RINEX converted from its UBX; tests/data/rtklibexplorer_gnss_imu/DATA.md "Rover RINEX"),
 # same settings (GPS C1C, 15 deg mask, Klobuchar with RTKLIB's fallback coefficients,
 # Saastamoinen). Prints the epoch counts, plnav - rnx2rtkp (3D mean/max), both against the RTK
-# reference, and checks that rnx2rtkp gives the same answer when the nav header carries the
+# reference (gnss_1730_sf_ellh.pos: ellipsoidal heights, DATA.md), and checks that rnx2rtkp gives the same answer when the nav header carries the
 # fallback coefficients explicitly (so both programs model the same ionosphere).
 #
 #   bench/walk_spp_vs_rtklib.sh [PLNAV_BINARY]      (default: build/plnav)
@@ -37,7 +37,7 @@ else
   echo "rnx2rtkp: the fallback set in the header CHANGES the answer (not RTKLIB's default set?)"
 fi
 
-python3 - "$tmp/plnav.pos" "$tmp/rtklib.pos" "$data/gnss_1730_sf.pos" <<'PY'
+python3 - "$tmp/plnav.pos" "$tmp/rtklib.pos" "$data/gnss_1730_sf_ellh.pos" <<'PY'
 import math, sys
 def ecef(lat, lon, h):
     a = 6378137.0; f = 1 / 298.257223563; e2 = f * (2 - f)

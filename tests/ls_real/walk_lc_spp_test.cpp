@@ -1,8 +1,9 @@
 // LC-SPP on the real rtklibexplorer walk, through the CLI as a user runs it: `plnav ls` SPP of the
 // rover RINEX (no base), then `plnav fuse` loosely coupled (examples/walk/lc_spp.yaml and
-// lc_spp_withhold.yaml), scored against the walk's RTK reference (all 536 epochs, Q 1 and 2).
-// These figures are the comparison base of the undifferenced tight coupling (issue 21,
-// examples/walk/tc_ud.yaml); examples/walk/README.md states them.
+// lc_spp_withhold.yaml), scored against the walk's RTK reference (all 536 epochs, Q 1 and 2;
+// gnss_1730_sf_ellh.pos, its heights ellipsoidal: DATA.md). These figures are the comparison base
+// of the undifferenced tight coupling (issue 21, examples/walk/tc_ud.yaml); examples/walk/README.md
+// states them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -121,7 +122,7 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
   const auto ls = read_trajectory(spp.string());
   const auto lc = read_trajectory((dir / "lc_spp.yaml.csv").string());
   const auto held = read_trajectory((dir / "lc_spp_withhold.yaml.csv").string());
-  const auto ref = read_trajectory((data / "gnss_1730_sf.pos").string());
+  const auto ref = read_trajectory((data / "gnss_1730_sf_ellh.pos").string());
   ASSERT_EQ(ref.size(), 536u);
   ASSERT_TRUE(lc.front().has_velocity && ref.front().has_velocity);
   // The withhold windows count from the positions file's first epoch (plnav fuse's origin).
@@ -136,30 +137,32 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
     in_win[k] = score(held, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
     lc_win[k] = score(lc, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
     log_score(fmt::format("LC-SPP withheld, window {}", k + 1).c_str(), in_win[k]);
+    log_score(fmt::format("LC-SPP all fixes, window {}", k + 1).c_str(), lc_win[k]);
   }
 
   // 528 SPP epochs; the IMU starts 1.2 s after the GNSS, so the fusion has 523 (DATA.md).
   EXPECT_EQ(s_ls.n, 528);
   EXPECT_EQ(s_lc.n, 523);
-  // Measured 2026-12-23: LC-SPP 3D mean 20.85 m, max 22.65 m; 2D mean 8.55 m, max 10.08 m;
-  // horizontal velocity RMS 0.319 m/s (SPP: 20.88 / 28.24, 8.49 / 10.95 m). The SPP error is a
-  // bias of metres (4 satellites, exactly determined, a 2004 fallback ionosphere; DATA.md),
-  // which no fusion can see; the IMU removes the noise about it. So: the fused mean stays
-  // within 5 % of the SPP mean (the bias), the fused maxima fall below SPP's (3D by > 3 m:
-  // SPP's max is bias + 7 m of noise), and the figures stay within 10 % of the measured ones
-  // (fixed files; the bound of every README figure), so that the tight coupling's acceptance
-  // ("TC-UD 3D mean <= LC-SPP's, 2D max <= LC-SPP's, velocity RMS <= 0.5x") compares with
-  // what is stated.
+  // Measured 2026-12-23 (README): LC-SPP 3D mean 8.92 m, max 10.78 m; 2D mean 8.55 m, max
+  // 10.08 m; horizontal velocity RMS 0.319 m/s (SPP: 9.00 / 11.89, 8.49 / 10.95 m). The SPP error
+  // is a bias of metres (4 satellites, exactly determined; DATA.md), which no fusion can see;
+  // the IMU removes the noise about it (SPP std 0.7 m horizontal, 1.9 m up). So: the fused mean
+  // stays within 5 % of the SPP mean (the bias), the fused maxima fall below SPP's (3D by more
+  // than 0.5 m, measured 1.1 m), and the figures stay within 10 % of the measured ones (fixed
+  // files; the bound of every README figure), so that the tight coupling's acceptance ("TC-UD
+  // 3D mean <= LC-SPP's, 2D max <= LC-SPP's, velocity RMS <= 0.5x") compares with what is
+  // stated.
   EXPECT_NEAR(s_lc.mean3_m, s_ls.mean3_m, 0.05 * s_ls.mean3_m);
-  EXPECT_LT(s_lc.max3_m, s_ls.max3_m - 3.0);
+  EXPECT_LT(s_lc.max3_m, s_ls.max3_m - 0.5);
   EXPECT_LT(s_lc.max2_m, s_ls.max2_m);
-  EXPECT_LE(s_lc.mean3_m, 22.9);
+  EXPECT_LE(s_lc.mean3_m, 9.8);
   EXPECT_LE(s_lc.max2_m, 11.1);
   EXPECT_LE(s_lc.vh_rms_m_s, 0.35);
-  // Withheld 10 s every 30 s: IMU-only across 10 s at walking speed adds decimetres to the bias
-  // (measured window 3D means 22.55, 19.95, 19.47 m against 22.37, 20.13, 19.81 m with the
-  // fixes): each window within 1 m of the run with all fixes, and within 10 % of its figure.
-  const double measured_win_3d_m[3] = {22.55, 19.95, 19.47};
+  // Withheld 10 s every 30 s: IMU-only across 10 s at walking speed moves the window means by
+  // decimetres about the bias (measured 3D means 9.77, 8.21, 8.63 m against 9.35, 8.41, 8.98 m
+  // with the fixes): each window within 1 m of the run with all fixes, and within 10 % of its
+  // figure.
+  const double measured_win_3d_m[3] = {9.77, 8.21, 8.63};
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(in_win[k].n, 40) << k;
     EXPECT_NEAR(in_win[k].mean3_m, lc_win[k].mean3_m, 1.0) << k;

@@ -24,8 +24,9 @@ const std::vector<double> kRtklibDefaultKlobuchar = {1.118e-08, -7.451e-09, -5.9
                                                      1.167e+05, -2.294e+05, -1.311e+05, 1.049e+06};
 
 struct WalkSpp {
-  LsRun run;
-  std::vector<PositionMeasurement> reference;  // gnss_1730_sf.pos, all epochs (Q 1 and 2)
+  LsRun run, run_no_models;  // with / without the ionosphere and troposphere models
+  /// gnss_1730_sf_ellh.pos (the RTK reference with ellipsoidal heights; DATA.md), all epochs.
+  std::vector<PositionMeasurement> reference;
 };
 
 const WalkSpp& walk_spp(const std::filesystem::path& dir) {
@@ -41,7 +42,9 @@ const WalkSpp& walk_spp(const std::filesystem::path& dir) {
     LsRunOptions opt;  // GPS, C1C, 15 deg mask, Klobuchar + Saastamoinen: rnx2rtkp -p 0's set
     opt.klobuchar_override = klobuchar_from_values(kRtklibDefaultKlobuchar);
     x.run = run_least_squares(in, opt);
-    x.reference = read_positions((dir / "gnss_1730_sf.pos").string());
+    opt.models.ionosphere = opt.models.troposphere = false;
+    x.run_no_models = run_least_squares(in, opt);
+    x.reference = read_positions((dir / "gnss_1730_sf_ellh.pos").string());
     return x;
   }();
   return w;
@@ -82,50 +85,64 @@ TEST(WalkSpp, EqualsRnx2rtkpEpochByEpoch) {
   EXPECT_EQ(seen, 3);
 }
 
+struct RefStats {
+  long n = 0;
+  double mean3_m = 0.0, max3_m = 0.0, mean2_m = 0.0, max2_m = 0.0, mean_up_m = 0.0;
+};
+
+/// ENU errors of the solved epochs against the reference. The reference epochs are tagged .749
+/// (the obs .748): matched within 5 ms, no interpolation (walking at <= 1.8 m/s, 1 ms is 2 mm).
+RefStats against(const LsRun& run, const std::vector<PositionMeasurement>& reference) {
+  RefStats s;
+  size_t j = 0;
+  for (const auto& e : run.epochs) {
+    if (!has_position(e.status)) continue;
+    while (j < reference.size() && reference[j].time - e.time < -0.005)
+      ++j;
+    if (j == reference.size() || std::abs(reference[j].time - e.time) > 0.005) continue;
+    const Eigen::Vector3d& ref = reference[j].p_ecef_m;
+    const Eigen::Vector3d d = rot_enu_from_ecef(llh_from_ecef(ref)) * (e.solution.p_ecef_m - ref);
+    s.mean3_m += d.norm();
+    s.mean2_m += d.head<2>().norm();
+    s.mean_up_m += d.z();
+    s.max3_m = std::max(s.max3_m, d.norm());
+    s.max2_m = std::max(s.max2_m, d.head<2>().norm());
+    ++s.n;
+  }
+  if (s.n > 0) {
+    s.mean3_m /= s.n;
+    s.mean2_m /= s.n;
+    s.mean_up_m /= s.n;
+  }
+  std::printf(
+      "[ LS figure ] walk SPP vs RTK: %ld epochs, 3D mean %.3f max %.3f, 2D mean %.3f "
+      "max %.3f, up mean %.3f m\n",
+      s.n, s.mean3_m, s.max3_m, s.mean2_m, s.max2_m, s.mean_up_m);
+  return s;
+}
+
 TEST(WalkSpp, AgainstTheRtkReference) {
   PLNAV_DATA_OR_SKIP(dir, "rtklibexplorer_gnss_imu/walk_0827");
   const WalkSpp& w = walk_spp(dir);
   ASSERT_EQ(w.reference.size(), 536u);
-  // The reference epochs are tagged .749 (the obs .748): match within 5 ms, no interpolation
-  // (walking at <= 1.8 m/s, 1 ms is 2 mm).
-  double sum3 = 0.0, max3 = 0.0, sum2 = 0.0, max2 = 0.0, sum_up = 0.0;
-  long n = 0;
-  size_t j = 0;
-  for (const auto& e : w.run.epochs) {
-    if (!has_position(e.status)) continue;
-    while (j < w.reference.size() && w.reference[j].time - e.time < -0.005)
-      ++j;
-    if (j == w.reference.size() || std::abs(w.reference[j].time - e.time) > 0.005) continue;
-    const Eigen::Vector3d& ref = w.reference[j].p_ecef_m;
-    const Eigen::Vector3d d_enu =
-        rot_enu_from_ecef(llh_from_ecef(ref)) * (e.solution.p_ecef_m - ref);
-    const double e3 = d_enu.norm(), e2 = d_enu.head<2>().norm();
-    sum3 += e3;
-    sum2 += e2;
-    sum_up += d_enu.z();
-    max3 = std::max(max3, e3);
-    max2 = std::max(max2, e2);
-    ++n;
-  }
-  ASSERT_EQ(n, 528);
-  const double mean3 = sum3 / n, mean2 = sum2 / n, mean_up = sum_up / n;
-  std::printf(
-      "[ LS figure ] walk SPP vs RTK: 3D mean %.3f max %.3f, 2D mean %.3f max %.3f, "
-      "up mean %.3f m\n",
-      mean3, max3, mean2, max2, mean_up);
-  // Measured 20.88 / 28.24 m (3D mean / max), 8.49 / 10.95 m (2D), up -19.06 m (DATA.md). Four
-  // satellites, exactly determined (PDOP 4.7, VDOP 4.0): every range error reaches the position
-  // unchecked, and the 2004 fallback Klobuchar set is not this day's ionosphere, so the error is
-  // a bias of metres (mostly down), not noise. The inputs are fixed files, so the bounds are the
-  // measured figures + 10 % (as the README's figures), and the vertical bias must stay
-  // negative and larger than 10 m: a wrong sign of a model or a lost correction moves it by
-  // metres.
-  EXPECT_LE(mean3, 23.0);
-  EXPECT_LE(max3, 31.1);
-  EXPECT_LE(mean2, 9.35);
-  EXPECT_LE(max2, 12.1);
-  EXPECT_LT(mean_up, -10.0);
-  EXPECT_GT(mean_up, -21.0);
+  const RefStats s = against(w.run, w.reference);
+  ASSERT_EQ(s.n, 528);
+  // Measured 9.00 / 11.89 m (3D mean / max), 8.49 / 10.95 m (2D), up +2.33 m (DATA.md). Four
+  // satellites, exactly determined (PDOP 4.7, HDOP 2.4): every range error reaches the position
+  // unchecked, and over 134 s the geometry and the range errors barely change, so the error is
+  // a bias of metres (east 7.4, north 4.1 m), not noise (std 0.7 m horizontal, 1.9 m up). The
+  // inputs are fixed files, so the bounds are the measured figures + 10 % (as the README's).
+  EXPECT_LE(s.mean3_m, 9.9);
+  EXPECT_LE(s.max3_m, 13.1);
+  EXPECT_LE(s.mean2_m, 9.35);
+  EXPECT_LE(s.max2_m, 12.1);
+  EXPECT_LT(std::abs(s.mean_up_m), 3.5);
+  // Without the atmosphere models the ranges are metres too long (Saastamoinen ~2 m at zenith at
+  // 1580 m; the fallback ionosphere moves the height by 3.5 m) and the height goes up: measured
+  // up +9.9 m, 3D mean 13.0 m. The models must bring the height down by more than 5 m.
+  const RefStats none = against(w.run_no_models, w.reference);
+  EXPECT_LT(s.mean_up_m, none.mean_up_m - 5.0);
+  EXPECT_GT(none.mean3_m, s.mean3_m + 2.0);
 }
 
 }  // namespace
