@@ -3,8 +3,9 @@
 # rover RINEX converted from its UBX; tests/data/rtklibexplorer_gnss_imu/DATA.md "Rover RINEX"),
 # same settings (GPS C1C, 15 deg mask, Klobuchar with RTKLIB's fallback coefficients,
 # Saastamoinen). Prints the epoch counts, plnav - rnx2rtkp (3D mean/max), both against the RTK
-# reference (gnss_1730_sf_ellh.pos: ellipsoidal heights, DATA.md), and checks that rnx2rtkp gives the same answer when the nav header carries the
-# fallback coefficients explicitly (so both programs model the same ionosphere).
+# reference (gnss_1730_sf_ellh.pos: ellipsoidal heights, DATA.md), and checks that rnx2rtkp gives
+# the same answer when the nav header carries the fallback coefficients explicitly (so both
+# programs model the same ionosphere).
 #
 #   bench/walk_spp_vs_rtklib.sh [PLNAV_BINARY]      (default: build/plnav)
 set -euo pipefail
