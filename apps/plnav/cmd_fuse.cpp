@@ -101,7 +101,8 @@ ImuSamples load_imu(const FuseConfig& c) {
 }
 
 /// The tightly coupled run's measurements: LS over the gnss section's files (its fixes start the
-/// solver and the automatic initialisation), its selected rows as single differences.
+/// solver and the automatic initialisation), its selected rows as single differences with a
+/// gnss.base, else undifferenced (SPP rows of the one receiver).
 struct TightData {
   std::vector<GnssEpoch> epochs;
   std::vector<PositionFix> fixes;
@@ -111,24 +112,24 @@ struct TightData {
 TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   const GnssInputs& g = c.gnss;
   if (g.rover_file.empty()) throw InputError(config_file, 0, "coupling tight: no gnss.rover file");
-  if (g.base_file.empty())
-    throw InputError(config_file, 0,
-                     "coupling tight: no gnss.base file (the tight coupling uses single "
-                     "differences rover - base; an undifferenced mode is not available)");
   if (g.nav_files.empty()) throw InputError(config_file, 0, "coupling tight: no gnss.nav file");
+  const bool sd = !g.base_file.empty();  // else undifferenced
   const RinexObs rover = read_rinex_obs(g.rover_file);
-  const RinexObs base = read_rinex_obs(g.base_file);
+  const RinexObs base = sd ? read_rinex_obs(g.base_file) : RinexObs{};
   const NavData nav = read_rinex_nav(g.nav_files);
   const EphemerisStore eph(nav);
   PlConfig pl;
   if (!g.pl_config_file.empty()) pl = load_pl_config(g.pl_config_file);
   LsInputs in;
   in.rover = &rover;
-  in.base = &base;
+  in.base = sd ? &base : nullptr;
   in.ephemeris = &eph;
   in.klobuchar = nav.klobuchar;
   in.pl_config = pl.pseudolites.empty() ? nullptr : &pl;
-  if (g.has_base_llh || g.has_base_xyz) {
+  if (!sd) {
+    std::cerr << "plnav fuse: no gnss.base: undifferenced tight coupling (receiver clock and "
+                 "drift per node)\n";
+  } else if (g.has_base_llh || g.has_base_xyz) {
     in.base_ecef_m =
         g.has_base_xyz
             ? g.base_xyz_m
@@ -156,25 +157,35 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
     throw InputError(config_file, 0, "gnss.pls names pseudolites but gnss.pl_config is missing");
   lo.estimate_pl_bias = c.tight.estimate_pl_bias;
   lo.keep_rows = true;
-  // The base position used against an SPP of the base's own observations (issue 20 item 4).
-  const BaseSpp spp = check_base_against_spp(
-      in.base_ecef_m, base, in, lo,
-      g.has_base_xyz   ? BasePositionSource{"gnss.base_xyz_m", config_file, g.base_xyz_line}
-      : g.has_base_llh ? BasePositionSource{"gnss.base_llh_deg_m", config_file, g.base_llh_line}
-                       : BasePositionSource{"APPROX POSITION XYZ", g.base_file,
-                                            rinex_header_line(g.base_file, "APPROX POSITION XYZ")});
-  std::cerr << base_spp_note("plnav fuse", in.base_ecef_m, spp);
+  if (sd) {
+    // The base position used against an SPP of the base's own observations (issue 20 item 4).
+    const BaseSpp spp = check_base_against_spp(
+        in.base_ecef_m, base, in, lo,
+        g.has_base_xyz ? BasePositionSource{"gnss.base_xyz_m", config_file, g.base_xyz_line}
+        : g.has_base_llh
+            ? BasePositionSource{"gnss.base_llh_deg_m", config_file, g.base_llh_line}
+            : BasePositionSource{"APPROX POSITION XYZ", g.base_file,
+                                 rinex_header_line(g.base_file, "APPROX POSITION XYZ")});
+    std::cerr << base_spp_note("plnav fuse", in.base_ecef_m, spp);
+  }
   const LsRun run = run_least_squares(in, lo);
   TightData d;
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
   FlaggedEpochCounts flagged;
   d.fixes = exp::ls_fixes(run, c.positions_read.chi2_flagged, &flagged);
   std::cerr << "plnav fuse: " << d.epochs.size() << " GNSS epochs, " << d.counts.pseudoranges
-            << " single-differenced pseudoranges, " << d.counts.range_rates << " range rates, "
-            << d.counts.epochs_below_4 << " epochs with fewer than 4 signals, " << d.fixes.size()
+            << (sd ? " single-differenced" : " undifferenced") << " pseudoranges, "
+            << d.counts.range_rates << " range rates, " << d.counts.epochs_below_4
+            << " epochs with fewer than 4 signals, " << d.fixes.size()
             << " LS fixes (start values)\n";
   for (const auto& [k, v] : d.counts.skipped)
     std::cerr << "plnav fuse: skipped " << v << " " << k << "\n";
+  for (const auto& [sat, v] : d.counts.no_ephemeris)
+    std::cerr << "plnav fuse: " << sat << ": no usable ephemeris at " << v << " epochs\n";
+  if (run.epochs_without_iono > 0)
+    std::cerr << "plnav fuse: warning: " << run.epochs_without_iono
+              << " epochs without the ionosphere correction (no ION ALPHA/BETA in the nav "
+                 "file(s); give gnss.iono_coeffs)\n";
   std::cerr << "plnav fuse: LS start values: " << flagged.describe(c.positions_read.chi2_flagged)
             << "\n";
   return d;

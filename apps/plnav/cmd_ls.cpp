@@ -27,12 +27,11 @@ namespace {
 
 struct LsArgs {
   std::string rover, base, base_llh, base_xyz, pl_config, out;
-  std::string iono_coeffs;  ///< "a0,a1,a2,a3,b0,b1,b2,b3" (IS-GPS-200 units) or empty.
-  double max_pdop = 0.0;    ///< > 0: epochs with a larger PDOP keep no position.
+  double max_pdop = 0.0;  ///< > 0: epochs with a larger PDOP keep no position.
   std::vector<std::string> nav;
   std::string pls = "all", format = "csv";
   /// The LS options (plnav/gnss/ls_schema.hpp): --code, --max-gps, --elev-mask, --sigma-a,
-  /// --sigma-b, --pl-sigma, --systems, --chi2, --chi2-pfa, --pl-bias, --smooth.
+  /// --sigma-b, --pl-sigma, --iono-coeffs, --systems, --chi2, --chi2-pfa, --pl-bias, --smooth.
   SchemaCli ls_options{&ls_cli_name};
   /// Estimator receiver classes (docs/ls.md "Receiver classes"); base: empty = the rover's.
   std::string receiver_class = std::string(kDefaultReceiverClass), base_receiver_class;
@@ -105,10 +104,8 @@ LsRunOptions run_options(const LsArgs& a) {
   if (!(a.match_tol_s >= 0.0)) throw InputError("--match-tol: must be >= 0");
   o.match_tolerance_s = a.match_tol_s;
   o.models.ionosphere = !a.no_iono;
-  if (!a.iono_coeffs.empty()) {
-    if (a.no_iono) throw InputError("--iono-coeffs and --no-iono: give one of them");
-    o.klobuchar_override = parse_klobuchar(a.iono_coeffs, "--iono-coeffs");
-  }
+  if (o.klobuchar_override.valid && a.no_iono)
+    throw InputError("--iono-coeffs and --no-iono: give one of them");
   o.models.troposphere = !a.no_tropo;
   o.sd_model_atmosphere = a.sd_atmosphere;
   return o;
@@ -248,9 +245,6 @@ void setup_ls(CLI::App& app) {
   app.add_option("--match-tol", a->match_tol_s, "Rover/base epoch match tolerance (s)")
       ->capture_default_str();
   app.add_flag("--no-iono", a->no_iono, "SPP: no Klobuchar ionosphere");
-  app.add_option("--iono-coeffs", a->iono_coeffs,
-                 "Klobuchar a0,a1,a2,a3,b0,b1,b2,b3 (IS-GPS-200 units: s, s/semicircle, ...), "
-                 "used instead of the nav header's ION ALPHA/BETA (for a nav file without them)");
   app.add_flag("--no-tropo", a->no_tropo, "SPP: no Saastamoinen troposphere");
   app.add_flag("--sd-atmosphere", a->sd_atmosphere,
                "Single differences: apply the modelled rover-base atmosphere difference");

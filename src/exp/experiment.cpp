@@ -76,18 +76,6 @@ class Loader {
                                         r, map, "chi2_flagged", e_.chi2_flagged);
                                   },
                                   [] { return std::optional<YAML::Node>(); }});
-        v.custom(
-            "iono_coeffs",  // Klobuchar a0..a3, b0..b3 (IS-GPS-200 units)
-            {"", "", "Klobuchar coefficients instead of the nav file's",
-             [&](const Reader& r, const YAML::Node&, const YAML::Node& val) {
-               const Eigen::VectorXd c = r.numbers(val, 8, "iono_coeffs");
-               try {
-                 e_.ls.klobuchar_override = klobuchar_from_values({c.data(), c.data() + c.size()});
-               } catch (const InputError& ex) {
-                 r.fail(val, std::string("ls.iono_coeffs: ") + ex.what());
-               }
-             },
-             [] { return std::optional<YAML::Node>(); }});
       });
       if (!(k.sat_sigma_a_m + k.sat_sigma_b_m > 0.0))
         r_.fail(n, "sat_sigma_a_m and sat_sigma_b_m cannot both be 0");

@@ -119,14 +119,12 @@ VelocityCounts attach_velocities(const std::vector<GnssEpoch>& epochs,
     const double key = std::round(f.t_s * 1e3);
     while (j < epochs.size() && std::round(epochs[j].t_s * 1e3) < key)
       ++j;
-    std::vector<RangeRateObservation> obs;
-    if (j < epochs.size() && std::round(epochs[j].t_s * 1e3) == key) {
-      for (const RangeRateRow& r : epochs[j].range_rates)
-        obs.push_back({r.tx_ecef_m, r.tx_vel_m_s, r.observed_m_s, r.constant_m_s, r.sigma_m_s});
-    }
+    static const std::vector<RangeRateRow> kNone;
+    const bool found = j < epochs.size() && std::round(epochs[j].t_s * 1e3) == key;
     // The LS covariance of the fix (before any whitening scale): the line-of-sight error it
     // causes matters for near pseudolites (velocity_ls.hpp).
-    const VelocityFit v = solve_velocity(obs, f.p_ant_ecef_m, &f.cov_ecef_m2);
+    const VelocityFit v =
+        solve_velocity(found ? epochs[j].range_rates : kNone, f.p_ant_ecef_m, &f.cov_ecef_m2);
     if (v.status == VelocityStatus::kTooFew) ++n.too_few;
     if (v.status == VelocityStatus::kFailed) ++n.failed;
     if (!v.ok()) continue;

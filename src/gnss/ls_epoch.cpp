@@ -17,8 +17,6 @@ namespace {
 constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 constexpr int kSystems = 7;
 constexpr int kMaxSatIndex = kSystems * 100;
-/// A single difference combines two pseudoranges of equal sigma: sqrt(2) times one of them.
-const double kSdSigmaFactor = std::sqrt(2.0);
 /// Passes of the re-linearisation loop (models re-evaluated at the new position) per epoch.
 constexpr int kMaxPasses = 4;
 
@@ -41,15 +39,16 @@ CodeColumns code_columns(const RinexObsHeader& h, const std::vector<ObsCode>& co
   return cols;
 }
 
-/// Phase column ('L' + band + attribute) of each system's code column, -1 when none.
-CodeColumns phase_columns(const RinexObsHeader& h, const CodeColumns& code) {
+/// Column of type `kind` ('L' phase, 'D' Doppler) with the band and attribute of each system's
+/// code column (C1C -> L1C / D1C), -1 when none.
+CodeColumns same_signal_columns(const RinexObsHeader& h, const CodeColumns& code, char kind) {
   CodeColumns cols;
   cols.fill(-1);
   for (int s = 0; s < kSystems; ++s) {
     if (code[s] < 0) continue;
     const char letter = system_letter(static_cast<GnssSystem>(s));
     const ObsCode c = h.obs_types.at(letter)[static_cast<size_t>(code[s])];
-    cols[s] = h.find(letter, ObsCode{'L', c[1], c[2]});
+    cols[s] = h.find(letter, ObsCode{kind, c[1], c[2]});
   }
   return cols;
 }
@@ -92,7 +91,8 @@ double pseudorange_of(const SatObservations& s, const CodeColumns& cols) {
 struct Receiver {
   Receiver(const RinexObs& obs, const LsRunOptions& opt)
       : code(code_columns(obs.header, opt.codes)),
-        phase(phase_columns(obs.header, code)),
+        phase(same_signal_columns(obs.header, code, 'L')),
+        doppler(same_signal_columns(obs.header, code, 'D')),
         smoother(opt.smoothing_epochs, opt.smoothing_max_gap_s) {
     for (int s = 0; s < kSystems; ++s) {
       const char letter = system_letter(static_cast<GnssSystem>(s));
@@ -109,7 +109,12 @@ struct Receiver {
     const int sys = static_cast<int>(s.sat.sys);
     return smoother.update(s.sat, t, p, l ? l->value : kNoValue, l ? l->lli : 0, lambda[sys]);
   }
-  CodeColumns code, phase;
+  /// Doppler (Hz) of the code's signal, NaN when absent or blank.
+  double doppler_hz(const SatObservations& s) const {
+    const ObsValue* v = value_of(s, doppler);
+    return v ? v->value : kNoValue;
+  }
+  CodeColumns code, phase, doppler;
   std::array<double, kSystems> lambda{};
   gnss_detail::CodeSmoother smoother;
 };
@@ -119,7 +124,9 @@ struct Signal {
   SatId id;
   const PseudoliteConfig* pl = nullptr;
   double p_rover_m = kNoValue;
-  double p_base_m = kNoValue;      ///< Single differences only.
+  double p_base_m = kNoValue;    ///< Single differences only.
+  double d_rover_hz = kNoValue;  ///< Doppler of the code's signal (Hz), NaN when absent.
+  double d_base_hz = kNoValue;
   double base_range_m = 0.0;       ///< Base geometric range incl. Sagnac (SD).
   double base_atmosphere_m = 0.0;  ///< Base modelled I + T (SD with sd_model_atmosphere, PL T).
   bool base_ok = true;             ///< False when the base-side satellite prediction failed.
@@ -147,7 +154,7 @@ class EpochSolver {
   /// Rows and candidates at approximate position x0; failures counted into `lost`.
   void build(const std::vector<Signal>& sig, const GpsTime& t, const Eigen::Vector3d& x0,
              std::vector<LsMeasurement>& rows, std::vector<SignalCandidate>& cand,
-             std::map<std::string, long>& lost) const;
+             std::map<std::string, long>& lost, std::map<std::string, long>& lost_sats) const;
   LsSolution select_and_solve(const std::vector<LsMeasurement>& rows,
                               const std::vector<SignalCandidate>& cand, const Eigen::Vector3d* x0,
                               const SelectionOptions& sel, SelectionCounts& counts,
@@ -182,9 +189,13 @@ std::vector<Signal> EpochSolver::gather(const ObsEpoch& rover, const ObsEpoch* b
       ++run_.skipped_signals["no_code"];
       continue;
     }
+    g.d_rover_hz = rover_rx_.doppler_hz(s);
     if (base) {
       const int slot = base_slot_[s.sat.index()];
-      if (slot >= 0) g.p_base_m = base_rx_.pseudorange(base->sats[size_t(slot)], base->time);
+      if (slot >= 0) {
+        g.p_base_m = base_rx_.pseudorange(base->sats[size_t(slot)], base->time);
+        g.d_base_hz = base_rx_.doppler_hz(base->sats[size_t(slot)]);
+      }
       if (!std::isfinite(g.p_base_m)) {
         ++run_.skipped_signals["not_at_base"];
         continue;
@@ -201,13 +212,18 @@ std::vector<Signal> EpochSolver::gather(const ObsEpoch& rover, const ObsEpoch* b
 
 void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const Eigen::Vector3d& x0,
                         std::vector<LsMeasurement>& rows, std::vector<SignalCandidate>& cand,
-                        std::map<std::string, long>& lost) const {
+                        std::map<std::string, long>& lost,
+                        std::map<std::string, long>& lost_sats) const {
   rows.clear();
   cand.clear();
   const LsOptions& ls = opt_.ls;
   for (const Signal& g : sig) {
     LsMeasurement m;
     m.id = g.id;
+    m.pl = g.pl;
+    m.doppler_rover_hz = g.d_rover_hz;
+    m.doppler_base_hz = g.d_base_hz;
+    m.wavelength_m = rover_rx_.lambda[static_cast<int>(g.id.sys)];
     SignalCandidate c;
     c.id = g.id;
     if (g.pl) {
@@ -232,10 +248,14 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
       if (!pr || !g.base_ok) {
         const auto f = pr ? EphemerisFailure::kOutOfValidity : pr.ephemeris_failure;
         ++lost[std::string("ephemeris_") + to_string(f)];
+        ++lost_sats[g.id.to_string()];
         continue;
       }
       m.kind = c.kind = TransmitterKind::kSatellite;
       m.tx_ecef_m = pr.tx_ecef_rx_frame_m;
+      m.tx_vel_ecef_m_s = rotate_to_reception_frame(pr.sat.velocity_ecef_m_s,
+                                                    pr.geometric_range_m / kSpeedOfLight_m_s);
+      m.sat_clock_drift_m_s = kSpeedOfLight_m_s * pr.sat.clock_drift_s_s;
       if (sd_) {
         m.correction_m = (pr.iono_m + pr.tropo_m - g.base_atmosphere_m) - g.base_range_m;
       } else {
@@ -252,6 +272,9 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
       }
     }
     m.observed_m = sd_ ? g.p_rover_m - g.p_base_m : g.p_rover_m;
+    m.resolved_sigma_m = m.sigma_m > 0.0                  ? m.sigma_m
+                         : std::isfinite(m.elevation_rad) ? satellite_sigma_m(ls, m.elevation_rad)
+                                                          : kNoValue;
     rows.push_back(m);
     cand.push_back(c);
   }
@@ -319,7 +342,7 @@ LsEpochResult EpochSolver::solve(const ObsEpoch& rover, const ObsEpoch* base,
   }
   std::vector<LsMeasurement> rows;
   std::vector<SignalCandidate> cand;
-  std::map<std::string, long> lost;
+  std::map<std::string, long> lost, lost_sats;
   SelectionCounts counts;
   if (!have_approx) {
     // Bootstrap from the Earth centre: every signal, no mask, no atmosphere (elevations are
@@ -327,7 +350,7 @@ LsEpochResult EpochSolver::solve(const ObsEpoch& rover, const ObsEpoch* base,
     SelectionOptions all = opt_.selection;
     all.elev_mask_rad = -kPi;
     all.max_gps = 0;
-    build(sig, rover.time, Eigen::Vector3d::Zero(), rows, cand, lost);
+    build(sig, rover.time, Eigen::Vector3d::Zero(), rows, cand, lost, lost_sats);
     const LsSolution boot = select_and_solve(rows, cand, nullptr, all, counts);
     if (has_position(boot.status)) {
       approx = boot.p_ecef_m;
@@ -338,8 +361,9 @@ LsEpochResult EpochSolver::solve(const ObsEpoch& rover, const ObsEpoch* base,
   Eigen::Vector3d x0 = have_approx ? approx : Eigen::Vector3d::Zero();
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     lost.clear();
+    lost_sats.clear();
     counts = {};
-    build(sig, rover.time, x0, rows, cand, lost);
+    build(sig, rover.time, x0, rows, cand, lost, lost_sats);
     sol = select_and_solve(rows, cand, have_approx ? &x0 : nullptr, opt_.selection, counts,
                            opt_.keep_rows ? &res.rows : nullptr);
     if (!has_position(sol.status) || (sol.p_ecef_m - x0).norm() <= opt_.relinearise_m) break;
@@ -348,6 +372,8 @@ LsEpochResult EpochSolver::solve(const ObsEpoch& rover, const ObsEpoch* base,
   }
   for (const auto& [k, v] : lost)
     run_.skipped_signals[k] += v;
+  for (const auto& [k, v] : lost_sats)
+    run_.ephemeris_failures_by_signal[k] += v;
   for (const auto& [k, v] : counts.as_map())
     run_.skipped_signals[k] += v;
   res.status = epoch_status(sol.status, !lost.empty());

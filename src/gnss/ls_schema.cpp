@@ -7,6 +7,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/core/limits.hpp"
 #include "plnav/core/sat_id.hpp"
+#include "plnav/gnss/atmosphere.hpp"
 
 namespace plnav {
 
@@ -73,6 +74,36 @@ void ls_weighting_keys(schema::Visitor& v, LsKeys& k) {
   v.number("pl_sigma_m", k.pl_sigma_m,
            yaml::between(limits::kMinRangeSigma_m, limits::kMaxPseudorangeSigma_m), "m",
            "PL range sigma unless the PL config sets one; default the class pair's");
+  v.custom("iono_coeffs",
+           {"s, s/semicircle, ...",
+            "8 numbers a0..a3, b0..b3 (IS-GPS-200 units): a list, or one text joined by commas",
+            "Klobuchar coefficients instead of the nav header's ION ALPHA/BETA (a nav file "
+            "without them); e.g. RTKLIB's default set (docs/ls.md)",
+            [&k](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+              const std::string what = r.path_of("iono_coeffs");
+              try {
+                if (n.IsSequence()) {
+                  const Eigen::VectorXd c = r.numbers(n, 8, "iono_coeffs");
+                  k.iono_coeffs = klobuchar_from_values({c.data(), c.data() + c.size()});
+                } else {
+                  k.iono_coeffs = parse_klobuchar(r.string(n, "iono_coeffs"), what);
+                }
+              } catch (const InputError& e) {
+                const std::string m = e.what();
+                r.fail(n, m.rfind(what, 0) == 0 ? m : what + ": " + m);
+              }
+            },
+            [&k]() -> std::optional<YAML::Node> {
+              if (!k.iono_coeffs.valid) return std::nullopt;
+              YAML::Node list(YAML::NodeType::Sequence);
+              for (double a : k.iono_coeffs.alpha)
+                list.push_back(schema::number_node(a));
+              for (double b : k.iono_coeffs.beta)
+                list.push_back(schema::number_node(b));
+              list.SetStyle(YAML::EmitterStyle::Flow);
+              return list;
+            },
+            "the nav header's"});
 }
 
 void ls_run_keys(schema::Visitor& v, LsKeys& k) {
@@ -94,7 +125,9 @@ void ls_run_keys(schema::Visitor& v, LsKeys& k) {
   v.number("chi2_false_alarm", k.chi2_false_alarm, yaml::positive(0.5), "",
            "false-alarm probability of the χ² test (above 0.5 the test flags most good epochs)");
   v.boolean("estimate_pl_bias", k.estimate_pl_bias,
-            "estimate a GPS–PL inter-system bias (unsynchronised PLs)");
+            "estimate a GPS–PL bias: SPP, the clock of unsynchronised PLs; single differences, "
+            "where the PL clock cancels, a rover/base receiver hardware-delay difference between "
+            "the GPS and the PL channels");
   v.integer("smoothing_epochs", k.smoothing_epochs, 0, 100000, "epochs",
             "carrier smoothing of the code (Hatch filter) over N epochs; 0 = off");
 }
@@ -111,6 +144,7 @@ void apply_ls_keys(const LsKeys& k, LsRunOptions& o, const std::string& what) {
   o.ls.chi2_false_alarm = k.chi2_false_alarm;
   o.estimate_pl_bias = k.estimate_pl_bias;
   o.smoothing_epochs = k.smoothing_epochs;
+  o.klobuchar_override = k.iono_coeffs;
 }
 
 std::string ls_keys_markdown() {

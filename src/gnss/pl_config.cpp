@@ -94,7 +94,9 @@ void pl_entry_schema(schema::Visitor& v, PseudoliteConfig& pl) {
                        },
                        "solver's PL sigma"});
   v.number("clock_bias_m", pl.clock_bias_m, {-limits::kMaxClockBias_m, limits::kMaxClockBias_m},
-           "m", "transmitter clock `c dt_pl` (+ = ahead of GPS time)");
+           "m",
+           "transmitter clock `c dt_pl` (+ = ahead of GPS time); an undifferenced tight coupling "
+           "without `tight.estimate_pl_clock` needs it");
 }
 
 /// One pseudolite entry {id, sat, llh_deg_m | ecef_m, troposphere?, sigma_m?, clock_bias_m?}.
@@ -118,6 +120,7 @@ PseudoliteConfig entry(const yaml::Reader& r, const YAML::Node& n) {
   if (!n["sat"]) r.fail(n, "pseudolite " + pl.id + " without 'sat'");
   const std::string prefix = "pseudolites[" + pl.id + "]";
   schema::YamlRead(n, r.file(), prefix).run([&pl](schema::Visitor& v) { pl_entry_schema(v, pl); });
+  pl.clock_bias_given = static_cast<bool>(n["clock_bias_m"]);
   // Neither position form given: read_position's "needs exactly one of" message.
   if (!n["llh_deg_m"] && !n["ecef_m"]) read_pl_position(r.at(prefix), n, pl);
   return pl;
@@ -162,7 +165,9 @@ std::string pl_config_yaml(const PlConfig& cfg) {
   for (PseudoliteConfig pl : cfg.pseudolites) {
     schema::YamlWrite w;
     pl_entry_schema(w, pl);
-    list.push_back(YAML::Load(w.str()));
+    YAML::Node e = YAML::Load(w.str());
+    if (!pl.clock_bias_given) e.remove("clock_bias_m");  // reads back as "not given"
+    list.push_back(e);
   }
   YAML::Node root;
   root["pseudolites"] = list;

@@ -18,15 +18,15 @@ struct Rows {
   Eigen::MatrixXd u;  // n x 3
 };
 
-bool make_rows(const std::vector<RangeRateObservation>& obs, const Eigen::Vector3d& p, Rows& r) {
+bool make_rows(const std::vector<RangeRateRow>& obs, const Eigen::Vector3d& p, Rows& r) {
   const int n = static_cast<int>(obs.size());
   r.H.resize(n, 4), r.y.resize(n), r.sigma.resize(n), r.range.resize(n), r.u.resize(n, 3);
   for (int i = 0; i < n; ++i) {
-    const RangeRateObservation& o = obs[static_cast<size_t>(i)];
+    const RangeRateRow& o = obs[static_cast<size_t>(i)];
     const Eigen::Vector3d los = o.tx_ecef_m - p;
     const double range = los.norm();
     if (!(o.sigma_m_s > 0.0) || !std::isfinite(o.sigma_m_s) || !(range > 1e-3) ||
-        !std::isfinite(range) || !o.tx_vel_ecef_m_s.allFinite() || !std::isfinite(o.observed_m_s) ||
+        !std::isfinite(range) || !o.tx_vel_m_s.allFinite() || !std::isfinite(o.observed_m_s) ||
         !std::isfinite(o.constant_m_s))
       return false;
     const Eigen::Vector3d u = los / range;
@@ -34,7 +34,7 @@ bool make_rows(const std::vector<RangeRateObservation>& obs, const Eigen::Vector
     r.range[i] = range;
     r.sigma[i] = o.sigma_m_s;
     r.H.row(i) << -u.transpose(), 1.0;
-    r.y[i] = o.observed_m_s + o.constant_m_s - u.dot(o.tx_vel_ecef_m_s);
+    r.y[i] = o.observed_m_s + o.constant_m_s - u.dot(o.tx_vel_m_s);
   }
   return true;
 }
@@ -60,7 +60,7 @@ bool solve_gls(const Rows& r, const Eigen::MatrixXd& C, VelocityFit& fit) {
 
 }  // namespace
 
-VelocityFit solve_velocity(const std::vector<RangeRateObservation>& obs,
+VelocityFit solve_velocity(const std::vector<RangeRateRow>& obs,
                            const Eigen::Vector3d& p_ant_ecef_m,
                            const Eigen::Matrix3d* cov_p_ant_ecef_m2) {
   VelocityFit fit;
@@ -80,7 +80,7 @@ VelocityFit solve_velocity(const std::vector<RangeRateObservation>& obs,
     Eigen::MatrixXd G(n, 3);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d u = r.u.row(i).transpose();
-      const Eigen::Vector3d dv = obs[static_cast<size_t>(i)].tx_vel_ecef_m_s - fit.v_ant_ecef_m_s;
+      const Eigen::Vector3d dv = obs[static_cast<size_t>(i)].tx_vel_m_s - fit.v_ant_ecef_m_s;
       G.row(i) = (-(dv - u * u.dot(dv)) / r.range[i]).transpose();
     }
     C += G * (0.5 * (P + P.transpose())) * G.transpose();

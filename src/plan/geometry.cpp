@@ -16,9 +16,6 @@
 namespace plnav::plan {
 namespace {
 
-/// A single difference combines two pseudoranges of equal sigma (as plnav's SD LS).
-const double kSdSigmaFactor = std::sqrt(2.0);
-
 LsOptions ls_weights(const GeometryOptions& opt) {
   LsOptions ls;
   ls.sat_sigma_a_m = opt.sat_sigma_a_m;

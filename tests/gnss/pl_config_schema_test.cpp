@@ -50,6 +50,7 @@ TEST(PlConfigSchema, PrintedFormParsesBackToTheSameEntries) {
     EXPECT_EQ(x.troposphere, y.troposphere);
     EXPECT_EQ(x.sigma_m, y.sigma_m);
     EXPECT_EQ(x.clock_bias_m, y.clock_bias_m);
+    EXPECT_EQ(x.clock_bias_given, y.clock_bias_given);
   }
   // The values are the file's: an independent check of the reading, not only of the round trip.
   EXPECT_EQ(a.pseudolites[0].position_llh.lat_deg, 48.080123456789);
@@ -57,6 +58,8 @@ TEST(PlConfigSchema, PrintedFormParsesBackToTheSameEntries) {
   EXPECT_FALSE(a.pseudolites[0].troposphere);
   EXPECT_EQ(a.pseudolites[0].sigma_m, 0.37);
   EXPECT_FALSE(a.pseudolites[1].sigma_m.has_value());
+  EXPECT_TRUE(a.pseudolites[0].clock_bias_given);
+  EXPECT_FALSE(a.pseudolites[1].clock_bias_given);
   EXPECT_EQ(text.find("sigma_m", text.find("PL02")), std::string::npos);
 }
 

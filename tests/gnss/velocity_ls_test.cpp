@@ -22,22 +22,22 @@ constexpr double kDrift_m_s = 17.5;          // relative clock drift (m/s)
 
 /// Five GPS-like satellites (moving at ~3.9 km/s) and two pseudolites ~60-110 m away; the base
 /// 120 m from the rover (its line of sight gives the constant term).
-std::vector<RangeRateObservation> rate_geometry(const Eigen::Vector3d& p, double sigma) {
+std::vector<RangeRateRow> rate_geometry(const Eigen::Vector3d& p, double sigma) {
   const Eigen::Vector3d base = p + Eigen::Vector3d(80.0, -60.0, 70.0);
-  std::vector<RangeRateObservation> out;
+  std::vector<RangeRateRow> out;
   const double az_el[5][2] = {{10, 75}, {100, 30}, {200, 20}, {290, 45}, {160, 55}};
   int k = 0;
   for (const auto& ae : az_el) {
-    RangeRateObservation o;
+    RangeRateRow o;
     o.tx_ecef_m = test::at_az_el(p, ae[0], ae[1], 2.2e7);
-    o.tx_vel_ecef_m_s = Eigen::Vector3d(3000.0, -1500.0 + 400.0 * k, 2000.0 - 300.0 * k);
-    o.constant_m_s = (o.tx_ecef_m - base).normalized().dot(o.tx_vel_ecef_m_s);
+    o.tx_vel_m_s = Eigen::Vector3d(3000.0, -1500.0 + 400.0 * k, 2000.0 - 300.0 * k);
+    o.constant_m_s = (o.tx_ecef_m - base).normalized().dot(o.tx_vel_m_s);
     o.sigma_m_s = sigma;
     out.push_back(o);
     ++k;
   }
   for (const auto& ae : {std::array<double, 2>{250, 2}, std::array<double, 2>{20, 15}}) {
-    RangeRateObservation o;
+    RangeRateRow o;
     o.tx_ecef_m = test::at_az_el(p, ae[0], ae[1], ae[1] > 10 ? 110.0 : 60.0);
     o.sigma_m_s = sigma;
     out.push_back(o);
@@ -46,12 +46,12 @@ std::vector<RangeRateObservation> rate_geometry(const Eigen::Vector3d& p, double
 }
 
 /// observed = u·(v_tx − v) − constant + drift (+ noise).
-void observe(std::vector<RangeRateObservation>& obs, const Eigen::Vector3d& p,
+void observe(std::vector<RangeRateRow>& obs, const Eigen::Vector3d& p,
              std::mt19937_64* gen = nullptr) {
   std::normal_distribution<double> nd(0.0, 1.0);
-  for (RangeRateObservation& o : obs) {
+  for (RangeRateRow& o : obs) {
     const Eigen::Vector3d u = (o.tx_ecef_m - p).normalized();
-    o.observed_m_s = u.dot(o.tx_vel_ecef_m_s - kVel) - o.constant_m_s + kDrift_m_s;
+    o.observed_m_s = u.dot(o.tx_vel_m_s - kVel) - o.constant_m_s + kDrift_m_s;
     if (gen) o.observed_m_s += o.sigma_m_s * nd(*gen);
   }
 }
@@ -59,7 +59,7 @@ void observe(std::vector<RangeRateObservation>& obs, const Eigen::Vector3d& p,
 TEST(VelocityLs, NoiseFreeRecoversVelocityAndDrift) {
   const Eigen::Vector3d p = test::rover_ecef();
   for (size_t n : {4u, 5u, 7u}) {  // exactly determined, redundant GPS, GPS + 2 PLs
-    std::vector<RangeRateObservation> obs = rate_geometry(p, 0.05);
+    std::vector<RangeRateRow> obs = rate_geometry(p, 0.05);
     obs.resize(n);  // the first n: 4 or 5 satellites, or all 5 + the 2 PLs
     observe(obs, p);
     const VelocityFit f = solve_velocity(obs, p);
@@ -81,7 +81,7 @@ TEST(VelocityLs, CovarianceIsConsistent) {
   double chi2 = 0.0;
   const int kEpochs = 600;  // 1800 dof: the accepted average per dof is 1 +- 0.08
   for (int i = 0; i < kEpochs; ++i) {
-    std::vector<RangeRateObservation> obs = rate_geometry(p, i % 2 ? 0.03 : 0.2);
+    std::vector<RangeRateRow> obs = rate_geometry(p, i % 2 ? 0.03 : 0.2);
     observe(obs, p, &gen);
     const VelocityFit f = solve_velocity(obs, p);
     ASSERT_TRUE(f.ok());
@@ -111,7 +111,7 @@ TEST(VelocityLs, PositionCovarianceMakesNearPseudolitesConsistent) {
   std::normal_distribution<double> nd(0.0, 1.0);
   test::NeesSum with_p, without_p;
   for (int i = 0; i < 600; ++i) {
-    std::vector<RangeRateObservation> obs = rate_geometry(p, 0.03);
+    std::vector<RangeRateRow> obs = rate_geometry(p, 0.03);
     observe(obs, p, &gen);
     const Eigen::Vector3d dp =
         R * Eigen::Vector3d(sd[0] * nd(gen), sd[1] * nd(gen), sd[2] * nd(gen));
@@ -126,22 +126,22 @@ TEST(VelocityLs, PositionCovarianceMakesNearPseudolitesConsistent) {
   EXPECT_FALSE(without_p.consistent()) << without_p.average_per_dof();
   Eigen::Matrix3d bad = P;
   bad(0, 0) = std::nan("");
-  std::vector<RangeRateObservation> obs = rate_geometry(p, 0.03);
+  std::vector<RangeRateRow> obs = rate_geometry(p, 0.03);
   observe(obs, p);
   EXPECT_EQ(solve_velocity(obs, p, &bad).status, VelocityStatus::kFailed);
 }
 
 TEST(VelocityLs, TooFewAndFailedFitsGiveNoVelocity) {
   const Eigen::Vector3d p = test::rover_ecef();
-  std::vector<RangeRateObservation> obs = rate_geometry(p, 0.05);
+  std::vector<RangeRateRow> obs = rate_geometry(p, 0.05);
   observe(obs, p);
-  std::vector<RangeRateObservation> three(obs.begin(), obs.begin() + 3);
+  std::vector<RangeRateRow> three(obs.begin(), obs.begin() + 3);
   EXPECT_EQ(solve_velocity(three, p).status, VelocityStatus::kTooFew);
   EXPECT_EQ(solve_velocity({}, p).status, VelocityStatus::kTooFew);
   // Four transmitters in one direction: the velocity across it is unobservable.
-  std::vector<RangeRateObservation> same(4, obs[0]);
+  std::vector<RangeRateRow> same(4, obs[0]);
   EXPECT_EQ(solve_velocity(same, p).status, VelocityStatus::kFailed);
-  std::vector<RangeRateObservation> bad = obs;
+  std::vector<RangeRateRow> bad = obs;
   bad[2].sigma_m_s = 0.0;
   EXPECT_EQ(solve_velocity(bad, p).status, VelocityStatus::kFailed);
   bad = obs;

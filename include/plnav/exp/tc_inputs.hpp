@@ -1,36 +1,28 @@
 #pragma once
 /// @file tc_inputs.hpp
-/// From an LS run to the tightly coupled smoother's measurements: per rover epoch with a base
-/// epoch, the single-differenced pseudoranges that the LS selection kept (same signals, same
-/// weights as LS, whether LS found a position or not) and, when both receivers recorded D1C
-/// for them, the single-differenced range rates. Model: docs/fgo.md "Tight coupling".
+/// From an LS run to the tightly coupled smoother's measurements with the TC run's options:
+/// fgo::TightOptions mapped onto the one assembly path in src/gnss (signal_epochs(),
+/// plnav/gnss/signal_epochs.hpp: single differences with a base, undifferenced without).
+/// Model: docs/fgo.md "Tight coupling".
 
-#include <map>
 #include <string>
 #include <vector>
 
 #include "plnav/fgo/tight.hpp"
-#include "plnav/gnss/clock_jumps.hpp"
-#include "plnav/gnss/ls_epoch.hpp"
+#include "plnav/gnss/signal_epochs.hpp"
 
 namespace plnav::exp {
 
-/// What the conversion left out, by reason ("doppler_missing", "no_base_epoch", ...).
-struct TcInputCounts {
-  std::map<std::string, long> skipped;
-  long pseudoranges = 0, range_rates = 0;
-  long epochs_below_4 = 0;  ///< Epochs with fewer than four pseudoranges.
-  /// Receiver clock jumps and undecidable epochs the measurement path found (docs/fgo.md
-  /// "Clock jumps"), in time order.
-  std::vector<ClockJumpEvent> clock_jumps;
-};
+/// What the assembly left out and found (SignalRowCounts: "doppler_missing", "no_base_epoch",
+/// per-satellite ephemeris failures, clock jumps).
+using TcInputCounts = SignalRowCounts;
 
-/// run must come from run_least_squares(in, opt) with opt.keep_rows and a base (InputError
-/// otherwise: "tight coupling needs a base station"). One GnssEpoch per rover epoch with a base
-/// epoch, in rover order; LS positions become GnssEpoch::has_fix (start values only). Range
-/// rates when tc.use_doppler, with sigma tc.doppler_sigma_m_s. Receiver clock jumps are
-/// detected causally (ClockJumpDetector on each epoch's coarse clocks at the latest LS fix) and,
-/// with tc.clock_jumps repair, removed from the pseudoranges (GnssEpoch::clock_jump_*).
+/// tight.use_doppler, doppler_sigma_m_s, clock_jumps (repair / off) and estimate_pl_clock as
+/// SignalRowOptions; validates tc (InputError naming the option).
+SignalRowOptions signal_row_options(const fgo::TightOptions& tc);
+
+/// signal_epochs(run, in, opt, signal_row_options(tc), counts): run from run_least_squares(in,
+/// opt) with opt.keep_rows; single differences when the run had a base, else undifferenced.
 std::vector<GnssEpoch> tc_epochs(const LsRun& run, const LsInputs& in, const LsRunOptions& opt,
                                  const fgo::TightOptions& tc, TcInputCounts* counts = nullptr);
 

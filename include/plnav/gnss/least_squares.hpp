@@ -12,8 +12,9 @@
 ///    correction_m = -|tx - r_base| (+ optional residual atmosphere difference), so the
 ///    unknown clock is the relative clock c*(dt_rover - dt_base).
 /// Unknowns: ECEF position (3), one common receiver clock (m), and one extra bias (m) per
-/// distinct non-zero clock_group that appears in the epoch (e.g. a GPS-PL inter-system bias for
-/// unsynchronised pseudolites, or a GPS-Galileo bias). Unknown order: x, y, z, clock, then the
+/// distinct non-zero clock_group that appears in the epoch (e.g. a GPS-PL bias: the clock of
+/// unsynchronised pseudolites in SPP, a receiver hardware-delay difference in single
+/// differences; or a GPS-Galileo bias). Unknown order: x, y, z, clock, then the
 /// extra groups in increasing group number.
 
 #include <cstdint>
@@ -29,6 +30,8 @@
 #include "plnav/gnss/dop.hpp"
 
 namespace plnav {
+
+struct PseudoliteConfig;
 
 /// What sent a signal.
 enum class TransmitterKind : uint8_t { kSatellite, kPseudolite };
@@ -54,6 +57,27 @@ struct LsMeasurement {
   /// re-evaluates it at its own position. 0 for satellites.
   double tropo_per_m = 0.0;
   double tropo_at_linearisation_m = 0.0;
+
+  // What the tightly coupled rows take from an LS row (ls_epoch.cpp fills them; the solver
+  // ignores them; plnav/gnss/signal_rows.hpp).
+  /// Doppler (Hz) of the code's own band and attribute (C1C -> D1C, C5Q -> D5Q) at the rover and
+  /// (single differences) at the base; NaN when the file has no such column or value.
+  double doppler_rover_hz = std::numeric_limits<double>::quiet_NaN();
+  double doppler_base_hz = std::numeric_limits<double>::quiet_NaN();
+  /// Carrier wavelength of the code's band (m), the one carrier smoothing uses; NaN for GLONASS
+  /// FDMA and unknown bands.
+  double wavelength_m = std::numeric_limits<double>::quiet_NaN();
+  /// Satellite ECEF velocity (m/s) at transmit time, from the same broadcast state as
+  /// tx_ecef_m and rotated into the reception frame like it; 0 for a pseudolite.
+  Eigen::Vector3d tx_vel_ecef_m_s = Eigen::Vector3d::Zero();
+  /// c · satellite clock drift (m/s, incl. the relativistic term) at transmit time; 0 for a PL.
+  double sat_clock_drift_m_s = 0.0;
+  /// The sigma (m) of the row as weighted at this pass: sigma_m when > 0, else the elevation
+  /// model at elevation_rad; NaN when neither is known (an elevation-free bootstrap pass).
+  double resolved_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  /// The pseudolite's configuration entry (id, clock model); null for a satellite. Points into
+  /// LsInputs::pl_config, which must outlive the rows.
+  const PseudoliteConfig* pl = nullptr;
 };
 
 /// What the χ² residual test does when it fails.
@@ -141,6 +165,10 @@ struct LsSolution {
 
 /// Sigma (m) that the weighting model gives a satellite at elevation el (rad).
 double satellite_sigma_m(const LsOptions& opt, double elevation_rad);
+
+/// A single difference combines two pseudoranges of equal sigma: its sigma is sqrt(2) times one
+/// of them (the LS rows, the TC rows, the geometry planner).
+inline constexpr double kSdSigmaFactor = 1.4142135623730951;  // sqrt(2), correctly rounded
 
 /// Solves one epoch. Never throws on bad geometry: the status says what went wrong.
 LsSolution solve_least_squares(const std::vector<LsMeasurement>& rows, const LsOptions& opt);

@@ -33,7 +33,9 @@ struct LsRunOptions {
   /// difference of I + T is applied, useful for baselines of tens of km).
   RangeModelOptions models;
   bool sd_model_atmosphere = false;
-  /// Give the pseudolites their own bias unknown (clock group 1): unsynchronised PLs.
+  /// Give the pseudolites their own bias unknown (clock group 1): in SPP the clock of
+  /// unsynchronised PLs; in single differences (the PL clock cancels) a rover/base receiver
+  /// hardware-delay difference between the GPS and the PL channels.
   bool estimate_pl_bias = false;
   /// Give every non-GPS satellite system its own bias unknown (clock group 2 + system index):
   /// GPS-Galileo time offset and receiver inter-system biases. Only matters with --systems GE.
@@ -95,6 +97,9 @@ struct LsRun {
   /// "ephemeris_no_ephemeris", "ephemeris_unhealthy", "below_elev_mask", ...).
   std::map<std::string, long> skipped_signals;
   std::map<std::string, long> epochs_by_status;  ///< Count per LsEpochStatus word.
+  /// The "ephemeris_*" signals of skipped_signals per satellite ("G10" -> epochs): which
+  /// satellites a nav file lacks (or has unhealthy / out of validity).
+  std::map<std::string, long> ephemeris_failures_by_signal;
   bool single_difference = false;
   /// Where the Klobuchar coefficients came from: "nav" (the nav header), "option"
   /// (LsRunOptions::klobuchar_override), "none" (neither had them), or "not_used" (the run

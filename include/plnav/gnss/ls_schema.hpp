@@ -30,6 +30,8 @@ struct LsKeys {
   double chi2_false_alarm = LsOptions{}.chi2_false_alarm;  ///< probability, (0, 1)
   bool estimate_pl_bias = false;                           ///< GPS-PL inter-system bias state
   int smoothing_epochs = 0;                                ///< Hatch filter length; 0 = off
+  /// Klobuchar a0..a3, b0..b3 instead of the nav header's (invalid: the header's).
+  KlobucharCoefficients iono_coeffs;
 };
 
 /// The sigmas of a receiver class pair as the defaults of k's weighting keys.
@@ -38,8 +40,9 @@ void set_class_defaults(LsKeys& k, const ReceiverPairDefaults& d);
 /// The keys every LS reader has (fuse `gnss:`, experiment `ls:`, plnav ls), in two parts so
 /// fuse can put its `pls` key between them: code, max_gps, elevation_mask_deg ...
 void ls_selection_keys(schema::Visitor& v, LsKeys& k);
-/// ... and sat_sigma_a_m, sat_sigma_b_m, pl_sigma_m. That a and b are not both 0 is each
-/// reader's cross-key check (it knows the line to name).
+/// ... and sat_sigma_a_m, sat_sigma_b_m, pl_sigma_m, iono_coeffs (the model a row's weight
+/// and correction use). That a and b are not both 0 is each reader's cross-key check (it knows
+/// the line to name).
 void ls_weighting_keys(schema::Visitor& v, LsKeys& k);
 inline void ls_shared_keys(schema::Visitor& v, LsKeys& k) {
   ls_selection_keys(v, k);

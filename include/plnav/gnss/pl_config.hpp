@@ -9,7 +9,7 @@
 ///       llh_deg_m: [48.0801, 11.6402, 560.0]   # or ecef_m: [x, y, z]
 ///       troposphere: true     # optional, default true
 ///       sigma_m: 0.5          # optional, default: the solver's PL sigma
-///       clock_bias_m: 0.0     # optional, c * dt_pl (m), default 0
+///       clock_bias_m: 0.0     # optional, c * dt_pl (m), default 0 (see clock_bias_given)
 ///
 /// Every error (YAML syntax, unknown key, duplicate id or sat, both or neither position forms,
 /// a non-number, a value out of range) throws plnav::InputError naming the file and line.
@@ -34,7 +34,11 @@ struct PseudoliteConfig {
   bool troposphere = true;        ///< Apply the short-path troposphere (pseudolite_troposphere_m).
   std::optional<double> sigma_m;  ///< Measurement sigma (m); absent: the solver's default.
   double clock_bias_m = 0.0;      ///< Transmitter clock c * dt_pl (m), positive = ahead of GPS.
-  long line = 0;                  ///< Line of the entry in its file (1-based), for messages.
+  /// The file gave clock_bias_m (a known, synchronised PL clock). Absent: 0 for least squares
+  /// and single differences (where the PL clock cancels), but an undifferenced tight coupling
+  /// without tight.estimate_pl_clock refuses the PL (plnav/gnss/signal_rows.hpp).
+  bool clock_bias_given = false;
+  long line = 0;  ///< Line of the entry in its file (1-based), for messages.
   /// The file gave `ecef_m` (else `llh_deg_m`): pl_config_yaml prints that form, so the
   /// position reads back bit for bit.
   bool position_given_as_ecef = false;

@@ -1,30 +1,25 @@
 #pragma once
 /// @file velocity_ls.hpp
-/// Per-epoch least-squares antenna velocity from single-differenced (rover − base) range rates
-/// (docs/fgo.md "Ablations": the LC baseline that uses the same Doppler as the tight coupling).
+/// Per-epoch least-squares antenna velocity from range rates, single-differenced (rover − base)
+/// or undifferenced (docs/fgo.md "Ablations": the LC baseline that uses the same Doppler as the
+/// tight coupling).
 ///
 /// Model of one range rate (m/s), the same as the tightly coupled range-rate factor
 /// (RangeRateRow, tc_factors.hpp):
 ///   observed = u·(v_tx − v_ant) − constant + ḋ + e,   e ~ N(0, sigma²),
 /// u the unit vector from the antenna position (fixed: the epoch's LS position) to the
 /// transmitter (ECEF), v_tx the transmitter velocity (ECEF; 0 for a pseudolite), constant the
-/// base side u_b·v_tx (static base), ḋ = c·d(dt_rb)/dt the relative receiver clock drift (m/s).
+/// base side u_b·v_tx (static base) or c·(satellite clock drift) (undifferenced), ḋ the
+/// (relative) receiver clock drift (m/s).
 /// Unknowns: v_ant (ECEF, 3) and ḋ (1); one weighted linear least-squares solve.
 
 #include <vector>
 
 #include <Eigen/Core>
 
-namespace plnav {
+#include "plnav/gnss/signal_rows.hpp"
 
-/// One single-differenced range rate, all terms in ECEF, SI units.
-struct RangeRateObservation {
-  Eigen::Vector3d tx_ecef_m = Eigen::Vector3d::Zero();        ///< Transmitter position (m).
-  Eigen::Vector3d tx_vel_ecef_m_s = Eigen::Vector3d::Zero();  ///< Transmitter velocity; PL: 0.
-  double observed_m_s = 0.0;                                  ///< −λ (D_rover − D_base) (m/s).
-  double constant_m_s = 0.0;  ///< u_base·v_tx (m/s); 0 for a pseudolite.
-  double sigma_m_s = 0.0;     ///< Of the single difference (m/s), > 0.
-};
+namespace plnav {
 
 enum class VelocityStatus {
   kOk,
@@ -56,7 +51,7 @@ struct VelocityFit {
 /// With it, the observations get the full covariance diag(sigma²) + G P Gᵀ (correlated through
 /// the common δp), with g evaluated at the velocity of a first, diagonal-weight fit; the
 /// returned covariance and χ² are those of that generalised least squares.
-VelocityFit solve_velocity(const std::vector<RangeRateObservation>& obs,
+VelocityFit solve_velocity(const std::vector<RangeRateRow>& obs,
                            const Eigen::Vector3d& p_ant_ecef_m,
                            const Eigen::Matrix3d* cov_p_ant_ecef_m2 = nullptr);
 
