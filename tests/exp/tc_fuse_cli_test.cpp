@@ -80,14 +80,33 @@ TEST(FuseTight, BatchAndFixedLagFromRinex) {
   }
 }
 
+// Issue 21: no gnss.base is the undifferenced tight coupling (it was refused), GPS only here:
+// the PL clock states are the smoothers' (RowBias::kPlClock).
+TEST(FuseTight, WithoutABaseRunsUndifferenced) {
+  const fs::path data = test::simulated_default();
+  const fs::path dir = test::temp_dir("exp_fuse_tight_ud");
+  std::string yaml = tight_run_file(data, "");
+  yaml = test::replace_once(yaml, "  base: " + (data / "base.obs").string() + "\n", "");
+  yaml = test::replace_once(yaml, "pls: [PL01, PL02]", "pls: none");
+  ASSERT_EQ(run_fuse(dir, yaml), 0) << test::read_file(dir / "stderr.txt");
+  const std::string log = test::read_file(dir / "stderr.txt");
+  EXPECT_NE(log.find("undifferenced pseudoranges"), std::string::npos) << log;
+  EXPECT_EQ(log.find("an SPP of the base's observations"), std::string::npos)
+      << log;  // no base check
+  const double err = mean_error_m(dir / "out.csv", data / "truth.csv", 30.0);
+  std::printf(
+      "plnav fuse tight undifferenced (GPS, 4 satellites, auto init): mean 3D error %.2f m\n", err);
+  // Bound: the metres of an SPP (broadcast clocks, Klobuchar, u-blox code noise, 4
+  // satellites); a clock or bias wiring error gives tens of metres or more.
+  EXPECT_LT(err, 10.0);
+}
+
 TEST(FuseTight, BadRunFilesNameTheProblem) {
   const fs::path data = test::simulated_default();
   const fs::path dir = test::temp_dir("exp_fuse_tight_bad");
   struct Case {
     std::string yaml, expect;
   };
-  std::string no_base = tight_run_file(data, "");
-  no_base = test::replace_once(no_base, "  base: " + (data / "base.obs").string() + "\n", "");
   const std::vector<Case> cases = {
       {tight_run_file(data, "tight: {clock_white_frequency_m_sqrt_s: 0}\n"),
        "run.yaml:13: tight.clock_white_frequency_m_sqrt_s: must be in [1e-15, 1000]"},
@@ -96,7 +115,6 @@ TEST(FuseTight, BadRunFilesNameTheProblem) {
       {tight_run_file(data, "tight: {clock_drift: 1}\n"), "unknown key 'clock_drift' in tight"},
       {test::replace_once(tight_run_file(data, ""), "pls: [PL01, PL02]", "pls: [PL01, PL09]"),
        "PL09"},
-      {no_base, "no gnss.base file"},
   };
   for (const Case& c : cases) {
     EXPECT_NE(run_fuse(dir, c.yaml), 0) << c.expect;

@@ -212,7 +212,7 @@ TEST(TightCoupling, RobustLossBoundsAThirtyMetreMultipathStep) {
   }
 }
 
-TEST(TightCoupling, NeedsABaseStation) {
+TEST(TightCoupling, WithoutABaseTheRowsAreUndifferenced) {
   const fs::path dir = test::simulated_default();
   const exp::Experiment e = exp::load_experiment((dir / "experiment.yaml").string());
   const exp::LoadedRecording rec = exp::load_recording(e);
@@ -222,14 +222,13 @@ TEST(TightCoupling, NeedsABaseStation) {
   in.rover = &rec.rover;
   in.ephemeris = rec.ephemeris.get();
   const LsRun spp = run_least_squares(in, lo);
-  try {
-    (void)exp::tc_epochs(spp, in, lo, fgo::TightOptions{});
-    FAIL() << "no error without a base";
-  } catch (const InputError& ex) {
-    EXPECT_NE(std::string(ex.what()).find("base station"), std::string::npos) << ex.what();
-  }
-  // A signal without a valid ephemeris never becomes a factor: LS drops it (counted) and TC
-  // uses LS's rows.
+  // No base: one receiver's rows (issue 21; rows checked in signal_epochs_test.cpp).
+  const std::vector<GnssEpoch> ud = exp::tc_epochs(spp, in, lo, fgo::TightOptions{});
+  ASSERT_EQ(ud.size(), spp.epochs.size());
+  for (const GnssEpoch& ep : ud)
+    EXPECT_TRUE(ep.undifferenced);
+  // A signal without a valid ephemeris never becomes a factor: LS drops it (counted, by
+  // satellite) and TC uses LS's rows.
   in.base = rec.base.get();
   in.base_ecef_m = rec.base_ecef_m;
   std::vector<KeplerEphemeris> records;
@@ -238,11 +237,14 @@ TEST(TightCoupling, NeedsABaseStation) {
   const EphemerisStore without(records);
   in.ephemeris = &without;
   const LsRun ls = run_least_squares(in, lo);
-  for (const auto& ep : exp::tc_epochs(ls, in, lo, fgo::TightOptions{}))
+  exp::TcInputCounts counts;
+  for (const auto& ep : exp::tc_epochs(ls, in, lo, fgo::TightOptions{}, &counts)) {
+    EXPECT_FALSE(ep.undifferenced);
     for (const auto& p : ep.pseudoranges)
       EXPECT_NE(p.signal, "G29");
+  }
   EXPECT_GT(ls.skipped_signals.count("ephemeris_no_ephemeris"), 0u);
+  EXPECT_GT(counts.no_ephemeris["G29"], 0);
 }
-
 }  // namespace
 }  // namespace plnav
