@@ -37,8 +37,12 @@ struct FileEpoch {
   /// The chi2_flagged down-weight already applied to cov_ecef_m2 (1 = none); a sigma override
   /// replaces the covariance and must apply it again.
   double cov_scale = 1.0;
+  /// Tight-coupling clock columns of a plnav trajectory CSV (clock_m, clock_drift_m_s,
+  /// signals_used), if has_clock.
+  double clock_m = 0.0, clock_drift_m_s = 0.0;
+  int signals_used = 0;
   bool has_cov = false, has_velocity = false, has_attitude = false, has_bias = false,
-       has_std = false, has_dop = false;
+       has_std = false, has_dop = false, has_clock = false;
 };
 
 struct ParseStats {

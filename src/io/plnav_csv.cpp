@@ -233,6 +233,7 @@ std::vector<FileEpoch> parse_trajectory_csv(const TextLines& t, ParseStats& st) 
   const int cb[6] = {h.find("ba_x_m_s2"),  h.find("ba_y_m_s2"),  h.find("ba_z_m_s2"),
                      h.find("bg_x_rad_s"), h.find("bg_y_rad_s"), h.find("bg_z_rad_s")};
   const int cs[3] = {h.find("std_e_m"), h.find("std_n_m"), h.find("std_u_m")};
+  const int cc[3] = {h.find("clock_m"), h.find("clock_drift_m_s"), h.find("signals_used")};
   std::vector<FileEpoch> out;
   TimeOrder order;
   for (size_t i = hi + 1; i < t.lines.size(); ++i) {
@@ -266,6 +267,13 @@ std::vector<FileEpoch> parse_trajectory_csv(const TextLines& t, ParseStats& st) 
       const Eigen::Matrix3d c_enu = e.std_enu_m.cwiseAbs2().asDiagonal();
       check_covariance(t.path, r.line(), c_enu);
       e.cov_ecef_m2 = cov_ecef_from_enu(c_enu, e.p_ecef_m);
+    }
+    if (all_found(cc) && group(r, cc, g, "clock")) {
+      if (!(g[2] >= 0 && g[2] == std::floor(g[2]) && g[2] <= 1e6))
+        r.fail("signals_used must be a count");
+      e.clock_m = g[0], e.clock_drift_m_s = g[1];
+      e.signals_used = static_cast<int>(g[2]);
+      e.has_clock = true;
     }
     out.push_back(e);
   }

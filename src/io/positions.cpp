@@ -145,7 +145,8 @@ std::vector<PositionMeasurement> read_positions(const std::string& path,
       ++rep.skipped_quality;
       continue;
     }
-    PositionMeasurement m{e.time, e.p_ecef_m, e.cov_ecef_m2, e.quality, e.has_cov};
+    PositionMeasurement m{e.time,    e.p_ecef_m,     e.cov_ecef_m2, e.quality,
+                          e.has_cov, e.has_velocity, e.v_ecef_m_s};
     if (opt.sigma_override_h_m > 0.0) {
       const double sh2 = opt.sigma_override_h_m * opt.sigma_override_h_m;
       const Eigen::Vector3d d(sh2, sh2, opt.sigma_override_u_m * opt.sigma_override_u_m);

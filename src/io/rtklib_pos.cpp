@@ -2,6 +2,8 @@
 // Data line: time (2 tokens: "YYYY/MM/DD hh:mm:ss.sss" GPST, or "week tow"), then
 //   llh form: lat(deg) lon(deg) h(m) Q ns sdn sde sdu sdne sdeu sdun [age ratio [vn ve vu sdvn..]]
 //   xyz form: x y z (m) Q ns sdx sdy sdz sdxy sdyz sdzx [age ratio [vx vy vz sdvx..]]
+// Velocities (RTKLIB's outvel option) are found by the names of the column-title line
+// (vn(m/s) ve(m/s) vu(m/s): north, east, UP; vx(m/s) vy(m/s) vz(m/s): ECEF), never by a count.
 // RTKLIB writes off-diagonal terms as sqvar(c) = sign(c)*sqrt(|c|) (solution.c, outpos/outecef),
 // so the covariance is c = sign(s)*s^2; the diagonal columns are plain standard deviations.
 
@@ -23,8 +25,32 @@ enum class PosForm { kUnknown, kLlh, kXyz };
 
 struct PosHeader {
   PosForm form = PosForm::kUnknown;
-  bool utc = false;  ///< Time column in UTC (rnx2rtkp -u); converted with gps_minus_utc_s.
+  bool utc = false;     ///< Time column in UTC (rnx2rtkp -u); converted with gps_minus_utc_s.
+  long title_line = 0;  ///< 1-based line of the column-title comment; 0: none.
+  /// Data fields a line has by the title (its names + 1: the time name covers 2 fields).
+  size_t fields = 0;
+  /// Data field index of the three velocity columns (vn ve vu or vx vy vz); -1: none named.
+  int vel[3] = {-1, -1, -1};
 };
+
+// The data field of each velocity column the title names; InputError for a partial set.
+void find_velocity_columns(const TextLines& t, long ln, const std::vector<std::string_view>& names,
+                           PosHeader& h) {
+  static const char* const kLlh[3] = {"vn(m/s)", "ve(m/s)", "vu(m/s)"};
+  static const char* const kXyz[3] = {"vx(m/s)", "vy(m/s)", "vz(m/s)"};
+  const char* const* want = h.form == PosForm::kLlh ? kLlh : kXyz;
+  int found = 0;
+  for (int k = 0; k < 3; ++k)
+    for (size_t i = 1; i < names.size(); ++i)
+      if (names[i] == want[k]) {
+        h.vel[k] = static_cast<int>(i) + 1;  // names[0] is the 2-field time
+        ++found;
+      }
+  if (found != 0 && found != 3)
+    throw InputError(t.path, ln,
+                     fmt::format("the column titles name {} of the velocity columns {} {} {}",
+                                 found, want[0], want[1], want[2]));
+}
 
 // Reads the % comment block: the column-title line tells the form and the time system.
 PosHeader parse_pos_comments(const TextLines& t) {
@@ -48,6 +74,10 @@ PosHeader parse_pos_comments(const TextLines& t) {
     if (s.find("latitude(d'") != std::string::npos)
       throw InputError(t.path, ln, "lat/lon in d'\" form is not supported (use decimal degrees)");
     h.form = s.find("latitude") != std::string::npos ? PosForm::kLlh : PosForm::kXyz;
+    const std::vector<std::string_view> names = split(std::string_view(s).substr(1), " \t", true);
+    h.title_line = ln;
+    h.fields = names.size() + 1;
+    find_velocity_columns(t, ln, names, h);
   }
   return h;
 }
@@ -104,10 +134,22 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
     const long ln = static_cast<long>(i) + 1;
     ++st.data_lines;
     const auto f = split(l, " \t", true);
-    // 13 = time(2)+pos(3)+Q+ns+sd(6); 15 adds age, ratio; 18/24 add velocity (+ its sd).
-    if (f.size() != 13 && f.size() != 15 && f.size() != 18 && f.size() != 24)
-      throw InputError(
-          t.path, ln, fmt::format("{} fields; an RTKLIB .pos line has 13, 15, 18 or 24", f.size()));
+    // 13 = time(2)+pos(3)+Q+ns+sd(6); 15 adds age, ratio; more (velocities) only with the
+    // column titles that name them.
+    if (hdr.title_line == 0 && f.size() != 13 && f.size() != 15)
+      throw InputError(t.path, ln,
+                       fmt::format("{} fields without a column-title line: an RTKLIB .pos line "
+                                   "has 13 or 15 (more, e.g. velocities, only under the '%  GPST "
+                                   "latitude(deg) ...' line that names them)",
+                                   f.size()));
+    if (hdr.title_line != 0 && f.size() != hdr.fields)
+      throw InputError(t.path, ln,
+                       fmt::format("{} fields; the column titles of line {} name {} (time = 2 "
+                                   "fields)",
+                                   f.size(), hdr.title_line, hdr.fields));
+    if (f.size() < 13)
+      throw InputError(t.path, ln,
+                       fmt::format("{} fields; an RTKLIB .pos line has at least 13", f.size()));
     if (nfields != 0 && f.size() != nfields)
       throw InputError(t.path, ln,
                        fmt::format("{} fields, earlier lines have {}", f.size(), nfields));
@@ -122,7 +164,7 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
                        fmt::format("time '{}' ({}) does not increase (previous line: '{}')",
                                    time_text(f[0], f[1]), hdr.utc ? "UTC" : "GPST", prev_time));
     prev_time = time_text(f[0], f[1]);
-    double v[22];
+    std::vector<double> v(f.size() - 2);
     for (size_t k = 2; k < f.size(); ++k)
       v[k - 2] = field(t, ln, f[k], "field");
     const Eigen::Vector3d abc(v[0], v[1], v[2]);
@@ -145,7 +187,7 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
       check_position(t.path, ln, e.p_ecef_m);
       llh = llh_from_ecef(abc);
     }
-    const double* sd = v + 5;
+    const double* sd = v.data() + 5;
     if (sd[0] < 0 || sd[1] < 0 || sd[2] < 0)
       throw InputError(t.path, ln, "negative standard deviation");
     const bool all_zero =
@@ -168,8 +210,8 @@ std::vector<FileEpoch> parse_rtklib_pos(const TextLines& t, ParseStats& st) {
       }
       e.has_cov = e.has_std = true;
     }
-    if (f.size() >= 18) {
-      const Eigen::Vector3d w(v[13], v[14], v[15]);
+    if (hdr.vel[0] >= 0) {
+      const Eigen::Vector3d w(v[hdr.vel[0] - 2], v[hdr.vel[1] - 2], v[hdr.vel[2] - 2]);
       if (hdr.form == PosForm::kLlh) {  // vn ve vu
         e.v_ecef_m_s = rot_enu_from_ecef(llh).transpose() * Eigen::Vector3d(w[1], w[0], w[2]);
       } else {

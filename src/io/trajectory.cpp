@@ -124,6 +124,9 @@ TrajectoryPoint from_epoch(const io_detail::FileEpoch& e) {
   p.has_bias = e.has_bias;
   p.has_std = e.has_std;
   p.has_dop = e.has_dop;
+  p.clock_m = e.clock_m, p.clock_drift_m_s = e.clock_drift_m_s;
+  p.signals_used = e.signals_used;
+  p.has_clock = e.has_clock;
   return p;
 }
 

@@ -67,7 +67,7 @@ TEST(Trajectory, CsvRoundTrip) {
 }
 
 // Issue 19 item 15: a tightly coupled point's clock columns are written with their decimals; a
-// point without a clock (loosely coupled) leaves them empty; the readers keep reading the file.
+// point without a clock (loosely coupled) leaves them empty; the reader reads them back.
 TEST(Trajectory, ClockColumnsWrittenOrEmpty) {
   std::vector<TrajectoryPoint> in = sample_trajectory();
   in[0].clock_m = -120683.25412, in[0].clock_drift_m_s = 62.974461, in[0].signals_used = 6;
@@ -87,7 +87,10 @@ TEST(Trajectory, ClockColumnsWrittenOrEmpty) {
   const auto out = read_trajectory(dir + "/t.csv");
   ASSERT_EQ(out.size(), in.size());
   EXPECT_LT((out[0].p_ecef_m - in[0].p_ecef_m).norm(), 1e-4);
-  EXPECT_FALSE(out[0].has_clock);  // documented: the readers ignore the clock columns
+  // The reader reads them back (plnav evaluate plots a tight run's clock); empty: no clock.
+  ASSERT_TRUE(out[0].has_clock);
+  EXPECT_NEAR(out[0].clock_drift_m_s, 62.97446, 1e-9);
+  EXPECT_FALSE(out[1].has_clock);
 }
 
 TEST(Trajectory, PosRoundTripThroughBothReaders) {

@@ -33,6 +33,11 @@ struct PositionMeasurement {
   int quality = 0;
   /// True when the file gave a covariance (or sigmas) or an override supplied one.
   bool has_cov = false;
+  /// The file's velocity of the epoch, ECEF (m/s), when has_velocity (an RTKLIB .pos with
+  /// velocity columns, a plnav trajectory CSV): plnav fuse scores withheld fixes with it, the
+  /// smoother never uses it.
+  bool has_velocity = false;
+  Eigen::Vector3d v_ecef_m_s = Eigen::Vector3d::Zero();
 };
 
 /// File formats read_positions understands.

@@ -38,8 +38,8 @@ struct TrajectoryPoint {
   /// Receiver clock states of a tightly coupled run (plnav fuse coupling: tight), if has_clock:
   /// with single differences the relative clock c·dt_rb of rover - base (m) and its drift
   /// (m/s); signals_used = pseudoranges (satellites and PLs) used at the point, 0 between
-  /// epochs. Written as the CSV columns clock_m, clock_drift_m_s, signals_used (docs/io.md);
-  /// the readers leave has_clock false.
+  /// epochs. Written as the CSV columns clock_m, clock_drift_m_s, signals_used (docs/io.md)
+  /// and read back from a plnav trajectory CSV (has_clock when they are filled).
   double clock_m = 0.0, clock_drift_m_s = 0.0;
   int signals_used = 0;
   bool has_velocity = false;
