@@ -38,4 +38,27 @@ std::optional<Eigen::Vector3d> interpolate_position(const std::vector<Trajectory
   return (1.0 - s) * a.p_ecef_m + s * b.p_ecef_m;
 }
 
+std::optional<Eigen::Vector3d> interpolate_velocity(const std::vector<TrajectoryPoint>& ref,
+                                                    const GpsTime& t, const InterpOptions& opt) {
+  if (ref.empty()) return std::nullopt;
+  const double tol = std::max(0.0, opt.edge_tolerance_s);
+  if (t - ref.front().time < -tol || t - ref.back().time > tol) return std::nullopt;
+  auto v_of = [](const TrajectoryPoint& p) -> std::optional<Eigen::Vector3d> {
+    if (!p.has_velocity) return std::nullopt;
+    return p.v_ecef_m_s;
+  };
+  auto it = std::upper_bound(ref.begin(), ref.end(), t,
+                             [](const GpsTime& x, const TrajectoryPoint& p) { return x < p.time; });
+  if (it == ref.begin()) return v_of(ref.front());
+  if (it == ref.end()) return v_of(ref.back());
+  const TrajectoryPoint& a = *(it - 1);
+  const TrajectoryPoint& b = *it;
+  const double dt = b.time - a.time;
+  const double s = (t - a.time) / dt;
+  if (s == 0.0) return v_of(a);
+  if (opt.max_gap_s > 0.0 && dt > opt.max_gap_s) return std::nullopt;
+  if (!a.has_velocity || !b.has_velocity) return std::nullopt;
+  return (1.0 - s) * a.v_ecef_m_s + s * b.v_ecef_m_s;
+}
+
 }  // namespace plnav

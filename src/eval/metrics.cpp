@@ -31,6 +31,16 @@ ErrorSeries compute_errors(const std::vector<TrajectoryPoint>& estimate,
     x.err_3d_m = x.err_enu_m.norm();
     x.has_dop = e.has_dop;
     x.pdop = e.pdop, x.hdop = e.hdop, x.vdop = e.vdop;
+    if (e.has_velocity) {
+      const std::optional<Eigen::Vector3d> v_true =
+          interpolate_velocity(reference, e.time, opt.interp);
+      if (v_true) {
+        x.has_velocity = true;
+        x.v_err_enu_m_s = rot_enu_from_ecef(llh_from_ecef(*p_true)) * (e.v_ecef_m_s - *v_true);
+        x.v_err_2d_m_s = x.v_err_enu_m_s.head<2>().norm();
+        x.v_err_3d_m_s = x.v_err_enu_m_s.norm();
+      }
+    }
     s.epochs.push_back(x);
   }
   return s;
@@ -44,6 +54,31 @@ double percentile(std::vector<double> v, double p) {
   const size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
+
+namespace {
+
+void velocity_metrics(const ErrorSeries& s, Metrics& m) {
+  double ss2 = 0.0, ss3 = 0.0, max2 = 0.0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  long n = 0;
+  for (const EpochError& x : s.epochs) {
+    if (!x.has_velocity) continue;
+    ss2 += x.v_err_2d_m_s * x.v_err_2d_m_s;
+    ss3 += x.v_err_3d_m_s * x.v_err_3d_m_s;
+    max2 = std::max(max2, x.v_err_2d_m_s);
+    sum += x.v_err_enu_m_s;
+    ++n;
+  }
+  m.v_epochs = n;
+  if (n == 0) return;
+  const double dn = static_cast<double>(n);
+  m.v_rmse_2d_m_s = std::sqrt(ss2 / dn);
+  m.v_rmse_3d_m_s = std::sqrt(ss3 / dn);
+  m.v_max_2d_m_s = max2;
+  m.v_mean_enu_m_s = sum / dn;
+}
+
+}  // namespace
 
 Metrics compute_metrics(const ErrorSeries& s) {
   Metrics m;
@@ -84,6 +119,7 @@ Metrics compute_metrics(const ErrorSeries& s) {
   if (ndop > 0) {
     m.mean_pdop = dp / ndop, m.mean_hdop = dh / ndop, m.mean_vdop = dv / ndop;
   }
+  velocity_metrics(s, m);
   return m;
 }
 

@@ -104,6 +104,31 @@ SvgPlot dop_time_plot(const ErrorSeries& series, const GpsTime& t0, const PlotOp
   return p;
 }
 
+std::vector<SvgPlot> clock_time_plots(const NamedTrajectory& series, const GpsTime& t0,
+                                      const PlotOptions& opt) {
+  std::vector<GpsTime> ends;
+  for (const TrajectoryPoint& p : series.points)
+    if (p.has_clock) ends.assign(1, p.time);
+  if (ends.empty()) return {};
+  const std::optional<GpsTime> from = window_start(ends, opt.window_s);
+  PlotOptions half = opt;
+  half.height_px = std::max(200, opt.height_px / 2);
+  SvgPlot drift =
+      base("receiver clock drift " + series.name, "time (s)", "clock drift (m/s)", half);
+  SvgPlot clock = base("receiver clock " + series.name, "time (s)", "clock (m)", half);
+  SvgSeries d, c;
+  d.label = "clock_drift_m_s", c.label = "clock_m";
+  d.color = c.color = series_color(0);
+  for (const TrajectoryPoint& p : series.points)
+    if (p.has_clock && (!from || p.time >= *from)) {
+      d.xy.emplace_back(p.time - t0, p.clock_drift_m_s);
+      c.xy.emplace_back(p.time - t0, p.clock_m);
+    }
+  drift.series.push_back(d);
+  clock.series.push_back(c);
+  return {drift, clock};
+}
+
 std::string render_kml(const std::string& name, const std::vector<NamedTrajectory>& series) {
   // KML colours are aabbggrr.
   auto kml_color = [](const std::string& rgb) {

@@ -81,12 +81,14 @@ struct Field {
   const char* key;
   double Metrics::*member;
 };
-constexpr Field kFields[] = {{"mae_2d_m", &Metrics::mae_2d_m},   {"max_2d_m", &Metrics::max_2d_m},
-                             {"rmse_2d_m", &Metrics::rmse_2d_m}, {"p95_2d_m", &Metrics::p95_2d_m},
-                             {"mae_3d_m", &Metrics::mae_3d_m},   {"max_3d_m", &Metrics::max_3d_m},
-                             {"rmse_3d_m", &Metrics::rmse_3d_m}, {"p95_3d_m", &Metrics::p95_3d_m},
-                             {"mean_pdop", &Metrics::mean_pdop}, {"mean_hdop", &Metrics::mean_hdop},
-                             {"mean_vdop", &Metrics::mean_vdop}};
+constexpr Field kFields[] = {
+    {"mae_2d_m", &Metrics::mae_2d_m},         {"max_2d_m", &Metrics::max_2d_m},
+    {"rmse_2d_m", &Metrics::rmse_2d_m},       {"p95_2d_m", &Metrics::p95_2d_m},
+    {"mae_3d_m", &Metrics::mae_3d_m},         {"max_3d_m", &Metrics::max_3d_m},
+    {"rmse_3d_m", &Metrics::rmse_3d_m},       {"p95_3d_m", &Metrics::p95_3d_m},
+    {"mean_pdop", &Metrics::mean_pdop},       {"mean_hdop", &Metrics::mean_hdop},
+    {"mean_vdop", &Metrics::mean_vdop},       {"v_rmse_2d_m_s", &Metrics::v_rmse_2d_m_s},
+    {"v_max_2d_m_s", &Metrics::v_max_2d_m_s}, {"v_rmse_3d_m_s", &Metrics::v_rmse_3d_m_s}};
 
 void mean_std(const std::vector<double>& v, double& mean, double& sd) {
   double s = 0;
@@ -124,12 +126,16 @@ AggregatedMetrics aggregate(const std::vector<Metrics>& ps) {
     for (size_t i = 0; i < ps.size(); ++i)
       v[i] = ps[i].mean_enu_m[k];
     mean_std(v, a.mean.mean_enu_m[k], a.std.mean_enu_m[k]);
+    for (size_t i = 0; i < ps.size(); ++i)
+      v[i] = ps[i].v_mean_enu_m_s[k];
+    mean_std(v, a.mean.v_mean_enu_m_s[k], a.std.v_mean_enu_m_s[k]);
   }
-  double e = 0, o = 0;
+  double e = 0, o = 0, ve = 0;
   for (const Metrics& m : ps)
-    e += m.epochs, o += m.outside_truth;
+    e += m.epochs, o += m.outside_truth, ve += m.v_epochs;
   a.mean.epochs = std::lround(e / ps.size());
   a.mean.outside_truth = std::lround(o / ps.size());
+  a.mean.v_epochs = std::lround(ve / ps.size());
   return a;
 }
 
@@ -144,18 +150,31 @@ AggregatedMetrics config_dop(const ConfigurationResult& c) {
   return c.algs.empty() ? AggregatedMetrics{} : aggregate(c.algs.front().per_seed);
 }
 
+nlohmann::json vec_json(const Eigen::Vector3d& v) {
+  return {num(v.x()), num(v.y()), num(v.z())};
+}
+
 nlohmann::json metrics_json(const Metrics& m) {
   nlohmann::json j;
   j["epochs"] = m.epochs;
   j["outside_truth"] = m.outside_truth;
   for (const Field& f : kFields)
     j[f.key] = num(m.*f.member);
-  j["mean_enu_m"] = {num(m.mean_enu_m.x()), num(m.mean_enu_m.y()), num(m.mean_enu_m.z())};
+  j["mean_enu_m"] = vec_json(m.mean_enu_m);
+  j["v_epochs"] = m.v_epochs;
+  j["v_mean_enu_m_s"] = vec_json(m.v_mean_enu_m_s);
   return j;
 }
 
 double number_or_nan(const nlohmann::json& j) {
   return j.is_number() ? j.get<double>() : Metrics::kNaN;
+}
+
+// A 3-vector key of a metrics object (NaN where absent or null).
+void vec_from_json(const nlohmann::json& j, const char* key, Eigen::Vector3d& out) {
+  if (j.contains(key) && j.at(key).is_array() && j.at(key).size() == 3)
+    for (int i = 0; i < 3; ++i)
+      out[i] = number_or_nan(j.at(key)[static_cast<size_t>(i)]);
 }
 
 Metrics metrics_from_json(const nlohmann::json& j, const std::string& file) {
@@ -166,9 +185,9 @@ Metrics metrics_from_json(const nlohmann::json& j, const std::string& file) {
   m.outside_truth = j.value("outside_truth", 0L);
   for (const Field& f : kFields)
     m.*f.member = j.contains(f.key) ? number_or_nan(j.at(f.key)) : Metrics::kNaN;
-  if (j.contains("mean_enu_m") && j.at("mean_enu_m").is_array() && j.at("mean_enu_m").size() == 3)
-    for (int i = 0; i < 3; ++i)
-      m.mean_enu_m[i] = number_or_nan(j.at("mean_enu_m")[static_cast<size_t>(i)]);
+  vec_from_json(j, "mean_enu_m", m.mean_enu_m);
+  m.v_epochs = j.value("v_epochs", 0L);
+  vec_from_json(j, "v_mean_enu_m_s", m.v_mean_enu_m_s);
   return m;
 }
 
@@ -267,8 +286,9 @@ nlohmann::json results_json(const ExperimentResults& r) {
         ja[f.key] = num(g.mean.*f.member);
         if (with_std) ja[std::string(f.key) + "_std"] = num(g.std.*f.member);
       }
-      ja["mean_enu_m"] = {num(g.mean.mean_enu_m.x()), num(g.mean.mean_enu_m.y()),
-                          num(g.mean.mean_enu_m.z())};
+      ja["mean_enu_m"] = vec_json(g.mean.mean_enu_m);
+      ja["v_epochs"] = g.mean.v_epochs;
+      ja["v_mean_enu_m_s"] = vec_json(g.mean.v_mean_enu_m_s);
       // Every seed's own metrics, so that results of separate jobs can be merged exactly
       // (results_from_json, plnav merge).
       ja["per_seed"] = nlohmann::json::array();
@@ -371,7 +391,7 @@ std::string results_csv(const ExperimentResults& r) {
     out += fmt::format(",{}", f.key);
     if (s) out += fmt::format(",{}_std", f.key);
   }
-  out += "\n";
+  out += ",v_epochs\n";
   auto val = [](double x) { return std::isfinite(x) ? fmt::format("{:.4f}", x) : std::string(); };
   for (const ConfigurationResult& c : r.configurations)
     for (const AlgResult& a : c.algs) {
@@ -386,7 +406,7 @@ std::string results_csv(const ExperimentResults& r) {
           out += val(g.std.*f.member);
         }
       }
-      out += "\n";
+      out += fmt::format(",{}\n", g.mean.v_epochs);
     }
   return out;
 }

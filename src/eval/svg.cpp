@@ -84,7 +84,11 @@ std::string tick_label(double v, double step) {
 
 }  // namespace
 
-std::string render_svg(const SvgPlot& p) {
+namespace {
+
+// One plot as an <svg> element: the document itself (y_offset_px < 0) or a panel of a stack at
+// y_offset_px inside the outer document; clip_id names its clip path (unique per document).
+std::string render_svg_element(const SvgPlot& p, const std::string& clip_id, double y_offset_px) {
   const double W = p.width_px, H = p.height_px;
   const double L = SvgMargins::kLeft, T = SvgMargins::kTop;
   const double pw = W - L - SvgMargins::kRight, ph = H - T - SvgMargins::kBottom;
@@ -93,13 +97,15 @@ std::string render_svg(const SvgPlot& p) {
   auto px = [&](double x) { return L + (x - xr.lo) / (xr.hi - xr.lo) * pw; };
   auto py = [&](double y) { return T + (yr.hi - y) / (yr.hi - yr.lo) * ph; };
 
+  const std::string place = y_offset_px < 0 ? std::string("xmlns=\"http://www.w3.org/2000/svg\"")
+                                            : fmt::format("x=\"0\" y=\"{:.0f}\"", y_offset_px);
   std::string s = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "<svg {4} width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
       "{1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       "<text class=\"title\" x=\"{2}\" y=\"22\" text-anchor=\"middle\" "
       "font-size=\"15\">{3}</text>\n",
-      p.width_px, p.height_px, L + pw / 2, xml_escape(p.title));
+      p.width_px, p.height_px, L + pw / 2, xml_escape(p.title), place);
   // Grid and ticks.
   const double xs = nice_tick_step(xr.hi - xr.lo), ys = nice_tick_step(yr.hi - yr.lo);
   for (double v = std::ceil(xr.lo / xs) * xs; v <= xr.hi + 1e-9 * xs; v += xs)
@@ -122,9 +128,9 @@ std::string render_svg(const SvgPlot& p) {
       xml_escape(p.y_label));
   // Series, clipped to the plot area.
   s += fmt::format(
-      "<clipPath id=\"plotarea\"><rect x=\"{}\" y=\"{}\" width=\"{:.2f}\" height=\"{:.2f}\"/>"
-      "</clipPath>\n<g clip-path=\"url(#plotarea)\">\n",
-      L, T, pw, ph);
+      "<clipPath id=\"{0}\"><rect x=\"{1}\" y=\"{2}\" width=\"{3:.2f}\" height=\"{4:.2f}\"/>"
+      "</clipPath>\n<g clip-path=\"url(#{0})\">\n",
+      clip_id, L, T, pw, ph);
   for (const SvgSeries& ser : p.series) {
     const std::string label = xml_escape(ser.label);
     if (ser.markers) {
@@ -155,6 +161,29 @@ std::string render_svg(const SvgPlot& p) {
         "stroke-width=\"3\"/>\n<text class=\"legend\" x=\"{:.2f}\" y=\"{:.2f}\">{}</text>\n",
         lx, ly - 4, lx + 24, ly - 4, ser.color, lx + 30, ly, xml_escape(ser.label));
     ly += 18;
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace
+
+std::string render_svg(const SvgPlot& p) {
+  return render_svg_element(p, "plotarea", -1.0);
+}
+
+std::string render_svg_stack(const std::vector<SvgPlot>& plots) {
+  int w = 0, h = 0;
+  for (const SvgPlot& p : plots)
+    w = std::max(w, p.width_px), h += p.height_px;
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "{1}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      w, h);
+  int y = 0;
+  for (size_t i = 0; i < plots.size(); ++i) {
+    s += render_svg_element(plots[i], fmt::format("plotarea{}", i), y);
+    y += plots[i].height_px;
   }
   s += "</svg>\n";
   return s;

@@ -35,4 +35,13 @@ std::optional<Eigen::Vector3d> interpolate_position(const std::vector<Trajectory
                                                     const GpsTime& t,
                                                     const InterpOptions& opt = {});
 
+/// ECEF velocity (m/s) of the reference at t: linear between the two bracketing points (an
+/// exact hit returns that point's velocity), with the same span, tolerance and gap rules as
+/// interpolate_position. nullopt also when a point used has no velocity (has_velocity false).
+/// Linear in velocity errs by |jerk| dt²/8 at mid-interval (0.25 s at 4 Hz: below 1 mm/s for a
+/// jerk of 0.1 m/s³).
+std::optional<Eigen::Vector3d> interpolate_velocity(const std::vector<TrajectoryPoint>& reference,
+                                                    const GpsTime& t,
+                                                    const InterpOptions& opt = {});
+
 }  // namespace plnav

@@ -2,7 +2,9 @@
 /// @file metrics.hpp
 /// Errors of an estimated trajectory against a reference, and their statistics
 /// (DESIGN.md §5). Errors are expressed in local ENU at the reference (true) position of each
-/// epoch: err_enu = R_enu(p_true) (p_est - p_true).
+/// epoch: err_enu = R_enu(p_true) (p_est - p_true); velocity errors likewise,
+/// v_err_enu = R_enu(p_true) (v_est - v_true), where both the estimate and the reference carry
+/// a velocity (docs/evaluate.md "Velocity error").
 
 #include <limits>
 #include <optional>
@@ -25,6 +27,12 @@ struct EpochError {
   double err_3d_m = 0.0;                                ///< Full norm (m).
   bool has_dop = false;
   double pdop = 0.0, hdop = 0.0, vdop = 0.0;
+  /// Velocity error (estimate - reference) in the same ENU frame (m/s), if has_velocity: the
+  /// estimate point has a velocity and the reference one at its time (interpolate_velocity).
+  bool has_velocity = false;
+  Eigen::Vector3d v_err_enu_m_s = Eigen::Vector3d::Zero();
+  double v_err_2d_m_s = 0.0;  ///< Horizontal norm (m/s).
+  double v_err_3d_m_s = 0.0;  ///< Full norm (m/s).
 };
 
 struct ErrorOptions {
@@ -62,6 +70,13 @@ struct Metrics {
   double p95_3d_m = kNaN;
   Eigen::Vector3d mean_enu_m = Eigen::Vector3d::Constant(kNaN);  ///< Mean (bias) of the errors.
   double mean_pdop = kNaN, mean_hdop = kNaN, mean_vdop = kNaN;   ///< Over epochs with DOP.
+  /// Velocity error statistics over the v_epochs epochs with EpochError::has_velocity (NaN
+  /// when there are none: the reference or the estimate has no velocities).
+  long v_epochs = 0;
+  double v_rmse_2d_m_s = kNaN;  ///< sqrt(mean(horizontal norm²)) (m/s).
+  double v_max_2d_m_s = kNaN;   ///< Largest horizontal norm (m/s).
+  double v_rmse_3d_m_s = kNaN;  ///< sqrt(mean(full norm²)) (m/s).
+  Eigen::Vector3d v_mean_enu_m_s = Eigen::Vector3d::Constant(kNaN);  ///< Mean (bias), ENU.
 };
 
 Metrics compute_metrics(const ErrorSeries& s);

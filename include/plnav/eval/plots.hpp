@@ -4,6 +4,7 @@
 /// - ENU trajectory: east vs north (m) from an origin, truth and every estimate, equal aspect.
 /// - Error vs time: 2D or 3D error norm (m) of each series over seconds since a start time.
 /// - DOP vs time: PDOP, HDOP, VDOP of a series that carries DOPs.
+/// - Clock vs time: drift (m/s) and clock (m) of a tightly coupled run's receiver clock.
 /// A window (last S seconds) restricts every figure to the end of the run, like the paper's.
 
 #include <string>
@@ -41,6 +42,12 @@ SvgPlot error_time_plot(const std::vector<ErrorSeries>& series, const GpsTime& t
 
 /// PDOP, HDOP, VDOP vs time (s since t0) of the epochs that carry a DOP.
 SvgPlot dop_time_plot(const ErrorSeries& series, const GpsTime& t0, const PlotOptions& opt = {});
+
+/// The receiver clock of a tightly coupled run (the points with has_clock, e.g. a plnav fuse
+/// trajectory CSV of `coupling: tight`) vs time (s since t0): two panels for render_svg_stack,
+/// the clock drift (m/s) first, then the clock (m). Empty when no point has a clock.
+std::vector<SvgPlot> clock_time_plots(const NamedTrajectory& series, const GpsTime& t0,
+                                      const PlotOptions& opt = {});
 
 /// A KML document: per series a LineString (lon,lat, clamped to ground: .pos heights are
 /// ellipsoidal, KML expects heights above the geoid) and a Placemark Point at its first epoch.

@@ -93,6 +93,13 @@ ExperimentResults merge_result_files(const std::vector<ResultsFile>& files);
 std::string results_markdown(const ExperimentResults& r);
 /// The same table aligned for a terminal (plain ASCII, "+-" for ±).
 std::string results_text(const ExperimentResults& r);
+/// The velocity error table (docs/evaluate.md "Velocity error"): signals | alg | epochs |
+/// 2D RMS | 2D max | 3D RMS (m/s, 3 decimals; "mean ± std" with more than one seed), one row per
+/// configuration x algorithm whose velocity metrics are defined (Metrics::v_epochs > 0). Empty
+/// string when no algorithm has any (a reference or estimates without velocities).
+std::string velocity_markdown(const ExperimentResults& r);
+/// The same table aligned for a terminal, under a title line, "+-" for ±; empty when none.
+std::string velocity_text(const ExperimentResults& r);
 /// One row per configuration x algorithm with every metric (and *_std with seeds > 1).
 std::string results_csv(const ExperimentResults& r);
 

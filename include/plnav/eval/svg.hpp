@@ -44,6 +44,11 @@ struct SvgMargins {
 /// The SVG document.
 std::string render_svg(const SvgPlot& plot);
 
+/// One SVG document holding the plots one below the other (each a nested `<svg>` panel at its
+/// offset, with its own clip path `plotarea<i>`): figures whose series have different units
+/// over the same time axis.
+std::string render_svg_stack(const std::vector<SvgPlot>& plots);
+
 /// Tick step for a range: the 1-2-5 step giving about target ticks.
 double nice_tick_step(double range, int target = 6);
 
