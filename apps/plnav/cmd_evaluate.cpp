@@ -209,6 +209,27 @@ void write_plots(const EvaluateArgs& a, const std::vector<TrajectoryPoint>& trut
     if (std::any_of(s.epochs.begin(), s.epochs.end(), [](const auto& x) { return x.has_dop; }))
       write_text_file((d / ("dop_" + file_safe(s.name) + ".svg")).string(),
                       render_svg(dop_time_plot(s, t0, po)));
+  for (const NamedTrajectory& n : named) {  // a tightly coupled run's receiver clock
+    const std::vector<SvgPlot> clock = clock_time_plots(n, t0, po);
+    if (!clock.empty())
+      write_text_file((d / ("clock_" + file_safe(n.name) + ".svg")).string(),
+                      render_svg_stack(clock));
+  }
+}
+
+/// The velocity error line of one estimate (stderr), or why there is none.
+std::string velocity_line(const Estimate& e, const Metrics& m, bool truth_has_velocity) {
+  if (m.v_epochs > 0)
+    return fmt::format(
+        "{}: velocity error (ENU) over {} epochs: horizontal RMS {:.3f} m/s, max {:.3f} m/s, 3D "
+        "RMS {:.3f} m/s\n",
+        e.file, m.v_epochs, m.v_rmse_2d_m_s, m.v_max_2d_m_s, m.v_rmse_3d_m_s);
+  if (!truth_has_velocity) return "";
+  const bool est_has = std::any_of(e.points.begin(), e.points.end(),
+                                   [](const TrajectoryPoint& p) { return p.has_velocity; });
+  return fmt::format("{}: no velocity error: {}\n", e.file,
+                     est_has ? "no evaluated epoch has a reference velocity"
+                             : "the estimate has no velocities (e.g. a plnav ls CSV)");
 }
 
 void run_evaluate(const EvaluateArgs& a) {
@@ -252,6 +273,8 @@ void run_evaluate(const EvaluateArgs& a) {
   }
   keep_time_range(a, truth.front().time, est);
   if (a.common_epochs) keep_common_epochs(est);
+  const bool truth_has_velocity = std::any_of(
+      truth.begin(), truth.end(), [](const TrajectoryPoint& p) { return p.has_velocity; });
   ExperimentResults res;
   res.experiment = a.experiment;
   std::vector<ErrorSeries> err;
@@ -267,13 +290,18 @@ void run_evaluate(const EvaluateArgs& a) {
             ? "; " + e.report.flagged.describe(read_options(a).chi2_flagged)
             : std::string(),
         m.rmse_3d_m, m.p95_3d_m);
+    std::cerr << velocity_line(e, m, truth_has_velocity);
   }
-  std::cout << results_text(res) << std::flush;
+  const std::string vel = velocity_text(res);
+  std::cout << results_text(res) << (vel.empty() ? "" : "\n" + vel) << std::flush;
   if (!std::cout)
     throw std::runtime_error(std::string("cannot write the table to standard output: ") +
                              std::strerror(errno));
   if (!a.json.empty()) write_text_file(a.json, results_json(res).dump(2) + "\n");
-  if (!a.md.empty()) write_text_file(a.md, results_markdown(res));
+  if (!a.md.empty()) {
+    const std::string vmd = velocity_markdown(res);
+    write_text_file(a.md, results_markdown(res) + (vmd.empty() ? "" : "\n" + vmd));
+  }
   if (!a.csv.empty()) write_text_file(a.csv, results_csv(res));
   if (!a.svg_dir.empty()) write_plots(a, truth, est, err);
   if (!a.kml.empty()) {

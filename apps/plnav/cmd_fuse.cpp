@@ -74,6 +74,8 @@ Fixes load_fixes(const FuseConfig& c) {
     } else {
       out.withheld.push_back(f);
       out.withheld_window.push_back(static_cast<int>(held - c.withhold.begin()));
+      out.withheld_v_ecef_m_s.push_back(p.has_velocity ? std::optional(p.v_ecef_m_s)
+                                                       : std::nullopt);
     }
   }
   if (outside > 0)

@@ -44,12 +44,25 @@ std::vector<double> output_times_from_file(const std::string& path) {
   return t;
 }
 
+/// Antenna velocity (ECEF, m/s) of s: v + R_eb (omega_b × l_ant), omega_b = the gyro of the IMU
+/// sample at or before s.t_s (the first one before the IMU span) minus s's gyro bias, as the
+/// velocity and range-rate factors model it; the Earth rate term (7.3e-5 rad/s × l) is left out.
+Eigen::Vector3d antenna_velocity(const NavState& s, const Eigen::Vector3d& lever_arm_frd_m,
+                                 const std::vector<ImuSample>& imu) {
+  if (imu.empty()) return s.v_ecef_m_s;
+  const auto it = std::upper_bound(imu.begin(), imu.end(), s.t_s + 1e-9,
+                                   [](double t, const ImuSample& x) { return t < x.t_s; });
+  const ImuSample& x = it == imu.begin() ? imu.front() : *(it - 1);
+  const Eigen::Vector3d omega_b = x.gyro_rad_s - s.bg_rad_s;
+  return s.v_ecef_m_s + s.q_eb.toRotationMatrix() * omega_b.cross(lever_arm_frd_m);
+}
+
 TrajectoryPoint point_of(const NavState& s, const fgo::FgoOptions& o,
-                         const Eigen::Vector3d* std_enu) {
+                         const std::vector<ImuSample>& imu, const Eigen::Vector3d* std_enu) {
   TrajectoryPoint p;
   p.time = GpsTime::from_seconds(s.t_s);
   p.p_ecef_m = fgo::antenna_position(s, o.lever_arm_frd_m);
-  p.v_ecef_m_s = s.v_ecef_m_s;
+  p.v_ecef_m_s = antenna_velocity(s, o.lever_arm_frd_m, imu);
   p.rpy_deg = fgo::rpy_deg_from_q_eb(s.q_eb, s.p_ecef_m);
   p.ba_m_s2 = s.ba_m_s2;
   p.bg_rad_s = s.bg_rad_s;
@@ -78,24 +91,39 @@ void set_clock(TrajectoryPoint& p, const std::vector<NavState>& nodes,
 }
 
 struct ErrorSums {
-  long n = 0;
+  long n = 0, nv = 0;
   double sum_2d = 0.0, max_2d = 0.0, sum_3d = 0.0, max_3d = 0.0;
+  double ss_v2d = 0.0, max_v2d = 0.0, ss_v3d = 0.0;  // velocity (m/s)
   void add(const Eigen::Vector3d& d_enu_m) {
     const double e2 = d_enu_m.head<2>().norm(), e3 = d_enu_m.norm();
     ++n;
     sum_2d += e2, sum_3d += e3;
     max_2d = std::max(max_2d, e2), max_3d = std::max(max_3d, e3);
   }
+  void add_velocity(const Eigen::Vector3d& dv_enu_m_s) {
+    const double e2 = dv_enu_m_s.head<2>().norm();
+    ++nv;
+    ss_v2d += e2 * e2, ss_v3d += dv_enu_m_s.squaredNorm();
+    max_v2d = std::max(max_v2d, e2);
+  }
   std::string text() const {
-    return fmt::format("{} scored, 2D mean {:.3f} m, max {:.3f} m, 3D mean {:.3f} m, max {:.3f} m",
-                       n, sum_2d / static_cast<double>(n), max_2d, sum_3d / static_cast<double>(n),
-                       max_3d);
+    std::string s = fmt::format(
+        "{} scored, 2D mean {:.3f} m, max {:.3f} m, 3D mean {:.3f} m, max {:.3f} m", n,
+        sum_2d / static_cast<double>(n), max_2d, sum_3d / static_cast<double>(n), max_3d);
+    if (nv > 0)
+      s += fmt::format(
+          "; velocity ({} with one): horizontal RMS {:.3f} m/s, max {:.3f} m/s, 3D "
+          "RMS {:.3f} m/s",
+          nv, std::sqrt(ss_v2d / static_cast<double>(nv)), max_v2d,
+          std::sqrt(ss_v3d / static_cast<double>(nv)));
+    return s;
   }
 };
 
 /// Withheld fixes against the output (antenna point, error in local ENU at the fix): the
 /// outage-bridging score, in total and per positions.withhold window.
-void score_withheld(const Fixes& lc, const std::vector<NavState>& at, const fgo::FuseConfig& c) {
+void score_withheld(const Fixes& lc, const std::vector<NavState>& at, const fgo::FuseConfig& c,
+                    const std::vector<ImuSample>& imu) {
   ErrorSums all;
   std::vector<ErrorSums> per(c.withhold.size());
   for (size_t i = 0; i < lc.withheld.size(); ++i) {
@@ -105,8 +133,16 @@ void score_withheld(const Fixes& lc, const std::vector<NavState>& at, const fgo:
     if (it == at.end()) continue;
     const Eigen::Vector3d d = fgo::antenna_position(*it, c.fgo.lever_arm_frd_m) - f.p_ant_ecef_m;
     const Eigen::Vector3d d_enu = rot_enu_from_ecef(llh_from_ecef(f.p_ant_ecef_m)) * d;
+    ErrorSums& w = per[static_cast<size_t>(lc.withheld_window[i])];
     all.add(d_enu);
-    per[static_cast<size_t>(lc.withheld_window[i])].add(d_enu);
+    w.add(d_enu);
+    if (i < lc.withheld_v_ecef_m_s.size() && lc.withheld_v_ecef_m_s[i]) {
+      const Eigen::Vector3d dv =
+          antenna_velocity(*it, c.fgo.lever_arm_frd_m, imu) - *lc.withheld_v_ecef_m_s[i];
+      const Eigen::Vector3d dv_enu = rot_enu_from_ecef(llh_from_ecef(f.p_ant_ecef_m)) * dv;
+      all.add_velocity(dv_enu);
+      w.add_velocity(dv_enu);
+    }
   }
   if (all.n == 0) return;
   std::cerr << "plnav fuse: withheld epochs: " << all.text() << " (estimate - withheld fix)\n";
@@ -151,17 +187,17 @@ void write_states(const std::string& format, const fgo::FuseConfig& c,
   }
   if (!lc.withheld.empty()) {
     if (c.output_at == OutputAt::kPositions) {
-      score_withheld(lc, at, c);
+      score_withheld(lc, at, c, imu);
     } else {
       std::vector<double> t;
       for (const PositionFix& f : lc.withheld)
         t.push_back(f.t_s);
-      score_withheld(lc, fgo::propagate_to_times(imu, states, t, c.fgo), c);
+      score_withheld(lc, fgo::propagate_to_times(imu, states, t, c.fgo), c, imu);
     }
   }
   std::vector<TrajectoryPoint> traj;
   for (size_t k = 0; k < at.size(); ++k) {
-    traj.push_back(point_of(at[k], c.fgo, with_std ? &(*s.std_enu)[k] : nullptr));
+    traj.push_back(point_of(at[k], c.fgo, imu, with_std ? &(*s.std_enu)[k] : nullptr));
     if (s.clocks) set_clock(traj.back(), states, *s.clocks);
   }
   if (format == "pos")

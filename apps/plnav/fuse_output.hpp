@@ -5,6 +5,7 @@
 /// withheld by positions.withhold (2D and 3D, in total and per window), and the file names of
 /// the fixed-lag outputs.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct Fixes {
   std::vector<fgo::PositionFix> used, withheld;
   /// withheld[i] lies in positions.withhold[withheld_window[i]] (the first window holding it).
   std::vector<int> withheld_window;
+  /// The positions file's velocity (ECEF, m/s) of withheld[i], when the file has velocities
+  /// (an RTKLIB .pos with velocity columns): scored like the position, never used.
+  std::vector<std::optional<Eigen::Vector3d>> withheld_v_ecef_m_s;
   /// Continuous GPS seconds of the origin of positions.start_s, end_s and withhold: the file's
   /// first epoch with a position, before keep_quality, skip_quality, max_pdop, chi2_flagged.
   double t0_s = 0.0;
@@ -38,8 +42,10 @@ struct StatesToWrite {
 
 /// Writes the states at the output.at points (the nodes, the IMU samples, the position epochs
 /// used and withheld, or the times of a file) to out as format "csv" or "pos", and scores the
-/// withheld fixes against them. Between nodes a TC clock is the preceding node's clock advanced
-/// by its drift and signals_used is 0.
+/// withheld fixes against them (position, and velocity where Fixes::withheld_v_ecef_m_s has
+/// one). Position and velocity are of the antenna: v_ant = v + R_eb (omega_b × l_ant), omega_b
+/// the gyro of the IMU sample at or before the time minus the state's gyro bias. Between nodes a TC
+/// clock is the preceding node's clock advanced by its drift and signals_used is 0.
 void write_states(const std::string& format, const fgo::FuseConfig& c,
                   const std::vector<ImuSample>& imu, const StatesToWrite& s, const Fixes& lc,
                   const std::string& out);
