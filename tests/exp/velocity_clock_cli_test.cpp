@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <regex>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -77,6 +78,39 @@ TEST(VelocityCli, WalkLooseCouplingAgainstRtkVelocities) {
   // A loose run has no clock: no clock plot.
   EXPECT_TRUE(fs::exists(dir / "svg" / "error_2d.svg"));
   EXPECT_FALSE(fs::exists(dir / "svg" / "clock_walk_fgo.svg"));
+  // The same .pos without its velocity columns (titles and fields cut after ratio): as the
+  // reference, no velocity line, no velocity table and no error; as the estimate, a note.
+  std::string cut;
+  {
+    std::istringstream in(test::read_file(pos));
+    for (std::string l; std::getline(in, l);) {
+      if (l[0] == '%') {
+        cut += l.substr(0, l.find(" vn(m/s)")) + "\n";
+        continue;
+      }
+      std::istringstream f(l);
+      std::string w, line;
+      for (int k = 0; k < 15 && f >> w; ++k)
+        line += (k ? " " : "") + w;
+      cut += line + "\n";
+    }
+  }
+  test::write_file(dir / "no_vel.pos", cut);
+  ASSERT_EQ(plnav_cli(fmt::format("evaluate --truth {} --est {}", (dir / "no_vel.pos").string(),
+                                  (dir / "walk.csv").string()),
+                      dir, "novel_ref"),
+            0)
+      << test::read_file(dir / "novel_ref.err");
+  EXPECT_EQ(test::read_file(dir / "novel_ref.err").find("velocity error"), std::string::npos);
+  EXPECT_EQ(test::read_file(dir / "novel_ref.out").find("velocity error"), std::string::npos);
+  ASSERT_EQ(plnav_cli(fmt::format("evaluate --truth {} --est {}", pos.string(),
+                                  (dir / "no_vel.pos").string()),
+                      dir, "novel_est"),
+            0);
+  EXPECT_NE(test::read_file(dir / "novel_est.err")
+                .find("no velocity error: the estimate has no velocities"),
+            std::string::npos)
+      << test::read_file(dir / "novel_est.err");
   // The RTK .pos against itself: zero velocity error (the reader and the metric agree).
   ASSERT_EQ(plnav_cli(fmt::format("evaluate --truth {0} --est {0}", pos.string()), dir, "self"), 0);
   EXPECT_NEAR(figure_after(test::read_file(dir / "self.err"), "velocity error", "horizontal"), 0.0,
