@@ -173,7 +173,7 @@ void window_normal_equations(detail::SlidingWindow& w, bool include_prior, Matri
     std::vector<double*> jp;
     for (const auto& b : f.blocks) {
       params.push_back(nodes[size_t(owner + b.first)]->block(b.second));
-      Jb.emplace_back(nr, detail::kBlockSize[b.second]);
+      Jb.emplace_back(nr, detail::block_size(b.second));
     }
     for (RowMat& J : Jb)
       jp.push_back(J.data());

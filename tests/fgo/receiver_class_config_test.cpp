@@ -22,7 +22,8 @@ FuseConfig parse_run(const std::string& text) {
 TEST(FuseReceiverClass, DefaultsAreTheUbloxPair) {
   const ReceiverPairDefaults& d = default_receiver_pair();
   EXPECT_EQ(d.rover_class, "ublox");
-  for (const FuseConfig& c : {documented_fuse_defaults(), parse_run("coupling: tight\n")}) {
+  for (const FuseConfig& c :
+       {documented_fuse_defaults(), parse_run("coupling: tight\ngnss:\n  base: base.obs\n")}) {
     EXPECT_EQ(c.gnss.receiver_class, "ublox");
     EXPECT_EQ(c.gnss.base_receiver_class, "ublox");
     EXPECT_EQ(c.gnss.ls.sat_sigma_a_m, d.sat_sigma_a_m);
@@ -71,11 +72,37 @@ TEST(FuseReceiverClass, ClassPairSetsDefaultsAndExplicitKeysWin) {
 }
 
 TEST(FuseReceiverClass, DescribeNamesClassAndValues) {
-  const std::string s = describe(parse_run("coupling: tight\ngnss:\n  receiver_class: geodetic\n"));
+  const std::string s =
+      describe(parse_run("coupling: tight\ngnss:\n  receiver_class: geodetic\n  base: base.obs\n"));
   for (const char* want : {"receiver_class: geodetic", "base_receiver_class: geodetic",
                            "sat_sigma_a_m: 0.12", "pl_sigma_m: 1.38", "pseudorange_sigma_scale:",
                            "doppler_sigma_m_s: 0.0514", "clock_random_walk_frequency_m_s_sqrt_s:"})
     EXPECT_NE(s.find(want), std::string::npos) << want << "\n" << s;
+}
+
+// Without gnss.base (undifferenced, docs/fgo.md "Undifferenced"): the rover class alone, not the
+// rover + base pair; explicit tight keys still win; the resolved file parses back the same.
+TEST(FuseReceiverClass, UndifferencedDefaultsAreTheRoverClassAlone) {
+  const ReceiverClass geo = receiver_class("geodetic"), ub = receiver_class("ublox");
+  const FuseConfig g = parse_run("coupling: tight\ngnss:\n  receiver_class: geodetic\n");
+  EXPECT_EQ(g.tight.doppler_sigma_m_s, geo.doppler_moving_m_s);
+  EXPECT_EQ(g.tight.clock_white_frequency_m_sqrt_s, geo.clock_white_frequency_m_sqrt_s);
+  EXPECT_EQ(g.tight.clock_random_walk_frequency_m_s_sqrt_s,
+            geo.clock_random_walk_frequency_m_s_sqrt_s);
+  EXPECT_NEAR(g.tight.pseudorange_sigma_scale, std::sqrt(1.0 / std::tanh(0.1)), 1e-12);
+  EXPECT_EQ(g.tight.prior_clock_drift_m_s, kUdPriorClockDrift_m_s);
+  const FuseConfig u =
+      parse_run("coupling: tight\ntight:\n  doppler_sigma_m_s: 0.4\n  prior_clock_drift_m_s: 50\n");
+  EXPECT_EQ(u.tight.doppler_sigma_m_s, 0.4);
+  EXPECT_EQ(u.tight.prior_clock_drift_m_s, 50.0);
+  EXPECT_EQ(u.tight.clock_white_frequency_m_sqrt_s, ub.clock_white_frequency_m_sqrt_s);
+  // The pair value differs (sqrt(2) times for two ublox clocks): the test can fail.
+  EXPECT_GT(default_receiver_pair().sd_clock_white_frequency_m_sqrt_s,
+            1.3 * u.tight.clock_white_frequency_m_sqrt_s);
+  const FuseConfig back =
+      parse_fuse_config(YAML::Load(describe(g)), "run.yaml", documented_fuse_defaults());
+  EXPECT_EQ(back.tight.doppler_sigma_m_s, g.tight.doppler_sigma_m_s);
+  EXPECT_EQ(back.tight.prior_clock_drift_m_s, g.tight.prior_clock_drift_m_s);
 }
 
 TEST(FuseReceiverClass, UnknownClassIsAnErrorAtItsLine) {

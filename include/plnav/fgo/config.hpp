@@ -127,6 +127,11 @@ double position_whitening_scale(double tau_s, double interval_s);
 /// the GNSS weighting of c.gnss and into c.tight (doppler_sigma_m_s, clock densities,
 /// pseudorange_sigma_scale), and the class names into c.gnss. Keys read afterwards override.
 void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c);
+/// coupling: tight without gnss.base (undifferenced, docs/fgo.md "Undifferenced"): the
+/// set_undifferenced_defaults of the rover class (c.gnss.receiver_class) into c.tight, for
+/// every such key the run file's tight section (tight_section, may be null) does not give.
+/// parse_fuse_config calls it after reading the keys.
+void apply_undifferenced_defaults(const YAML::Node& tight_section, FuseConfig& c);
 /// The resolved configuration as YAML (printed at the start of a run): every key of the run
 /// file with the value that runs (the gnss and tight sections only for coupling: tight, the
 /// positions keys but chi2_flagged only for loose). parse_fuse_config of this text gives c

@@ -43,15 +43,28 @@ struct TightOptions {
   /// Prior sigmas of the first node's clock about its data-derived start (m, m/s).
   double prior_clock_m = 1000.0;
   double prior_clock_drift_m_s = 100.0;
-  /// GPS–PL inter-system bias state (unsynchronised pseudolites): random walk density
-  /// (m/sqrt(s)) and prior sigma (m) about zero.
+  /// Bias states by row (PseudorangeRow::bias, docs/fgo.md "Tight coupling"): one scalar per
+  /// distinct bias_name at every node of the run, a random walk (density, m/sqrt(s)) from node to
+  /// node with a prior sigma (m) at the first node.
+  /// Single differences, RowBias::kPlHardware: the GPS–PL receiver hardware-delay difference,
+  /// only with estimate_pl_bias; prior about 0.
   bool estimate_pl_bias = false;
-  /// Undifferenced (no base): estimate every pseudolite's clock as its own random-walk state
-  /// (RowBias::kPlClock). False: the PL clocks are known (pl.yaml clock_bias_m), and a PL
-  /// without a clock value is an error.
+  /// Undifferenced (no base), RowBias::kPlClock: estimate every pseudolite's clock as its own
+  /// random-walk state, prior about the signals' value at its first epoch. False: the PL clocks
+  /// are known (pl.yaml clock_bias_m), and a PL without a clock value is an error.
   bool estimate_pl_clock = true;
   double pl_bias_rw_m_sqrt_s = 0.01;
   double prior_pl_bias_m = 100.0;
+  /// Undifferenced, RowBias::kSystem (always estimated): inter-system bias (Galileo − GPS time
+  /// offset + receiver inter-system delay), nearly constant over hours: 2e-3 m/sqrt(s) lets it
+  /// wander 0.12 m in an hour, 0.6 m in a day (why: docs/fgo.md "Undifferenced"); prior about 0.
+  double system_bias_rw_m_sqrt_s = 2e-3;
+  double prior_system_bias_m = 100.0;
+  /// Undifferenced PL clock: random walk of the clock offset (m/sqrt(s)), for a free-running
+  /// oscillator of OCXO to good TCXO class whose frequency offset is not modelled (why:
+  /// docs/fgo.md "Undifferenced"), and its prior sigma (m) about the signals' start value.
+  double pl_clock_rw_m_sqrt_s = 1.0;
+  double prior_pl_clock_m = 1000.0;
   /// Robust loss on the pseudorange (and range-rate) factors; its threshold in sigma. Huber
   /// (convex: safe from any start) at 2 sigma; why 2: docs/fgo.md "Tight coupling".
   RobustLoss loss = RobustLoss::kHuber;
@@ -75,10 +88,13 @@ struct TightOptions {
 
 /// Per-node clock and signal counts of a tightly coupled run.
 struct TightNodeInfo {
-  double clock_m = 0.0;  ///< c·dt_rb (m).
+  double clock_m = 0.0;  ///< c·dt_rb (single differences) or c·dt_r (undifferenced) (m).
   double clock_drift_m_s = 0.0;
-  double pl_bias_m = 0.0;  ///< 0 unless estimated.
-  int pseudoranges = 0;    ///< Pseudorange factors at the node.
+  /// The bias states (m), in TightResult::bias_names order.
+  std::vector<double> bias_m;
+  /// The (first) RowBias::kPlHardware state, 0 without one: the SD accessor of earlier rounds.
+  double pl_bias_m = 0.0;
+  int pseudoranges = 0;  ///< Pseudorange factors at the node.
   int range_rates = 0;
 };
 
@@ -86,6 +102,15 @@ struct TightNodeInfo {
 struct TightResult {
   SmootherResult smoother;
   std::vector<TightNodeInfo> nodes;
+  /// The bias states of the run (PseudorangeRow::bias_name, first-seen order) and their kinds.
+  std::vector<std::string> bias_names;
+  std::vector<RowBias> bias_kinds;
+  /// Index of the state named name in bias_names (and TightNodeInfo::bias_m); -1 if none.
+  int bias_index(const std::string& name) const {
+    for (size_t i = 0; i < bias_names.size(); ++i)
+      if (bias_names[i] == name) return static_cast<int>(i);
+    return -1;
+  }
   /// Fixed lag: the clock states of each node as it left the window (with smoother.lagged,
   /// same order); empty for the batch.
   std::vector<TightNodeInfo> lagged_nodes;
@@ -104,6 +129,14 @@ struct TightResult {
   double pseudorange_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
   double range_rate_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// The undifferenced defaults (GnssEpoch::undifferenced, no base) of the options that default
+/// to a receiver class: the rover class's own clock densities (not the rover + base sum),
+/// its moving-antenna range-rate sigma, its pseudorange_sigma_scale (the rover's multipath τ,
+/// as for single differences), and a clock-drift prior wide enough for a free-running TCXO
+/// (prior_clock_drift_m_s = kUdPriorClockDrift_m_s). The other fields of t are unchanged.
+inline constexpr double kUdPriorClockDrift_m_s = 1000.0;
+void set_undifferenced_defaults(const ReceiverClass& rover, TightOptions& t);
 
 /// Batch TC smoother over the whole recording. epochs: strictly increasing time, finite values
 /// (InputError otherwise). Nodes sit at every epoch inside the IMU span (has_position = it has

@@ -62,9 +62,10 @@ constexpr double kMinCarriedRadiusFraction = 1e-6;
 
 void SlidingWindow::init_layout() {
   dim_ = 0;
-  for (int k = 0; k < kBlockKinds; ++k) {
-    kind_offset_[k] = dim_;
-    if (layout_.has(k)) dim_ += kBlockTangent[k];
+  kind_offset_.assign(static_cast<size_t>(layout_.kinds()), 0);
+  for (int k = 0; k < layout_.kinds(); ++k) {
+    kind_offset_[size_t(k)] = dim_;
+    if (layout_.has(k)) dim_ += block_tangent(k);
   }
 }
 
@@ -93,7 +94,7 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
       params_[b] = block_of(node, f.blocks[b]);
       two = two || f.blocks[b].first == 1;
       if (with_jacobians) {
-        jac_[b].resize(nr, kBlockSize[f.blocks[b].second]);
+        jac_[b].resize(nr, block_size(f.blocks[b].second));
         jac_ptr_[b] = jac_[b].data();
       }
     }
@@ -107,14 +108,14 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
     if (with_jacobians) {
       for (size_t b = 0; b < nb; ++b) {
         const int k = f.blocks[b].second;
-        const int c = f.blocks[b].first * d + kind_offset_[k];
+        const int c = f.blocks[b].first * d + kind_offset_[size_t(k)];
         if (!jac_[b].allFinite()) return false;
         if (k == kPoseBlock) {
           Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
           manifold_.PlusJacobian(params_[b], P.data());
           jt_.middleCols(c, 6) += jac_[b].lazyProduct(P);
         } else {
-          jt_.middleCols(c, kBlockTangent[k]) += jac_[b];
+          jt_.middleCols(c, block_tangent(k)) += jac_[b];
         }
       }
     }
@@ -125,16 +126,17 @@ bool SlidingWindow::linearise(bool with_jacobians, double* cost) {
     // GEMM spends more on packing than on arithmetic.
     for (size_t b1 = 0; b1 < nb; ++b1) {
       const auto [o1, k1] = f.blocks[b1];
-      const int t1 = kBlockTangent[k1];
-      const auto J1 = jt_.middleCols(o1 * d + kind_offset_[k1], t1);
-      grad_[node + size_t(o1)].segment(kind_offset_[k1], t1).noalias() += J1.transpose() * res_;
+      const int t1 = block_tangent(k1);
+      const auto J1 = jt_.middleCols(o1 * d + kind_offset_[size_t(k1)], t1);
+      grad_[node + size_t(o1)].segment(kind_offset_[size_t(k1)], t1).noalias() +=
+          J1.transpose() * res_;
       for (size_t b2 = 0; b2 < nb; ++b2) {
         const auto [o2, k2] = f.blocks[b2];
         if (o1 > o2) continue;  // the lower off-diagonal block is the transpose of off_
-        const int t2 = kBlockTangent[k2];
-        const auto J2 = jt_.middleCols(o2 * d + kind_offset_[k2], t2);
+        const int t2 = block_tangent(k2);
+        const auto J2 = jt_.middleCols(o2 * d + kind_offset_[size_t(k2)], t2);
         MatrixXd& H = o1 == o2 ? diag_[node + size_t(o1)] : off_[node];
-        H.block(kind_offset_[k1], kind_offset_[k2], t1, t2).noalias() +=
+        H.block(kind_offset_[size_t(k1)], kind_offset_[size_t(k2)], t1, t2).noalias() +=
             J1.transpose().lazyProduct(J2);
       }
     }
@@ -204,16 +206,16 @@ double SlidingWindow::model_decrease(const std::vector<VectorXd>& step) const {
 void SlidingWindow::apply_step(const std::vector<VectorXd>& step) {
   for (size_t i = 0; i < win_.size(); ++i) {
     WindowNode& node = *win_[i];
-    for (int k = 0; k < kBlockKinds; ++k) {
+    for (int k = 0; k < layout_.kinds(); ++k) {
       if (!layout_.has(k)) continue;
-      const double* dx = step[i].data() + kind_offset_[k];
+      const double* dx = step[i].data() + kind_offset_[size_t(k)];
       double* x = node.block(k);
       if (k == kPoseBlock) {
         double out[7];
         manifold_.Plus(x, dx, out);
         std::copy_n(out, 7, x);
       } else {
-        for (int j = 0; j < kBlockSize[k]; ++j)
+        for (int j = 0; j < block_size(k); ++j)
           x[j] += dx[j];
       }
     }
@@ -259,9 +261,9 @@ bool SlidingWindow::solve(SmootherReport& report, std::string* message) {
     if (ok) {
       for (size_t i = 0; i < step_.size(); ++i) {
         step_norm2 += step_[i].squaredNorm();
-        for (int k = 0; k < kBlockKinds; ++k)
+        for (int k = 0; k < layout_.kinds(); ++k)
           if (layout_.has(k))
-            x_norm2 += Eigen::Map<const VectorXd>(win_[i]->block(k), kBlockSize[k]).squaredNorm();
+            x_norm2 += Eigen::Map<const VectorXd>(win_[i]->block(k), block_size(k)).squaredNorm();
       }
       const double x_norm = std::sqrt(x_norm2);
       if (std::sqrt(step_norm2) <= opt_.parameter_tolerance * (x_norm + opt_.parameter_tolerance)) {

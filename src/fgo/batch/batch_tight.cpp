@@ -1,5 +1,6 @@
 // Tightly coupled batch smoother: the IMU chain of the loosely coupled batch (build_batch_chain)
-// plus a clock state per node and one factor per signal.
+// plus a clock state and the bias states per node and one factor per signal, each attached
+// from its AttachedFactor value (tc_graph.hpp).
 #include <chrono>
 #include <limits>
 #include <vector>
@@ -60,31 +61,55 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   }
   const std::vector<Eigen::Vector2d> cl = detail::interpolate_clocks(t, clock0, known);
   std::vector<Eigen::Vector2d> clock(cl.begin(), cl.end());
-  std::vector<double> bias(n, 0.0);
+  // Bias states by row: every node carries every state of the run (tc_graph.hpp BiasState).
+  std::vector<detail::BiasState> biases = detail::bias_states(epochs, tight);
+  std::vector<size_t> node_of_epoch(epochs.size(), 0);
+  for (size_t k = 0; k < n; ++k)
+    if (c.nodes[k].fix >= 0) node_of_epoch[size_t(c.nodes[k].fix)] = k;
+  detail::bias_starts_from_signals(
+      epochs,
+      [&](size_t e) { return antenna_position(c.x_init[node_of_epoch[e]], opt.lever_arm_frd_m); },
+      biases);
+  const size_t nb = biases.size();
+  std::vector<double> bias(n * nb, 0.0);
   for (size_t k = 0; k < n; ++k) {
     problem.AddParameterBlock(clock[k].data(), kClockSize);
-    if (tight.estimate_pl_bias) problem.AddParameterBlock(&bias[k], 1);
+    for (size_t i = 0; i < nb; ++i) {
+      bias[k * nb + i] = biases[i].start_m;
+      problem.AddParameterBlock(&bias[k * nb + i], 1);
+    }
   }
-  problem.AddResidualBlock(
-      new VectorPriorFactor<2>(clock[0],
-                               Eigen::Vector2d(tight.prior_clock_m, tight.prior_clock_drift_m_s)),
-      nullptr, clock[0].data());
-  if (tight.estimate_pl_bias)
-    problem.AddResidualBlock(
-        new VectorPriorFactor<1>(Eigen::Matrix<double, 1, 1>::Zero(),
-                                 Eigen::Matrix<double, 1, 1>::Constant(tight.prior_pl_bias_m)),
-        nullptr, &bias[0]);
+  // Every factor is attached through one function: its node-relative keys resolved to this
+  // problem's blocks.
+  auto block = [&](size_t k, const detail::BlockKey& key) -> double* {
+    const size_t node = k + static_cast<size_t>(key.first);
+    switch (key.second) {
+      case detail::kPoseBlock:
+        return c.blocks[node].pose;
+      case detail::kMotionBlock:
+        return c.blocks[node].motion;
+      case detail::kClockBlock:
+        return clock[node].data();
+      default:
+        return &bias[node * nb + static_cast<size_t>(key.second - detail::kBiasBlock)];
+    }
+  };
+  auto attach = [&](detail::AttachedFactor&& f, size_t k) {
+    std::vector<double*> blocks;
+    for (const detail::BlockKey& key : f.blocks)
+      blocks.push_back(block(k, key));
+    return problem.AddResidualBlock(f.cost.release(), const_cast<ceres::LossFunction*>(f.loss),
+                                    blocks);
+  };
+  for (detail::AttachedFactor& f : detail::make_first_priors(clock[0], tight, biases))
+    attach(std::move(f), 0);
   for (size_t k = 0; k + 1 < n; ++k) {
-    const double dt = t[k + 1] - t[k];
     // An undecidable clock step (GnssEpoch::clock_reset): the clock restarts at that node.
     const int next = c.nodes[k + 1].fix;
-    if (!(next >= 0 && epochs[size_t(next)].clock_reset))
-      problem.AddResidualBlock(new ClockFactor(dt, tight.clock_white_frequency_m_sqrt_s,
-                                               tight.clock_random_walk_frequency_m_s_sqrt_s),
-                               nullptr, clock[k].data(), clock[k + 1].data());
-    if (tight.estimate_pl_bias)
-      problem.AddResidualBlock(new ScalarRandomWalkFactor(dt, tight.pl_bias_rw_m_sqrt_s), nullptr,
-                               &bias[k], &bias[k + 1]);
+    const bool clock_link = !(next >= 0 && epochs[size_t(next)].clock_reset);
+    for (detail::AttachedFactor& f :
+         detail::make_link_factors(t[k + 1] - t[k], clock_link, tight, biases))
+      attach(std::move(f), k);
   }
 
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
@@ -94,22 +119,12 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0) continue;
     const Eigen::Vector3d omega_b = cursor.at(t[k]).gyro_rad_s - c.x0.bg_rad_s;
-    detail::EpochFactors f =
-        detail::make_epoch_factors(epochs[c.nodes[k].fix], c.origin_ecef_m, omega_b, opt, tight);
-    for (size_t i = 0; i < f.pseudoranges.size(); ++i) {
-      if (f.on_bias[i]) {
-        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
-                                                  c.blocks[k].pose, clock[k].data(), &bias[k]));
-      } else {
-        pr_ids.push_back(problem.AddResidualBlock(f.pseudoranges[i].release(), loss.get(),
-                                                  c.blocks[k].pose, clock[k].data()));
-      }
-    }
-    for (auto& rr : f.range_rates)
-      rr_ids.push_back(problem.AddResidualBlock(rr.release(), loss.get(), c.blocks[k].pose,
-                                                c.blocks[k].motion, clock[k].data()));
-    out.nodes[k].pseudoranges = static_cast<int>(f.pseudoranges.size());
-    out.nodes[k].range_rates = static_cast<int>(f.range_rates.size());
+    detail::EpochFactors f = detail::make_epoch_factors(epochs[c.nodes[k].fix], c.origin_ecef_m,
+                                                        omega_b, opt, tight, biases, loss.get());
+    for (size_t i = 0; i < f.factors.size(); ++i)
+      (int(i) < f.pseudoranges ? pr_ids : rr_ids).push_back(attach(std::move(f.factors[i]), k));
+    out.nodes[k].pseudoranges = f.pseudoranges;
+    out.nodes[k].range_rates = f.range_rates;
     out.pseudorange_factors += out.nodes[k].pseudoranges;
     out.range_rate_factors += out.nodes[k].range_rates;
   }
@@ -119,7 +134,8 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   detail::NodeExtraBlocks extras(n);
   for (size_t k = 0; k < n; ++k) {
     extras[k].push_back(clock[k].data());
-    if (tight.estimate_pl_bias) extras[k].push_back(&bias[k]);
+    for (size_t i = 0; i < nb; ++i)
+      extras[k].push_back(&bias[k * nb + i]);
   }
   detail::warm_start(problem, c, opt, res.report, extras);
   detail::solve_batch(problem, c, opt, t_start, res, extras);
@@ -131,11 +147,15 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     res.report.positions_used += res.has_position[k] ? 1 : 0;
     out.nodes[k].clock_m = clock[k][0];
     out.nodes[k].clock_drift_m_s = clock[k][1];
-    out.nodes[k].pl_bias_m = bias[k];
+    std::vector<const double*> values(nb);
+    for (size_t i = 0; i < nb; ++i)
+      values[i] = &bias[k * nb + i];
+    detail::set_bias_info(biases, values.data(), out.nodes[k]);
   }
   out.pseudorange_chi2_per_factor = detail::chi2_per_factor(problem, pr_ids);
   out.range_rate_chi2_per_factor = detail::chi2_per_factor(problem, rr_ids);
   if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res, &extras);
+  detail::set_bias_names(biases, out);
   detail::report_clock_jumps(epochs, out);
   return out;
 }

@@ -68,6 +68,22 @@ void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c) {
   c.tight.pseudorange_sigma_scale = d.pseudorange_sigma_scale;
 }
 
+void apply_undifferenced_defaults(const YAML::Node& tight, FuseConfig& c) {
+  TightOptions ud = c.tight;
+  set_undifferenced_defaults(receiver_class(c.gnss.receiver_class), ud);
+  // An explicit key of the tight section keeps its value.
+  auto take = [&](const char* key, double& field, double value) {
+    if (!(tight && tight.IsMap() && tight[key])) field = value;
+  };
+  take("clock_white_frequency_m_sqrt_s", c.tight.clock_white_frequency_m_sqrt_s,
+       ud.clock_white_frequency_m_sqrt_s);
+  take("clock_random_walk_frequency_m_s_sqrt_s", c.tight.clock_random_walk_frequency_m_s_sqrt_s,
+       ud.clock_random_walk_frequency_m_s_sqrt_s);
+  take("doppler_sigma_m_s", c.tight.doppler_sigma_m_s, ud.doppler_sigma_m_s);
+  take("pseudorange_sigma_scale", c.tight.pseudorange_sigma_scale, ud.pseudorange_sigma_scale);
+  take("prior_clock_drift_m_s", c.tight.prior_clock_drift_m_s, ud.prior_clock_drift_m_s);
+}
+
 PriorSigmas documented_prior_sigmas() {
   PriorSigmas p;
   p.position_m = FuseDefaults::kPriorPosition_m;
@@ -105,6 +121,8 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
   schema::YamlRead read(root, file, key_prefix);
   read.run([&c](schema::Visitor& v) { fuse_schema(v, c); });
   check_key_pairs(yaml::Reader(file, key_prefix), root, c);
+  if (c.coupling == Coupling::kTight && c.gnss.base_file.empty())
+    apply_undifferenced_defaults(root["tight"], c);
   // Derived fields.
   const Eigen::Vector3d& m = c.imu_mounting_rpy_deg;
   c.imu_read.R_body_sensor = rot_body_from_sensor(m.x(), m.y(), m.z());

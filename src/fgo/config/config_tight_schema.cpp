@@ -145,6 +145,18 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "GPS–PL bias state (also on when the LS estimates one)");
   v.number("pl_bias_rw_m_sqrt_s", t.pl_bias_rw_m_sqrt_s, density, "m/sqrt(s)", "its random walk");
   v.number("prior_pl_bias_m", t.prior_pl_bias_m, range_sigma, "m", "its prior sigma about 0");
+  v.number("system_bias_rw_m_sqrt_s", t.system_bias_rw_m_sqrt_s, density, "m/sqrt(s)",
+           "undifferenced: random walk of each inter-system bias (Galileo − GPS), nearly "
+           "constant over hours (\"Undifferenced\")");
+  v.number("prior_system_bias_m", t.prior_system_bias_m, range_sigma, "m",
+           "its prior sigma about 0");
+  v.boolean("estimate_pl_clock", t.estimate_pl_clock,
+            "undifferenced: a clock state per pseudolite; off: the PL clocks are known");
+  v.number("pl_clock_rw_m_sqrt_s", t.pl_clock_rw_m_sqrt_s, density, "m/sqrt(s)",
+           "random walk of each PL clock (m): a free-running OCXO/TCXO-class oscillator "
+           "(\"Undifferenced\")");
+  v.number("prior_pl_clock_m", t.prior_pl_clock_m, range_sigma, "m",
+           "its prior sigma about the signals' value at the PL's first epoch");
   loss_key(v, t.loss, "robust loss on pseudorange and range-rate factors");
   v.number("loss_scale", t.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
            "robust-loss threshold (whitened)");

@@ -1,5 +1,6 @@
 // Tightly coupled fixed-lag smoother: the loosely coupled sliding window (window.hpp) with a
-// clock (and optional GPS-PL bias) block per node and the signal factors of each epoch.
+// clock block and the run's bias states per node and the signal factors of each epoch, each
+// added from its AttachedFactor value (tc_graph.hpp).
 #include <algorithm>
 #include <chrono>
 
@@ -9,34 +10,6 @@
 #include "window.hpp"
 
 namespace plnav::fgo {
-
-using detail::kBiasBlock;
-using detail::kClockBlock;
-using detail::kMotionBlock;
-using detail::kPoseBlock;
-
-namespace {
-
-/// The signal factors of an epoch on node (offset 0).
-int add_epoch_factors(detail::WindowNode& node, const GnssEpoch& e, const Eigen::Vector3d& origin,
-                      const Eigen::Vector3d& omega_b, const FgoOptions& opt,
-                      const TightOptions& tight, const ceres::LossFunction* loss,
-                      TightNodeInfo& info) {
-  detail::EpochFactors f = detail::make_epoch_factors(e, origin, omega_b, opt, tight);
-  for (size_t i = 0; i < f.pseudoranges.size(); ++i) {
-    detail::WindowFactor w{std::move(f.pseudoranges[i]), loss, {{0, kPoseBlock}, {0, kClockBlock}}};
-    if (f.on_bias[i]) w.blocks.push_back({0, kBiasBlock});
-    node.factors.push_back(std::move(w));
-  }
-  for (auto& rr : f.range_rates)
-    node.factors.push_back(
-        {std::move(rr), loss, {{0, kPoseBlock}, {0, kMotionBlock}, {0, kClockBlock}}});
-  info.pseudoranges = static_cast<int>(f.pseudoranges.size());
-  info.range_rates = static_cast<int>(f.range_rates.size());
-  return info.pseudoranges;
-}
-
-}  // namespace
 
 TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
                                 const std::vector<GnssEpoch>& epochs, const NavState& init,
@@ -55,7 +28,13 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   detail::ImuCursor cursor(imu);
   const NavState x0 = detail::state_at_first_node(init, nodes[0].t_s, cursor, imu, opt);
   const Eigen::Vector3d origin = x0.p_ecef_m;
-  detail::SlidingWindow sw(opt, {true, tight.estimate_pl_bias});
+  // Bias states by row: every node carries every state of the run (tc_graph.hpp BiasState),
+  // their start values from the signals at the initial antenna position.
+  std::vector<detail::BiasState> biases = detail::bias_states(epochs, tight);
+  detail::bias_starts_from_signals(
+      epochs, [&](size_t) { return antenna_position(x0, opt.lever_arm_frd_m); }, biases);
+  const size_t nb = biases.size();
+  detail::SlidingWindow sw(opt, {true, static_cast<int>(nb)});
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
   auto& win = sw.nodes();
   std::vector<double> durations_s;  // per update: solve + marginalisation (s)
@@ -63,19 +42,32 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   detail::JumpReach reach;
   // Clock start: fitted to the first epoch with signals at the initial antenna position (the
   // first node's prior is centred on it); no solve runs before a signal arrives.
-  double clock0 = 0.0;
+  // Undifferenced: the drift too, from that epoch's range rates (a free-running receiver
+  // clock drifts ~1e2 m/s).
+  double clock0 = 0.0, drift0 = 0.0;
   for (const GnssEpoch& e : epochs)
-    if (detail::clock_from_signals(e, antenna_position(x0, opt.lever_arm_frd_m), &clock0)) break;
+    if (detail::clock_from_signals(e, antenna_position(x0, opt.lever_arm_frd_m), &clock0)) {
+      if (e.undifferenced)
+        detail::drift_from_signals(e, antenna_position(x0, opt.lever_arm_frd_m), x0.v_ecef_m_s,
+                                   &drift0);
+      break;
+    }
   bool clock_seen = false;
   auto state_of = [&](const detail::WindowNode& n) {
     return detail::state_from_blocks(n.x, n.t_s, origin);
   };
   // The clock of a node as it leaves the window (nodes leave in order: the j-th is node j).
+  auto bias_info = [&](const detail::WindowNode& n, TightNodeInfo& i) {
+    std::vector<const double*> values(nb);
+    for (size_t b = 0; b < nb; ++b)
+      values[b] = &n.bias[b];
+    detail::set_bias_info(biases, values.data(), i);
+  };
   auto lagged_info = [&](const detail::WindowNode& n) {
     TightNodeInfo i = out.nodes[out.lagged_nodes.size()];
     i.clock_m = n.clock[0];
     i.clock_drift_m_s = n.clock[1];
-    i.pl_bias_m = n.bias;
+    bias_info(n, i);
     out.lagged_nodes.push_back(i);
   };
   for (size_t k = 0; k < nodes.size(); ++k) {
@@ -86,6 +78,9 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     if (k == 0) {
       detail::add_nav_prior(sw, x0, opt, origin);
       node->clock[0] = clock0;
+      node->clock[1] = drift0;
+      for (const detail::BiasState& b : biases)
+        node->bias.push_back(b.start_m);
     } else {
       detail::WindowNode& last = *win.back();
       const NavState xl = state_of(last);
@@ -100,20 +95,11 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       // An undecidable clock step (GnssEpoch::clock_reset): no clock link into this node, whose
       // clock starts from its own signals at the predicted antenna.
       const GnssEpoch* e = nodes[k].fix >= 0 ? &epochs[size_t(nodes[k].fix)] : nullptr;
-      if (e && e->clock_reset) {
+      const bool reset = e && e->clock_reset;
+      if (reset)
         detail::clock_from_signals(*e, antenna_position(xk, opt.lever_arm_frd_m), &node->clock[0]);
-      } else {
-        last.factors.push_back(
-            {std::make_unique<ClockFactor>(dt, tight.clock_white_frequency_m_sqrt_s,
-                                           tight.clock_random_walk_frequency_m_s_sqrt_s),
-             nullptr,
-             {{0, kClockBlock}, {1, kClockBlock}}});
-      }
-      if (tight.estimate_pl_bias)
-        last.factors.push_back(
-            {std::make_unique<ScalarRandomWalkFactor>(dt, tight.pl_bias_rw_m_sqrt_s),
-             nullptr,
-             {{0, kBiasBlock}, {1, kBiasBlock}}});
+      for (detail::AttachedFactor& f : detail::make_link_factors(dt, !reset, tight, biases))
+        last.factors.push_back(std::move(f));
     }
     node->x = detail::blocks_from_state(xk, origin);
     const Eigen::Vector3d p_pred_m(node->x.pose[0], node->x.pose[1], node->x.pose[2]);
@@ -124,7 +110,12 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       var_epoch_m2 =
           detail::epoch_position_var_m2(e.pseudoranges, antenna_position(xk, opt.lever_arm_frd_m));
       const Eigen::Vector3d omega_b = cursor.at(t).gyro_rad_s - xk.bg_rad_s;
-      add_epoch_factors(*node, e, origin, omega_b, opt, tight, loss.get(), info);
+      detail::EpochFactors f =
+          detail::make_epoch_factors(e, origin, omega_b, opt, tight, biases, loss.get());
+      for (detail::AttachedFactor& a : f.factors)
+        node->factors.push_back(std::move(a));
+      info.pseudoranges = f.pseudoranges;
+      info.range_rates = f.range_rates;
       out.pseudorange_factors += info.pseudoranges;
       out.range_rate_factors += info.range_rates;
       if (info.pseudoranges > 0) {
@@ -132,19 +123,10 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
         clock_seen = true;
       }
     }
-    if (k == 0) {
-      sw.add_prior({std::make_unique<VectorPriorFactor<2>>(
-                        Eigen::Vector2d(node->clock[0], node->clock[1]),
-                        Eigen::Vector2d(tight.prior_clock_m, tight.prior_clock_drift_m_s)),
-                    nullptr,
-                    {{0, kClockBlock}}});
-      if (tight.estimate_pl_bias)
-        sw.add_prior({std::make_unique<VectorPriorFactor<1>>(
-                          Eigen::Matrix<double, 1, 1>::Zero(),
-                          Eigen::Matrix<double, 1, 1>::Constant(tight.prior_pl_bias_m)),
-                      nullptr,
-                      {{0, kBiasBlock}}});
-    }
+    if (k == 0)
+      for (detail::AttachedFactor& f : detail::make_first_priors(
+               Eigen::Vector2d(node->clock[0], node->clock[1]), tight, biases))
+        sw.add_prior(std::move(f));
     win.push_back(std::move(node));
     const auto start = std::chrono::steady_clock::now();
     if (clock_seen) {
@@ -174,7 +156,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     res.has_position.push_back(info.pseudoranges > 0);
     info.clock_m = latest.clock[0];
     info.clock_drift_m_s = latest.clock[1];
-    info.pl_bias_m = latest.bias;
+    bias_info(latest, info);
     out.nodes.push_back(info);
   }
   for (const auto& n : win) {
@@ -185,6 +167,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     res.lagged_delay_s = std::max(res.lagged_delay_s, win.back()->t_s - win.front()->t_s);
   detail::latency_stats(std::move(durations_s), res.report);
   check.finish(res.report);
+  detail::set_bias_names(biases, out);
   detail::report_clock_jumps(epochs, out);
   if (lagged) *lagged = res.lagged;
   return out;

@@ -25,7 +25,7 @@ double* WindowNode::block(int kind) {
     case kClockBlock:
       return clock;
     default:
-      return &bias;
+      return &bias.at(static_cast<size_t>(kind - kBiasBlock));
   }
 }
 
@@ -38,7 +38,7 @@ LinearPrior::LinearPrior(std::vector<int> kinds, const std::vector<const double*
     throw std::invalid_argument("LinearPrior: S or r0 is not finite");
   set_num_residuals(static_cast<int>(S_.rows()));
   for (size_t b = 0; b < kinds_.size(); ++b) {
-    const int n = kBlockSize[kinds_[b]];
+    const int n = block_size(kinds_[b]);
     mutable_parameter_block_sizes()->push_back(n);
     x0_.emplace_back(x0[b], x0[b] + n);
   }
@@ -57,19 +57,19 @@ bool LinearPrior::Evaluate(double const* const* x, double* residuals, double** j
       phi[b] = so3::log_quat(q0.conjugate() * q);
       delta.segment<3>(off + 3) = phi[b];
     } else {
-      for (int i = 0; i < kBlockSize[k]; ++i)
+      for (int i = 0; i < block_size(k); ++i)
         delta[off + i] = x[b][i] - x0_[b][size_t(i)];
     }
-    off += kBlockTangent[k];
+    off += block_tangent(k);
   }
   Eigen::Map<VectorXd> res(residuals, S_.rows());
   res = S_ * delta + r0_;
   if (!jac) return true;
   off = 0;
   for (size_t b = 0; b < kinds_.size(); ++b) {
-    const int k = kinds_[b], t = kBlockTangent[k];
+    const int k = kinds_[b], t = block_tangent(k);
     if (jac[b]) {
-      Eigen::Map<RowMat> J(jac[b], S_.rows(), kBlockSize[k]);
+      Eigen::Map<RowMat> J(jac[b], S_.rows(), block_size(k));
       if (k == kPoseBlock) {
         Eigen::Map<const Eigen::Quaterniond> q(x[b] + 3);
         J.leftCols(3) = S_.middleCols(off, 3);
@@ -136,11 +136,11 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
   std::vector<int> offset;
   int n = 0, n_drop = 0;
   for (int node = 0; node < 2; ++node)
-    for (int k = 0; k < kBlockKinds; ++k) {
+    for (int k = 0; k < layout_.kinds(); ++k) {
       if (!layout_.has(k)) continue;
       vars.push_back({node, k});
       offset.push_back(n);
-      n += kBlockTangent[k];
+      n += block_tangent(k);
       if (node == 0) n_drop = n;
     }
   auto var_index = [&](const std::pair<int, int>& b) {
@@ -158,7 +158,7 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
     std::vector<double*> jptr(nb);
     for (size_t b = 0; b < nb; ++b) {
       params[b] = block_of(0, f.blocks[b]);
-      Ja[b].resize(nr, kBlockSize[f.blocks[b].second]);
+      Ja[b].resize(nr, block_size(f.blocks[b].second));
       jptr[b] = Ja[b].data();
     }
     VectorXd r(nr);
@@ -186,7 +186,7 @@ std::unique_ptr<WindowNode> SlidingWindow::marginalise_front() {
         manifold_.PlusJacobian(params[b], P.data());
         J.middleCols(offset[v], 6) += Ja[b] * P;
       } else {
-        J.middleCols(offset[v], kBlockTangent[k]) += Ja[b];
+        J.middleCols(offset[v], block_tangent(k)) += Ja[b];
       }
     }
     H += w * w * J.transpose() * J;

@@ -13,39 +13,33 @@
 #include <ceres/loss_function.h>
 #include <Eigen/Cholesky>
 
+#include "../graph/attached_factor.hpp"
 #include "../graph/graph.hpp"
 #include "plnav/core/error.hpp"
 
 namespace plnav::fgo::detail {
 
-/// Parameter blocks of a window node, by kind.
-enum BlockKind : int { kPoseBlock = 0, kMotionBlock = 1, kClockBlock = 2, kBiasBlock = 3 };
-inline constexpr int kBlockKinds = 4;
-inline constexpr int kBlockSize[kBlockKinds] = {7, 9, 2, 1};
-inline constexpr int kBlockTangent[kBlockKinds] = {6, 9, 2, 1};
-
 /// A factor of the window: its blocks as (node offset from the owning node: 0 or 1, kind).
-struct WindowFactor {
-  std::unique_ptr<ceres::CostFunction> cost;
-  const ceres::LossFunction* loss = nullptr;
-  std::vector<std::pair<int, int>> blocks;
-};
+using WindowFactor = AttachedFactor;
 
 struct WindowNode {
   double t_s = 0.0;
   StateBlocks x{};
-  double clock[2] = {0.0, 0.0};  // c·dt_rb (m), drift (m/s)
-  double bias = 0.0;             // GPS–PL bias (m)
+  double clock[2] = {0.0, 0.0};  // c·dt_rb or c·dt_r (m), drift (m/s)
+  std::vector<double> bias;      // the run's bias states (m), kind kBiasBlock + i
   std::vector<WindowFactor> factors;
   double* block(int kind);
 };
 
-/// Which optional blocks every node has.
+/// Which optional blocks every node has: the clock, and biases scalar bias states.
 struct WindowLayout {
   bool clock = false;
-  bool bias = false;
+  int biases = 0;
+  /// Block kinds 0 .. kinds() - 1 (those a node does not have: has() false).
+  int kinds() const { return kBiasBlock + biases; }
   bool has(int kind) const {
-    return kind < kClockBlock || (kind == kClockBlock && clock) || (kind == kBiasBlock && bias);
+    return kind < kClockBlock || (kind == kClockBlock && clock) ||
+           (kind >= kBiasBlock && kind < kinds());
   }
 };
 
@@ -77,7 +71,7 @@ class SlidingWindow {
   std::deque<std::unique_ptr<WindowNode>>& nodes() { return win_; }
   const std::deque<std::unique_ptr<WindowNode>>& nodes() const { return win_; }
   const WindowLayout& layout() const { return layout_; }
-  /// Tangent dimension of one node (15 loosely coupled; + 2 clock, + 1 GPS-PL bias).
+  /// Tangent dimension of one node (15 loosely coupled; + 2 clock, + 1 per bias state).
   int dim() const { return dim_; }
   /// Prior terms on the front node (offset 0).
   void add_prior(WindowFactor f) { prior_.push_back(std::move(f)); }
@@ -101,7 +95,7 @@ class SlidingWindow {
   struct Snapshot {
     StateBlocks x;
     double clock[2];
-    double bias;
+    std::vector<double> bias;
   };
   double* block_of(size_t node, const std::pair<int, int>& b);
   void init_layout();
@@ -120,7 +114,7 @@ class SlidingWindow {
   std::vector<WindowFactor> prior_;
   int dim_ = 0;
   double radius_ = 0.0;  // trust-region radius carried from the previous solve (0 = none yet)
-  int kind_offset_[kBlockKinds] = {};
+  std::vector<int> kind_offset_;  // tangent offset of each kind within a node
   // Normal equations of the window: diag_[i] = H_ii, off_[i] = H_i,i+1, grad_[i] = g_i; and
   // scratch reused across factors, iterations and updates.
   std::vector<Eigen::MatrixXd> diag_, off_, w_;

@@ -20,9 +20,22 @@ void TightOptions::validate() const {
   positive(prior_clock_drift_m_s, "prior_clock_drift_m_s");
   positive(pl_bias_rw_m_sqrt_s, "pl_bias_rw_m_sqrt_s");
   positive(prior_pl_bias_m, "prior_pl_bias_m");
+  positive(system_bias_rw_m_sqrt_s, "system_bias_rw_m_sqrt_s");
+  positive(prior_system_bias_m, "prior_system_bias_m");
+  positive(pl_clock_rw_m_sqrt_s, "pl_clock_rw_m_sqrt_s");
+  positive(prior_pl_clock_m, "prior_pl_clock_m");
   positive(loss_scale, "loss_scale");
   positive(doppler_sigma_m_s, "doppler_sigma_m_s");
   positive(pseudorange_sigma_scale, "pseudorange_sigma_scale");
+}
+
+void set_undifferenced_defaults(const ReceiverClass& rover, TightOptions& t) {
+  t.clock_white_frequency_m_sqrt_s = rover.clock_white_frequency_m_sqrt_s;
+  t.clock_random_walk_frequency_m_s_sqrt_s = rover.clock_random_walk_frequency_m_s_sqrt_s;
+  t.doppler_sigma_m_s = rover.doppler_moving_m_s;
+  t.pseudorange_sigma_scale =
+      std::sqrt(ar1_variance_factor(rover.multipath_tau_s, kReceiverClassEpochInterval_s));
+  t.prior_clock_drift_m_s = kUdPriorClockDrift_m_s;
 }
 
 namespace detail {
@@ -72,8 +85,15 @@ std::vector<Anchor> anchors_of(const std::vector<GnssEpoch>& epochs) {
 bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant, double* clock_m) {
   std::vector<double> r;
   r.reserve(e.pseudoranges.size());
+  // Undifferenced: a PL clock or a system bias can be ~1e5 m; the rows without one (GPS) give
+  // the receiver clock when there are any.
+  bool any_plain = false;
   for (const PseudorangeRow& s : e.pseudoranges)
+    any_plain = any_plain || (s.bias != RowBias::kSystem && s.bias != RowBias::kPlClock);
+  for (const PseudorangeRow& s : e.pseudoranges) {
+    if (any_plain && (s.bias == RowBias::kSystem || s.bias == RowBias::kPlClock)) continue;
     r.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_ant).norm());
+  }
   if (r.empty()) return false;
   const size_t mid = r.size() / 2;
   std::nth_element(r.begin(), r.begin() + static_cast<long>(mid), r.end());
@@ -104,39 +124,6 @@ std::vector<Eigen::Vector2d> interpolate_clocks(const std::vector<double>& t,
     out[k] = Eigen::Vector2d(known[k] ? c[k] : c[a] + slope * (t[k] - t[a]), slope);
   }
   return out;
-}
-
-EpochFactors make_epoch_factors(const GnssEpoch& e, const Eigen::Vector3d& origin,
-                                const Eigen::Vector3d& omega_b, const FgoOptions& opt,
-                                const TightOptions& tight) {
-  EpochFactors f;
-  for (const PseudorangeRow& s : e.pseudoranges) {
-    SdPseudorangeData d;
-    d.tx_local_m = s.tx_ecef_m - origin;
-    d.observed_m = s.observed_m;
-    d.constant_m = s.constant_m;
-    d.range_scale = s.range_scale;
-    d.sigma_m = s.sigma_m * tight.pseudorange_sigma_scale;
-    const bool bias = s.bias == RowBias::kPlHardware && tight.estimate_pl_bias;
-    if (bias) {
-      f.pseudoranges.push_back(std::make_unique<SdPseudorangeBiasFactor>(d, opt.lever_arm_frd_m));
-    } else {
-      f.pseudoranges.push_back(std::make_unique<SdPseudorangeFactor>(d, opt.lever_arm_frd_m));
-    }
-    f.on_bias.push_back(bias);
-  }
-  if (!tight.use_doppler) return f;
-  for (const RangeRateRow& s : e.range_rates) {
-    SdRangeRateData d;
-    d.tx_local_m = s.tx_ecef_m - origin;
-    d.tx_vel_m_s = s.tx_vel_m_s;
-    d.omega_b_rad_s = omega_b;
-    d.observed_m_s = s.observed_m_s;
-    d.constant_m_s = s.constant_m_s;
-    d.sigma_m_s = s.sigma_m_s;
-    f.range_rates.push_back(std::make_unique<SdRangeRateFactor>(d, opt.lever_arm_frd_m));
-  }
-  return f;
 }
 
 void report_clock_jumps(const std::vector<GnssEpoch>& epochs, TightResult& out) {
