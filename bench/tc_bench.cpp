@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   std::mt19937 gen(1);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::vector<PositionFix> fixes;
-  std::vector<GnssEpoch> epochs;
+  std::vector<GnssEpoch> epochs, ud_epochs;
   for (double tf : sample_times(traj.start_time_s(), traj.start_time_s() + duration_s, 1.0)) {
     const TrajectoryState s = traj.state(tf);
     fixes.push_back({tf, s.p_ecef_m + 2.0 * Eigen::Vector3d(nd(gen), nd(gen), nd(gen)),
@@ -65,7 +65,24 @@ int main(int argc, char** argv) {
       p.sigma_m = 0.7;
       e.pseudoranges.push_back(p);
     }
+    // The same sky undifferenced (no base): a u-blox-like receiver clock (3e5 m, -72.5 m/s),
+    // the last 3 satellites Galileo with a 12 m inter-system bias (one bias state per node).
+    GnssEpoch u = e;
+    u.undifferenced = true;
+    const double dt0 = tf - traj.start_time_s();
+    for (size_t i = 0; i < u.pseudoranges.size(); ++i) {
+      PseudorangeRow& p = u.pseudoranges[i];
+      const bool gal = i >= 5;
+      p.constant_m = 0.0;
+      if (gal) {
+        p.bias = RowBias::kSystem;
+        p.bias_name.assign(1, 'E');
+      }
+      p.observed_m = (p.tx_ecef_m - s.p_ecef_m).norm() + 3.0e5 - 72.5 * dt0 + (gal ? 12.0 : 0.0) +
+                     0.7 * nd(gen);
+    }
     epochs.push_back(std::move(e));
+    ud_epochs.push_back(std::move(u));
   }
   FgoOptions opt;
   opt.batch_band_solver = argc > 2 ? std::atoi(argv[2]) != 0 : true;
@@ -82,6 +99,26 @@ int main(int argc, char** argv) {
   c = std::clock();
   const TightResult tc = run_batch_tight(sim.samples, epochs, init, opt, tight);
   const double tc_s = secs(t), tc_cpu_s = double(std::clock() - c) / CLOCKS_PER_SEC;
+  TightOptions ud_tight;
+  set_undifferenced_defaults(receiver_class("ublox"), ud_tight);
+  // Median of 3 runs each (a shared machine: the load varies from run to run).
+  auto median3 = [](double a, double b, double c) {
+    return std::max(std::min(a, b), std::min(std::max(a, b), c));
+  };
+  double sd_w[3], sd_c[3], ud_w[3], ud_c[3];
+  TightResult ud;
+  for (int i = 0; i < 3; ++i) {
+    t = Clock::now();
+    c = std::clock();
+    run_batch_tight(sim.samples, epochs, init, opt, tight);
+    sd_w[i] = secs(t);
+    sd_c[i] = double(std::clock() - c) / CLOCKS_PER_SEC;
+    t = Clock::now();
+    c = std::clock();
+    ud = run_batch_tight(sim.samples, ud_epochs, init, opt, ud_tight);
+    ud_w[i] = secs(t);
+    ud_c[i] = double(std::clock() - c) / CLOCKS_PER_SEC;
+  }
   auto err = [&](const std::vector<NavState>& states) {
     double e = 0.0;
     for (const NavState& s : states)
@@ -100,6 +137,15 @@ int main(int argc, char** argv) {
       tc.smoother.report.solve_s, tc.smoother.report.iterations, tc_s, err(tc.smoother.states));
   std::printf("TC / LC wall time: %.2f; CPU time: %.3f / %.3f s = %.2f\n", tc_s / lc_s, tc_cpu_s,
               lc_cpu_s, tc_cpu_s / lc_cpu_s);
+  const double sw = median3(sd_w[0], sd_w[1], sd_w[2]), sc = median3(sd_c[0], sd_c[1], sd_c[2]),
+               uw = median3(ud_w[0], ud_w[1], ud_w[2]), uc = median3(ud_c[0], ud_c[1], ud_c[2]);
+  std::printf(
+      "TC-UD batch (5 GPS + 3 Galileo, 1 bias state): %d iterations, 3D mean error %.3f m, "
+      "ISB %.3f m; median of 3: UD %.3f s wall / %.3f s CPU, SD %.3f s / %.3f s: UD / SD wall "
+      "%.2f, CPU %.2f\n",
+      ud.smoother.report.iterations, err(ud.smoother.states),
+      ud.nodes.empty() || ud.nodes.back().bias_m.empty() ? 0.0 : ud.nodes.back().bias_m[0], uw, uc,
+      sw, sc, uw / sw, uc / sc);
   // TC fixed lag over the first 10 minutes: mean update time.
   const size_t n_fl = std::min<size_t>(epochs.size(), 600);
   const std::vector<GnssEpoch> first(epochs.begin(), epochs.begin() + long(n_fl));

@@ -241,5 +241,60 @@ TEST_F(UdDrive, GalileoInterSystemBias) {
   }
 }
 
+/// RMS (m) of the PL clock states against the truth, over the nodes from node `from`.
+double pl_clock_rms_m(const TightResult& r, const UdTruth& tr, const std::vector<NavState>& st,
+                      const std::vector<TightNodeInfo>& nodes, double t0, size_t from) {
+  double sum = 0.0;
+  int n = 0;
+  for (int j = 0; j < 2; ++j) {
+    const int b = r.bias_index(j == 0 ? "PL01" : "PL02");
+    if (b < 0) return std::nan("");
+    for (size_t k = from; k < st.size(); ++k) {
+      const auto e = static_cast<size_t>(std::lround(st[k].t_s - t0));
+      const double d = nodes[k].bias_m[size_t(b)] - tr.pl_clock_m[size_t(j)][e];
+      sum += d * d;
+      ++n;
+    }
+  }
+  return std::sqrt(sum / n);
+}
+
+// The walk's sky (4 GPS satellites) plus 2 unsynchronised PLs whose clocks start 2.5e4 and
+// -1.2e4 m off and walk at 0.3 m/sqrt(s) (an OCXO-to-TCXO class oscillator; the estimator keeps
+// its default 1 m/sqrt(s)). The PL clocks are separable from the receiver clock through the
+// 4 satellites ("Undifferenced"); the PL ranges then add geometry: positions better than the
+// 4 satellites alone. PL clock bound: the receiver clock error of 4 satellites (about the
+// position error, < 1 m) plus each PL row's 0.7 m over the few epochs the random walk
+// averages: 1.5 m RMS.
+TEST_F(UdDrive, PseudoliteClocksAreRecoveredAndHelp) {
+  const UdTruth tr = make_ud_truth(kEpochs, 0.0, 0.3, 9);
+  const auto with = make_ud_epochs(traj, sky, tr, t0, kEpochs, {0, 1, 2, 4, 11, 12}, 13);
+  const auto without = make_ud_epochs(traj, sky, tr, t0, kEpochs, {0, 1, 2, 4}, 13);
+  for (int fixed_lag = 0; fixed_lag < 2; ++fixed_lag) {
+    std::vector<NavState> lagged_with, lagged_without;
+    auto run = [&](const std::vector<GnssEpoch>& e, std::vector<NavState>* lagged) {
+      return fixed_lag ? run_fixed_lag_tight(imu, e, init, opt, tight, lagged)
+                       : run_batch_tight(imu, e, init, opt, tight);
+    };
+    const TightResult a = run(with, &lagged_with), z = run(without, &lagged_without);
+    ASSERT_EQ(a.bias_names.size(), 2u);
+    EXPECT_EQ(a.bias_kinds[1], RowBias::kPlClock);
+    // The fixed lag's smoothed states (each node as it left the window) and their clocks.
+    const std::vector<NavState>& sa = fixed_lag ? lagged_with : a.smoother.states;
+    const std::vector<NavState>& sz = fixed_lag ? lagged_without : z.smoother.states;
+    const auto& na = fixed_lag ? a.lagged_nodes : a.nodes;
+    const auto& nz = fixed_lag ? z.lagged_nodes : z.nodes;
+    const UdErrors ea = ud_errors(traj, sa, na, t0), ez = ud_errors(traj, sz, nz, t0);
+    const double rms = pl_clock_rms_m(a, tr, sa, na, t0, 10);
+    std::printf(
+        "UD 4 GPS + 2 PL clocks (%s): PL clock RMS %.3f m; mean error %.3f m with the "
+        "PLs, %.3f m without (max %.3f / %.3f m)\n",
+        fixed_lag ? "fixed lag, lagged" : "batch", rms, ea.mean_pos_m, ez.mean_pos_m, ea.max_pos_m,
+        ez.max_pos_m);
+    EXPECT_LT(rms, 1.5);
+    EXPECT_LT(ea.mean_pos_m, ez.mean_pos_m);
+  }
+}
+
 }  // namespace
 }  // namespace plnav::fgo

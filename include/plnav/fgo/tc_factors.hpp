@@ -6,7 +6,10 @@
 /// Parameter blocks besides pose (7) and motion (9) of factors.hpp:
 ///   clock  (2): [c·dt_rb (m), its drift (m/s)] — the relative receiver clock of the single
 ///               difference rover − base, positive when the rover clock reads ahead of the base;
-///   bias   (1): GPS–PL inter-system bias (m), added to every pseudolite single difference.
+///   bias   (1): one bias state (m) of the row (PseudorangeRow::bias: the SD GPS–PL bias, a UD
+///               system bias or a UD PL clock), added to the rows that carry it.
+/// Undifferenced rows (GnssEpoch::undifferenced) use the same factors with the clock block the
+/// rover's own [c·dt_r (m), drift (m/s)] and "observed" P_r (docs/fgo.md "Undifferenced").
 /// Positions in the pose block are offsets from a local origin (ECEF axes, m): every
 /// transmitter position given to a factor is relative to the same origin.
 

@@ -3,10 +3,11 @@
 /// Tightly coupled GNSS/PL + IMU smoothers (DESIGN.md §4b; model and keys: docs/fgo.md "Tight
 /// coupling"). The nodes, IMU preintegration, IMU and bias factors and the prior are those of
 /// the loosely coupled graph (smoother.hpp); instead of an LS position per epoch, every
-/// single-differenced pseudorange (and optionally range rate) of an epoch is a factor on the
-/// node's pose and on its relative receiver clock [c·dt_rb (m), drift (m/s)], linked from node
-/// to node by a two-state clock process. An epoch with 1, 2 or 3 signals still adds its factors;
-/// an epoch with none is an IMU-only node.
+/// pseudorange (and optionally range rate) of an epoch is a factor on the node's pose and on its
+/// receiver clock [c·dt (m), drift (m/s)] — relative, c·dt_rb, for single differences; the
+/// rover's own, c·dt_r, for undifferenced rows — linked from node to node by a two-state clock
+/// process, and on the row's bias state if it has one (TightOptions, "Bias states by row"). An
+/// epoch with 1, 2 or 3 signals still adds its factors; an epoch with none is an IMU-only node.
 ///
 /// Frames and time as in smoother.hpp: ECEF (WGS84), FRD body, continuous GPS seconds.
 

@@ -121,7 +121,8 @@ FuseConfig parse_fuse_config(const YAML::Node& root, const std::string& file,
   schema::YamlRead read(root, file, key_prefix);
   read.run([&c](schema::Visitor& v) { fuse_schema(v, c); });
   check_key_pairs(yaml::Reader(file, key_prefix), root, c);
-  if (c.coupling == Coupling::kTight && c.gnss.base_file.empty())
+  // The fuse run file only (an experiment's fgo section has its own base: key_prefix "fgo").
+  if (key_prefix.empty() && c.coupling == Coupling::kTight && c.gnss.base_file.empty())
     apply_undifferenced_defaults(root["tight"], c);
   // Derived fields.
   const Eigen::Vector3d& m = c.imu_mounting_rpy_deg;

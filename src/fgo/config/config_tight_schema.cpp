@@ -57,7 +57,9 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
             [&g] { return std::optional<YAML::Node>(YAML::Node(g.base_receiver_class)); },
             "the rover's", true});
   v.path("rover", g.rover_file, "RINEX observation file of the rover");
-  v.path("base", g.base_file, "RINEX observation file of the base (required)");
+  v.path("base", g.base_file,
+         "RINEX observation file of the base; absent: undifferenced, the rover alone "
+         "(\"Undifferenced\": class defaults of the rover alone)");
   v.path("pl_config", g.pl_config_file, "pseudolite configuration (docs/models.md); empty: none");
   v.custom("nav", {"path", "a path or a list of paths", "broadcast navigation file(s)",
                    [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& nav) {
