@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
 
@@ -293,6 +294,28 @@ TEST_F(UdDrive, PseudoliteClocksAreRecoveredAndHelp) {
         ez.max_pos_m);
     EXPECT_LT(rms, 1.5);
     EXPECT_LT(ea.mean_pos_m, ez.mean_pos_m);
+  }
+}
+
+// One bias_name with two kinds (a system bias and a PL clock both called "E") is an input
+// error naming the epoch, the signal and both kinds, in the batch and the fixed lag.
+TEST_F(UdDrive, OneBiasNameWithTwoKindsIsRefused) {
+  auto epochs =
+      make_ud_epochs(traj, sky, make_ud_truth(10, 12.0, 0.0, 1), t0, 10, {0, 1, 2, 4, 8, 11}, 5);
+  epochs[3].pseudoranges.back().bias_name = "E";  // the PL row, a kPlClock
+  for (int fixed_lag = 0; fixed_lag < 2; ++fixed_lag) {
+    try {
+      if (fixed_lag)
+        run_fixed_lag_tight(imu, epochs, init, opt, tight);
+      else
+        run_batch_tight(imu, epochs, init, opt, tight);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("epoch 3"), std::string::npos) << what;
+      EXPECT_NE(what.find("PL011"), std::string::npos) << what;
+      EXPECT_NE(what.find("system bias and a PL clock"), std::string::npos) << what;
+    }
   }
 }
 
