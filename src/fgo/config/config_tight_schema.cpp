@@ -57,7 +57,9 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
             [&g] { return std::optional<YAML::Node>(YAML::Node(g.base_receiver_class)); },
             "the rover's", true});
   v.path("rover", g.rover_file, "RINEX observation file of the rover");
-  v.path("base", g.base_file, "RINEX observation file of the base (required)");
+  v.path("base", g.base_file,
+         "RINEX observation file of the base; absent: undifferenced, the rover alone "
+         "(\"Undifferenced\": class defaults of the rover alone)");
   v.path("pl_config", g.pl_config_file, "pseudolite configuration (docs/models.md); empty: none");
   v.custom("nav", {"path", "a path or a list of paths", "broadcast navigation file(s)",
                    [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& nav) {
@@ -145,6 +147,18 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "GPS–PL bias state (also on when the LS estimates one)");
   v.number("pl_bias_rw_m_sqrt_s", t.pl_bias_rw_m_sqrt_s, density, "m/sqrt(s)", "its random walk");
   v.number("prior_pl_bias_m", t.prior_pl_bias_m, range_sigma, "m", "its prior sigma about 0");
+  v.number("system_bias_rw_m_sqrt_s", t.system_bias_rw_m_sqrt_s, density, "m/sqrt(s)",
+           "undifferenced: random walk of each inter-system bias (Galileo − GPS), nearly "
+           "constant over hours (\"Undifferenced\")");
+  v.number("prior_system_bias_m", t.prior_system_bias_m, range_sigma, "m",
+           "its prior sigma about 0");
+  v.boolean("estimate_pl_clock", t.estimate_pl_clock,
+            "undifferenced: a clock state per pseudolite; off: the PL clocks are known");
+  v.number("pl_clock_rw_m_sqrt_s", t.pl_clock_rw_m_sqrt_s, density, "m/sqrt(s)",
+           "random walk of each PL clock (m): a free-running OCXO/TCXO-class oscillator "
+           "(\"Undifferenced\")");
+  v.number("prior_pl_clock_m", t.prior_pl_clock_m, range_sigma, "m",
+           "its prior sigma about the signals' value at the PL's first epoch");
   loss_key(v, t.loss, "robust loss on pseudorange and range-rate factors");
   v.number("loss_scale", t.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
            "robust-loss threshold (whitened)");
