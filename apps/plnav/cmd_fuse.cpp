@@ -109,7 +109,43 @@ struct TightData {
   std::vector<GnssEpoch> epochs;
   std::vector<PositionFix> fixes;
   exp::TcInputCounts counts;
+  /// gnss.withhold: the LS fixes of the withheld epochs (scored, not used) and their windows.
+  Fixes withheld;
 };
+
+/// Index of the first gnss.withhold / positions.withhold window holding since_s (seconds after
+/// the origin; half-open windows), -1 for none.
+int withhold_window(const std::vector<WithholdSpan>& spans, double since_s) {
+  for (size_t w = 0; w < spans.size(); ++w)
+    if (since_s >= spans[w].start_s && since_s < spans[w].start_s + spans[w].duration_s)
+      return static_cast<int>(w);
+  return -1;
+}
+
+/// gnss.withhold: the epochs (and LS fixes) in the windows leave the run; the fixes are kept in
+/// d.withheld for the score. The origin is the rover file's first epoch.
+void withhold_gnss(const std::vector<WithholdSpan>& spans, double t0_s, TightData& d) {
+  if (spans.empty()) return;
+  d.withheld.t0_s = t0_s;
+  const size_t before = d.epochs.size();
+  std::erase_if(d.epochs,
+                [&](const GnssEpoch& e) { return withhold_window(spans, e.t_s - t0_s) >= 0; });
+  std::vector<PositionFix> used;
+  for (const PositionFix& f : d.fixes) {
+    const int w = withhold_window(spans, f.t_s - t0_s);
+    if (w < 0) {
+      used.push_back(f);
+      continue;
+    }
+    d.withheld.withheld.push_back(f);
+    d.withheld.withheld_window.push_back(w);
+    d.withheld.withheld_v_ecef_m_s.push_back(std::nullopt);
+  }
+  d.fixes = std::move(used);
+  std::cerr << "plnav fuse: gnss.withhold: " << before - d.epochs.size() << " of " << before
+            << " GNSS epochs withheld (IMU only there; their " << d.withheld.withheld.size()
+            << " LS fixes scored, not used)\n";
+}
 
 TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   const GnssInputs& g = c.gnss;
@@ -175,6 +211,7 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   d.epochs = exp::tc_epochs(run, in, lo, c.tight, &d.counts);
   FlaggedEpochCounts flagged;
   d.fixes = exp::ls_fixes(run, c.positions_read.chi2_flagged, &flagged);
+  if (!rover.epochs.empty()) withhold_gnss(c.withhold, rover.epochs.front().time.seconds(), d);
   std::cerr << "plnav fuse: " << d.epochs.size() << " GNSS epochs, " << d.counts.pseudoranges
             << (sd ? " single-differenced" : " undifferenced") << " pseudoranges, "
             << d.counts.range_rates << " range rates, " << d.counts.epochs_below_4
@@ -387,6 +424,10 @@ void run_fuse(const FuseArgs& a) {
                      " warning(s) say the result may not be trustworthy (listed above); "
                      "nothing written");
 
+  if (tight) {  // output.at positions: the LS epochs; gnss.withhold: scored like withheld fixes
+    lc = std::move(td.withheld);
+    lc.used = td.fixes;
+  }
   for (const Solved& s : runs) {
     const bool lag = s.mode == "fixed-lag";
     const std::vector<TightNodeInfo>* clocks = tight ? &s.nodes : nullptr;

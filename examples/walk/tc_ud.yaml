@@ -22,8 +22,8 @@ gnss:
   rover: ../../tests/data/rtklibexplorer_gnss_imu/walk_0827/gnss_1730.obs
   nav: ../../tests/data/rtklibexplorer_gnss_imu/walk_0827/gnss_1730.nav
   # No base: undifferenced. The nav file has no Klobuchar coefficients; RTKLIB's fallback set
-  # (DATA.md "Ionosphere coefficients"), once the gnss section has the key:
-  # iono_coeffs: [1.118e-08, -7.451e-09, -5.961e-08, 1.192e-07, 1.167e+05, -2.294e+05, -1.311e+05, 1.049e+06]
+  # (DATA.md "Ionosphere coefficients"):
+  iono_coeffs: [1.118e-08, -7.451e-09, -5.961e-08, 1.192e-07, 1.167e+05, -2.294e+05, -1.311e+05, 1.049e+06]
 prior:
   gyro_bias_deg_h: 2000              # consumer part, unknown turn-on bias
   accel_bias_mg: 10
@@ -32,4 +32,4 @@ init:
 solver:
   mode: batch
 output:
-  at: nodes                          # one node per rover epoch (4 Hz), as LC-SPP's positions
+  at: positions                      # every rover epoch with an LS fix (4 Hz), as LC-SPP's

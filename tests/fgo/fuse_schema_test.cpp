@@ -394,13 +394,15 @@ TEST(FuseSchema, EveryKeyHasADocLineAndOnePath) {
   EXPECT_GE(cat.rows().size(), 95u);
   // The printed configuration of a loose and of a tight run together hold every catalogued
   // key, but those that print only when given (a base position, an ENU origin, Klobuchar
-  // coefficients) and the whitening model (printed as the position_cov_scale it sets).
+  // coefficients, withhold windows) and the whitening model (printed as the position_cov_scale it
+  // sets).
   FuseConfig tight = documented_fuse_defaults();
   tight.coupling = Coupling::kTight;
   const YAML::Node printed[] = {YAML::Load(describe(d)), YAML::Load(describe(tight))};
   const std::set<std::string> only_when_given = {
       "gnss.base_llh_deg_m", "gnss.base_xyz_m",  "positions.origin_llh",      "positions.columns",
-      "init.llh_deg_m",      "init.heading_deg", "solver.position_whitening", "gnss.iono_coeffs"};
+      "init.llh_deg_m",      "init.heading_deg", "solver.position_whitening", "gnss.iono_coeffs",
+      "positions.withhold",  "gnss.withhold"};
   for (const schema::KeyRow& r : cat.rows()) {
     if (only_when_given.count(r.path)) continue;
     const size_t dot = r.path.find('.');

@@ -36,19 +36,17 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-/// A copy of an example run file in dir with its relative paths made absolute (the IMU file of
-/// tests/data, the positions file `spp_csv`).
+/// A copy of an example run file in dir with its relative paths made absolute (every file of
+/// tests/data, and the positions file `spp_csv` of the LC run files).
 fs::path example_copy(const std::string& name, const fs::path& data, const fs::path& spp_csv,
                       const fs::path& dir) {
   std::string t = slurp(kWalkExamples / name);
-  const auto swap = [&](const std::string& from, const std::string& to) {
-    const size_t at = t.find(from);
-    ASSERT_NE(at, std::string::npos) << name << ": " << from;
-    t.replace(at, from.size(), to);
-  };
-  swap("../../tests/data/rtklibexplorer_gnss_imu/walk_0827/imu_1730_sf.csv",
-       (data / "imu_1730_sf.csv").string());
-  swap("../../out/walk_spp.csv", spp_csv.string());
+  const std::string prefix = "../../tests/data/rtklibexplorer_gnss_imu/walk_0827/";
+  EXPECT_NE(t.find(prefix), std::string::npos) << name;
+  for (size_t at = t.find(prefix); at != std::string::npos; at = t.find(prefix, at))
+    t.replace(at, prefix.size(), data.string() + "/");
+  if (const size_t at = t.find("../../out/walk_spp.csv"); at != std::string::npos)
+    t.replace(at, std::string("../../out/walk_spp.csv").size(), spp_csv.string());
   const fs::path out = dir / name;
   std::ofstream(out) << t;
   return out;
@@ -144,7 +142,7 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
   EXPECT_EQ(s_ls.n, 528);
   EXPECT_EQ(s_lc.n, 523);
   // Measured 2026-12-23 (README): LC-SPP 3D mean 8.92 m, max 10.78 m; 2D mean 8.55 m, max
-  // 10.08 m; horizontal velocity RMS 0.319 m/s (SPP: 9.00 / 11.89, 8.49 / 10.95 m). The SPP error
+  // 10.08 m; horizontal velocity RMS 0.335 m/s (the antenna velocity; SPP: 9.00 / 11.89, 8.49 / 10.95 m). The SPP error
   // is a bias of metres (4 satellites, exactly determined; DATA.md), which no fusion can see;
   // the IMU removes the noise about it (SPP std 0.7 m horizontal, 1.9 m up). So: the fused mean
   // stays within 5 % of the SPP mean (the bias), the fused maxima fall below SPP's (3D by more
@@ -168,6 +166,81 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
     EXPECT_NEAR(in_win[k].mean3_m, lc_win[k].mean3_m, 1.0) << k;
     EXPECT_LE(in_win[k].mean3_m, 1.1 * measured_win_3d_m[k]) << k;
   }
+}
+
+/// Runs plnav ls (SPP) and plnav fuse on the example run files into dir; returns the SPP CSV.
+fs::path run_walk(const fs::path& data, const fs::path& dir,
+                  std::initializer_list<const char*> runs) {
+  const fs::path spp = dir / "walk_spp.csv";
+  EXPECT_EQ(test::run_plnav_logged(
+                fmt::format("ls --rover {} --nav {} --iono-coeffs {} --out {}",
+                            (data / "gnss_1730.obs").string(), (data / "gnss_1730.nav").string(),
+                            kIonoCoeffs, spp.string()),
+                dir / "ls.log"),
+            0)
+      << slurp(dir / "ls.log");
+  for (const char* name : runs) {
+    const fs::path cfg = example_copy(name, data, spp, dir);
+    EXPECT_EQ(test::run_plnav_logged(fmt::format("fuse --config {} --out {}", cfg.string(),
+                                                 (dir / (std::string(name) + ".csv")).string()),
+                                     dir / "fuse.log"),
+              0)
+        << slurp(dir / "fuse.log");
+  }
+  return spp;
+}
+
+// Issue 21's acceptance on the real walk: the undifferenced tight coupling (rover pseudoranges
+// and Doppler, no base; examples/walk/tc_ud.yaml) against LC-SPP (the same IMU set-up on plnav's
+// SPP fixes), both scored against the RTK reference at the same epochs.
+TEST(WalkTcUd, UndifferencedTightCouplingAgainstLcSpp) {
+  PLNAV_DATA_OR_SKIP(data, "rtklibexplorer_gnss_imu/walk_0827");
+  const fs::path dir = test::temp_dir("walk_tc_ud");
+  const fs::path spp = run_walk(
+      data, dir, {"lc_spp.yaml", "lc_spp_withhold.yaml", "tc_ud.yaml", "tc_ud_withhold.yaml"});
+  if (HasFailure()) return;
+  const auto t0 = read_trajectory(spp.string()).front().time.seconds();
+  const auto ref = read_trajectory((data / "gnss_1730_sf_ellh.pos").string());
+  const auto traj = [&](const char* name) {
+    return read_trajectory((dir / (std::string(name) + ".csv")).string());
+  };
+  const auto lc = traj("lc_spp.yaml"), tc = traj("tc_ud.yaml");
+  const auto lc_held = traj("lc_spp_withhold.yaml"), tc_held = traj("tc_ud_withhold.yaml");
+  const Score s_lc = score(lc, ref, t0, 0.0, 1e9), s_tc = score(tc, ref, t0, 0.0, 1e9);
+  log_score("LC-SPP, all epochs", s_lc);
+  log_score("TC-UD, all epochs", s_tc);
+  // Both write the 523 epochs with an SPP fix inside the IMU span (output.at positions).
+  EXPECT_EQ(s_tc.n, s_lc.n);
+  EXPECT_EQ(s_tc.n, 523);
+  // Measured 2026-12-23: TC-UD 3D mean 8.84 m against LC-SPP 8.92 m; 2D max 9.07 against
+  // 10.08 m; horizontal velocity RMS 0.155 against 0.335 m/s (0.46x). The position figures share
+  // the SPP bias of 4 exactly determined satellites (examples/walk/README.md): the acceptance is
+  // "not worse" (<=), which a TC that lost an epoch's geometry or its clock would break by
+  // metres. The velocity is where the Doppler acts: <= 0.5x, the issue's bound; the RTK
+  // reference's own velocity noise while walking is ~0.14 m/s (docs/evaluate.md), so no
+  // estimate scores far below it.
+  EXPECT_LE(s_tc.mean3_m, s_lc.mean3_m);
+  EXPECT_LE(s_tc.max2_m, s_lc.max2_m);
+  EXPECT_LE(s_tc.vh_rms_m_s, 0.5 * s_lc.vh_rms_m_s);
+  // All GNSS withheld 10 s every 30 s (gnss.withhold; LC-SPP: positions.withhold): the IMU bridges
+  // each window. Measured 3D means in the windows: TC-UD 8.96 / 8.23 / 9.04 m against LC-SPP
+  // 9.77 / 8.21 / 8.63 m, together 8.74 against 8.87 m (0.985x). Bound: the issue's 1.05x over
+  // the windows; per window 1.10x (measured up to 1.047x: a window's mean moves by decimetres
+  // with the start of its IMU-only drift about a bias of metres).
+  double tc_sum = 0.0, lc_sum = 0.0;
+  const double win_start_s[3] = {50.0, 80.0, 110.0};
+  for (int k = 0; k < 3; ++k) {
+    const Score a = score(tc_held, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
+    const Score b = score(lc_held, ref, t0, win_start_s[k], win_start_s[k] + 10.0);
+    log_score(fmt::format("TC-UD withheld, window {}", k + 1).c_str(), a);
+    log_score(fmt::format("LC-SPP withheld, window {}", k + 1).c_str(), b);
+    EXPECT_EQ(a.n, 40) << k;
+    EXPECT_EQ(b.n, 40) << k;
+    EXPECT_LE(a.mean3_m, 1.10 * b.mean3_m) << k;
+    tc_sum += a.mean3_m;
+    lc_sum += b.mean3_m;
+  }
+  EXPECT_LE(tc_sum, 1.05 * lc_sum);
 }
 
 }  // namespace

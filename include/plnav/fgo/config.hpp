@@ -60,7 +60,8 @@ enum class OutputAt { kNodes, kPositions, kImu, kFile };
 enum class FixedLagOutput { kCausal, kLagged, kBoth };
 
 /// A span of position epochs that is withheld from the smoother and scored instead
-/// (positions.withhold): start_s seconds after the first position epoch, duration_s long.
+/// (positions.withhold; tight coupling: gnss.withhold, the GNSS epochs of the span): start_s
+/// seconds after the first position (rover) epoch, duration_s long.
 struct WithholdSpan {
   double start_s = 0.0, duration_s = 0.0;
 };
@@ -74,7 +75,7 @@ struct FuseConfig {
   bool imu_time_utc = false;
   /// How the positions file is read (format, quality filter, ENU/NED origin, sigma override).
   PositionReadOptions positions_read;
-  std::vector<WithholdSpan> withhold;  ///< positions.withhold
+  std::vector<WithholdSpan> withhold;  ///< positions.withhold or gnss.withhold
   /// positions.start_s / end_s: use only epochs in [start_s, end_s] seconds after the file's
   /// first epoch (end 0 = to the end); a run can start mid-recording, e.g. in motion.
   double positions_start_s = 0.0, positions_end_s = 0.0;

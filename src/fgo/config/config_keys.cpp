@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "config_keys.hpp"
+#include "plnav/core/limits.hpp"
 #include "plnav/core/position_key.hpp"
 #include "plnav/core/schema.hpp"
 
@@ -64,6 +65,40 @@ std::string file_of(const yaml::Reader& r, const YAML::Node& n, const std::strin
   const std::string p = r.string(n, what);
   if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
   return (std::filesystem::path(r.file()).parent_path() / p).string();
+}
+
+Custom withhold_key(std::vector<WithholdSpan>& spans, std::string_view doc) {
+  return {"s", "list of {start_s >= 0, duration_s > 0}", doc,
+          [&spans](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
+            if (!n.IsSequence())
+              r.fail_key(n, "withhold", "must be a list of {start_s, duration_s} maps");
+            const yaml::Reader w = r.at("withhold");
+            spans.clear();
+            for (const YAML::Node& e : n) {
+              if (!e.IsMap())
+                w.fail_key(e, "withhold", "each entry must be a map {start_s, duration_s}");
+              w.check_keys(e, {"start_s", "duration_s"});
+              WithholdSpan span;
+              span.start_s = w.number(w.require(e, "start_s"), "start_s",
+                                      yaml::nonneg(limits::kMaxDuration_s), "s");
+              span.duration_s = w.number(w.require(e, "duration_s"), "duration_s",
+                                         yaml::positive(limits::kMaxDuration_s), "s");
+              spans.push_back(span);
+            }
+          },
+          [&spans] {
+            if (spans.empty()) return std::optional<YAML::Node>();  // none: not printed
+            YAML::Node list(YAML::NodeType::Sequence);
+            list.SetStyle(YAML::EmitterStyle::Flow);
+            for (const WithholdSpan& s : spans) {
+              YAML::Node e(YAML::NodeType::Map);
+              e.SetStyle(YAML::EmitterStyle::Flow);
+              e["start_s"] = number_node(s.start_s);
+              e["duration_s"] = number_node(s.duration_s);
+              list.push_back(e);
+            }
+            return std::optional<YAML::Node>(list);
+          }};
 }
 
 }  // namespace plnav::fgo::fuse_keys

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -34,6 +35,9 @@ void read_base_position(const yaml::Reader& r, const YAML::Node& gnss, GnssInput
 /// printed), line receives the key's line.
 schema::Custom llh(const std::string& key, Eigen::Vector3d& v, std::string_view doc,
                    bool* has = nullptr, long* line = nullptr);
+/// A withhold key (positions.withhold, gnss.withhold): a list of {start_s, duration_s} windows
+/// into spans, not printed when empty; doc is the key's docs line.
+schema::Custom withhold_key(std::vector<WithholdSpan>& spans, std::string_view doc);
 /// The robust_loss key of a section.
 void loss_key(schema::Visitor& v, RobustLoss& loss, std::string_view doc);
 /// A file name relative to the YAML file (as schema::YamlRead::path resolves it).

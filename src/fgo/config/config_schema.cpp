@@ -200,41 +200,12 @@ void positions_section(schema::Visitor& v, FuseConfig& c) {
              "PDOP), so the smoother weights a poor-geometry fix down by itself; a cap throws the "
              "fix away, which only pays when the LS covariance cannot be trusted (e.g. exactly "
              "determined 4-signal fixes with PDOP in the tens, whose residuals no χ² test checks)");
-    v.custom(
-        "withhold",
-        {"s", "list of {start_s >= 0, duration_s > 0}",
-         "`[{start_s, duration_s}, ...]`: the fixes in [start_s, start_s + duration_s) after the "
-         "file's first epoch with a position (before the quality filters) are withheld from the "
-         "smoother and scored against the output, in total and per window (\"Withheld windows\")",
-         [&c](const yaml::Reader& r, const YAML::Node&, const YAML::Node& n) {
-           if (!n.IsSequence())
-             r.fail_key(n, "withhold", "must be a list of {start_s, duration_s} maps");
-           const yaml::Reader w = r.at("withhold");
-           c.withhold.clear();
-           for (const YAML::Node& e : n) {
-             if (!e.IsMap())
-               w.fail_key(e, "withhold", "each entry must be a map {start_s, duration_s}");
-             w.check_keys(e, {"start_s", "duration_s"});
-             WithholdSpan span;
-             span.start_s =
-                 w.number(w.require(e, "start_s"), "start_s", nonneg(limits::kMaxDuration_s), "s");
-             span.duration_s = w.number(w.require(e, "duration_s"), "duration_s",
-                                        positive(limits::kMaxDuration_s), "s");
-             c.withhold.push_back(span);
-           }
-         },
-         [&c] {
-           YAML::Node list(YAML::NodeType::Sequence);
-           list.SetStyle(YAML::EmitterStyle::Flow);
-           for (const WithholdSpan& s : c.withhold) {
-             YAML::Node e(YAML::NodeType::Map);
-             e.SetStyle(YAML::EmitterStyle::Flow);
-             e["start_s"] = number_node(s.start_s);
-             e["duration_s"] = number_node(s.duration_s);
-             list.push_back(e);
-           }
-           return std::optional<YAML::Node>(list);
-         }});
+    v.custom("withhold",
+             withhold_key(c.withhold,
+                          "`[{start_s, duration_s}, ...]`: the fixes in [start_s, start_s + "
+                          "duration_s) after the file's first epoch with a position (before the "
+                          "quality filters) are withheld from the smoother and scored against the "
+                          "output, in total and per window (\"Withheld windows\")"));
     v.number("start_s", c.positions_start_s, nonneg(limits::kMaxDuration_s), "s",
              "use only epochs this long after the file's first epoch with a position, before the "
              "quality filters (closed: [start_s, end_s]; \"Withheld windows\")");

@@ -60,6 +60,13 @@ void gnss_section(schema::Visitor& v, FuseConfig& c) {
   v.path("base", g.base_file,
          "RINEX observation file of the base; absent: undifferenced, the rover alone "
          "(\"Undifferenced\": class defaults of the rover alone)");
+  v.custom(
+      "withhold",
+      withhold_key(c.withhold,
+                   "`[{start_s, duration_s}, ...]`: no GNSS measurement of the rover epochs in "
+                   "[start_s, start_s + duration_s) after the rover file's first epoch is used "
+                   "(the IMU bridges them); the LS fixes of those epochs are scored against "
+                   "the output, in total and per window (\"Withheld windows\")"));
   v.path("pl_config", g.pl_config_file, "pseudolite configuration (docs/models.md); empty: none");
   v.custom("nav", {"path", "a path or a list of paths", "broadcast navigation file(s)",
                    [&g](const yaml::Reader& r, const YAML::Node&, const YAML::Node& nav) {
