@@ -111,10 +111,12 @@ std::string estimator_options(const exp::Experiment& e) {
   for (const double v :
        {t.clock_white_frequency_m_sqrt_s, t.clock_random_walk_frequency_m_s_sqrt_s, t.prior_clock_m,
         t.prior_clock_drift_m_s, t.pl_bias_rw_m_sqrt_s, t.prior_pl_bias_m, t.loss_scale,
-        t.pseudorange_sigma_scale, t.doppler_sigma_m_s})
+        t.pseudorange_sigma_scale, t.doppler_sigma_m_s, t.system_bias_rw_m_sqrt_s,
+        t.prior_system_bias_m, t.pl_clock_rw_m_sqrt_s, t.prior_pl_clock_m})
     add("tight", v);
   add("tight.doppler", t.use_doppler);
   add("tight.estimate_pl_bias", t.estimate_pl_bias);
+  add("tight.estimate_pl_clock", t.estimate_pl_clock);
   s += "classes " + e.classes.rover_class + " " + e.classes.base_class + "\n";
   return s;
 }

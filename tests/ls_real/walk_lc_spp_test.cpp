@@ -142,14 +142,14 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
   EXPECT_EQ(s_ls.n, 528);
   EXPECT_EQ(s_lc.n, 523);
   // Measured 2026-12-23 (README): LC-SPP 3D mean 8.92 m, max 10.78 m; 2D mean 8.55 m, max
-  // 10.08 m; horizontal velocity RMS 0.335 m/s (the antenna velocity; SPP: 9.00 / 11.89, 8.49 / 10.95 m). The SPP error
-  // is a bias of metres (4 satellites, exactly determined; DATA.md), which no fusion can see;
-  // the IMU removes the noise about it (SPP std 0.7 m horizontal, 1.9 m up). So: the fused mean
-  // stays within 5 % of the SPP mean (the bias), the fused maxima fall below SPP's (3D by more
-  // than 0.5 m, measured 1.1 m), and the figures stay within 10 % of the measured ones (fixed
-  // files; the bound of every README figure), so that the tight coupling's acceptance ("TC-UD
-  // 3D mean <= LC-SPP's, 2D max <= LC-SPP's, velocity RMS <= 0.5x") compares with what is
-  // stated.
+  // 10.08 m; horizontal velocity RMS 0.335 m/s (the antenna velocity; SPP: 9.00 / 11.89, 8.49
+  // / 10.95 m). The SPP error is a bias of metres (4 satellites, exactly determined; DATA.md),
+  // which no fusion can see; the IMU removes the noise about it (SPP std 0.7 m horizontal, 1.9 m
+  // up). So: the fused mean stays within 5 % of the SPP mean (the bias), the fused maxima fall
+  // below SPP's (3D by more than 0.5 m, measured 1.1 m), and the figures stay within 10 % of the
+  // measured ones (fixed files; the bound of every README figure), so that the tight coupling's
+  // acceptance ("TC-UD 3D mean <= LC-SPP's, 2D max <= LC-SPP's, velocity RMS <= 0.5x") compares
+  // with what is stated.
   EXPECT_NEAR(s_lc.mean3_m, s_ls.mean3_m, 0.05 * s_ls.mean3_m);
   EXPECT_LT(s_lc.max3_m, s_ls.max3_m - 0.5);
   EXPECT_LT(s_lc.max2_m, s_ls.max2_m);
