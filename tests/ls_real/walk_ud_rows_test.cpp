@@ -1,10 +1,10 @@
 // The undifferenced TC rows (plnav/gnss/signal_epochs.hpp) on the real rtklibexplorer walk (u-blox
-// F9P rover, 4 Hz, real Doppler): at the RTK reference positions and velocities (RTKLIB
-// gnss_1730_sf.pos, Q = 1/2, cm-level; the 5 cm lever arm is below what is checked) the
+// F9P rover, 4 Hz, real Doppler): at the RTK reference positions and velocities (RTKLIB .pos,
+// Q = 1/2, cm-level, with ellipsoidal heights: gnss_1730_sf_ellh.pos, DATA.md; the 5 cm lever
+// arm is below what is checked) the
 // pseudorange residuals observed − constant − |tx − p| of one epoch must share one receiver clock,
 // the range-rate residuals one clock drift, and the clock must move by that drift from epoch to
-// epoch. Needs the walk's raw GNSS (gnss_1730.obs / gnss_1730.nav: `convbin -r ubx -v 3.04 -od
-// -os` of gnss_1730.ubx) in the data folder; skipped while those files are absent.
+// epoch. And a u-blox 1 ms clock jump injected into the rover is found once and repaired.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -16,11 +16,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/clock_jump_inject.hpp"
 #include "common/test_data.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 #include "plnav/gnss/atmosphere.hpp"
 #include "plnav/gnss/signal_epochs.hpp"
+#include "plnav/io/trajectory.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
 
@@ -28,41 +30,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RefPoint {
-  double t_s = 0.0;
-  Eigen::Vector3d p_ecef_m, v_ecef_m_s;
-};
-
-/// RTKLIB .pos with velocities: GPST date time, lat lon h, Q, ns, 6 sigmas, age, ratio, vn ve vu.
-std::vector<RefPoint> read_pos(const fs::path& path) {
-  std::vector<RefPoint> out;
-  std::ifstream f(path);
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '%') continue;
-    std::istringstream is(line);
-    CalendarTime c;
-    char sep = 0;
-    std::string date, time;
-    double q = 0, skip = 0, vn = 0, ve = 0, vu = 0;
-    Llh l;
-    is >> date >> time >> l.lat_deg >> l.lon_deg >> l.h_m >> q;
-    for (int i = 0; i < 9; ++i)
-      is >> skip;
-    is >> vn >> ve >> vu;
-    if (!is || q > 2) continue;
-    std::istringstream ds(date), ts(time);
-    ds >> c.year >> sep >> c.month >> sep >> c.day;
-    ts >> c.hour >> sep >> c.minute >> sep >> c.second;
-    RefPoint r;
-    r.t_s = GpsTime::from_calendar(c).seconds();
-    r.p_ecef_m = ecef_from_llh(l);
-    r.v_ecef_m_s = rot_enu_from_ecef(l).transpose() * Eigen::Vector3d(ve, vn, vu);
-    out.push_back(r);
-  }
-  return out;
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -74,13 +41,8 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, size_t(q * double(v.size())))];
 }
 
-TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
-  PLNAV_DATA_OR_SKIP(dir, "rtklibexplorer_gnss_imu");
-  const fs::path w = dir / "walk_0827";
-  if (!fs::exists(w / "gnss_1730.obs") || !fs::exists(w / "gnss_1730.nav"))
-    GTEST_SKIP() << "the walk's raw GNSS (gnss_1730.obs, gnss_1730.nav) is not in " << w;
-  const RinexObs rover = read_rinex_obs((w / "gnss_1730.obs").string());
-  const NavData nav = read_rinex_nav((w / "gnss_1730.nav").string());
+/// The walk's undifferenced rows (RTKLIB's default Klobuchar set: the nav file has none).
+std::vector<GnssEpoch> walk_rows(const RinexObs& rover, const NavData& nav, SignalRowCounts* cnt) {
   const EphemerisStore eph(nav);
   LsInputs in;
   in.rover = &rover;
@@ -88,7 +50,6 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
   in.klobuchar = nav.klobuchar;
   LsRunOptions lo;
   lo.keep_rows = true;
-  // The nav file has no ION ALPHA/BETA: RTKLIB's default Klobuchar set (rtkcmn.c ion_default).
   lo.klobuchar_override = parse_klobuchar(
       "0.1118E-07,-0.7451E-08,-0.5961E-07,0.1192E-06,"
       "0.1167E+06,-0.2294E+06,-0.1311E+06,0.1049E+07",
@@ -96,9 +57,18 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
   const LsRun ls = run_least_squares(in, lo);
   SignalRowOptions so;
   so.doppler_sigma_m_s = 0.1;
+  return signal_epochs(ls, in, lo, so, cnt);
+}
+
+TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
+  PLNAV_DATA_OR_SKIP(dir, "rtklibexplorer_gnss_imu");
+  const fs::path w = dir / "walk_0827";
+  const RinexObs rover = read_rinex_obs((w / "gnss_1730.obs").string());
+  const NavData nav = read_rinex_nav((w / "gnss_1730.nav").string());
   SignalRowCounts cnt;
-  const std::vector<GnssEpoch> ep = signal_epochs(ls, in, lo, so, &cnt);
-  const std::vector<RefPoint> ref = read_pos(w / "gnss_1730_sf.pos");
+  const std::vector<GnssEpoch> ep = walk_rows(rover, nav, &cnt);
+  const std::vector<TrajectoryPoint> ref = read_trajectory((w / "gnss_1730_sf_ellh.pos").string());
+  ASSERT_TRUE(ref.front().has_velocity);
   ASSERT_GT(ref.size(), 400u);
   std::vector<double> spreads, rate_spreads, clock_steps;
   double prev_t = 0.0, prev_clock = 0.0, prev_drift = 0.0;
@@ -108,14 +78,14 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
   std::map<std::string, long> per_signal_n;
   for (const GnssEpoch& e : ep) {
     ASSERT_TRUE(e.undifferenced);
-    while (j < ref.size() && ref[j].t_s < e.t_s - 0.005)
+    while (j < ref.size() && ref[j].time.seconds() < e.t_s - 0.005)
       ++j;
-    if (j == ref.size() || std::abs(ref[j].t_s - e.t_s) > 0.005) {
+    if (j == ref.size() || std::abs(ref[j].time.seconds() - e.t_s) > 0.005) {
       have_prev = false;
       continue;
     }
     if (e.pseudoranges.size() < 4 || e.range_rates.size() < 4) continue;
-    const RefPoint& r = ref[j];
+    const TrajectoryPoint& r = ref[j];
     std::vector<double> res, rate;
     for (const PseudorangeRow& p : e.pseudoranges)
       res.push_back(p.observed_m - p.constant_m -
@@ -158,15 +128,51 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
       quantile(rate_spreads, 0.95), quantile(rate_spreads, 1.0), median(clock_steps),
       quantile(clock_steps, 0.95), quantile(clock_steps, 1.0));
   // Measured (4 GPS satellites, F9P walking, broadcast orbits and clocks, RTKLIB's default
-  // Klobuchar): pseudorange 95% 8.7 m, set by G23 sitting 8 m below the others over the whole
-  // walk (G10 −0.1, G27 −0.4, G32 +3.1 m: broadcast orbit/clock and ionosphere-model errors of
-  // one satellite); range rate 95% 0.56 m/s (walking multipath); clock step 95% 0.43 m per
-  // 0.25 s. A model error in the rows (the sign of c·dt_sat, TGD, a missing Sagnac rotation:
-  // tens of m to km; the satellite clock drift or velocity: m/s) exceeds each bound.
+  // Klobuchar of 2004 in a 2025 solar-maximum sky): pseudorange 95% 10.4 m, set by G23 sitting
+  // 9.6 m and G10 4.7 m below the median over the whole walk (G27 +3.1 m: per-satellite
+  // ionosphere-model and broadcast errors, the SPP bias of examples/walk/README.md); range rate
+  // 95% 0.57 m/s (walking multipath); clock step 95% 0.08 m per 0.25 s. A model error in the
+  // rows (the sign of c·dt_sat, TGD, a missing Sagnac rotation: tens of m to km; the satellite
+  // clock drift or velocity: m/s) exceeds each bound.
   EXPECT_LT(quantile(spreads, 0.95), 12.0);
   EXPECT_LT(quantile(rate_spreads, 0.95), 1.0);
   EXPECT_LT(quantile(clock_steps, 0.95), 1.0);
   EXPECT_TRUE(cnt.clock_jumps.empty()) << describe_clock_jumps(cnt.clock_jumps);
+}
+
+// u-blox receivers keep their clock within a window by 1 ms steps of code and phase (not of the
+// Doppler): on the absolute clock of the undifferenced rows the detector finds the one injected
+// and the repaired rows equal the clean ones (docs/fgo.md "Clock jumps").
+TEST(WalkUndifferencedRows, InjectedClockJumpFoundOnceAndRepaired) {
+  PLNAV_DATA_OR_SKIP(dir, "rtklibexplorer_gnss_imu");
+  const fs::path w = dir / "walk_0827";
+  RinexObs rover = read_rinex_obs((w / "gnss_1730.obs").string());
+  const NavData nav = read_rinex_nav((w / "gnss_1730.nav").string());
+  SignalRowCounts clean_cnt, jump_cnt;
+  const std::vector<GnssEpoch> clean = walk_rows(rover, nav, &clean_cnt);
+  const GpsTime at = rover.epochs[rover.epochs.size() / 2].time;
+  ASSERT_GT(test::inject_clock_jump(rover, at, 1), 0);
+  const std::vector<GnssEpoch> jumped = walk_rows(rover, nav, &jump_cnt);
+  EXPECT_TRUE(clean_cnt.clock_jumps.empty()) << describe_clock_jumps(clean_cnt.clock_jumps);
+  ASSERT_EQ(jump_cnt.clock_jumps.size(), 1u) << describe_clock_jumps(jump_cnt.clock_jumps);
+  EXPECT_NEAR(jump_cnt.clock_jumps[0].t_s, at.seconds(), 1e-3);
+  EXPECT_EQ(jump_cnt.clock_jumps[0].step_ms, 1);
+  ASSERT_EQ(clean.size(), jumped.size());
+  long compared = 0, flagged = 0;
+  for (size_t k = 0; k < clean.size(); ++k) {
+    flagged += jumped[k].clock_jump_repaired ? 1 : 0;
+    ASSERT_EQ(clean[k].pseudoranges.size(), jumped[k].pseudoranges.size()) << k;
+    // Repaired: the clean pseudoranges (sums of ~2e7 m and 3e5 m steps: < 1 um of rounding).
+    for (size_t i = 0; i < clean[k].pseudoranges.size(); ++i, ++compared)
+      EXPECT_NEAR(jumped[k].pseudoranges[i].observed_m, clean[k].pseudoranges[i].observed_m, 1e-6)
+          << k << " " << clean[k].pseudoranges[i].signal;
+    // The Doppler does not jump: the range rates are untouched.
+    ASSERT_EQ(clean[k].range_rates.size(), jumped[k].range_rates.size()) << k;
+    for (size_t i = 0; i < clean[k].range_rates.size(); ++i)
+      EXPECT_EQ(jumped[k].range_rates[i].observed_m_s, clean[k].range_rates[i].observed_m_s);
+  }
+  EXPECT_EQ(flagged, 1);
+  EXPECT_GT(compared, 1000);
 }
 
 }  // namespace
