@@ -194,6 +194,9 @@ TightData load_tight(const FuseConfig& c, const std::string& config_file) {
   if (!g.all_pls && !g.pls.empty() && !in.pl_config)
     throw InputError(config_file, 0, "gnss.pls names pseudolites but gnss.pl_config is missing");
   lo.estimate_pl_bias = c.tight.estimate_pl_bias;
+  // Undifferenced with PL clock states: the LS start values give each PL its own clock too (a
+  // km-sized PL clock taken as 0 would corrupt the fixes that start the solver).
+  lo.pl_clock_per_pl = !sd && c.tight.estimate_pl_clock;
   lo.keep_rows = true;
   if (sd) {
     // The base position used against an SPP of the base's own observations (issue 20 item 4).

@@ -237,7 +237,9 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
       const double model_m = pr.pseudorange_m - pr.geometric_range_m;
       m.correction_m = sd_ ? (pr.tropo_m - g.base_atmosphere_m) - g.base_range_m : model_m;
       m.sigma_m = g.pl->sigma_m.value_or(ls.pl_sigma_m) * (sd_ ? kSdSigmaFactor : 1.0);
-      m.clock_group = opt_.estimate_pl_bias ? 1 : 0;
+      m.clock_group = opt_.pl_clock_per_pl    ? kPlClockGroupBase + g.pl->sat.prn
+                      : opt_.estimate_pl_bias ? 1
+                                              : 0;
       m.tropo_at_linearisation_m = pr.tropo_m;
       m.tropo_per_m = pr.geometric_range_m > 0.0 ? pr.tropo_m / pr.geometric_range_m : 0.0;
       c.elevation_rad = m.elevation_rad = pr.elevation_rad;

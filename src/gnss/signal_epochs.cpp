@@ -111,8 +111,8 @@ bool ud_pseudorange(const LsMeasurement& m, const LsInputs& in, const SignalRowO
                            "clock (give clock_bias_m for a synchronised PL, or set "
                            "tight.estimate_pl_clock: true)");
     }
-    // A known clock (clock_bias_m) is inside correction_m; with a PL clock state the state is
-    // the clock minus clock_bias_m.
+    // A known clock (clock_bias_m) is inside correction_m as −clock_bias_m (a PL ahead of GPS
+    // shortens its pseudoranges); with a PL clock state the state is clock_bias_m − c·dt_pl.
   } else if (m.clock_group >= 2) {
     p.bias = RowBias::kSystem;
     p.bias_name = std::string(1, system_letter(m.id.sys));
@@ -183,6 +183,12 @@ std::vector<GnssEpoch> signal_epochs(const LsRun& run, const LsInputs& in, const
       }
       e.pseudoranges.push_back(p);
       RangeRateRow rr;
+      // An unsynchronised PL's oscillator offset (a TCXO's 1e-6: 300 m/s) is in its undifferenced
+      // Doppler and has no state: its range rate would pull the drift and the velocity.
+      if (o.use_doppler && p.bias == RowBias::kPlClock) {
+        ++cnt.skipped["doppler_pl_clock_drift_unknown"];
+        continue;
+      }
       if (o.use_doppler && range_rate(m, p.signal, in, sd, o.doppler_sigma_m_s, rr, cnt))
         e.range_rates.push_back(rr);
     }

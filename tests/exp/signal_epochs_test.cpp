@@ -231,6 +231,43 @@ TEST(SignalEpochs, UndifferencedRowsShareOneClockAtTheTruth) {
   EXPECT_LT(max_step, 5.0);
 }
 
+// Unsynchronised PLs in one receiver: with a clock unknown per PL (pl_clock_per_pl) each PL row
+// is absorbed by its own unknown, so the LS fixes are those of the satellites alone; and the
+// rows of a PL with a clock state carry no range rate (its oscillator offset has no state).
+TEST(SignalEpochs, PerPlClocksLeaveTheLsFixesToTheSatellites) {
+  const Sim& s = Sim::get();
+  const LsInputs in = spp_inputs(s.rec);
+  LsRunOptions with = row_options(s.e);
+  with.pl_clock_per_pl = true;
+  LsRunOptions without = row_options(s.e);
+  without.selection.all_pls = false;
+  without.selection.pls.clear();
+  const LsRun a = run_least_squares(in, with), b = run_least_squares(in, without);
+  ASSERT_EQ(a.epochs.size(), b.epochs.size());
+  long both = 0, pl_rows = 0;
+  double max_diff_m = 0.0;
+  for (size_t k = 0; k < a.epochs.size(); ++k) {
+    for (const LsMeasurement& m : a.epochs[k].rows)
+      pl_rows += m.kind == TransmitterKind::kPseudolite ? 1 : 0;
+    if (!has_position(a.epochs[k].status) || !has_position(b.epochs[k].status)) continue;
+    max_diff_m = std::max(max_diff_m,
+                          (a.epochs[k].solution.p_ecef_m - b.epochs[k].solution.p_ecef_m).norm());
+    ++both;
+  }
+  EXPECT_GT(pl_rows, 100);
+  EXPECT_GT(both, 100);
+  // Both iterate to LsOptions::convergence_m (1e-4 m) along different paths.
+  EXPECT_LT(max_diff_m, 1e-3);
+  SignalRowCounts cnt;
+  const std::vector<GnssEpoch> ep = signal_epochs(a, in, with, SignalRowOptions{}, &cnt);
+  long pl_rates = 0;
+  for (const GnssEpoch& e : ep)
+    for (const RangeRateRow& r : e.range_rates)
+      pl_rates += r.tx_vel_m_s.isZero() ? 1 : 0;
+  EXPECT_EQ(pl_rates, 0);
+  EXPECT_EQ(cnt.skipped["doppler_pl_clock_drift_unknown"], pl_rows);
+}
+
 // Bad input: a rover file without D1C keeps its pseudoranges and counts the missing range rates.
 TEST(SignalEpochs, RoverWithoutDopplerKeepsThePseudoranges) {
   const Sim& s = Sim::get();
@@ -246,10 +283,13 @@ TEST(SignalEpochs, RoverWithoutDopplerKeepsThePseudoranges) {
   in.rover = &rover;
   const LsRun b = run_least_squares(in, lo);
   (void)signal_epochs(b, in, lo, SignalRowOptions{}, &without);
-  EXPECT_GT(with.range_rates, 500);
+  // Seed 1: 444 satellite range rates (the PL rows, with clock states, never carry one).
+  EXPECT_GT(with.range_rates, 400);
   EXPECT_EQ(without.range_rates, 0);
   EXPECT_EQ(without.pseudoranges, with.pseudoranges);
-  EXPECT_EQ(without.skipped["doppler_missing"], with.pseudoranges);
+  const long pl_rows = with.skipped["doppler_pl_clock_drift_unknown"];
+  EXPECT_GT(pl_rows, 100);
+  EXPECT_EQ(without.skipped["doppler_missing"], with.pseudoranges - pl_rows);
 }
 
 // Bad input: a nav file without one satellite: its signals never become rows, counted by name.

@@ -33,6 +33,10 @@ namespace plnav {
 
 struct PseudoliteConfig;
 
+/// First clock group of the per-pseudolite clock unknowns (LsRunOptions::pl_clock_per_pl):
+/// above the satellite-system groups (2 + system index).
+inline constexpr int kPlClockGroupBase = 1000;
+
 /// What sent a signal.
 enum class TransmitterKind : uint8_t { kSatellite, kPseudolite };
 

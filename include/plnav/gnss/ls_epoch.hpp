@@ -37,6 +37,11 @@ struct LsRunOptions {
   /// unsynchronised PLs; in single differences (the PL clock cancels) a rover/base receiver
   /// hardware-delay difference between the GPS and the PL channels.
   bool estimate_pl_bias = false;
+  /// Give every pseudolite its own clock unknown (clock group kPlClockGroupBase + its RINEX
+  /// PRN): unsynchronised PLs with clocks of their own, whose rows then carry no position
+  /// information within one epoch. The undifferenced tight coupling's LS start values when it
+  /// estimates the PL clocks (tight.estimate_pl_clock). Takes precedence over estimate_pl_bias.
+  bool pl_clock_per_pl = false;
   /// Give every non-GPS satellite system its own bias unknown (clock group 2 + system index):
   /// GPS-Galileo time offset and receiver inter-system biases. Only matters with --systems GE.
   bool estimate_system_bias = true;

@@ -25,7 +25,9 @@ enum class RowBias {
   /// Undifferenced: the inter-system bias of a satellite system other than GPS (Galileo: time
   /// offset + receiver delays), one state per system.
   kSystem,
-  /// Undifferenced: the clock of one unsynchronised pseudolite (m), one state per PL.
+  /// Undifferenced: the clock of one unsynchronised pseudolite, one state per PL: the state is
+  /// clock_bias_m − c·dt_pl (m), pl.yaml's value minus the PL's true clock (a PL ahead of GPS
+  /// shortens its pseudoranges), 0 when pl.yaml's value is right.
   kPlClock,
 };
 
