@@ -36,6 +36,15 @@ struct FuseArgs {
   bool timing = false;
 };
 
+/// Index of the first gnss.withhold / positions.withhold window holding since_s (seconds after
+/// the origin; half-open windows), -1 for none.
+int withhold_window(const std::vector<WithholdSpan>& spans, double since_s) {
+  for (size_t w = 0; w < spans.size(); ++w)
+    if (since_s >= spans[w].start_s && since_s < spans[w].start_s + spans[w].duration_s)
+      return static_cast<int>(w);
+  return -1;
+}
+
 Fixes load_fixes(const FuseConfig& c) {
   PositionReadReport report;
   const std::vector<PositionMeasurement> m =
@@ -63,17 +72,13 @@ Fixes load_fixes(const FuseConfig& c) {
     if (!p.has_cov)
       throw InputError(c.positions_file, 0,
                        "positions carry no covariance: set positions.sigma_h_m (and sigma_u_m)");
-    // Half-open windows [start_s, start_s + duration_s) after the origin t0.
-    const auto held =
-        std::find_if(c.withhold.begin(), c.withhold.end(), [&](const WithholdSpan& w) {
-          return since >= w.start_s && since < w.start_s + w.duration_s;
-        });
+    const int held = withhold_window(c.withhold, since);
     const PositionFix f{p.time.seconds(), p.p_ecef_m, p.cov_ecef_m2};
-    if (held == c.withhold.end()) {
+    if (held < 0) {
       out.used.push_back(f);
     } else {
       out.withheld.push_back(f);
-      out.withheld_window.push_back(static_cast<int>(held - c.withhold.begin()));
+      out.withheld_window.push_back(held);
       out.withheld_v_ecef_m_s.push_back(p.has_velocity ? std::optional(p.v_ecef_m_s)
                                                        : std::nullopt);
     }
@@ -112,15 +117,6 @@ struct TightData {
   /// gnss.withhold: the LS fixes of the withheld epochs (scored, not used) and their windows.
   Fixes withheld;
 };
-
-/// Index of the first gnss.withhold / positions.withhold window holding since_s (seconds after
-/// the origin; half-open windows), -1 for none.
-int withhold_window(const std::vector<WithholdSpan>& spans, double since_s) {
-  for (size_t w = 0; w < spans.size(); ++w)
-    if (since_s >= spans[w].start_s && since_s < spans[w].start_s + spans[w].duration_s)
-      return static_cast<int>(w);
-  return -1;
-}
 
 /// gnss.withhold: the epochs (and LS fixes) in the windows leave the run; the fixes are kept in
 /// d.withheld for the score. The origin is the rover file's first epoch.

@@ -42,7 +42,7 @@ class JumpRepair {
     offsets.reserve(e.pseudoranges.size());
     for (const PseudorangeRow& s : e.pseudoranges) {
       if (!have_p_ || s.bias == RowBias::kPlClock) continue;  // no antenna / an unknown clock
-      offsets.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_).norm());
+      offsets.push_back(clock_residual_m(s, p_));
     }
     const ClockJumpDecision d = det_.add(e.t_s, offsets, budget_m);
     if (d.kind == ClockJumpKind::kJump || d.kind == ClockJumpKind::kUndecidable)

@@ -51,6 +51,13 @@ struct PseudorangeRow {
   double sigma_m = 1.0;      ///< Sigma of the row (m), the LS weighting; > 0.
 };
 
+/// observed − constant − range_scale·|tx − p_ant| of a row at the antenna position
+/// p_ant_ecef_m (ECEF, m): its clock (+ bias) plus noise, the start values' and the clock-jump
+/// detector's measure (m).
+inline double clock_residual_m(const PseudorangeRow& r, const Eigen::Vector3d& p_ant_ecef_m) {
+  return r.observed_m - r.constant_m - r.range_scale * (r.tx_ecef_m - p_ant_ecef_m).norm();
+}
+
 /// One range-rate row (m/s): observed = u·(v_tx − v_ant) − constant + drift + e, u the unit
 /// vector from the antenna to the transmitter, drift the (relative) receiver clock drift.
 struct RangeRateRow {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
 
+#include "../graph/tc_graph.hpp"
 #include "plnav/core/gps_time.hpp"
 
 namespace plnav::fgo::detail {
@@ -25,11 +26,13 @@ long window_dof(const SlidingWindow& w) {
   return rows - static_cast<long>(nodes.size()) * w.dim();
 }
 
-double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs,
+double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs, const TightOptions& tight,
                              const Eigen::Vector3d& p_ant_ecef_m) {
-  if (prs.size() < 4) return -1.0;
   Eigen::Matrix4d N = Eigen::Matrix4d::Zero();
+  int used = 0;
   for (const PseudorangeRow& r : prs) {
+    if (bias_estimated(r, tight)) continue;
+    ++used;
     const Eigen::Vector3d los = p_ant_ecef_m - r.tx_ecef_m;
     const double range_m = los.norm(), sigma_m = r.sigma_m;
     if (!(range_m > 0.0) || !(sigma_m > 0.0)) return -1.0;
@@ -37,6 +40,7 @@ double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs,
     h << los / range_m, 1.0;
     N += h * h.transpose() / (sigma_m * sigma_m);
   }
+  if (used < 4) return -1.0;
   const Eigen::LDLT<Eigen::Matrix4d> ldlt(N);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return -1.0;
   const Eigen::Matrix4d C = ldlt.solve(Eigen::Matrix4d::Identity());

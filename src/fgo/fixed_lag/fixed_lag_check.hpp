@@ -57,9 +57,11 @@ class JumpReach {
 
 /// Per-axis position variance (m^2) an LS fix from a tightly coupled epoch's pseudoranges would
 /// have at p_ant_ecef_m (position + clock, the rows' sigma_m as the factors weight them): the
-/// new node's measurement
-/// variance of the jump check. < 0 with fewer than 4 pseudoranges or a singular geometry.
-double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs,
+/// new node's measurement variance of the jump check. Rows with an estimated bias state
+/// (bias_estimated: a system bias, a PL clock) are left out, conservatively: a PL row with its
+/// own clock carries no position information within the epoch. < 0 with fewer than 4 such
+/// pseudoranges or a singular geometry.
+double epoch_position_var_m2(const std::vector<PseudorangeRow>& prs, const TightOptions& tight,
                              const Eigen::Vector3d& p_ant_ecef_m);
 
 /// Residual rows (factors whose nodes are all in the window, and the prior terms) minus the

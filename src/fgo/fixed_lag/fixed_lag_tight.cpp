@@ -107,8 +107,8 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     TightNodeInfo info;
     if (nodes[k].fix >= 0) {
       const GnssEpoch& e = epochs[size_t(nodes[k].fix)];
-      var_epoch_m2 =
-          detail::epoch_position_var_m2(e.pseudoranges, antenna_position(xk, opt.lever_arm_frd_m));
+      var_epoch_m2 = detail::epoch_position_var_m2(e.pseudoranges, tight,
+                                                   antenna_position(xk, opt.lever_arm_frd_m));
       const Eigen::Vector3d omega_b = cursor.at(t).gyro_rad_s - xk.bg_rad_s;
       detail::EpochFactors f =
           detail::make_epoch_factors(e, origin, omega_b, opt, tight, biases, loss.get());

@@ -11,12 +11,6 @@ namespace plnav::fgo::detail {
 
 namespace {
 
-double tc_median(std::vector<double> r) {
-  const size_t mid = r.size() / 2;
-  std::nth_element(r.begin(), r.begin() + static_cast<long>(mid), r.end());
-  return r[mid];
-}
-
 const char* bias_kind_text(RowBias k) {
   switch (k) {
     case RowBias::kPlHardware:
@@ -91,16 +85,14 @@ void bias_starts_from_signals(const std::vector<GnssEpoch>& epochs,
     if (s.kind != RowBias::kPlClock) continue;
     const GnssEpoch& e = epochs[s.first_epoch];
     const Eigen::Vector3d p = p_ant_of(s.first_epoch);
-    auto resid = [&](const PseudorangeRow& r) {
-      return r.observed_m - r.constant_m - r.range_scale * (r.tx_ecef_m - p).norm();
-    };
     std::vector<double> plain, own;
     for (const PseudorangeRow& r : e.pseudoranges) {
-      if (r.bias == RowBias::kNone) plain.push_back(resid(r));
-      if (r.bias == RowBias::kPlClock && r.bias_name == s.name) own.push_back(resid(r));
+      if (r.bias == RowBias::kNone) plain.push_back(clock_residual_m(r, p));
+      if (r.bias == RowBias::kPlClock && r.bias_name == s.name)
+        own.push_back(clock_residual_m(r, p));
     }
     if (plain.empty() || own.empty()) continue;
-    s.start_m = tc_median(own) - tc_median(plain);
+    s.start_m = median_m(std::move(own)) - median_m(std::move(plain));
   }
 }
 
@@ -114,7 +106,7 @@ bool drift_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant,
     r.push_back(s.observed_m_s - (u.dot(s.tx_vel_m_s - v_ant) - s.constant_m_s));
   }
   if (r.empty()) return false;
-  *drift_m_s = tc_median(std::move(r));
+  *drift_m_s = median_m(std::move(r));
   return true;
 }
 

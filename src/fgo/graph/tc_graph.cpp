@@ -92,13 +92,17 @@ bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant, double
     any_plain = any_plain || (s.bias != RowBias::kSystem && s.bias != RowBias::kPlClock);
   for (const PseudorangeRow& s : e.pseudoranges) {
     if (any_plain && (s.bias == RowBias::kSystem || s.bias == RowBias::kPlClock)) continue;
-    r.push_back(s.observed_m - s.constant_m - s.range_scale * (s.tx_ecef_m - p_ant).norm());
+    r.push_back(clock_residual_m(s, p_ant));
   }
   if (r.empty()) return false;
-  const size_t mid = r.size() / 2;
-  std::nth_element(r.begin(), r.begin() + static_cast<long>(mid), r.end());
-  *clock_m = r[mid];
+  *clock_m = median_m(std::move(r));
   return true;
+}
+
+double median_m(std::vector<double> v) {
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  return v[mid];
 }
 
 std::vector<Eigen::Vector2d> interpolate_clocks(const std::vector<double>& t,
