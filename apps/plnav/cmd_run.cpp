@@ -1,8 +1,8 @@
-// `plnav run [EXPERIMENT.yaml | SCENARIO.yaml] [--out DIR] [--seeds N]`: LS and FGO for every
-// signal configuration of an experiment, evaluated against the truth (docs/run.md). A scenario
-// file is simulated into <out>/data and run as the experiment the simulator writes. Without a
-// file: the shipped default examples/parking_lot/, simulated on the fly when its data files are
-// absent.
+// `plnav run [EXPERIMENT.yaml | SCENARIO.yaml] [--out DIR] [--seeds N] [--no-base]`: LS and FGO for
+// every signal configuration of an experiment, evaluated against the truth (docs/run.md). A
+// scenario file is simulated into <out>/data and run as the experiment the simulator writes.
+// Without a file: the shipped default examples/parking_lot/, simulated on the fly when its data
+// files are absent.
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -35,6 +35,7 @@ struct RunArgs {
   int jobs = 0;  ///< 0: one per core.
   int seed_offset = 0;
   bool quiet = false;
+  bool no_base = false;  ///< --no-base: Experiment::use_base false (undifferenced).
 };
 
 std::string executable_path() {
@@ -118,7 +119,11 @@ void run(const RunArgs& a) {
   };
   if (a.seeds < 0) throw InputError("--seeds: must be >= 0");
   std::string out;
-  const exp::Experiment e = resolve_experiment(a, out, progress);
+  exp::Experiment e = resolve_experiment(a, out, progress);
+  if (a.no_base && e.use_base) {  // the base files stay on disk, unread (docs/run.md)
+    e.use_base = false;
+    exp::apply_undifferenced_defaults(e);
+  }
   progress(fmt::format("experiment '{}' ({}), {} configuration(s), output {}", e.name, e.path,
                        e.configurations.size(), out));
   // Every key with the value that runs (docs/run.md "Keys"); it loads back as an experiment.
@@ -184,6 +189,9 @@ void setup_run(CLI::App& app) {
                  "With --seeds: start at the experiment's seed + this (job arrays, docs/run.md)")
       ->check(whole_number())
       ->capture_default_str();
+  app.add_flag("--no-base", a->no_base,
+               "Ignore the base station (use_base: false): LS is SPP, TC undifferenced (TC-UD), "
+               "with every seed of --seeds too");
   app.add_flag("--quiet", a->quiet, "No progress messages on stderr");
   app.callback([a] { run(*a); });
 }

@@ -57,6 +57,7 @@ class Loader {
     if (!root["fgo"]) fgo(root["fgo"]);
     for (const char* key : {"rover_obs", "nav", "truth"})
       r_.require(inputs, key, "inputs");
+    if (undifferenced(e_)) apply_undifferenced_defaults(e_);
     e_.inputs_line = r_.key_line(root, "inputs");
     e_.evaluation.line = r_.key_line(root, "evaluation");
     return e_;
@@ -119,6 +120,9 @@ class Loader {
       experiment_keys::fgo_own_keys(v, e_.fgo);
     });
     if (options.size() == 0) return;
+    if (const YAML::Node t = options["tight"]; t && t.IsMap())
+      for (const auto& kv : t)
+        e_.fgo.tight_keys.push_back(kv.first.Scalar());
     fgo::FuseConfig defaults;
     defaults.fgo = e_.fgo.options;
     defaults.tight = e_.fgo.tight;
@@ -185,6 +189,18 @@ fgo::TightOptions default_tight_options(const ReceiverPairDefaults& classes) {
   fgo::FuseConfig c;
   fgo::apply_receiver_classes(classes, c);
   return c.tight;
+}
+
+bool undifferenced(const Experiment& e) {
+  return !e.use_base || e.inputs.base_obs.empty();
+}
+
+void apply_undifferenced_defaults(Experiment& e) {
+  const std::vector<std::string>& keys = e.fgo.tight_keys;
+  fgo::apply_undifferenced_defaults(
+      receiver_class(e.classes.rover_class),
+      [&keys](const char* k) { return std::find(keys.begin(), keys.end(), k) != keys.end(); },
+      e.fgo.tight);
 }
 
 std::string describe_estimator_defaults(const Experiment& e) {

@@ -100,7 +100,8 @@ void fgo_own_keys(Visitor& v, FgoSettings& f) {
            "`auto`: automatic initialisation on the LS fixes, as a user's `plnav fuse` run "
            "(docs/fgo.md \"Initialisation\"); `truth`: the truth at the first LS epoch with the "
            "configured `prior` (the paper's evaluation). Not the run file's `init` section");
-  v.boolean("tc", f.tc, "also run the tightly coupled smoother (needs a base station)");
+  v.boolean("tc", f.tc,
+            "also run the tightly coupled smoother (without a base: undifferenced, TC-UD)");
   v.boolean("ablations", f.ablations,
             "add the `lc_doppler` and `tc_no_doppler` rows per configuration (\"Ablations\")");
 }

@@ -247,6 +247,10 @@ void experiment_schema(schema::Visitor& v, Experiment& e, const ReadHooks& h) {
               return b;
             },
             "the base header's APPROX POSITION XYZ"});
+  v.boolean("use_base", e.use_base,
+            "`false`: inputs.base_obs is not read, the run is undifferenced (LS = SPP, TC = "
+            "TC-UD with the rover class's undifferenced `fgo.tight` defaults; docs/run.md "
+            "\"Without a base\"); `plnav run --no-base` sets it");
   v.custom("ls", {"", "a map (the `ls:` keys of the example above)",
                   "least-squares options: `max_gps`, `elevation_mask_deg`, `code`, `systems`, "
                   "`sat_sigma_a_m`, `sat_sigma_b_m`, `pl_sigma_m`, `chi2`, `chi2_false_alarm`, "

@@ -136,6 +136,26 @@ VelocityCounts attach_velocities(const std::vector<GnssEpoch>& epochs,
   return n;
 }
 
+/// The bias states of an undifferenced run for the summary: name, kind, first and last node
+/// estimate (m).
+std::string bias_state_summary(const fgo::TightResult& r) {
+  if (r.bias_names.empty()) return "bias states: none";
+  std::string s = "bias states:";
+  for (size_t i = 0; i < r.bias_names.size(); ++i) {
+    const char* kind = r.bias_kinds[i] == RowBias::kPlClock  ? "PL clock, random walk"
+                       : r.bias_kinds[i] == RowBias::kSystem ? "system bias"
+                                                             : "PL hardware";
+    const auto first = std::find_if(r.nodes.begin(), r.nodes.end(),
+                                    [i](const auto& n) { return n.bias_m.size() > i; });
+    const auto last = std::find_if(r.nodes.rbegin(), r.nodes.rend(),
+                                   [i](const auto& n) { return n.bias_m.size() > i; });
+    s += fmt::format("{} {} ({})", i ? "," : "", r.bias_names[i], kind);
+    if (first != r.nodes.end())
+      s += fmt::format(" {:.2f} -> {:.2f} m", first->bias_m[i], last->bias_m[i]);
+  }
+  return s;
+}
+
 }  // namespace
 
 std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls, FlaggedEpochs flagged,
@@ -157,7 +177,8 @@ std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls, FlaggedEpochs flagged,
 }
 
 bool tc_available(const Experiment& e, const LoadedRecording& rec) {
-  return e.fgo.tc && rec.base != nullptr;
+  (void)rec;  // with a base single differences, without one undifferenced (TC-UD)
+  return e.fgo.tc;
 }
 
 LsInputs ls_inputs(const LoadedRecording& rec) {
@@ -192,11 +213,14 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
   const fgo::TightResult res =
       fgo::run_batch_tight(rec.imu, epochs, start.state, tc_options, tight);
   summary = fmt::format(
-      "tc: {}; {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} range-rate "
+      "tc{}: {}; {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} "
+      "range-rate "
       "factors, {} iterations, cost {:.4g}; {}",
-      start.description, res.smoother.states.size(), res.smoother.report.positions_used,
-      counts.epochs_below_4, res.pseudorange_factors, res.range_rate_factors,
-      res.smoother.report.iterations, res.smoother.report.final_cost, clock_jump_summary(res));
+      in.base ? "" : " (undifferenced)", start.description, res.smoother.states.size(),
+      res.smoother.report.positions_used, counts.epochs_below_4, res.pseudorange_factors,
+      res.range_rate_factors, res.smoother.report.iterations, res.smoother.report.final_cost,
+      clock_jump_summary(res));
+  if (!in.base) summary += "; " + bias_state_summary(res);
   if (res.smoother.report.trust_warnings > 0)
     summary += fmt::format("; {} trust warning(s)", res.smoother.report.trust_warnings);
   if (diagnostics) {
@@ -205,6 +229,12 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
     diagnostics->pseudorange_factors = res.pseudorange_factors;
     diagnostics->range_rate_factors = res.range_rate_factors;
     diagnostics->p_ant_cov_enu_m2 = res.smoother.p_ant_cov_enu_m2;
+    diagnostics->bias_names = res.bias_names;
+    diagnostics->bias_kinds = res.bias_kinds;
+    diagnostics->nodes = res.nodes;
+    diagnostics->node_t_s.clear();
+    for (const fgo::NavState& st : res.smoother.states)
+      diagnostics->node_t_s.push_back(st.t_s);
     summary += fmt::format("; chi2/dof pseudorange {:.3g}, range rate {:.3g}",
                            res.pseudorange_chi2_per_factor, res.range_rate_chi2_per_factor);
     summary += consistency_warnings(*diagnostics);

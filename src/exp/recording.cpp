@@ -111,8 +111,7 @@ void check_experiment_data(const Experiment& e, const LoadedRecording& rec) {
 LoadedRecording load_recording(const Experiment& e) {
   LoadedRecording rec;
   rec.rover = read_rinex_obs(e.inputs.rover_obs);
-  if (!e.inputs.base_obs.empty())
-    rec.base = std::make_unique<RinexObs>(read_rinex_obs(e.inputs.base_obs));
+  if (!undifferenced(e)) rec.base = std::make_unique<RinexObs>(read_rinex_obs(e.inputs.base_obs));
   rec.nav = read_rinex_nav(e.inputs.nav);
   rec.ephemeris = std::make_unique<EphemerisStore>(rec.nav);
   if (!e.inputs.pl_config.empty()) rec.pl_config = load_pl_config(e.inputs.pl_config);

@@ -160,9 +160,10 @@ SeedRun run_experiment(const Experiment& e, const LoadedRecording& rec,
   eo.end = out.window_end + 1e-3;
   const bool fgo = fgo_available(e, rec);
   const bool tc = fgo && tc_available(e, rec);
-  // Ablations (docs/run.md "Ablations"): the Doppler needs a base (single differences); TC
+  // Ablations (docs/run.md "Ablations"): LC+D on the range rates TC gets (single differences
+  // with a base, undifferenced without: the velocity LS estimates the drift either way); TC
   // without range rates only when TC runs with them.
-  const bool lc_doppler = fgo && e.fgo.ablations && rec.base != nullptr;
+  const bool lc_doppler = fgo && e.fgo.ablations;
   const bool tc_no_doppler = tc && e.fgo.ablations && e.fgo.tight.use_doppler;
   Experiment e_no_doppler = e;
   e_no_doppler.fgo.tight.use_doppler = false;

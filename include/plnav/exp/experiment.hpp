@@ -94,14 +94,18 @@ struct FgoSettings {
   /// Batch smoother options: default_fgo_options() overridden by the fgo module's run-file keys
   /// noise, lever_arm_frd_m, prior and solver given under 'fgo:' (docs/run.md, docs/fgo.md).
   fgo::FgoOptions options = default_fgo_options();
-  /// Also run the tightly coupled smoother (needs a base station): 'fgo: {tc: false}' turns it
-  /// off. Its options are the fgo run file's 'tight' section (docs/fgo.md).
+  /// Also run the tightly coupled smoother (single differences with a base, undifferenced
+  /// without one): 'fgo: {tc: false}' turns it off. Its options are the fgo run file's 'tight'
+  /// section (docs/fgo.md).
   bool tc = true;
   /// 'ablations: true' (default): two more rows per configuration (docs/run.md "Ablations"):
-  /// lc_doppler (FGO plus per-epoch Doppler LS velocity factors, needs a base) and
+  /// lc_doppler (FGO plus per-epoch Doppler LS velocity factors; SD or UD range rates) and
   /// tc_no_doppler (TC with tight.use_doppler false, needs tc).
   bool ablations = true;
   fgo::TightOptions tight = default_tight_options();
+  /// The keys the experiment's fgo.tight section gives (they win over the undifferenced
+  /// defaults, apply_undifferenced_defaults).
+  std::vector<std::string> tight_keys;
   long line = 0;  ///< Line of the 'fgo' key in the experiment file.
 };
 
@@ -124,6 +128,10 @@ struct Experiment {
   /// TC options (fgo.tight); explicit keys override them. Never taken from the scenario.
   ReceiverPairDefaults classes = default_receiver_pair();
   ExperimentInputs inputs;
+  /// 'use_base: false' (or `plnav run --no-base`): inputs.base_obs is not read; the run is
+  /// undifferenced (LS = SPP, TC = TC-UD, LC+D on undifferenced range rates), as without
+  /// base_obs. For a simulated scenario, which always writes a base.
+  bool use_base = true;
   /// Base antenna position ECEF (m); absent: the base RINEX header's APPROX POSITION XYZ.
   std::optional<Eigen::Vector3d> base_ecef_m;
   long base_line = 0;  ///< Line of 'base' (for the check against the base file's header).
@@ -142,6 +150,15 @@ struct Experiment {
   uint64_t seed = 1;     ///< Seed of the recording (base seed of --seeds).
   long inputs_line = 0;  ///< Line of 'inputs' (for data errors).
 };
+
+/// True when the run has no base: no inputs.base_obs, or use_base false (docs/run.md
+/// "Without a base").
+bool undifferenced(const Experiment& e);
+/// The undifferenced defaults of the rover class (fgo::set_undifferenced_defaults) into
+/// e.fgo.tight, for every such key that e.fgo.tight_keys does not name: the same rule as
+/// `plnav fuse` without gnss.base (fgo::apply_undifferenced_defaults). The loaders call it
+/// when undifferenced(e); call it again after setting use_base false.
+void apply_undifferenced_defaults(Experiment& e);
 
 /// One line naming the receiver classes and the resolved values they feed (LS sigmas, LC
 /// position_cov_scale, TC Doppler sigma, clock densities, pseudorange inflation), explicit keys

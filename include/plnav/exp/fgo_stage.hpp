@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "plnav/exp/runner.hpp"
+#include "plnav/fgo/tight.hpp"
 #include "plnav/io/flagged_epochs.hpp"
 
 namespace plnav::exp {
@@ -54,6 +55,12 @@ struct TcDiagnostics {
   /// Antenna position covariance (ENU at the antenna, m²) per returned trajectory point, from
   /// the batch covariance (FgoOptions::compute_covariance); empty when it failed.
   std::vector<Eigen::Matrix3d> p_ant_cov_enu_m2;
+  /// The bias states of the run (fgo::TightResult::bias_names / bias_kinds) and, per node, its
+  /// time (continuous GPS s) and clock/bias estimates (TightNodeInfo::bias_m in that order).
+  std::vector<std::string> bias_names;
+  std::vector<RowBias> bias_kinds;
+  std::vector<double> node_t_s;
+  std::vector<fgo::TightNodeInfo> nodes;
 };
 
 /// Warning text ("" when none) for a factor type whose χ²/dof exceeds kMaxConsistencyChi2:
@@ -61,7 +68,8 @@ struct TcDiagnostics {
 inline constexpr double kMaxConsistencyChi2 = 5.0;
 std::string consistency_warnings(const TcDiagnostics& d);
 
-/// True when the tightly coupled smoother can run too: e.fgo.tc and a base station.
+/// True when the tightly coupled smoother can run too (e.fgo.tc): single differences with a
+/// base, undifferenced (TC-UD) without one.
 bool tc_available(const Experiment& e, const LoadedRecording& rec);
 /// The LS inputs of the recording (rover, base, nav, PL config).
 LsInputs ls_inputs(const LoadedRecording& rec);

@@ -4,6 +4,7 @@
 /// units in the key names are converted to SI once, here. Unknown keys, wrong types and
 /// invalid values raise InputError naming the file and line.
 
+#include <functional>
 #include <string>
 
 #include "plnav/fgo/init.hpp"
@@ -133,6 +134,14 @@ void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c);
 /// every such key the run file's tight section (tight_section, may be null) does not give.
 /// parse_fuse_config calls it after reading the keys.
 void apply_undifferenced_defaults(const YAML::Node& tight_section, FuseConfig& c);
+/// The one rule behind it, for any reader of the tight keys (plnav run's experiment files
+/// too): the set_undifferenced_defaults of the rover class into t, for every undifferenced
+/// default key (clock_white_frequency_m_sqrt_s, clock_random_walk_frequency_m_s_sqrt_s,
+/// doppler_sigma_m_s, pseudorange_sigma_scale, prior_clock_drift_m_s) for which
+/// given(key) is false (the key is not in the file).
+void apply_undifferenced_defaults(const ReceiverClass& rover,
+                                  const std::function<bool(const char* key)>& given,
+                                  TightOptions& t);
 /// The resolved configuration as YAML (printed at the start of a run): every key of the run
 /// file with the value that runs (the gnss and tight sections only for coupling: tight, the
 /// positions keys but chi2_flagged only for loose). parse_fuse_config of this text gives c

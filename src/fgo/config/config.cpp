@@ -68,20 +68,28 @@ void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c) {
   c.tight.pseudorange_sigma_scale = d.pseudorange_sigma_scale;
 }
 
-void apply_undifferenced_defaults(const YAML::Node& tight, FuseConfig& c) {
-  TightOptions ud = c.tight;
-  set_undifferenced_defaults(receiver_class(c.gnss.receiver_class), ud);
-  // An explicit key of the tight section keeps its value.
+void apply_undifferenced_defaults(const ReceiverClass& rover,
+                                  const std::function<bool(const char* key)>& given,
+                                  TightOptions& t) {
+  TightOptions ud = t;
+  set_undifferenced_defaults(rover, ud);
+  // An explicit key keeps its value.
   auto take = [&](const char* key, double& field, double value) {
-    if (!(tight && tight.IsMap() && tight[key])) field = value;
+    if (!given(key)) field = value;
   };
-  take("clock_white_frequency_m_sqrt_s", c.tight.clock_white_frequency_m_sqrt_s,
+  take("clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s,
        ud.clock_white_frequency_m_sqrt_s);
-  take("clock_random_walk_frequency_m_s_sqrt_s", c.tight.clock_random_walk_frequency_m_s_sqrt_s,
+  take("clock_random_walk_frequency_m_s_sqrt_s", t.clock_random_walk_frequency_m_s_sqrt_s,
        ud.clock_random_walk_frequency_m_s_sqrt_s);
-  take("doppler_sigma_m_s", c.tight.doppler_sigma_m_s, ud.doppler_sigma_m_s);
-  take("pseudorange_sigma_scale", c.tight.pseudorange_sigma_scale, ud.pseudorange_sigma_scale);
-  take("prior_clock_drift_m_s", c.tight.prior_clock_drift_m_s, ud.prior_clock_drift_m_s);
+  take("doppler_sigma_m_s", t.doppler_sigma_m_s, ud.doppler_sigma_m_s);
+  take("pseudorange_sigma_scale", t.pseudorange_sigma_scale, ud.pseudorange_sigma_scale);
+  take("prior_clock_drift_m_s", t.prior_clock_drift_m_s, ud.prior_clock_drift_m_s);
+}
+
+void apply_undifferenced_defaults(const YAML::Node& tight, FuseConfig& c) {
+  apply_undifferenced_defaults(
+      receiver_class(c.gnss.receiver_class),
+      [&tight](const char* key) { return tight && tight.IsMap() && tight[key]; }, c.tight);
 }
 
 PriorSigmas documented_prior_sigmas() {
