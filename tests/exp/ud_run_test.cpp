@@ -186,12 +186,12 @@ exp::Experiment two_pl_only(exp::Experiment e) {
 // known clock, so TC-UD runs, without PL clock states; but the simulated PL clocks are 1.5 m
 // and -2 m with +-0.01 m/s drift (1.5 -> 2.6 m and -2 -> -3.1 m over the run), left in the PL
 // pseudoranges. What it does: the pseudorange residuals carry it (chi2/dof up, seed 1 0.302 ->
-// 0.331; 20 seeds 0.275 -> 0.298), the position hardly: a 2-3 m bias is under half the PL code
-// sigma (ls pl_sigma_m x pseudorange_sigma_scale 5.48), and a 1 m/sqrt(s) random-walk clock
-// state takes about as much PL code information as that bias costs. 3D MAE with both PLs, 20
-// seeds: 1.95 m known-zero against 1.97 estimated (PL01 alone 2.25 / 2.37, PL02 2.18 / 2.12);
-// seed 1: 1.58 against 2.29. Asserted: it runs, no bias state, the residual chi2 grows, the
-// position stays below SPP and within 1.5x the estimated-clock run.
+// 0.331; 20 seeds 0.275 -> 0.298), the position hardly: a 2-3 m bias is under a third of the PL
+// code sigma (ls pl_sigma_m 1.73 x pseudorange_sigma_scale 5.48 = 9.5 m), and a 1 m/sqrt(s)
+// random-walk clock state takes about as much PL code information as that bias costs. 3D MAE with
+// both PLs, 20 seeds: 1.95 m known-zero against 1.97 estimated (PL01 alone 2.25 / 2.37, PL02 2.18
+// / 2.12); seed 1: 1.58 against 2.29. Asserted: it runs, no bias state, the residual chi2 grows,
+// the position stays below SPP and within 1.5x the estimated-clock run.
 TEST(UndifferencedRun, KnownZeroPlClocksRunTheSimulatedClocksStayInTheResiduals) {
   const UdDefault& d = UdDefault::get();
   exp::Experiment e = two_pl_only(d.e);
