@@ -245,7 +245,8 @@ TEST(ExperimentSchema, EmittedAndMinimalExperimentsPrintAndLoadBack) {
   EXPECT_FALSE(m.evaluation.duration_s.has_value());
   expect_round_trip(m);
   const std::string printed = exp::describe_experiment(m);
-  for (const char* absent : {"base:", "duration_s", "base_obs", "dir:", "iono_coeffs"})
+  // "\nbase:": the top-level key (use_base: true is printed).
+  for (const char* absent : {"\nbase:", "duration_s", "base_obs", "dir:", "iono_coeffs"})
     EXPECT_EQ(printed.find(absent), std::string::npos) << absent << "\n" << printed;
   const exp::Experiment off = load_text("schema_fgo_off.yaml", minimal + "fgo: false\n");
   EXPECT_FALSE(off.fgo.enabled);

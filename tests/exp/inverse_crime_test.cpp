@@ -166,7 +166,8 @@ TEST(InverseCrime, PseudoliteSigmasDoNotComeFromTheScenario) {
 TEST(ExperimentReceiverClass, KeysSetTheDefaultsAndExplicitKeysWin) {
   const fs::path dir = test::temp_dir("exp_receiver_class");
   const std::string head =
-      "name: w\ninputs: {rover_obs: r.obs, nav: n.nav, imu: i.csv, truth: t.csv}\n"
+      "name: w\ninputs: {rover_obs: r.obs, base_obs: b.obs, nav: n.nav, imu: i.csv, truth: "
+      "t.csv}\n"  // with a base: the class pair's single-difference defaults
       "configurations: [{name: GPS, pls: []}]\n";
   const auto load = [&](const std::string& file, const std::string& text) {
     test::write_file(dir / file, head + text);
