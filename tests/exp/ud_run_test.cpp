@@ -98,14 +98,14 @@ TEST(UndifferencedRun, UseBaseFalseKeyAndExplicitTightKeysWin) {
 
 // Seed 1 without a base, 3D MAE (m) at the LS epochs (this build):
 //   GPS      LS 7.91  FGO 3.15  LC+D 3.06  TC-UD 3.07  TC-D 3.15
-//   GPS+2PL  LS 4.89  FGO 1.47  LC+D 1.15  TC-UD 2.29  TC-D 2.90
-//   GPS+PL01 LS 5.39  FGO 2.00  LC+D 1.57  TC-UD 1.91  TC-D 2.91
-//   GPS+PL02 LS 6.94  FGO 3.82  LC+D 4.03  TC-UD 3.12  TC-D 3.01
-// TC-UD is below LS (SPP) everywhere. Against LC+D one seed is not a relation: over 20 seeds
-// (docs/fgo.md "Undifferenced: 20 seeds") TC-UD / LC+D per seed ranges 0.38-2.16 with both PLs
-// and 0.44-2.95 with PL01 (means 0.88 and 0.89); seed 1 is 1.99 with both PLs. The bound
-// 2.2 x LC+D holds for seed 1 in every configuration and catches a TC-UD that breaks (an
-// unestimated PL clock, wrong clock densities: several times LC+D).
+//   GPS+2PL  LS 4.89  FGO 1.47  LC+D 1.37  TC-UD 2.82  TC-D 2.90
+//   GPS+PL01 LS 5.39  FGO 2.00  LC+D 1.96  TC-UD 2.82  TC-D 2.91
+//   GPS+PL02 LS 6.94  FGO 3.82  LC+D 3.71  TC-UD 2.94  TC-D 3.01
+// (PL clocks estimated, so the PL range rates are left out.) TC-UD is below LS (SPP) everywhere.
+// Against LC+D one seed is not a relation: over 20 seeds (docs/fgo.md "Undifferenced: 20
+// seeds") the means are TC-UD / LC+D 0.96-1.06 with PLs, and seed 1 with both PLs is the
+// worst kind (2.06). The bound 2.2 x LC+D holds for seed 1 in every configuration and catches a
+// TC-UD that breaks (an unestimated PL clock, wrong clock densities: several times LC+D).
 TEST(UndifferencedRun, TcUdRunsEveryConfigurationBelowSppWithinBoundOfLcd) {
   const UdDefault& d = UdDefault::get();
   ASSERT_EQ(d.run.configurations.size(), 4u);
@@ -166,8 +166,8 @@ TEST(UndifferencedRun, TwoPlClocksEstimatedAsRandomWalksAgainstTheSimulatedClock
     std::cout << fmt::format(
         "{}: mean (estimate - simulated clock) {:.2f} m; state {:.2f}..{:.2f} m\n",
         diag.bias_names[i], mean_err, lo, hi);
-    // A random walk, not a constant: the state moves over the run (seed 1: PL01 -5.06..-0.90,
-    // PL02 0.89..2.98 m). Its mean against the simulated clock: seed 1 0.93 m (PL01), 0.61 m
+    // A random walk, not a constant: the state moves over the run (seed 1: PL01 -5.25..1.39,
+    // PL02 1.44..4.53 m). Its mean against the simulated clock: seed 1 0.05 m (PL01), -0.23 m
     // (PL02). Bound 1.5 m: the rover's PL multipath (1.5 m, tau 10 s) over the ~110 nodes
     // leaves ~0.5 m (1 sigma) in a mean, the clock's own random walk (0.02 m/sqrt(s)) 0.2 m.
     EXPECT_GT(hi - lo, 0.1) << diag.bias_names[i];
@@ -185,13 +185,13 @@ exp::Experiment two_pl_only(exp::Experiment e) {
 // Bad input 1: estimate_pl_clock false with the simulated pl.yaml. Its clock_bias_m: 0 is a
 // known clock, so TC-UD runs, without PL clock states; but the simulated PL clocks are 1.5 m
 // and -2 m with +-0.01 m/s drift (1.5 -> 2.6 m and -2 -> -3.1 m over the run), left in the PL
-// pseudoranges. What it does: the pseudorange residuals carry it (chi2/dof up, seed 1 0.302 ->
-// 0.331; 20 seeds 0.275 -> 0.298), the position hardly: a 2-3 m bias is under a third of the PL
-// code sigma (ls pl_sigma_m 1.73 x pseudorange_sigma_scale 5.48 = 9.5 m), and a 1 m/sqrt(s)
-// random-walk clock state takes about as much PL code information as that bias costs. 3D MAE with
-// both PLs, 20 seeds: 1.95 m known-zero against 1.97 estimated (PL01 alone 2.25 / 2.37, PL02 2.18
-// / 2.12); seed 1: 1.58 against 2.29. Asserted: it runs, no bias state, the residual chi2 grows,
-// the position stays below SPP and within 1.5x the estimated-clock run.
+// pseudoranges. What it does: the pseudorange residuals carry it (chi2/dof up, seed 1 0.288 ->
+// 0.331), the position hardly: a 2-3 m bias is under a third of the PL code sigma (ls pl_sigma_m
+// 1.73 x pseudorange_sigma_scale 5.48 = 9.5 m); and a synchronised PL keeps its range rate, which
+// an estimated PL clock leaves out. 3D MAE with both PLs, 20 seeds: 1.95 m known-zero against
+// 2.61 estimated (PL01 alone 2.25 / 2.68, PL02 2.18 / 2.70); seed 1: 1.58 against 2.82.
+// Asserted: it runs, no bias state, the residual chi2 grows, the position stays below SPP and
+// within 1.5x the estimated-clock run (a cap: the known-zero run is the better one here).
 TEST(UndifferencedRun, KnownZeroPlClocksRunTheSimulatedClocksStayInTheResiduals) {
   const UdDefault& d = UdDefault::get();
   exp::Experiment e = two_pl_only(d.e);

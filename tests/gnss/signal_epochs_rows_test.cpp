@@ -94,20 +94,20 @@ TEST(SignalEpochRows, UndifferencedRowKinds) {
   EXPECT_EQ(pl.bias_name, "PL07");
   EXPECT_DOUBLE_EQ(pl.constant_m, -150.0 + 57 - 0.012);  // troposphere re-evaluated by range
   EXPECT_DOUBLE_EQ(pl.range_scale, 1.0003);
-  // Range rates: G05, E11, PL07 (G09 without Doppler, G14 without wavelength counted).
-  ASSERT_EQ(e.range_rates.size(), 3u);
+  // Range rates: G05, E11 (G09 without Doppler, G14 without wavelength counted; PL07 has a clock
+  // state, and its oscillator offset no state: its range rate is left out and counted).
+  ASSERT_EQ(e.range_rates.size(), 2u);
   const double lambda = kSpeedOfLight_m_s / kFreqL1_Hz;
   EXPECT_DOUBLE_EQ(e.range_rates[0].observed_m_s, -lambda * -1200.0);
   EXPECT_EQ(e.range_rates[0].constant_m_s, 0.25);  // c·(satellite clock drift)
   EXPECT_EQ(e.range_rates[0].sigma_m_s, 0.3);
   EXPECT_EQ(e.range_rates[0].tx_vel_m_s, Eigen::Vector3d(1000.0, -2000.0, 3000.0));
-  EXPECT_EQ(e.range_rates[2].constant_m_s, 0.0);
-  EXPECT_TRUE(e.range_rates[2].tx_vel_m_s.isZero());
+  EXPECT_EQ(cnt.skipped.at("doppler_pl_clock_drift_unknown"), 1);
   EXPECT_EQ(cnt.skipped.at("no_elevation"), 1);
   EXPECT_EQ(cnt.skipped.at("doppler_missing"), 1);
   EXPECT_EQ(cnt.skipped.at("doppler_no_wavelength"), 1);
   EXPECT_EQ(cnt.pseudoranges, 5);
-  EXPECT_EQ(cnt.range_rates, 3);
+  EXPECT_EQ(cnt.range_rates, 2);
 }
 
 TEST(SignalEpochRows, KnownPlClockNeedsClockBiasInPlYaml) {
@@ -124,6 +124,10 @@ TEST(SignalEpochRows, KnownPlClockNeedsClockBiasInPlYaml) {
   c.pl.pseudolites[0].clock_bias_given = true;  // synchronised: its clock is in correction_m
   const std::vector<GnssEpoch> ep = signal_epochs(c.run, c.in, c.opt, o);
   EXPECT_EQ(ep[0].pseudoranges[2].bias, RowBias::kNone);
+  // A synchronised PL keeps its range rate (PL: no velocity, no clock-drift constant).
+  ASSERT_EQ(ep[0].range_rates.size(), 3u);
+  EXPECT_EQ(ep[0].range_rates[2].constant_m_s, 0.0);
+  EXPECT_TRUE(ep[0].range_rates[2].tx_vel_m_s.isZero());
   // The rows must have been kept.
   c.opt.keep_rows = false;
   EXPECT_THROW((void)signal_epochs(c.run, c.in, c.opt, o), InputError);
