@@ -1,9 +1,10 @@
 // Issue 7's benchmark: the tightly coupled batch on 1 h of 200 Hz IMU and 1 Hz GNSS with 8
-// single-differenced pseudoranges per epoch (fixed transmitters, white 0.7 m noise), against the
-// loosely coupled batch on 1 Hz positions of the same drive: build + solve wall time and the
-// ratio; and the TC fixed-lag update latency (median, p99, max from its SmootherReport). Prints
-// figures; not a test. Usage: bench_tc_bench [duration_s [band]] (band 0: both batches by
-// ceres::Solve instead of the banded LM, FgoOptions::batch_band_solver)
+// single-differenced pseudoranges per epoch (and issue 21's undifferenced case: 8 satellites, 3
+// of them Galileo with a system-bias state, against the SD batch) (fixed transmitters, white 0.7 m
+// noise), against the loosely coupled batch on 1 Hz positions of the same drive: build + solve wall
+// time and the ratio; and the TC fixed-lag update latency (median, p99, max from its
+// SmootherReport). Prints figures; not a test. Usage: bench_tc_bench [duration_s [band]] (band 0:
+// both batches by ceres::Solve instead of the banded LM, FgoOptions::batch_band_solver)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -222,8 +222,11 @@ void EpochSolver::build(const std::vector<Signal>& sig, const GpsTime& t, const 
     m.id = g.id;
     m.pl = g.pl;
     m.doppler_rover_hz = g.d_rover_hz;
-    m.doppler_base_hz = g.d_base_hz;
     m.wavelength_m = rover_rx_.lambda[static_cast<int>(g.id.sys)];
+    // The base chooses its code from its own header: its Doppler is on the rover's band, or it
+    // is no Doppler of this single difference (counted as doppler_missing).
+    m.doppler_base_hz =
+        base_rx_.lambda[static_cast<int>(g.id.sys)] == m.wavelength_m ? g.d_base_hz : std::nan("");
     SignalCandidate c;
     c.id = g.id;
     if (g.pl) {

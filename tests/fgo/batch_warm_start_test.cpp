@@ -12,7 +12,7 @@ namespace plnav::fgo {
 namespace {
 
 /// A factor that cannot be evaluated (as a NaN-producing factor would): Ceres fails the solve.
-class Unevaluable final : public ceres::SizedCostFunction<3, 9> {
+class UnevaluableInWarmStart final : public ceres::SizedCostFunction<3, 9> {
  public:
   bool Evaluate(double const* const*, double*, double**) const override { return false; }
 };
@@ -39,7 +39,7 @@ TEST(BatchWarmStart, UnusableChunkIsCountedWarnedAndTheOthersSolved) {
         detail::make_position_factor(fixes[size_t(c.nodes[k].fix)], opt, c.origin_ecef_m).release(),
         nullptr, c.blocks[k].pose);
   // Node 90 lies in the second chunk (nodes 60..119).
-  problem.AddResidualBlock(new Unevaluable, nullptr, c.blocks[90].motion);
+  problem.AddResidualBlock(new UnevaluableInWarmStart, nullptr, c.blocks[90].motion);
   // Node 90 starts 1 m east-ish of its anchor: a solved chunk would pull it back to the fixes.
   c.blocks[90].pose[0] += 1.0;
   const Eigen::Vector3d start_m(c.blocks[90].pose[0], c.blocks[90].pose[1], c.blocks[90].pose[2]);

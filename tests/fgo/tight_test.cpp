@@ -99,12 +99,13 @@ std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, doubl
   return out;
 }
 
-struct Errors {
+struct TightErrors {
   double max_pos_m = 0.0, max_att_deg = 0.0, max_clock_m = 0.0;
 };
 
-Errors errors(const Trajectory& traj, const TightResult& r, double t0, double from, double to) {
-  Errors e;
+TightErrors errors(const Trajectory& traj, const TightResult& r, double t0, double from,
+                   double to) {
+  TightErrors e;
   for (size_t k = 0; k < r.smoother.states.size(); ++k) {
     const NavState& s = r.smoother.states[k];
     if (s.t_s < t0 + from - 1e-6 || s.t_s > t0 + to + 1e-6) continue;
@@ -147,8 +148,8 @@ TEST_F(TightDrive, NoiseFreeRecoversTruthWith4To2Signals) {
   ASSERT_EQ(r.smoother.states.size(), 81u);
   EXPECT_EQ(r.nodes[25].pseudoranges, 3);
   EXPECT_EQ(r.nodes[50].pseudoranges, 2);
-  const Errors all = errors(traj, r, t0, 0.0, 80.0);
-  const Errors two = errors(traj, r, t0, 45.0, 56.0);
+  const TightErrors all = errors(traj, r, t0, 0.0, 80.0);
+  const TightErrors two = errors(traj, r, t0, 45.0, 56.0);
   std::printf(
       "TC noise-free: max antenna %.3g m (2-signal stretch %.3g m), attitude %.3g deg, "
       "clock %.3g m, %d it\n",
@@ -168,7 +169,7 @@ TEST_F(TightDrive, NoiseFreeWithFourSignalsEverywhereAndDoppler) {
       true);
   const TightResult r = run_batch_tight(imu, epochs, init, opt, tight);
   EXPECT_GT(r.range_rate_factors, 300);
-  const Errors e = errors(traj, r, t0, 0.0, 80.0);
+  const TightErrors e = errors(traj, r, t0, 0.0, 80.0);
   std::printf("TC noise-free 4 signals + Doppler: max antenna %.3g m, attitude %.3g deg\n",
               e.max_pos_m, e.max_att_deg);
   EXPECT_LT(e.max_pos_m, 0.01);
@@ -182,7 +183,7 @@ TEST_F(TightDrive, PlBiasStateRecoversAnOffset) {
       if (p.pseudolite) p.observed_m += 7.5;  // unsynchronised PLs: a GPS-PL bias of 7.5 m
   tight.estimate_pl_bias = true;
   const TightResult r = run_batch_tight(imu, epochs, init, opt, tight);
-  const Errors e = errors(traj, r, t0, 0.0, 80.0);
+  const TightErrors e = errors(traj, r, t0, 0.0, 80.0);
   EXPECT_LT(e.max_pos_m, 0.01);
   EXPECT_NEAR(r.nodes[10].pl_bias_m, 7.5, 0.01);
 }
@@ -218,10 +219,10 @@ TEST_F(TightDrive, FixedLagNoiseFreeCausalAndLagged) {
   const TightResult r = run_fixed_lag_tight(imu, epochs, init, opt, tight, &lagged);
   ASSERT_EQ(r.smoother.states.size(), 81u);
   ASSERT_EQ(lagged.size(), 81u);
-  const Errors causal = errors(traj, r, t0, 0.0, 80.0);
+  const TightErrors causal = errors(traj, r, t0, 0.0, 80.0);
   TightResult lag = r;
   lag.smoother.states = lagged;
-  const Errors smoothed = errors(traj, lag, t0, 0.0, 80.0);
+  const TightErrors smoothed = errors(traj, lag, t0, 0.0, 80.0);
   std::printf("TC fixed lag noise-free: causal max %.3g m / %.3g deg, lagged max %.3g m\n",
               causal.max_pos_m, causal.max_att_deg, smoothed.max_pos_m);
   // Noise-free data and an exact IMU: the causal estimate converges on the truth at every

@@ -35,7 +35,8 @@ enum class ClockJumps {
 /// sources: docs/ls.md "Receiver classes"); run files choose the class with
 /// gnss.receiver_class.
 struct TightOptions {
-  /// Relative clock process (rover and base clocks together, their variances add): white
+  /// Relative clock process (rover and base clocks together, their variances add; undifferenced:
+  /// the rover's own clock, set_undifferenced_defaults): white
   /// frequency noise density sqrt(q_wf) (m/sqrt(s)) and random-walk frequency noise density
   /// sqrt(q_rw) (m/s/sqrt(s)).
   double clock_white_frequency_m_sqrt_s = default_receiver_pair().sd_clock_white_frequency_m_sqrt_s;
@@ -76,10 +77,12 @@ struct TightOptions {
   /// multipath correlation time at one epoch per second (ar1_variance_factor; the rule and
   /// its figures: docs/fgo.md "Tight coupling").
   double pseudorange_sigma_scale = default_receiver_pair().pseudorange_sigma_scale;
-  /// Use range-rate factors where both receivers recorded D1C for a used signal.
+  /// Use range-rate factors from the Doppler of each used code's own band (D1C for C1C), where
+  /// the rover (and the base, for single differences) recorded it.
   bool use_doppler = true;
   /// Sigma of a single-differenced range rate (m/s): the rover class's moving-antenna and the
-  /// base class's static-antenna figure added in variance.
+  /// base class's static-antenna figure added in variance (undifferenced: the rover class's
+  /// moving-antenna figure alone).
   double doppler_sigma_m_s = default_receiver_pair().sd_doppler_sigma_m_s;
   /// Receiver clock jumps (docs/fgo.md "Clock jumps"): repaired by default.
   ClockJumps clock_jumps = ClockJumps::kRepair;

@@ -143,7 +143,7 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   const Range range_sigma = between(limits::kMinRangeSigma_m, limits::kMaxClockBias_m);
   v.number("clock_white_frequency_m_sqrt_s", t.clock_white_frequency_m_sqrt_s, density, "m/sqrt(s)",
            "`sqrt(q_wf)` of the relative clock: rover and base densities added in variance; "
-           "default the class pair's");
+           "default the class pair's (undifferenced: the rover's own clock and class)");
   v.number("clock_random_walk_frequency_m_s_sqrt_s", t.clock_random_walk_frequency_m_s_sqrt_s,
            density, "m/s/sqrt(s)", "`sqrt(q_rw)`, likewise; default the class pair's");
   v.number("prior_clock_m", t.prior_clock_m, range_sigma, "m", "first-node clock prior sigma");
@@ -169,11 +169,13 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   loss_key(v, t.loss, "robust loss on pseudorange and range-rate factors");
   v.number("loss_scale", t.loss_scale, between(kMinSigmaScale, kMaxSigmaScale), "sigma",
            "robust-loss threshold (whitened)");
-  v.boolean("doppler", t.use_doppler, "range-rate factors where D1C is at both receivers");
+  v.boolean("doppler", t.use_doppler,
+            "range-rate factors from the Doppler of each code's own band (D1C for C1C), at the "
+            "rover and the base (undifferenced: the rover)");
   v.number("doppler_sigma_m_s", t.doppler_sigma_m_s,
            between(limits::kMinVelocitySigma_m_s, limits::kMaxSpeed_m_s), "m/s",
            "sigma of a single-differenced range rate: `sqrt(rover moving² + base static²)` of "
-           "the classes");
+           "the classes (undifferenced: the rover class's moving figure)");
   v.number("pseudorange_sigma_scale", t.pseudorange_sigma_scale,
            between(kMinSigmaScale, kMaxSigmaScale), "",
            "multiplies every pseudorange sigma: `sqrt(coth(1 s/(2τ)))` of the rover class's "
