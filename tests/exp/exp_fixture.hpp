@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "plnav/exp/runner.hpp"
 #include "plnav/exp/simulate_experiment.hpp"
 
 namespace plnav::test {
@@ -52,6 +54,14 @@ inline std::string replace_once(std::string text, const std::string& from, const
   EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the text";
   if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
+}
+
+/// The run of the signal configuration called name (std::runtime_error when there is none).
+inline const exp::ConfigurationRun& configuration(const exp::SeedRun& run,
+                                                  const std::string& name) {
+  for (const auto& r : run.configurations)
+    if (r.config.name == name) return r;
+  throw std::runtime_error("no configuration " + name);
 }
 
 }  // namespace plnav::test

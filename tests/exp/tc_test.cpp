@@ -43,12 +43,6 @@ struct Garage {
   }
 };
 
-const exp::ConfigurationRun& config(const exp::SeedRun& run, const std::string& name) {
-  for (const auto& r : run.configurations)
-    if (r.config.name == name) return r;
-  throw std::runtime_error("no configuration " + name);
-}
-
 TEST(TightCoupling, GarageTcEveryEpochAndBelowLcWhereLsHasNoFix) {
   const Garage& g = Garage::get();
   const exp::SeedRun run = exp::run_experiment(g.e, g.rec);
@@ -165,7 +159,7 @@ TEST(TightCoupling, RobustLossBoundsAThirtyMetreMultipathStep) {
   const int c1c = rec.rover.header.find('G', obs_code("C1C"));
   ASSERT_GE(c1c, 0);
   const exp::SeedRun clean = exp::run_experiment(e, rec);
-  const SatId sat = config(clean, "GPS+2PL").ls.epochs[60].rows.front().id;
+  const SatId sat = test::configuration(clean, "GPS+2PL").ls.epochs[60].rows.front().id;
   long hit = 0;
   for (ObsEpoch& ep : rec.rover.epochs) {
     if (ep.time < from - 1e-3 || ep.time >= to - 1e-3) continue;
@@ -181,7 +175,7 @@ TEST(TightCoupling, RobustLossBoundsAThirtyMetreMultipathStep) {
   eo.start = run.window_start - 1e-3;
   eo.end = run.window_end + 1e-3;
   for (const std::string name : {"GPS+2PL", "GPS+PL01", "GPS+PL02"}) {
-    const exp::ConfigurationRun& r = config(run, name);
+    const exp::ConfigurationRun& r = test::configuration(run, name);
     // Every node (LS may have no fix in the step: the chi2 test or no convergence).
     const ErrorSeries tc_all = compute_errors(r.tc.traj, run.truth, eo, "tc");
     const ErrorSeries lc_all = compute_errors(r.lc.traj, run.truth, eo, "fgo");

@@ -50,12 +50,6 @@ struct UdDefault {
   }
 };
 
-const exp::ConfigurationRun& config(const exp::SeedRun& run, const std::string& name) {
-  for (const auto& r : run.configurations)
-    if (r.config.name == name) return r;
-  throw std::runtime_error("no configuration " + name);
-}
-
 TEST(UndifferencedRun, NoBaseReadAndTheRoverClassUdTightDefaults) {
   const UdDefault& d = UdDefault::get();
   EXPECT_TRUE(exp::undifferenced(d.e));
@@ -198,7 +192,7 @@ TEST(UndifferencedRun, KnownZeroPlClocksRunTheSimulatedClocksStayInTheResiduals)
   e.fgo.tight.estimate_pl_clock = false;
   const exp::SeedRun fixed = exp::run_experiment(e, d.rec);
   const exp::ConfigurationRun& k = fixed.configurations.at(0);
-  const exp::ConfigurationRun& est = config(d.run, "GPS+2PL");
+  const exp::ConfigurationRun& est = test::configuration(d.run, "GPS+2PL");
   ASSERT_TRUE(k.tc.ran()) << k.tc.summary;
   EXPECT_NE(k.tc.summary.find("bias states: none"), std::string::npos) << k.tc.summary;
   std::cout << fmt::format(
