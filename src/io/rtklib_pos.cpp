@@ -77,6 +77,9 @@ PosHeader parse_pos_comments(const TextLines& t) {
     const std::vector<std::string_view> names = split(std::string_view(s).substr(1), " \t", true);
     h.title_line = ln;
     h.fields = names.size() + 1;
+    // A later title line replaces an earlier one entirely: velocity columns included (the
+    // fuzzer's second title without them read past the line's numbers).
+    h.vel[0] = h.vel[1] = h.vel[2] = -1;
     find_velocity_columns(t, ln, names, h);
   }
   return h;

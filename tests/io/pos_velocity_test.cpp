@@ -75,6 +75,23 @@ TEST(PosVelocity, NoVelocityWithoutTheColumns) {
   EXPECT_FALSE(h[0].has_velocity);
 }
 
+// A second column-title line replaces the first one, velocity columns included: the data lines
+// follow the second (no velocities here). The 2-minute fuzz run found the earlier reader keeping
+// the first title's velocity columns and reading past the line's numbers (ASan).
+TEST(PosVelocityBadInput, SecondTitleLineWithoutVelocitiesReplacesTheFirst) {
+  const auto dir = test::temp_dir("pos_vel_two_titles").string();
+  const std::string plain_titles = kLlhTitles.substr(0, kLlhTitles.find("    vn(m/s)")) + "\n";
+  const auto t =
+      read_trajectory(write_file(dir, "two.pos", kLlhTitles + plain_titles + kPosLine + "\n"));
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_FALSE(t[0].has_velocity);
+  // and the other way round: the velocity columns of the second title are read.
+  const auto u = read_trajectory(
+      write_file(dir, "two_v.pos", plain_titles + kLlhTitles + kPosLine + kVelCols + "\n"));
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_TRUE(u[0].has_velocity);
+}
+
 TEST(PosVelocityBadInput, HeaderlessOrOddFiles) {
   const auto dir = test::temp_dir("pos_vel_bad").string();
   // 24 fields without titles: the columns after ratio cannot be named.
