@@ -1,4 +1,5 @@
 #include "plnav/eval/results.hpp"
+#include "cell_table.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -310,9 +311,7 @@ nlohmann::json results_json(const ExperimentResults& r) {
 namespace {
 
 std::string cell(double mean, double sd, bool with_std, const char* pm) {
-  if (!std::isfinite(mean)) return "-";
-  if (!with_std) return fmt::format("{:.2f}", mean);
-  return fmt::format("{:.2f} {} {:.2f}", mean, pm, sd);
+  return eval_detail::mean_cell(mean, sd, with_std, pm, 2);
 }
 
 // Table rows as cells: the first row of a configuration carries its name and DOPs.
@@ -349,39 +348,11 @@ std::vector<std::vector<std::string>> table_rows(const ExperimentResults& r, con
 }  // namespace
 
 std::string results_markdown(const ExperimentResults& r) {
-  const auto rows = table_rows(r, "±");
-  std::string out;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    out += "|";
-    for (const std::string& c : rows[i])
-      out += " " + c + " |";
-    out += "\n";
-    if (i == 0) out += "|---|---|---|---|---|---|---|---|---|\n";
-  }
-  return out;
+  return eval_detail::markdown_table(table_rows(r, "±"));
 }
 
 std::string results_text(const ExperimentResults& r) {
-  const auto rows = table_rows(r, "+-");
-  std::vector<size_t> w(rows[0].size(), 0);
-  for (const auto& row : rows)
-    for (size_t k = 0; k < row.size(); ++k)
-      w[k] = std::max(w[k], row[k].size());
-  std::string out;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    for (size_t k = 0; k < rows[i].size(); ++k)
-      out += (k == 0 || k == 4 ? fmt::format("{:<{}}", rows[i][k], w[k])
-                               : fmt::format("{:>{}}", rows[i][k], w[k])) +
-             (k + 1 < rows[i].size() ? "  " : "");
-    out += "\n";
-    if (i == 0) {
-      size_t total = 0;
-      for (size_t x : w)
-        total += x + 2;
-      out += std::string(total - 2, '-') + "\n";
-    }
-  }
-  return out;
+  return eval_detail::text_table(table_rows(r, "+-"), [](size_t k) { return k == 0 || k == 4; });
 }
 
 std::string results_csv(const ExperimentResults& r) {

@@ -4,17 +4,14 @@
 
 #include <fmt/format.h>
 
+#include "cell_table.hpp"
 #include "plnav/eval/results.hpp"
 
 namespace plnav {
 
 namespace {
 
-std::string velocity_cell(double mean, double sd, bool with_std, const char* pm) {
-  if (!std::isfinite(mean)) return "-";
-  if (!with_std) return fmt::format("{:.3f}", mean);
-  return fmt::format("{:.3f} {} {:.3f}", mean, pm, sd);
-}
+using eval_detail::mean_cell;
 
 // Header row, then one row per algorithm with velocity epochs.
 std::vector<std::vector<std::string>> velocity_rows(const ExperimentResults& r, const char* pm) {
@@ -26,9 +23,9 @@ std::vector<std::vector<std::string>> velocity_rows(const ExperimentResults& r, 
       const AggregatedMetrics g = aggregate(a.per_seed);
       if (g.mean.v_epochs <= 0 || !std::isfinite(g.mean.v_rmse_2d_m_s)) continue;
       rows.push_back({c.name, algorithm_label(a.alg), std::to_string(g.mean.v_epochs),
-                      velocity_cell(g.mean.v_rmse_2d_m_s, g.std.v_rmse_2d_m_s, s, pm),
-                      velocity_cell(g.mean.v_max_2d_m_s, g.std.v_max_2d_m_s, s, pm),
-                      velocity_cell(g.mean.v_rmse_3d_m_s, g.std.v_rmse_3d_m_s, s, pm)});
+                      mean_cell(g.mean.v_rmse_2d_m_s, g.std.v_rmse_2d_m_s, s, pm, 3),
+                      mean_cell(g.mean.v_max_2d_m_s, g.std.v_max_2d_m_s, s, pm, 3),
+                      mean_cell(g.mean.v_rmse_3d_m_s, g.std.v_rmse_3d_m_s, s, pm, 3)});
     }
   if (rows.size() == 1) rows.clear();
   return rows;
@@ -37,40 +34,14 @@ std::vector<std::vector<std::string>> velocity_rows(const ExperimentResults& r, 
 }  // namespace
 
 std::string velocity_markdown(const ExperimentResults& r) {
-  const auto rows = velocity_rows(r, "±");
-  std::string out;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    out += "|";
-    for (const std::string& c : rows[i])
-      out += " " + c + " |";
-    out += "\n";
-    if (i == 0) out += "|---|---|---|---|---|---|\n";
-  }
-  return out;
+  return eval_detail::markdown_table(velocity_rows(r, "±"));
 }
 
 std::string velocity_text(const ExperimentResults& r) {
   const auto rows = velocity_rows(r, "+-");
   if (rows.empty()) return "";
-  std::vector<size_t> w(rows[0].size(), 0);
-  for (const auto& row : rows)
-    for (size_t k = 0; k < row.size(); ++k)
-      w[k] = std::max(w[k], row[k].size());
-  std::string out = "velocity error (estimate - reference, ENU, m/s)\n";
-  for (size_t i = 0; i < rows.size(); ++i) {
-    for (size_t k = 0; k < rows[i].size(); ++k)
-      out += (k < 2 ? fmt::format("{:<{}}", rows[i][k], w[k])
-                    : fmt::format("{:>{}}", rows[i][k], w[k])) +
-             (k + 1 < rows[i].size() ? "  " : "");
-    out += "\n";
-    if (i == 0) {
-      size_t total = 0;
-      for (size_t x : w)
-        total += x + 2;
-      out += std::string(total - 2, '-') + "\n";
-    }
-  }
-  return out;
+  return "velocity error (estimate - reference, ENU, m/s)\n" +
+         eval_detail::text_table(rows, [](size_t k) { return k < 2; });
 }
 
 }  // namespace plnav
