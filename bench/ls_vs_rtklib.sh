@@ -7,16 +7,10 @@
 #   bench/ls_vs_rtklib.sh [PLNAV_BINARY] [REPEATS]      (defaults: build/plnav, 5)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-plnav="${1:-$here/../build/plnav}"
+source "$here/rtklib_setup.sh"
+rtklib_setup "${1:-}" matrtklib_static_mosaic base_position.txt
 repeats="${2:-5}"
-data="${PLNAV_DATA_DIR:-$here/../../shared/data}/matrtklib_static_mosaic"
-[[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
-command -v rnx2rtkp >/dev/null || { echo "rnx2rtkp not found (Debian package rtklib)" >&2; exit 1; }
-[[ -d "$data" ]] || { echo "data set absent: $data" >&2; exit 1; }
-
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-read -r blat blon bh < "$data/base_position.txt" || true  # no final newline
+rtklib_base_llh
 # rnx2rtkp settings equal to plnav's defaults: GPS only, L1, 15 deg mask (DGPS = code only).
 printf 'pos1-posmode=dgps\npos1-frequency=l1\npos1-elmask=15\npos1-navsys=1\n' > "$tmp/rtk.conf"
 

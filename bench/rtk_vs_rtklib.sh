@@ -11,17 +11,11 @@
 #   bench/rtk_vs_rtklib.sh [PLNAV_BINARY] [REPEATS]      (defaults: build/plnav, 7)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-plnav="$(realpath "${1:-$here/../build/plnav}")"
+source "$here/rtklib_setup.sh"
+rtklib_setup "${1:-}" matrtklib_static_mosaic base_position.txt
 repeats="${2:-7}"
-data="${PLNAV_DATA_DIR:-$here/../tests/data}/matrtklib_static_mosaic"
 conf="$here/../examples/rtk"
-[[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
-command -v rnx2rtkp >/dev/null || { echo "rnx2rtkp not found (Debian package rtklib)" >&2; exit 1; }
-[[ -d "$data" ]] || { echo "data set absent: $data" >&2; exit 1; }
-
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-read -r blat blon bh < "$data/base_position.txt" || true  # no final newline
+rtklib_base_llh
 
 # Wall seconds of one run of a command (output thrown away).
 wall() {

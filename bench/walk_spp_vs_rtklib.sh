@@ -10,14 +10,8 @@
 #   bench/walk_spp_vs_rtklib.sh [PLNAV_BINARY]      (default: build/plnav)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-plnav="${1:-$here/../build/plnav}"
-data="${PLNAV_DATA_DIR:-$here/../tests/data}/rtklibexplorer_gnss_imu/walk_0827"
-[[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
-command -v rnx2rtkp >/dev/null || { echo "rnx2rtkp not found (Debian package rtklib)" >&2; exit 1; }
-[[ -f "$data/gnss_1730.obs" ]] || { echo "data set absent: $data" >&2; exit 1; }
-
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+source "$here/rtklib_setup.sh"
+rtklib_setup "${1:-}" rtklibexplorer_gnss_imu/walk_0827 gnss_1730.obs
 iono="1.118e-08,-7.451e-09,-5.961e-08,1.192e-07,1.167e+05,-2.294e+05,-1.311e+05,1.049e+06"
 printf 'pos1-posmode=single\npos1-frequency=l1\npos1-elmask=15\npos1-navsys=1\npos1-ionoopt=brdc\npos1-tropopt=saas\n' \
   > "$tmp/rtk.conf"
