@@ -11,49 +11,25 @@
 
 #include "common/test_data.hpp"
 #include "plnav/core/error.hpp"
-#include "plnav/core/geodesy.hpp"
 #include "plnav/gnss/carrier_rows.hpp"
-#include "plnav/gnss/ephemeris.hpp"
-#include "plnav/rinex/rinex_nav.hpp"
-#include "plnav/rinex/rinex_obs.hpp"
 #include "plnav/rtk/cycle_slips.hpp"
+#include "rtk/eng_real.hpp"
 
 namespace plnav::rtk {
 namespace {
 
-/// A pair's carrier rows (and what they point into).
-struct SlipPair {
-  RinexObs rover, base;
-  NavData nav;
-  std::unique_ptr<EphemerisStore> store;
-  LsInputs in;
-  LsRunOptions opt;
-  LsRun run;
-  std::vector<CarrierEpoch> epochs;
-};
-
-std::unique_ptr<SlipPair> slip_load(const std::filesystem::path& dir, bool gsi, int nfreq) {
-  auto p = std::make_unique<SlipPair>();
+/// A pair's carrier rows under the LS defaults: MatRTKLIB with GPS + Galileo + QZSS, or GSI
+/// with the roles swapped (rover 0759, base 3040 at its header position).
+std::unique_ptr<test::EngPair> slip_load(const std::filesystem::path& dir, bool gsi, int nfreq) {
+  std::unique_ptr<test::EngPair> p;
   if (gsi) {
-    p->rover = read_rinex_obs((dir / "07590920.05o").string());
-    p->base = read_rinex_obs((dir / "30400920.05o").string());
-    p->nav = read_rinex_nav((dir / "07590920.05n").string());
-    p->in.base_ecef_m = p->base.header.approx_position_ecef_m;
+    p = test::eng_read(dir / "07590920.05o", dir / "30400920.05o", dir / "07590920.05n");
+    p->base_ecef_m = p->base.header.approx_position_ecef_m;
   } else {
-    p->rover = read_rinex_obs((dir / "rover.obs").string());
-    p->base = read_rinex_obs((dir / "base.obs").string());
-    p->nav = read_rinex_nav((dir / "base.nav").string());
-    p->in.base_ecef_m = ecef_from_llh({35.134707705, 136.977577939, 104.853});
+    p = test::eng_matrtklib_read(dir);
     p->opt.selection.systems = "GEJ";
   }
-  p->store = std::make_unique<EphemerisStore>(p->nav);
-  p->in.rover = &p->rover;
-  p->in.base = &p->base;
-  p->in.ephemeris = p->store.get();
-  p->in.klobuchar = p->nav.klobuchar;
-  p->opt.keep_rows = true;
-  p->run = run_least_squares(p->in, p->opt);
-  p->epochs = carrier_epochs(p->run, p->in, p->opt, default_carrier_row_options(nfreq));
+  p->build_rows(nfreq);
   return p;
 }
 

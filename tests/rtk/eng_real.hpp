@@ -22,40 +22,72 @@
 
 namespace plnav::test {
 
-/// A pair, its LS run with rows and the carrier epochs (RtkFilter input).
+/// A pair, its LS run with rows and the carrier epochs (RtkFilter input): the one fixture of
+/// the real-data RTK tests (filter, slip detectors, regressions, fuzz findings).
 struct EngPair {
   RinexObs rover, base;
   NavData nav;
-  std::unique_ptr<EphemerisStore> store;
+  std::unique_ptr<EphemerisStore> store;  ///< over `nav`, made by eng_read
   Eigen::Vector3d base_ecef_m = Eigen::Vector3d::Zero();
   LsInputs in;
   LsRunOptions opt;
   LsRun run;
   std::vector<CarrierEpoch> epochs;
   CarrierRowCounts row_counts;
-  /// LS with the base and rows kept, then the carrier rows of nfreq bands.
-  void build(const std::string& systems, int nfreq) {
-    store = std::make_unique<EphemerisStore>(nav);
-    in.rover = &rover;
-    in.base = &base;
-    in.base_ecef_m = base_ecef_m;
-    in.ephemeris = store.get();
-    in.klobuchar = nav.klobuchar;
+  /// The LS inputs of rover r against base b (this pair's files or damaged copies of them)
+  /// with this pair's ephemeris, ionosphere and base position; r and b must outlive them.
+  LsInputs inputs(const RinexObs& r, const RinexObs& b) const {
+    LsInputs i;
+    i.rover = &r;
+    i.base = &b;
+    i.base_ecef_m = base_ecef_m;
+    i.ephemeris = store.get();
+    i.klobuchar = nav.klobuchar;
+    return i;
+  }
+  /// LS with the base and rows kept under `opt` as it stands, then the carrier rows of nfreq
+  /// bands.
+  void build_rows(int nfreq) {
+    in = inputs(rover, base);
     opt.keep_rows = true;
-    opt.selection.systems = systems;
-    opt.selection.elev_mask_rad = 15.0 * M_PI / 180.0;  // RTKLIB's reference runs: -m 15
     run = run_least_squares(in, opt);
     epochs = carrier_epochs(run, in, opt, default_carrier_row_options(nfreq), &row_counts);
   }
+  /// build_rows with `systems` and RTKLIB's reference mask (-m 15).
+  void build(const std::string& systems, int nfreq) {
+    opt.selection.systems = systems;
+    opt.selection.elev_mask_rad = 15.0 * M_PI / 180.0;  // RTKLIB's reference runs: -m 15
+    build_rows(nfreq);
+  }
 };
 
-/// The MatRTKLIB pair: base at base_position.txt (lat lon h ellipsoidal, DATA.md).
-inline std::unique_ptr<EngPair> eng_matrtklib(const std::filesystem::path& dir) {
+/// A pair read from its files, with the ephemeris store; no option set, base position zero.
+inline std::unique_ptr<EngPair> eng_read(const std::filesystem::path& rover_obs,
+                                         const std::filesystem::path& base_obs,
+                                         const std::filesystem::path& nav) {
   auto p = std::make_unique<EngPair>();
-  p->rover = read_rinex_obs((dir / "rover.obs").string());
-  p->base = read_rinex_obs((dir / "base.obs").string());
-  p->nav = read_rinex_nav((dir / "base.nav").string());
-  p->base_ecef_m = ecef_from_llh({35.134707705, 136.977577939, 104.853});
+  p->rover = read_rinex_obs(rover_obs.string());
+  p->base = read_rinex_obs(base_obs.string());
+  p->nav = read_rinex_nav(nav.string());
+  p->store = std::make_unique<EphemerisStore>(p->nav);
+  return p;
+}
+
+/// The MatRTKLIB base, base_position.txt (lat lon h ellipsoidal, DATA.md).
+inline Eigen::Vector3d eng_matrtklib_base() {
+  return ecef_from_llh({35.134707705, 136.977577939, 104.853});
+}
+
+/// The MatRTKLIB pair, read only (LS defaults: codes C1C), base at base_position.txt.
+inline std::unique_ptr<EngPair> eng_matrtklib_read(const std::filesystem::path& dir) {
+  auto p = eng_read(dir / "rover.obs", dir / "base.obs", dir / "base.nav");
+  p->base_ecef_m = eng_matrtklib_base();
+  return p;
+}
+
+/// The MatRTKLIB pair with plnav rtk's codes (C1C, C1X).
+inline std::unique_ptr<EngPair> eng_matrtklib(const std::filesystem::path& dir) {
+  auto p = eng_matrtklib_read(dir);
   p->opt.codes = {obs_code("C1C"), obs_code("C1X")};
   return p;
 }
@@ -81,10 +113,7 @@ inline Eigen::Vector3d eng_matrtklib_rover() {
 
 /// The GSI pair: base 0759 at its header position, rover 3040 (3.3 km).
 inline std::unique_ptr<EngPair> eng_gsi(const std::filesystem::path& dir) {
-  auto p = std::make_unique<EngPair>();
-  p->rover = read_rinex_obs((dir / "30400920.05o").string());
-  p->base = read_rinex_obs((dir / "07590920.05o").string());
-  p->nav = read_rinex_nav((dir / "07590920.05n").string());
+  auto p = eng_read(dir / "30400920.05o", dir / "07590920.05o", dir / "07590920.05n");
   p->base_ecef_m = p->base.header.approx_position_ecef_m;
   p->opt.codes = {obs_code("C1C")};
   return p;

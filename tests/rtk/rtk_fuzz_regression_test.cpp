@@ -24,19 +24,12 @@ namespace {
 
 constexpr double kFzWrongFix_m = 0.05;
 
-/// The seed pair as read from fuzz/corpus/rtk, and the data set's navigation file.
-struct FzPair {
-  RinexObs rover, base;
-  NavData nav;
-  std::unique_ptr<EphemerisStore> store;
-};
-const FzPair& fz_pair(const std::filesystem::path& dir) {
-  static const std::unique_ptr<FzPair> p = [&dir] {
-    auto q = std::make_unique<FzPair>();
-    q->rover = read_rinex_obs(test::source_path("fuzz/corpus/rtk/rover20.obs"));
-    q->base = read_rinex_obs(test::source_path("fuzz/corpus/rtk/base20.obs"));
-    q->nav = read_rinex_nav((dir / "base.nav").string());
-    q->store = std::make_unique<EphemerisStore>(q->nav);
+/// The seed pair as read from fuzz/corpus/rtk, with the data set's navigation file and base.
+const test::EngPair& fz_pair(const std::filesystem::path& dir) {
+  static const std::unique_ptr<test::EngPair> p = [&dir] {
+    auto q = test::eng_read(test::source_path("fuzz/corpus/rtk/rover20.obs"),
+                            test::source_path("fuzz/corpus/rtk/base20.obs"), dir / "base.nav");
+    q->base_ecef_m = test::eng_matrtklib_base();
     return q;
   }();
   return *p;
@@ -51,19 +44,14 @@ struct FzResult {
 
 /// plnav rtk's library path (fuzz/fuzz_rtk.cpp): two bands of GPS + Galileo + QZSS, the
 /// data set's base position, default options but ar.
-FzResult fz_run(const FzPair& p, const RinexObs& rover, const RinexObs& base,
+FzResult fz_run(const test::EngPair& p, const RinexObs& rover, const RinexObs& base,
                 ArMode ar = ArMode::kContinuous) {
   RtkConfig c;
   c.nfreq = 2;
   c.ls.systems = "GEJ";
   c.rtk.ar = ar;
   const LsRunOptions opt = rtk_ls_run_options(c);
-  LsInputs in;
-  in.rover = &rover;
-  in.base = &base;
-  in.ephemeris = p.store.get();
-  in.klobuchar = p.nav.klobuchar;
-  in.base_ecef_m = ecef_from_llh({35.134707705, 136.977577939, 104.853});
+  const LsInputs in = p.inputs(rover, base);
   const LsRun ls = run_least_squares(in, opt);
   FzResult r;
   r.epochs = carrier_epochs(ls, in, opt, default_carrier_row_options(c.nfreq), &r.rows);
@@ -103,7 +91,7 @@ int fz_sat(const ObsEpoch& e, const char* id) {
 /// The clean slice fixes (the reference every damaged run is held against).
 TEST(RtkFuzz, CleanSliceFixes) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   const FzResult r = fz_run(p, p.rover, p.base);
   ASSERT_EQ(r.run.epochs.size(), 20u);
   EXPECT_EQ(fz_wrong_fixes(r.run), 0);
@@ -130,7 +118,7 @@ std::string fz_slurp(const std::string& path) {
 /// run never fixes wrongly.
 TEST(RtkFuzz, LargestF143PhaseNeverWrongFix) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   RinexObs rover = p.rover;
   long changed = 0;
   for (size_t k = 10; k < rover.epochs.size(); ++k) {
@@ -181,7 +169,7 @@ TEST(RtkFuzz, OverflowingPhaseColumnIsInputError) {
 /// (counted no_code), its L1 stays. Neither fixes wrongly.
 TEST(RtkFuzz, PhaseWithoutCodeAtOneReceiverIsCounted) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   for (size_t code : {0u, 3u}) {  // C1C, C2W
     RinexObs base = p.base;
     for (ObsEpoch& e : base.epochs) {
@@ -209,7 +197,7 @@ TEST(RtkFuzz, PhaseWithoutCodeAtOneReceiverIsCounted) {
 /// signal restarts there (counted slip_lli), and no epoch is fixed wrongly, in any AR mode.
 TEST(RtkFuzz, LossOfLockOnEverySatelliteNeverWrongFix) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   RinexObs rover = p.rover;
   for (SatObservations& s : rover.epochs[10].sats)
     for (ObsValue& v : s.values)
@@ -232,7 +220,7 @@ TEST(RtkFuzz, LossOfLockOnEverySatelliteNeverWrongFix) {
 /// no epoch pairs (counted no_base_epoch), an empty run, no exception.
 TEST(RtkFuzz, BaseEpochsFarFromTheRoverAreCounted) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   RinexObs base = p.base;
   for (ObsEpoch& e : base.epochs)
     e.time = e.time + 100.0;
@@ -246,7 +234,7 @@ TEST(RtkFuzz, BaseEpochsFarFromTheRoverAreCounted) {
 /// (counted duplicate_satellite), and the epochs fix as the clean run does.
 TEST(RtkFuzz, DuplicatedSatelliteKeptOnce) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   RinexObs rover = p.rover, base = p.base;
   rover.epochs[8].sats.push_back(rover.epochs[8].sats[size_t(fz_sat(rover.epochs[8], "G13"))]);
   base.epochs[12].sats.push_back(base.epochs[12].sats[size_t(fz_sat(base.epochs[12], "G05"))]);
@@ -268,7 +256,7 @@ TEST(RtkFuzz, DuplicatedSatelliteKeptOnce) {
 /// counted, the run carries on as the clean one.
 TEST(RtkFuzz, RepeatedEpochTimeIsSkipped) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   const FzResult clean = fz_run(p, p.rover, p.base);
   std::vector<CarrierEpoch> epochs = clean.epochs;
   epochs.insert(epochs.begin() + 6, epochs[5]);
@@ -290,7 +278,7 @@ TEST(RtkFuzz, RepeatedEpochTimeIsSkipped) {
 /// within one) keeps its first copy, counted; the epoch fixes as the clean one.
 TEST(RtkFuzz, DuplicatedSignalsInACarrierEpochAreDropped) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   const FzResult clean = fz_run(p, p.rover, p.base);
   std::vector<CarrierEpoch> epochs = clean.epochs;
   epochs[8].sats.push_back(epochs[8].sats[0]);
@@ -308,7 +296,7 @@ TEST(RtkFuzz, DuplicatedSignalsInACarrierEpochAreDropped) {
 /// taken as blank and counted, never reaching the filter.
 TEST(RtkFuzz, ImplausibleValueIsBlank) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   RinexObs rover = p.rover, base = p.base;
   for (size_t k = 4; k < 8; ++k) {
     rover.epochs[k].sats[size_t(fz_sat(rover.epochs[k], "G13"))].values[3].value = 1e300;
@@ -349,7 +337,7 @@ TEST(RtkFuzz, PlsWithoutPlConfigNamesTheRunFile) {
 /// fixes as the clean one, never wrongly.
 TEST(RtkFuzz, BaseObservedLateWithinTheToleranceFixes) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
-  const FzPair& p = fz_pair(dir);
+  const test::EngPair& p = fz_pair(dir);
   constexpr double kDt_s = 0.05;
   RinexObs base = p.base;
   for (ObsEpoch& e : base.epochs) {

@@ -16,41 +16,17 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
-#include "plnav/core/geodesy.hpp"
 #include "plnav/gnss/carrier_rows.hpp"
-#include "plnav/gnss/ephemeris.hpp"
-#include "plnav/rinex/rinex_nav.hpp"
-#include "plnav/rinex/rinex_obs.hpp"
 #include "plnav/rtk/cycle_slips.hpp"
+#include "rtk/eng_real.hpp"
 
 namespace plnav::rtk {
 namespace {
 
-struct RsrPair {
-  RinexObs rover, base;
-  NavData nav;
-  std::unique_ptr<EphemerisStore> store;
-  LsInputs in;
-  LsRunOptions opt;
-  LsRun run;
-  std::vector<CarrierEpoch> epochs;
-};
-
-/// The MatRTKLIB pair's GPS L1 carrier rows.
-std::unique_ptr<RsrPair> rsr_load(const std::filesystem::path& dir) {
-  auto p = std::make_unique<RsrPair>();
-  p->rover = read_rinex_obs((dir / "rover.obs").string());
-  p->base = read_rinex_obs((dir / "base.obs").string());
-  p->nav = read_rinex_nav((dir / "base.nav").string());
-  p->in.base_ecef_m = ecef_from_llh({35.134707705, 136.977577939, 104.853});
-  p->store = std::make_unique<EphemerisStore>(p->nav);
-  p->in.rover = &p->rover;
-  p->in.base = &p->base;
-  p->in.ephemeris = p->store.get();
-  p->in.klobuchar = p->nav.klobuchar;
-  p->opt.keep_rows = true;
-  p->run = run_least_squares(p->in, p->opt);
-  p->epochs = carrier_epochs(p->run, p->in, p->opt, default_carrier_row_options(1));
+/// The MatRTKLIB pair's GPS L1 carrier rows (LS defaults).
+std::unique_ptr<test::EngPair> rsr_load(const std::filesystem::path& dir) {
+  auto p = test::eng_matrtklib_read(dir);
+  p->build_rows(1);
   return p;
 }
 
