@@ -8,9 +8,11 @@
 #include <cmath>
 #include <map>
 
+#include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/exp/tc_inputs.hpp"
 #include "plnav/gnss/carrier_rows.hpp"
+#include "plnav/gnss/elevation_variance.hpp"
 #include "plnav/rtk/cycle_slips.hpp"
 
 namespace plnav::exp {
@@ -18,15 +20,15 @@ namespace plnav::exp {
 namespace {
 
 /// Lowest elevation the weighting takes (rad): below it 1/sin² would explode.
-constexpr double kTcpMinWeightElevation_rad = 5.0 * 3.14159265358979323846 / 180.0;
+constexpr double kTcpMinWeightElevation_rad = 5.0 * kDegToRad;
 
 /// Sigma of the single difference (m): sqrt(2)·σ·sqrt(1 + 1/sin²el) (RTKLIB's error model with
 /// a = b = σ, both receivers); a pseudolite, whose elevation says nothing of its path, the
 /// zenith value sqrt(2)·σ·sqrt(2).
 double tcp_sigma_m(const CarrierSat& s, double sigma_zenith_m) {
   if (s.pseudolite) return 2.0 * sigma_zenith_m;
-  const double se = std::sin(std::max(s.elevation_rad, kTcpMinWeightElevation_rad));
-  return std::sqrt(2.0) * sigma_zenith_m * std::sqrt(1.0 + 1.0 / (se * se));
+  return std::sqrt(2.0 * elevation_variance_m2(sigma_zenith_m, sigma_zenith_m,
+                                               kTcpMinWeightElevation_rad, s.elevation_rad));
 }
 
 /// Sigmas of the Doppler-predicted phase change at which the slip detector flags (a 1-in-15 000

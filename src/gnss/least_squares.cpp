@@ -7,6 +7,7 @@
 
 #include "plnav/core/constants.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/gnss/elevation_variance.hpp"
 
 namespace plnav {
 namespace {
@@ -106,10 +107,8 @@ const char* to_string(LsStatus s) {
 }
 
 double satellite_sigma_m(const LsOptions& opt, double elevation_rad) {
-  const double el = std::max(elevation_rad, opt.min_weight_elevation_rad);
-  const double s = std::sin(el);
-  return std::sqrt(opt.sat_sigma_a_m * opt.sat_sigma_a_m +
-                   opt.sat_sigma_b_m * opt.sat_sigma_b_m / (s * s));
+  return std::sqrt(elevation_variance_m2(opt.sat_sigma_a_m, opt.sat_sigma_b_m,
+                                         opt.min_weight_elevation_rad, elevation_rad));
 }
 
 LsSolution solve_least_squares(const std::vector<LsMeasurement>& rows, const LsOptions& opt) {
