@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
+#include "plnav/gnss/elevation_variance.hpp"
 #include "rtk_engine.hpp"
 
 namespace plnav::rtk {
@@ -22,10 +24,10 @@ constexpr uint32_t kEngRestartBits =
 /// Undifferenced phase variance (m²) of one receiver: σ² = a² + b²/sin²(el); PL: constant.
 double eng_phase_var_m2(const RtkOptions& o, const CarrierSat& s) {
   if (s.pseudolite) return o.pl_phase_sigma_m * o.pl_phase_sigma_m;
-  // sin(el) floored at sin(5°): below that the model is not meant to be used (elevation masks).
-  const double sin_el = std::max(std::sin(s.elevation_rad), 0.0871557427);
-  return o.phase_sigma_a_m * o.phase_sigma_a_m +
-         o.phase_sigma_b_m * o.phase_sigma_b_m / (sin_el * sin_el);
+  // Held at 5°: below that the model is not meant to be used (elevation masks).
+  constexpr double kMinElevation_rad = 5.0 * kDegToRad;
+  return elevation_variance_m2(o.phase_sigma_a_m, o.phase_sigma_b_m, kMinElevation_rad,
+                               s.elevation_rad);
 }
 
 /// The rows' code fix, when it has a finite one.
