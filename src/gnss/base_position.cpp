@@ -9,6 +9,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/limits.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav {
 
@@ -38,14 +39,6 @@ constexpr size_t kBaseSppEpochs = 20;
 constexpr int kMinBaseSppEpochs = 3;
 /// Epochs with a larger PDOP are not used: their SPP can be tens of metres off.
 constexpr double kMaxBaseSppPdop = 10.0;
-
-/// The median of one coordinate over the SPP epochs (the mean of the two middle values for an
-/// even count).
-double axis_median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 }  // namespace
 
@@ -87,7 +80,7 @@ BaseSpp base_spp(const RinexObs& base, const LsInputs& in, const LsRunOptions& r
   }
   if (out.epochs_used < kMinBaseSppEpochs) return out;
   for (int i = 0; i < 3; ++i)
-    out.p_ecef_m[i] = axis_median(xyz[i]);
+    out.p_ecef_m[i] = mean_of_two_median(std::move(xyz[i]));  // per axis over the SPP epochs
   out.valid = true;
   return out;
 }

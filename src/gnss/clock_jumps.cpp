@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "plnav/core/gps_time.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav {
 namespace {
@@ -13,13 +14,6 @@ namespace {
 /// Largest step taken for a clock reset (ms): u-blox resets by 1 ms; a few in one gap are
 /// possible, a second's worth is not.
 constexpr double kMaxStep_ms = 1000.0;
-
-/// The upper median (for an even count the larger middle value; no averaging of two steps).
-double upper_median(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
-}
 
 }  // namespace
 
@@ -73,6 +67,7 @@ ClockJumpDecision ClockJumpDetector::add(double t_s, const std::vector<double>& 
   std::vector<double> x(offsets_m);
   for (double& v : x)
     v -= static_cast<double>(total_ms_) * kClockJump_m;
+  // The upper median: for an even count the larger middle value, no averaging of two steps.
   const double median = upper_median(x);
   if (history_.empty()) {  // the first epoch is the reference
     d.kind = ClockJumpKind::kNone;

@@ -11,6 +11,7 @@
 #include "init_detail.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -148,12 +149,8 @@ StartHeading start_heading(const std::vector<ImuSample>& imu, const std::vector<
     s.push_back(horiz_sigma(fixes[k]));
   }
   const size_t n_rest = e.size();
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  const Vector2d origin(median(e), median(n));
-  const double sigma_origin = 1.2533 * median(s) / std::sqrt(static_cast<double>(n_rest));
+  const Vector2d origin(upper_median(e), upper_median(n));
+  const double sigma_origin = 1.2533 * upper_median(s) / std::sqrt(static_cast<double>(n_rest));
   auto displacement = [&](size_t k) {  // (north, east) from the start (m)
     const Vector3d p = enu.enu_from_ecef(fixes[k].p_ant_ecef_m);
     return Vector2d(p.y() - origin.y(), p.x() - origin.x());
