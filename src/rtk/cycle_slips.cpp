@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "plnav/core/error.hpp"
-#include "rtk_median.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav::rtk {
 namespace {
@@ -32,7 +32,7 @@ std::string slip_key(const SatId& id, int band, bool base) {
 /// Median of v (v non-empty); 0 with fewer than kSlipMinCommonMode values (no common mode).
 double slip_common_mode(std::vector<double> v) {
   if (v.size() < kSlipMinCommonMode) return 0.0;
-  return rtk_median(v);
+  return mean_of_two_median(std::move(v));
 }
 
 const CarrierObs& slip_obs(const CarrierSignal& s, bool base) {

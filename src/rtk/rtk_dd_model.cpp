@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 
 #include "plnav/core/constants.hpp"
+#include "plnav/core/median.hpp"
 #include "rtk_engine.hpp"
-#include "rtk_median.hpp"
 
 namespace plnav::rtk {
 namespace {
@@ -84,8 +84,8 @@ void RtkFilter::Impl::gate(const CarrierEpoch& /*e*/) {
         rc.push_back(res_code[i]);
       }
     }
-    const double med_p = rp.empty() ? 0.0 : rtk_median(rp);
-    const double med_c = rc.empty() ? 0.0 : rtk_median(rc);
+    const double med_p = rp.empty() ? 0.0 : mean_of_two_median(rp);
+    const double med_c = rc.empty() ? 0.0 : mean_of_two_median(rc);
     for (size_t i = 0; i < sig_.size(); ++i) {
       EngSignal& s = sig_[i];
       if (s.group != static_cast<int>(g)) continue;

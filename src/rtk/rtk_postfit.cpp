@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plnav/core/median.hpp"
 #include "rtk_engine.hpp"
 
 namespace plnav::rtk {
@@ -13,16 +14,6 @@ namespace {
 /// Arcs restarted by the post-fit test per epoch, at most (each costs one more update): more
 /// simultaneous undetected slips than this on converged arcs leave the epoch to the next one.
 constexpr int kEngPostfitMaxRestarts = 4;
-
-double pf_median(std::vector<double> v) {
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(h), v.end());
-  double m = v[h];
-  if (v.size() % 2 == 0) {
-    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
-  }
-  return m;
-}
 
 }  // namespace
 
@@ -67,7 +58,7 @@ int RtkFilter::Impl::phase_outlier(const Eigen::VectorXd& x, double k_sigma,
       fail = fail || (q != qp && std::abs(res[q] - res[qp]) > k_sigma * sigma_m);
     }
     if (!fail) continue;
-    const double med = pf_median(res);
+    const double med = mean_of_two_median(res);
     for (size_t q = 0; q < idx.size(); ++q) {
       // Two arcs only: the median is their mean; the non-pivot one is taken.
       const double tie = q == qp ? 0.999 : 1.0;
