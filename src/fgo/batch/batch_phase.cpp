@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "../graph/tc_phase.hpp"
+#include "plnav/core/median.hpp"
 #include "plnav/fgo/tc_factors.hpp"
 #include "plnav/rtk/lambda.hpp"
 
@@ -44,7 +45,7 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
       implied[size_t(arcs.index.at(r.arc))].push_back(implied_ambiguity_cyc(r, p_ant, clock[k][0]));
   }
   for (size_t i = 0; i < arcs.arcs.size(); ++i)
-    amb[i] = implied[i].empty() ? 0.0 : median_m(implied[i]);
+    amb[i] = implied[i].empty() ? 0.0 : upper_median(std::move(implied[i]));
 }
 
 void bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
