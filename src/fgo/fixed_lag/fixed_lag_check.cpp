@@ -8,6 +8,7 @@
 
 #include "../graph/tc_graph.hpp"
 #include "plnav/core/gps_time.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -126,9 +127,7 @@ void WindowConsistency::add(double t_s, double cost, long dof, SmootherReport& r
 
 void WindowConsistency::finish(SmootherReport& report) const {
   if (chi2_.empty()) return;
-  std::vector<double> v = chi2_;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  report.window_chi2_median = v[v.size() / 2];
+  report.window_chi2_median = upper_median(chi2_);
 }
 
 }  // namespace plnav::fgo::detail
