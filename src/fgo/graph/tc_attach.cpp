@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "plnav/core/error.hpp"
+#include "plnav/core/median.hpp"
 #include "tc_graph.hpp"
 
 namespace plnav::fgo::detail {
@@ -92,7 +93,7 @@ void bias_starts_from_signals(const std::vector<GnssEpoch>& epochs,
         own.push_back(clock_residual_m(r, p));
     }
     if (plain.empty() || own.empty()) continue;
-    s.start_m = median_m(std::move(own)) - median_m(std::move(plain));
+    s.start_m = upper_median(std::move(own)) - upper_median(std::move(plain));
   }
 }
 
@@ -106,7 +107,7 @@ bool drift_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant,
     r.push_back(s.observed_m_s - (u.dot(s.tx_vel_m_s - v_ant) - s.constant_m_s));
   }
   if (r.empty()) return false;
-  *drift_m_s = median_m(std::move(r));
+  *drift_m_s = upper_median(std::move(r));
   return true;
 }
 

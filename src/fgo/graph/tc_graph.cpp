@@ -5,6 +5,7 @@
 
 #include "plnav/core/error.hpp"
 #include "plnav/core/gps_time.hpp"
+#include "plnav/core/median.hpp"
 
 namespace plnav::fgo {
 
@@ -110,14 +111,8 @@ bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant, double
     r.push_back(clock_residual_m(s, p_ant));
   }
   if (r.empty()) return false;
-  *clock_m = median_m(std::move(r));
+  *clock_m = upper_median(std::move(r));
   return true;
-}
-
-double median_m(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
 }
 
 std::vector<Eigen::Vector2d> interpolate_clocks(const std::vector<double>& t,

@@ -23,8 +23,6 @@ std::vector<Anchor> anchors_of(const std::vector<GnssEpoch>& epochs);
 /// c·dt_rb (m) that fits the epoch's pseudoranges best at a known antenna position (the median
 /// of observed − modelled, robust to one bad signal); false without pseudoranges.
 bool clock_from_signals(const GnssEpoch& e, const Eigen::Vector3d& p_ant_ecef_m, double* clock_m);
-/// The median of v (the upper one of an even count; v not empty).
-double median_m(std::vector<double> v);
 
 /// Initial [clock, drift] of every node from the known per-node clocks (known[k] false where
 /// none): linear between known nodes, extrapolated with the nearest segment's slope outside.
