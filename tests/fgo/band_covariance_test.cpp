@@ -6,24 +6,19 @@
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
+#include "drive_chain.hpp"
 #include "fgo/graph/graph.hpp"
-#include "sim_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
 
 TEST(BandCovariance, MatchesCeresCovariance) {
-  const Trajectory traj = test::make_drive(60.0);
-  const double t0 = traj.start_time_s();
-  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 20.0, 100.0);
-  std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 20.0, 1.0, 2.0);
-  FgoOptions opt = test::automotive_options();
-  SmootherReport report;
-  ceres::Problem problem(detail::chain_problem_options());
-  PoseManifold manifold;
-  detail::BatchChain c =
-      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
-                                test::truth_state(traj, t0), opt, report, problem, manifold);
+  test::DriveChain d(20.0, 100.0, 2.0);
+  const Trajectory& traj = d.traj;
+  const std::vector<PositionFix>& fixes = d.fixes;
+  const FgoOptions& opt = d.opt;
+  detail::BatchChain& c = d.c;
+  ceres::Problem& problem = d.problem;
   ASSERT_EQ(c.nodes.size(), 21u);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     problem.AddResidualBlock(detail::make_position_factor(

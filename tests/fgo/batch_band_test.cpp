@@ -9,6 +9,7 @@
 
 #include <ceres/ceres.h>
 
+#include "drive_chain.hpp"
 #include "fgo/band/batch_band.hpp"
 #include "fgo/graph/graph.hpp"
 #include "long_drive.hpp"
@@ -238,24 +239,16 @@ TEST(BatchBand, LinearChainReachesTheDenseLeastSquaresSolution) {
 TEST(BatchBand, ResidualBlockAcrossTwoNodesIsNotBanded) {
   // A bias link between nodes 0 and 2 breaks the block-tridiagonal structure: build() refuses
   // it (the caller then runs ceres::Solve); without it the same problem is accepted.
-  const Trajectory traj = test::make_drive(60.0);
-  const double t0 = traj.start_time_s();
-  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 5.0, 50.0);
-  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 5.0, 1.0, 0.0);
-  FgoOptions opt = test::automotive_options();
-  SmootherReport report;
-  ceres::Problem problem(detail::chain_problem_options());
-  PoseManifold manifold;
-  detail::BatchChain c =
-      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
-                                test::truth_state(traj, t0), opt, report, problem, manifold);
+  test::DriveChain d(5.0, 50.0, 0.0);
+  detail::BatchChain& c = d.c;
+  ceres::Problem& problem = d.problem;
   ASSERT_GE(c.nodes.size(), 3u);
   const auto node_of = detail::node_of_blocks(c, {});
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
   detail::BandLm lm;
   EXPECT_TRUE(lm.build(problem, ids, node_of, 0, static_cast<int>(c.nodes.size())));
-  problem.AddResidualBlock(detail::make_bias_factor(2.0, opt).release(), nullptr,
+  problem.AddResidualBlock(detail::make_bias_factor(2.0, d.opt).release(), nullptr,
                            c.blocks[0].motion, c.blocks[2].motion);
   problem.GetResidualBlocks(&ids);
   EXPECT_FALSE(lm.build(problem, ids, node_of, 0, static_cast<int>(c.nodes.size())));

@@ -12,6 +12,7 @@
 
 #include <ceres/ceres.h>
 
+#include "drive_chain.hpp"
 #include "fgo/graph/graph.hpp"
 #include "gradient_check.hpp"
 #include "plnav/core/error.hpp"
@@ -301,23 +302,16 @@ struct TcpGlobalTie {
 };
 
 TEST(TcPhaseCovariance, ArrowRecursionMatchesCeresCovariance) {
-  const Trajectory traj = test::make_drive(60.0);
-  const double t0 = traj.start_time_s();
-  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 15.0, 100.0);
-  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 15.0, 1.0, 2.0);
-  FgoOptions opt = test::automotive_options();
-  SmootherReport report;
-  ceres::Problem problem(detail::chain_problem_options());
-  PoseManifold manifold;
-  detail::BatchChain c =
-      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
-                                test::truth_state(traj, t0), opt, report, problem, manifold);
+  test::DriveChain d(15.0, 100.0, 2.0);
+  detail::BatchChain& c = d.c;
+  ceres::Problem& problem = d.problem;
   double g[2] = {0.3, -0.2};  // two globals, each tied to every other node
   for (size_t k = 0; k < c.nodes.size(); ++k) {
-    problem.AddResidualBlock(detail::make_position_factor(
-                                 fixes[static_cast<size_t>(c.nodes[k].fix)], opt, c.origin_ecef_m)
-                                 .release(),
-                             nullptr, c.blocks[k].pose);
+    problem.AddResidualBlock(
+        detail::make_position_factor(d.fixes[static_cast<size_t>(c.nodes[k].fix)], d.opt,
+                                     c.origin_ecef_m)
+            .release(),
+        nullptr, c.blocks[k].pose);
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<TcpGlobalTie, 1, 7, 1>(new TcpGlobalTie), nullptr,
         c.blocks[k].pose, &g[k % 2]);
