@@ -17,6 +17,7 @@
 #include "plnav/exp/experiment.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/gnss/selection.hpp"
+#include "tc_run_file.hpp"
 
 namespace plnav {
 namespace {
@@ -66,20 +67,7 @@ Csv read_csv(const fs::path& p) {
 
 /// The simulated default as a TC run file (GPS+2PL, as tests/exp/tc_fuse_cli_test.cpp).
 std::string tc_run_file(const std::string& extra) {
-  return fmt::format(
-      "imu: {{file: {0}/imu.csv}}\n"
-      "lever_arm_frd_m: [0, 0, -0.1249]\n"
-      "coupling: tight\n"
-      "gnss:\n"
-      "  rover: {0}/rover.obs\n"
-      "  base: {0}/base.obs\n"
-      "  nav: {0}/brdc0010.22n\n"
-      "  pl_config: {0}/pl.yaml\n"
-      "  max_gps: 4\n"
-      "  elevation_mask_deg: 10\n"
-      "  pls: [PL01, PL02]\n"
-      "{1}",
-      test::simulated_default().string(), extra);
+  return test::tc_default_run_file(test::simulated_default(), "", extra);
 }
 
 int fuse(const fs::path& dir, const std::string& yaml, const std::string& args = "") {

@@ -10,6 +10,7 @@
 #include "common/clock_jump_inject.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
+#include "tc_run_file.hpp"
 
 namespace plnav {
 namespace {
@@ -17,21 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string jump_run_file(const fs::path& data, const fs::path& rover, const std::string& extra) {
-  return fmt::format(
-      "imu: {{file: {0}/imu.csv}}\n"
-      "lever_arm_frd_m: [0, 0, -0.1249]\n"
-      "coupling: tight\n"
-      "gnss:\n"
-      "  rover: {1}\n"
-      "  base: {0}/base.obs\n"
-      "  nav: {0}/brdc0010.22n\n"
-      "  pl_config: {0}/pl.yaml\n"
-      "  max_gps: 4\n"
-      "  elevation_mask_deg: 10\n"
-      "  pls: [PL01, PL02]\n"
-      "  pl_sigma_m: 1.8\n"
-      "{2}",
-      data.string(), rover.string(), extra);
+  return test::tc_default_run_file(data, rover, "  pl_sigma_m: 1.8\n" + extra);
 }
 
 int fuse_cli(const fs::path& dir, const std::string& yaml, const std::string& args) {

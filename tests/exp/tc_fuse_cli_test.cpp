@@ -10,6 +10,7 @@
 #include "exp_fixture.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/io/truth.hpp"
+#include "tc_run_file.hpp"
 
 namespace plnav {
 namespace {
@@ -17,21 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string tight_run_file(const fs::path& data, const std::string& extra) {
-  return fmt::format(
-      "imu: {{file: {0}/imu.csv}}\n"
-      "lever_arm_frd_m: [0, 0, -0.1249]\n"
-      "coupling: tight\n"
-      "gnss:\n"
-      "  rover: {0}/rover.obs\n"
-      "  base: {0}/base.obs\n"
-      "  nav: {0}/brdc0010.22n\n"
-      "  pl_config: {0}/pl.yaml\n"
-      "  max_gps: 4\n"
-      "  elevation_mask_deg: 10\n"
-      "  pls: [PL01, PL02]\n"
-      "  pl_sigma_m: 1.8\n"
-      "{1}",
-      data.string(), extra);
+  return test::tc_default_run_file(data, "", "  pl_sigma_m: 1.8\n" + extra);
 }
 
 int run_fuse(const fs::path& dir, const std::string& yaml, const std::string& args = "") {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exp_fixture.hpp"
+#include "tc_run_file.hpp"
 
 namespace plnav {
 namespace {
@@ -120,20 +121,7 @@ TEST(VelocityCli, WalkLooseCouplingAgainstRtkVelocities) {
 TEST(ClockPlotCli, WrittenForTightNotForLoose) {
   const fs::path data = test::simulated_default();
   const fs::path dir = test::temp_dir("exp_clock_plot");
-  const std::string yaml = fmt::format(
-      "imu: {{file: {0}/imu.csv}}\n"
-      "lever_arm_frd_m: [0, 0, -0.1249]\n"
-      "coupling: tight\n"
-      "gnss:\n"
-      "  rover: {0}/rover.obs\n"
-      "  base: {0}/base.obs\n"
-      "  nav: {0}/brdc0010.22n\n"
-      "  pl_config: {0}/pl.yaml\n"
-      "  max_gps: 4\n"
-      "  elevation_mask_deg: 10\n"
-      "  pls: [PL01, PL02]\n"
-      "  pl_sigma_m: 1.8\n",
-      data.string());
+  const std::string yaml = test::tc_default_run_file(data, "", "  pl_sigma_m: 1.8\n");
   test::write_file(dir / "run.yaml", yaml);
   ASSERT_EQ(plnav_cli(fmt::format("fuse --config {} --out {}", (dir / "run.yaml").string(),
                                   (dir / "tc.csv").string()),
