@@ -2,13 +2,12 @@
 // Each case edits a small valid snippet taken from the real files of ../shared/data.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "common/test_data.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
+#include "rinex/rinex_bad_input.hpp"
 
 namespace plnav {
 namespace {
@@ -92,39 +91,14 @@ IGS BROADCAST EPHEMERIS FILE                                COMMENT
     0.512376000000D+06 0.400000000000D+01 0.000000000000D+00 0.000000000000D+00
 )";
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines)
-    out += l + "\n";
-  return out;
-}
-
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = test::temp_dir("rinex_nav_bad_" + name);
-  const std::string path = (dir / "in.nav").string();
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
+  return test::rbi_write_temp("rinex_nav_bad_" + name, "in.nav", text);
 }
 
 void expect_error(const std::string& name, const std::string& text, long line,
                   const std::string& what) {
-  const std::string path = write_temp(name, text);
-  try {
-    read_rinex_nav(path);
-    ADD_FAILURE() << name << ": no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path) << name;
-    EXPECT_EQ(e.line(), line) << name << ": " << e.what();
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << name << ": " << e.what();
-  }
+  test::rbi_expect_error([](const std::string& p) { return read_rinex_nav(p); },
+                         write_temp(name, text), name, line, what, false);
 }
 
 NavData read_text(const std::string& name, const std::string& text) {
@@ -148,69 +122,69 @@ TEST(RinexNavBad, ValidSnippets) {
 TEST(RinexNavBad, HeaderProblems) {
   expect_error("empty", "", 1, "empty file");
   EXPECT_THROW(read_rinex_nav("/nonexistent/x.nav"), InputError);
-  auto l = lines_of(kNav3);
-  expect_error("cut_header", join({l.begin(), l.begin() + 6}), 6, "END OF HEADER");
+  auto l = test::rbi_lines_of(kNav3);
+  expect_error("cut_header", test::rbi_join({l.begin(), l.begin() + 6}), 6, "END OF HEADER");
   auto no_end = l;
   no_end.erase(no_end.begin() + 9);
-  expect_error("no_end", join(no_end), 10, "missing END OF HEADER");
+  expect_error("no_end", test::rbi_join(no_end), 10, "missing END OF HEADER");
   auto v4 = l;
   v4[0].replace(0, 9, "     4.01");
-  expect_error("v4", join(v4), 1, "unsupported");
+  expect_error("v4", test::rbi_join(v4), 1, "unsupported");
   auto obs = l;
   obs[0][20] = 'O';
-  expect_error("obs_type", join(obs), 1, "not a navigation file");
+  expect_error("obs_type", test::rbi_join(obs), 1, "not a navigation file");
   auto iono = l;
   iono[2].replace(8, 3, "x62");
-  expect_error("iono_letters", join(iono), 3, "IONOSPHERIC CORR");
-  auto leap = lines_of(kNav2);
+  expect_error("iono_letters", test::rbi_join(iono), 3, "IONOSPHERIC CORR");
+  auto leap = test::rbi_lines_of(kNav2);
   leap[6].replace(4, 2, "1a");
-  expect_error("leap_letters", join(leap), 7, "LEAP SECONDS");
+  expect_error("leap_letters", test::rbi_join(leap), 7, "LEAP SECONDS");
 }
 
 TEST(RinexNavBad, RecordProblems) {
-  auto l = lines_of(kNav3);
+  auto l = test::rbi_lines_of(kNav3);
   auto letters = l;
   letters[12].replace(10, 3, "abc");  // G05 e
-  expect_error("letters", join(letters), 13, "invalid number");
-  auto dexp = lines_of(kNav2);
+  expect_error("letters", test::rbi_join(letters), 13, "invalid number");
+  auto dexp = test::rbi_lines_of(kNav2);
   dexp[9].replace(18, 1, "X");  // "0.390000000000X+02"
-  expect_error("bad_exponent", join(dexp), 10, "invalid number");
+  expect_error("bad_exponent", test::rbi_join(dexp), 10, "invalid number");
   // A record with a line missing: the next record's first line is where a continuation should be.
   auto missing = l;
   missing.erase(missing.begin() + 15);
-  expect_error("missing_line", join(missing), 18, "fewer lines");
+  expect_error("missing_line", test::rbi_join(missing), 18, "fewer lines");
   // The file ends inside the last record.
-  expect_error("mid_record", join({l.begin(), l.end() - 2}), 45, "ends in the middle");
+  expect_error("mid_record", test::rbi_join({l.begin(), l.end() - 2}), 45, "ends in the middle");
   auto sqrt_a = l;
   sqrt_a[12].replace(61, 19, " 0.000000000000E+00");
-  expect_error("sqrt_a", join(sqrt_a), 11, "sqrt(A)");
+  expect_error("sqrt_a", test::rbi_join(sqrt_a), 11, "sqrt(A)");
   auto ecc = l;
   ecc[12].replace(23, 19, " 1.500000000000E+00");
-  expect_error("ecc", join(ecc), 11, "eccentricity");
+  expect_error("ecc", test::rbi_join(ecc), 11, "eccentricity");
   auto epoch = l;
   epoch[10].replace(9, 2, "13");  // month 13
-  expect_error("month", join(epoch), 11, "out of range");
+  expect_error("month", test::rbi_join(epoch), 11, "out of range");
   auto garbage = l;
   garbage.insert(garbage.begin() + 18, "*** garbage");
-  expect_error("garbage", join(garbage), 19, "satellite id");
-  auto r2 = lines_of(kNav2);
+  expect_error("garbage", test::rbi_join(garbage), 19, "satellite id");
+  auto r2 = test::rbi_lines_of(kNav2);
   r2[16].replace(0, 2, " x");
-  expect_error("r2_prn", join(r2), 17, "satellite number");
-  const auto r2ok = lines_of(kNav2);
-  expect_error("r2_mid", join({r2ok.begin(), r2ok.end() - 3}), 22, "ends in the middle");
+  expect_error("r2_prn", test::rbi_join(r2), 17, "satellite number");
+  const auto r2ok = test::rbi_lines_of(kNav2);
+  expect_error("r2_mid", test::rbi_join({r2ok.begin(), r2ok.end() - 3}), 22, "ends in the middle");
 }
 
 // Absurd toe seconds and week fields (found by mutation: a toe of 1e20 overflowed int week
 // arithmetic while ephemerides were sorted, a week of -2147483649 overflowed the week unrolling)
 // are refused at the line of the field, before any GpsTime is built from them.
 TEST(RinexNavBad, ImplausibleToeAndWeek) {
-  const auto l3 = lines_of(kNav3), l2 = lines_of(kNav2);
+  const auto l3 = test::rbi_lines_of(kNav3), l2 = test::rbi_lines_of(kNav2);
   // RINEX 3, G05 (lines 11-18): toe seconds on line 14 at column 5, week on line 16 at 43.
   for (const char* toe : {" 1.000000000000E+20", "1.000000000000E+308", "-1.000000000000E+00",
                           " 6.048010000000E+05"}) {
     auto t = l3;
     t[13].replace(4, 19, toe);
-    expect_error(std::string("toe3_") + toe, join(t), 14, "toe");
+    expect_error(std::string("toe3_") + toe, test::rbi_join(t), 14, "toe");
   }
   // RINEX 2, G01 (lines 9-16): toe on line 12 at column 4, week on line 14 at column 42.
   // 1e309 does not fit a double: refused as an invalid number, on the same line.
@@ -220,53 +194,53 @@ TEST(RinexNavBad, ImplausibleToeAndWeek) {
   for (const auto& [toe, what] : toe2) {
     auto t = l2;
     t[11].replace(3, 19, toe);
-    expect_error(std::string("toe2_") + toe, join(t), 12, what);
+    expect_error(std::string("toe2_") + toe, test::rbi_join(t), 12, what);
   }
   for (const char* week : {"-2.147483649000E+09", " 2.147483648000E+09", " 1.000000000000E+20",
                            "-1.000000000000E+00", " 2.320500000000E+03", " 2.322000000000E+03"}) {
     auto w = l3;
     w[15].replace(42, 19, week);
-    expect_error(std::string("week3_") + week, join(w), 16, "week field");
+    expect_error(std::string("week3_") + week, test::rbi_join(w), 16, "week field");
   }
   auto w2 = l2;
   w2[13].replace(41, 19, "-0.214748364900D+10");
-  expect_error("week2_neg", join(w2), 14, "week field");
+  expect_error("week2_neg", test::rbi_join(w2), 14, "week field");
   // A plausible week field that unrolls to a toe far from toc (week 2200 against toc 2320).
   auto far = l3;
   far[15].replace(42, 19, " 2.200000000000E+03");
-  expect_error("week_far", join(far), 16, "more than a week from toc");
+  expect_error("week_far", test::rbi_join(far), 16, "more than a week from toc");
   // toe = 604800 s (the end of the week, allowed) with the week of toc - 1: the same instant as
   // the start of toc's week, within a week of toc.
   auto edge = l3;
   edge[13].replace(4, 19, " 6.048000000000E+05");
   edge[15].replace(42, 19, " 2.319000000000E+03");
-  const NavData e = read_text("toe_edge", join(edge));
+  const NavData e = read_text("toe_edge", test::rbi_join(edge));
   EXPECT_EQ(e.ephemerides[0].toe.week, 2320);
   EXPECT_DOUBLE_EQ(e.ephemerides[0].toe.tow_s, 0.0);
 }
 
 TEST(RinexNavBad, CountedSkipsAndWeeks) {
-  auto l = lines_of(kNav3);
+  auto l = test::rbi_lines_of(kNav3);
   // An unknown system letter: skipped with its continuation lines, counted.
   auto unk = l;
   unk[18][0] = 'X';  // R01 -> X01
-  const NavData n = read_text("unknown", join(unk));
+  const NavData n = read_text("unknown", test::rbi_join(unk));
   EXPECT_EQ(n.skipped.at("unknown_system_records"), 1);
   EXPECT_EQ(n.ephemerides.size(), 3u);
   // A RINEX 3.05 GLONASS record has 5 lines: still skipped whole.
   auto glo5 = l;
   glo5.insert(glo5.begin() + 22,
               "     0.000000000000E+00 0.000000000000E+00 0.000000000000E+00 0.000000000000E+00");
-  EXPECT_EQ(read_text("glo5", join(glo5)).ephemerides.size(), 3u);
+  EXPECT_EQ(read_text("glo5", test::rbi_join(glo5)).ephemerides.size(), 3u);
   // A Galileo week written as GST week (2320 - 1024) is moved to the GPS week.
   auto gst = l;
   gst[27].replace(42, 19, " 1.296000000000E+03");
-  const NavData g = read_text("gst_week", join(gst));
+  const NavData g = read_text("gst_week", test::rbi_join(gst));
   EXPECT_EQ(g.ephemerides[1].toe.week, 2320);
   // A GPS week written modulo 1024 (2320 mod 1024 = 272), as old receivers did.
   auto mod = l;
   mod[15].replace(42, 19, " 2.720000000000E+02");
-  EXPECT_EQ(read_text("mod_week", join(mod)).ephemerides[0].toe.week, 2320);
+  EXPECT_EQ(read_text("mod_week", test::rbi_join(mod)).ephemerides[0].toe.week, 2320);
   // Merge of the same file twice: every record once.
   const NavData a = read_text("merge", kNav3);
   const NavData m = merge_nav({a, a});

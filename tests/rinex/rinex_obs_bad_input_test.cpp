@@ -2,13 +2,12 @@
 // counted skip. Each case edits a small valid snippet (kValidV3 / kValidV2 below).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "common/test_data.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
+#include "rinex/rinex_bad_input.hpp"
 
 namespace plnav {
 namespace {
@@ -118,42 +117,17 @@ MINI2                                                       MARKER NAME
   20013003.500 5  80052004.000 5       -93.000 5        35.000 5  20013004.000 5
 )";
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);)
-    out.push_back(l);
-  return out;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines)
-    out += l + "\n";
-  return out;
-}
-
 /// Writes text to a temp file and returns its path.
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = test::temp_dir("rinex_bad_" + name);
-  const std::string path = (dir / "in.obs").string();
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
+  return test::rbi_write_temp("rinex_bad_" + name, "in.obs", text);
 }
 
-/// Expects read_rinex_obs to fail at the given 1-based line with a message containing what.
+/// Expects read_rinex_obs to fail at the given 1-based line with a message containing what
+/// and the path.
 void expect_error(const std::string& name, const std::string& text, long line,
                   const std::string& what) {
-  const std::string path = write_temp(name, text);
-  try {
-    read_rinex_obs(path);
-    ADD_FAILURE() << name << ": no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), path) << name;
-    EXPECT_EQ(e.line(), line) << name << ": " << e.what();
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << name << ": " << e.what();
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << name;
-  }
+  test::rbi_expect_error([](const std::string& p) { return read_rinex_obs(p); },
+                         write_temp(name, text), name, line, what, true);
 }
 
 RinexObs read_text(const std::string& name, const std::string& text) {
@@ -200,105 +174,106 @@ TEST(RinexObsBad, EmptyAndMissingFiles) {
 }
 
 TEST(RinexObsBad, HeaderProblems) {
-  auto l = lines_of(kValidV3);
+  auto l = test::rbi_lines_of(kValidV3);
   // Truncated header: the file ends after line 8.
-  expect_error("cut_header", join({l.begin(), l.begin() + 8}), 8, "END OF HEADER");
+  expect_error("cut_header", test::rbi_join({l.begin(), l.begin() + 8}), 8, "END OF HEADER");
   // END OF HEADER missing: the first epoch line has no label.
   auto no_end = l;
   no_end.erase(no_end.begin() + 11);
-  expect_error("no_end", join(no_end), 12, "label");
+  expect_error("no_end", test::rbi_join(no_end), 12, "label");
   // Wrong versions and types.
   auto v4 = l;
   v4[0].replace(0, 9, "     4.00");
-  expect_error("v4", join(v4), 1, "unsupported RINEX version");
+  expect_error("v4", test::rbi_join(v4), 1, "unsupported RINEX version");
   auto v1 = l;
   v1[0].replace(0, 9, "     1.00");
-  expect_error("v1", join(v1), 1, "unsupported RINEX version");
+  expect_error("v1", test::rbi_join(v1), 1, "unsupported RINEX version");
   auto nav = l;
   nav[0][20] = 'N';
-  expect_error("navtype", join(nav), 1, "not an observation file");
+  expect_error("navtype", test::rbi_join(nav), 1, "not an observation file");
   expect_error("not_rinex", "hello world\n", 1, "RINEX VERSION / TYPE");
   // Letters in numeric header fields.
   auto pos = l;
   pos[4].replace(3, 4, "38x7");
-  expect_error("pos_letters", join(pos), 5, "APPROX POSITION XYZ");
+  expect_error("pos_letters", test::rbi_join(pos), 5, "APPROX POSITION XYZ");
   auto cnt = l;
   cnt[6].replace(3, 3, "  9");  // 9 codes announced, 4 given
-  expect_error("obs_count", join(cnt), 7, "fewer codes");
+  expect_error("obs_count", test::rbi_join(cnt), 7, "fewer codes");
   auto ts = l;
   ts[9].replace(48, 3, "XYZ");
-  expect_error("time_system", join(ts), 12, "unknown time system");
+  expect_error("time_system", test::rbi_join(ts), 12, "unknown time system");
   // Header without any obs types.
   auto none = l;
   none.erase(none.begin() + 6, none.begin() + 8);
-  expect_error("no_types", join(none), 10, "SYS / # / OBS TYPES");
+  expect_error("no_types", test::rbi_join(none), 10, "SYS / # / OBS TYPES");
 }
 
 TEST(RinexObsBad, NumericFieldsAndCutLines) {
-  auto l = lines_of(kValidV3);
+  auto l = test::rbi_lines_of(kValidV3);
   auto letters = l;
   letters[14].replace(5, 3, "3O0");  // G13 C1C "  23O00000.500"
-  expect_error("value_letters", join(letters), 15, "invalid observation value");
+  expect_error("value_letters", test::rbi_join(letters), 15, "invalid observation value");
   auto lli = l;
   lli[13][3 + 16 + 14] = 'x';  // G05 L1C LLI
-  expect_error("lli_letter", join(lli), 14, "LLI/SSI");
+  expect_error("lli_letter", test::rbi_join(lli), 14, "LLI/SSI");
   auto year = l;
   year[16].replace(2, 4, "2O24");
-  expect_error("year_letters", join(year), 17, "year");
+  expect_error("year_letters", test::rbi_join(year), 17, "year");
   auto sec = l;
   sec[16].replace(20, 3, "1.x");
-  expect_error("sec_letters", join(sec), 17, "seconds");
+  expect_error("sec_letters", test::rbi_join(sec), 17, "seconds");
   // A satellite line cut in the middle of its second value.
   auto cut = l;
   cut[17] = cut[17].substr(0, 3 + 16 + 9);
-  expect_error("cut_value", join(cut), 18, "cut inside an observation value");
+  expect_error("cut_value", test::rbi_join(cut), 18, "cut inside an observation value");
   // An epoch line cut before the satellite count.
   auto cut_epoch = l;
   cut_epoch[20] = cut_epoch[20].substr(0, 30);
-  expect_error("cut_epoch", join(cut_epoch), 21, "epoch line too short");
+  expect_error("cut_epoch", test::rbi_join(cut_epoch), 21, "epoch line too short");
   auto flag = l;
   flag[12][31] = '7';
-  expect_error("flag7", join(flag), 13, "epoch flag 7");
+  expect_error("flag7", test::rbi_join(flag), 13, "epoch flag 7");
   auto extra = l;
   extra[15] += "        12.000  ";  // E51 has 3 types, a 4th value is garbage
-  expect_error("extra_value", join(extra), 16, "more observation values");
+  expect_error("extra_value", test::rbi_join(extra), 16, "more observation values");
 }
 
 TEST(RinexObsBad, EpochStructure) {
-  auto l = lines_of(kValidV3);
+  auto l = test::rbi_lines_of(kValidV3);
   // File ends in the middle of the last epoch (its last satellite line is missing).
-  expect_error("mid_epoch", join({l.begin(), l.end() - 1}), 24, "ends in the middle of an epoch");
+  expect_error("mid_epoch", test::rbi_join({l.begin(), l.end() - 1}), 24,
+               "ends in the middle of an epoch");
   // An epoch announces 4 satellites but the next epoch line follows after 3.
   auto more = l;
   more[12].replace(32, 3, "  4");
-  expect_error("fewer_sats", join(more), 17, "only 3");
+  expect_error("fewer_sats", test::rbi_join(more), 17, "only 3");
   // Epochs reversed in time, and duplicated.
   auto rev = l;
   std::swap_ranges(rev.begin() + 12, rev.begin() + 16, rev.begin() + 16);
-  expect_error("reversed", join(rev), 17, "earlier than the previous epoch");
+  expect_error("reversed", test::rbi_join(rev), 17, "earlier than the previous epoch");
   auto dup = l;
   dup[16] = dup[12];
-  expect_error("duplicate", join(dup), 17, "duplicated epoch");
+  expect_error("duplicate", test::rbi_join(dup), 17, "duplicated epoch");
   // Lines without '>' where an epoch should start.
   auto junk = l;
   junk.insert(junk.begin() + 16, "G05  22000000.125");
-  expect_error("junk", join(junk), 17, "'>' expected");
+  expect_error("junk", test::rbi_join(junk), 17, "'>' expected");
 }
 
 TEST(RinexObsBad, CountedSkips) {
-  auto l = lines_of(kValidV3);
+  auto l = test::rbi_lines_of(kValidV3);
   // Unknown system letter 'X' and a system absent from the header ('R'): skipped, counted.
   auto sys = l;
   sys[14].replace(0, 3, "X13");
   sys[18].replace(0, 3, "R13");
-  const RinexObs o = read_text("unknown_sys", join(sys));
+  const RinexObs o = read_text("unknown_sys", test::rbi_join(sys));
   EXPECT_EQ(o.skipped.at("sats_unknown_system"), 2);
   EXPECT_EQ(o.epochs[0].sats.size(), 2u);
   EXPECT_EQ(o.epochs[2].sats.size(), 3u);
   // Unknown observation code in the header: dropped, counted, the others keep their columns.
   auto code = l;
   code[6].replace(11, 3, "Q1C");  // G: C1C Q1C D1C S1C
-  const RinexObs oc = read_text("unknown_code", join(code));
+  const RinexObs oc = read_text("unknown_code", test::rbi_join(code));
   EXPECT_EQ(oc.skipped.at("unknown_obs_types"), 1);
   EXPECT_EQ(oc.header.find('G', obs_code("D1C")), 1);
   EXPECT_DOUBLE_EQ(oc.get(oc.epochs[0], oc.epochs[0].sats[0], obs_code("D1C"))->value, -1234.567);
@@ -312,7 +287,7 @@ TEST(RinexObsBad, CountedSkips) {
              ">                              2  0", "> 2024 06 24 08 20  0.7000000  6  1",
              "G05  22000000.125 7"});
   ev[20 + 6][31] = '1';
-  const RinexObs oe = read_text("events", join(ev));
+  const RinexObs oe = read_text("events", test::rbi_join(ev));
   EXPECT_EQ(oe.epochs.size(), 3u);
   EXPECT_EQ(oe.skipped.at("event_epochs"), 2);
   EXPECT_EQ(oe.skipped.at("cycle_slip_epochs"), 1);
@@ -321,7 +296,7 @@ TEST(RinexObsBad, CountedSkips) {
   auto zero = l;
   zero[13].replace(3, 14, "         0.000");
   zero[14].replace(3 + 32, 14, "         0.000");
-  const RinexObs oz = read_text("zero", join(zero));
+  const RinexObs oz = read_text("zero", test::rbi_join(zero));
   EXPECT_EQ(oz.skipped.at("zero_code_or_phase"), 1);
   EXPECT_EQ(oz.get(oz.epochs[0], oz.epochs[0].sats[0], obs_code("C1C")), nullptr);
   EXPECT_DOUBLE_EQ(oz.get(oz.epochs[0], oz.epochs[0].sats[1], obs_code("D1C"))->value, 0.0);
@@ -329,7 +304,7 @@ TEST(RinexObsBad, CountedSkips) {
   auto blank = l;
   blank.insert(blank.begin() + 16, "");
   blank.push_back("");
-  EXPECT_EQ(read_text("blank", join(blank)).epochs.size(), 3u);
+  EXPECT_EQ(read_text("blank", test::rbi_join(blank)).epochs.size(), 3u);
   // CRLF line ends.
   std::string crlf;
   for (const auto& x : l)
@@ -338,14 +313,14 @@ TEST(RinexObsBad, CountedSkips) {
 }
 
 TEST(RinexObsBad, UnknownSystemInHeaderAndTimeSystems) {
-  auto l = lines_of(kValidV3);
+  auto l = test::rbi_lines_of(kValidV3);
   // A header system letter plnav does not know, with records of it: both counted, not fatal.
   auto x = l;
   x.insert(x.begin() + 8,
            "X    2 C1C L1C                                              SYS / # / OBS TYPES");
   x.insert(x.begin() + 12 + 1 + 1, "X01  22000000.125 7 115611111.25017");
   x[12 + 1].replace(32, 3, "  4");
-  const RinexObs o = read_text("x_sys", join(x));
+  const RinexObs o = read_text("x_sys", test::rbi_join(x));
   EXPECT_EQ(o.skipped.at("unknown_systems_in_header"), 1);
   EXPECT_EQ(o.skipped.at("sats_unknown_system"), 1);
   EXPECT_EQ(o.epochs[0].sats.size(), 3u);
@@ -354,36 +329,36 @@ TEST(RinexObsBad, UnknownSystemInHeaderAndTimeSystems) {
   const GpsTime t_gps = read_text("ts_gps", kValidV3).epochs[0].time;
   auto bdt = l;
   bdt[9].replace(48, 3, "BDT");
-  EXPECT_DOUBLE_EQ(read_text("ts_bdt", join(bdt)).epochs[0].time - t_gps, 14.0);
+  EXPECT_DOUBLE_EQ(read_text("ts_bdt", test::rbi_join(bdt)).epochs[0].time - t_gps, 14.0);
   auto glo = l;
   glo[9].replace(48, 3, "GLO");
-  EXPECT_DOUBLE_EQ(read_text("ts_glo", join(glo)).epochs[0].time - t_gps, 18.0);
+  EXPECT_DOUBLE_EQ(read_text("ts_glo", test::rbi_join(glo)).epochs[0].time - t_gps, 18.0);
   glo.erase(glo.begin() + 10);  // without LEAP SECONDS, UTC cannot be converted
-  expect_error("ts_glo_noleap", join(glo), 11, "LEAP SECONDS");
+  expect_error("ts_glo_noleap", test::rbi_join(glo), 11, "LEAP SECONDS");
 }
 
 TEST(RinexObsBad, Rinex2Problems) {
-  auto l = lines_of(kValidV2);
+  auto l = test::rbi_lines_of(kValidV2);
   // Epoch 1: line 10 (+11 continuation), 14 satellites x 2 lines = lines 12-39; epoch 2 at 40.
   auto cut_list = l;
   cut_list[10] = cut_list[10].substr(0, 35);  // continuation lists R13 only
-  expect_error("r2_cut_list", join(cut_list), 11, "lists fewer");
-  expect_error("r2_mid_epoch", join({l.begin(), l.end() - 1}), static_cast<long>(l.size()),
-               "ends in the middle of an epoch");
+  expect_error("r2_cut_list", test::rbi_join(cut_list), 11, "lists fewer");
+  expect_error("r2_mid_epoch", test::rbi_join({l.begin(), l.end() - 1}),
+               static_cast<long>(l.size()), "ends in the middle of an epoch");
   auto letters = l;
   letters[12].replace(4, 2, "ab");
-  expect_error("r2_letters", join(letters), 13, "invalid observation value");
+  expect_error("r2_letters", test::rbi_join(letters), 13, "invalid observation value");
   // A missing record line shifts the next epoch line into a record: caught as garbage.
   auto missing = l;
   missing.erase(missing.begin() + 38);
-  expect_error("r2_missing_line", join(missing), 39, "observation");
+  expect_error("r2_missing_line", test::rbi_join(missing), 39, "observation");
   auto rev = l;
   rev[39].replace(15, 11, "  0.0000000");
-  expect_error("r2_duplicate", join(rev), 40, "duplicated epoch");
+  expect_error("r2_duplicate", test::rbi_join(rev), 40, "duplicated epoch");
   // Unknown system letter in the list: its two record lines are skipped and it is counted.
   auto unk = l;
   unk[10].replace(32, 3, "X13");
-  const RinexObs o = read_text("r2_unknown", join(unk));
+  const RinexObs o = read_text("r2_unknown", test::rbi_join(unk));
   EXPECT_EQ(o.skipped.at("sats_unknown_system"), 1);
   EXPECT_EQ(o.epochs[0].sats.size(), 13u);
   EXPECT_EQ(o.epochs[0].sats[12].sat.to_string(), "G14");
@@ -392,15 +367,15 @@ TEST(RinexObsBad, Rinex2Problems) {
   ev.insert(ev.begin() + 39,
             {" 05  4  2  0  0 10.0000000  3  1",
              "MOVED                                                       MARKER NAME"});
-  const RinexObs oe = read_text("r2_event", join(ev));
+  const RinexObs oe = read_text("r2_event", test::rbi_join(ev));
   EXPECT_EQ(oe.skipped.at("event_epochs"), 1);
   EXPECT_EQ(oe.epochs.size(), 2u);
   auto y99 = l;
   y99[39].replace(1, 2, "99");
-  expect_error("r2_y99", join(y99), 40, "earlier");
+  expect_error("r2_y99", test::rbi_join(y99), 40, "earlier");
   auto types = l;
   types[4].replace(0, 6, "    12");  // 12 types announced, 10 listed
-  expect_error("r2_types", join(types), 6, "observation type");
+  expect_error("r2_types", test::rbi_join(types), 6, "observation type");
 }
 
 }  // namespace obs_bad_input
