@@ -34,6 +34,7 @@
 #include <fmt/format.h>
 
 #include "bench_drive.hpp"
+#include "plnav/core/median.hpp"
 #include "plnav/imu/imu_error_model.hpp"
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/imu/imu_model.hpp"
@@ -122,12 +123,6 @@ Run run_fuse(const std::string& plnav, const fs::path& dir) {
   return r;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,14 +189,14 @@ int main(int argc, char** argv) {
         std::vector<double> v;
         for (const Run& r : res[i])
           v.push_back(r.stage.count(n) ? r.stage.at(n)[q] : 0.0);
-        m[q] = median(v);
+        m[q] = mean_of_two_median(v);
       }
       med[n].push_back(m);
     }
     std::vector<double> pw;
     for (const Run& r : res[i])
       pw.push_back(r.process_wall_s);
-    med["process"].push_back({median(pw), 0.0, 0.0, 0.0});
+    med["process"].push_back({mean_of_two_median(pw), 0.0, 0.0, 0.0});
   }
   names.push_back("process");
   std::printf(

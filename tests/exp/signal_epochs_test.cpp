@@ -14,6 +14,7 @@
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
+#include "plnav/core/median.hpp"
 #include "plnav/exp/fgo_stage.hpp"
 #include "plnav/exp/runner.hpp"
 #include "plnav/gnss/pl_config.hpp"
@@ -137,9 +138,9 @@ TEST(SignalEpochs, SingleDifferencesAsTheEarlierConversion) {
   EXPECT_EQ(cnt.skipped.count("doppler_missing"), 0u);
 }
 
+/// The upper median; NaN for no values.
 double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? std::nan("") : v[v.size() / 2];
+  return v.empty() ? std::nan("") : upper_median(std::move(v));
 }
 
 /// The SPP inputs of the simulated default (no base).

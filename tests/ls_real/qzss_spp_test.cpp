@@ -14,15 +14,11 @@
 #include "common/test_data.hpp"
 #include "ls_real_common.hpp"
 #include "plnav/core/constants.hpp"
+#include "plnav/core/median.hpp"
 #include "plnav/gnss/ephemeris.hpp"
 
 namespace plnav {
 namespace {
-
-double qz_median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 /// Residual v = P - (|r_sat - r_truth| + model terms: -c dt_sv + TGD + I + T) of a kept LS row.
 double qz_residual_m(const LsMeasurement& r, const Eigen::Vector3d& truth) {
@@ -57,7 +53,7 @@ TEST(QzssSpp, ResidualsAtTheSurveyedRoverAreMetresLikeGps) {
       if (r.id.sys == GnssSystem::kGps && r.elevation_rad >= mask_rad)
         gps.push_back(qz_residual_m(r, m.rover_truth));
     ASSERT_GE(gps.size(), 5u);
-    const double clock_m = qz_median(gps);
+    const double clock_m = mean_of_two_median(gps);
     for (const LsMeasurement& r : ep.rows) {
       const double dev_m = qz_residual_m(r, m.rover_truth) - clock_m;
       if (r.id.sys == GnssSystem::kGps) {

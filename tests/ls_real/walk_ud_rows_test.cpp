@@ -20,6 +20,7 @@
 #include "common/test_data.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
+#include "plnav/core/median.hpp"
 #include "plnav/gnss/atmosphere.hpp"
 #include "plnav/gnss/signal_epochs.hpp"
 #include "plnav/io/trajectory.hpp"
@@ -30,11 +31,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -94,7 +90,7 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
       const Eigen::Vector3d u = (q.tx_ecef_m - r.p_ecef_m).normalized();
       rate.push_back(q.observed_m_s - (u.dot(q.tx_vel_m_s - r.v_ecef_m_s) - q.constant_m_s));
     }
-    const double clock = median(res), drift = median(rate);
+    const double clock = upper_median(res), drift = upper_median(rate);
     for (size_t i = 0; i < res.size(); ++i) {
       per_signal[e.pseudoranges[i].signal] += res[i] - clock;
       ++per_signal_n[e.pseudoranges[i].signal];
@@ -123,10 +119,10 @@ TEST(WalkUndifferencedRows, OneClockAndOneDriftAtTheRtkReference) {
       "jumps): pseudorange |res − clock| median {:.2f} m, 95% {:.2f} m, max {:.2f} m; range "
       "rate |res − drift| median {:.3f} m/s, 95% {:.3f}, max {:.3f}; clock step − drift·dt "
       "median {:.3f} m, 95% {:.3f} m, max {:.3f} m\n",
-      spreads.size(), cnt.pseudoranges, cnt.range_rates, cnt.clock_jumps.size(), median(spreads),
-      quantile(spreads, 0.95), quantile(spreads, 1.0), median(rate_spreads),
-      quantile(rate_spreads, 0.95), quantile(rate_spreads, 1.0), median(clock_steps),
-      quantile(clock_steps, 0.95), quantile(clock_steps, 1.0));
+      spreads.size(), cnt.pseudoranges, cnt.range_rates, cnt.clock_jumps.size(),
+      upper_median(spreads), quantile(spreads, 0.95), quantile(spreads, 1.0),
+      upper_median(rate_spreads), quantile(rate_spreads, 0.95), quantile(rate_spreads, 1.0),
+      upper_median(clock_steps), quantile(clock_steps, 0.95), quantile(clock_steps, 1.0));
   // Measured (4 GPS satellites, F9P walking, broadcast orbits and clocks, RTKLIB's default
   // Klobuchar of 2004 in a 2025 solar-maximum sky): pseudorange 95% 10.4 m, set by G23 sitting
   // 9.6 m and G10 4.7 m below the median over the whole walk (G27 +3.1 m: per-satellite
