@@ -152,6 +152,14 @@ struct TightResult {
     std::string reason;
   } ambiguity;
   long fixed_nodes = 0;  ///< Nodes with TightNodeInfo::ambiguities_fixed.
+  /// Wall time (s) of the carrier-phase stage's steps (batch; bench/tc_phase_bench.cpp): the
+  /// float solve, the ambiguities' covariance, LAMBDA with the ratio test (all partial sets),
+  /// the fixed solve (with the float re-solve when the validation undoes the fix); and the
+  /// solver iterations of the float and fixed solves. Zero without phase rows.
+  struct PhaseTimes {
+    double float_solve_s = 0.0, covariance_s = 0.0, lambda_s = 0.0, fixed_solve_s = 0.0;
+    int float_iterations = 0, fixed_iterations = 0;
+  } phase_times;
   /// Per arc (PhaseRow::arc, first-seen order): its float and final ambiguity (cycles), its DD
   /// partner (index into phase_arc_names; -1 for a group's reference or a float-only arc) and
   /// whether N − N_partner is fixed in the final solve.

@@ -4,6 +4,7 @@
 #include "batch_phase.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -47,11 +48,18 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
     amb[i] = implied[i].empty() ? 0.0 : median_m(implied[i]);
 }
 
-void bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
+/// Solves the whole problem; returns the solver's iterations.
+int bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(opt, false), &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
+  return static_cast<int>(summary.iterations.size()) - 1;
+}
+
+/// Seconds since t.
+double bp_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 /// The outcome of the integer search on the DD ambiguities.
@@ -166,7 +174,10 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     out.nodes[k].phases = static_cast<int>(epochs[size_t(c.nodes[k].fix)].phases.size());
     out.phase_factors += out.nodes[k].phases;
   }
-  bp_solve(problem, opt);
+  TightResult::PhaseTimes& times = out.phase_times;
+  auto t0 = std::chrono::steady_clock::now();
+  times.float_iterations = bp_solve(problem, opt);
+  times.float_solve_s = bp_since(t0);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
   out.phase_chi2_per_factor = out.phase_chi2_float;
   for (const PhaseArc& a : arcs.arcs)
@@ -197,7 +208,10 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
   Eigen::MatrixXd Qa;
-  if (!bp_covariance(problem, c, extras, opt, amb, used, Qa)) {
+  t0 = std::chrono::steady_clock::now();
+  const bool cov_ok = bp_covariance(problem, c, extras, opt, amb, used, Qa);
+  times.covariance_s = bp_since(t0);
+  if (!cov_ok) {
     ar.reason = "covariance_failed";
     return;
   }
@@ -211,7 +225,9 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     T(k, col(basis.parent[size_t(k)])) = -1.0;
     a_dd[k] = amb[size_t(basis.child[size_t(k)])] - amb[size_t(basis.parent[size_t(k)])];
   }
+  t0 = std::chrono::steady_clock::now();
   const BpFix fix = bp_resolve(a_dd, T * Qa * T.transpose(), tight);
+  times.lambda_s = bp_since(t0);
   ar.ratio = fix.ratio;
   ar.reason = fix.reason;
   std::vector<bool> fixed(size_t(m), false);
@@ -225,14 +241,15 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
           &amb[size_t(basis.child[size_t(k)])], &amb[size_t(basis.parent[size_t(k)])]));
     }
     const std::vector<double> amb_float = amb;
-    bp_solve(problem, opt);
+    t0 = std::chrono::steady_clock::now();
+    times.fixed_iterations = bp_solve(problem, opt);
     const double chi2 = chi2_per_factor(problem, ids);
     if (chi2 > kFixChi2Ratio * out.phase_chi2_float + kFixChi2Slack) {
       // Validation failed: the float solution stays (the DD priors removed, solved again).
       for (ceres::ResidualBlockId id : held)
         problem.RemoveResidualBlock(id);
       amb = amb_float;
-      bp_solve(problem, opt);
+      times.fixed_iterations += bp_solve(problem, opt);
       ar.reason = "validation";
       std::fill(fixed.begin(), fixed.end(), false);
     } else {
@@ -243,6 +260,7 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
         out.arc_fixed[size_t(basis.child[size_t(k)])] = true;
     }
     out.arc_ambiguity_cyc = amb;
+    times.fixed_solve_s = bp_since(t0);
   }
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0 || !ar.accepted) continue;
