@@ -65,39 +65,82 @@ bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtr
     return static_cast<size_t>(std::upper_bound(a.start.begin(), a.start.end() - 1, column) -
                                a.start.begin() - 1);
   };
+  // Per row: each entry's node (n: a global) and column within its node's block, found once
+  // (not per pair), then the products of all entry pairs.
+  std::vector<size_t> node(16);
+  std::vector<int> local(16);
   for (int r = 0; r < J.num_rows; ++r) {
     const int b = J.rows[static_cast<size_t>(r)], e = J.rows[static_cast<size_t>(r) + 1];
     if (b == e) continue;
-    const int c0 = J.cols[static_cast<size_t>(b)];
-    const size_t lo = c0 < first_global ? node_of(c0) : n;  // columns are sorted within a row
-    for (int i = b; i < e; ++i) {
-      const int ci = J.cols[static_cast<size_t>(i)];
-      const bool gi = ci >= first_global;
-      const size_t ni = gi ? n : node_of(ci);
-      if (!gi && ni > lo + 1) return false;
-      for (int j = b; j < e; ++j) {
-        const int cj = J.cols[static_cast<size_t>(j)];
-        const bool gj = cj >= first_global;
-        const double v = J.values[static_cast<size_t>(i)] * J.values[static_cast<size_t>(j)];
-        if (gi && gj) {
-          a.Hgg(ci - first_global, cj - first_global) += v;
-          continue;
+    const size_t m = static_cast<size_t>(e - b);
+    node.resize(m);
+    local.resize(m);
+    size_t lo = n;
+    for (size_t i = 0; i < m; ++i) {
+      const int ci = J.cols[static_cast<size_t>(b) + i];
+      node[i] = ci >= first_global ? n : node_of(ci);
+      local[i] = ci - (ci >= first_global ? first_global : a.start[node[i]]);
+      lo = std::min(lo, node[i]);  // columns are sorted: the first entry's node is the lowest
+    }
+    const double* v = J.values.data() + b;
+    for (size_t i = 0; i < m; ++i) {
+      const size_t ni = node[i];
+      if (ni != n && ni > lo + 1) return false;
+      const int li = local[i];
+      for (size_t j = 0; j < m; ++j) {
+        const size_t nj = node[j];
+        const double vij = v[i] * v[j];
+        if (ni == n) {
+          if (nj == n) a.Hgg(li, local[j]) += vij;
+          continue;  // the node-global pairs are taken from the node side
         }
-        if (gi) continue;  // the node-global pairs are taken from the node side
-        if (gj) {
-          a.X[ni](ci - a.start[ni], cj - first_global) += v;
-          continue;
-        }
-        const size_t nj = node_of(cj);
-        if (nj > lo + 1) return false;
-        if (ni == nj) {
-          a.D[ni](ci - a.start[ni], cj - a.start[ni]) += v;
+        if (nj == n) {
+          a.X[ni](li, local[j]) += vij;
+        } else if (ni == nj) {
+          a.D[ni](li, local[j]) += vij;
         } else if (ni < nj) {
-          a.B[ni](ci - a.start[ni], cj - a.start[nj]) += v;
+          a.B[ni](li, local[j]) += vij;
         }
       }
     }
   }
+  return true;
+}
+
+/// The globals' covariance alone: the forward sweep with the Cholesky factors L_k of the
+/// Schur complements, V = L_{k−1}⁻¹ B_{k−1}, S_k = D_k − VᵀV, Ybar_k = L_k⁻¹ (X_k − Vᵀ Ybar_{k−1})
+/// and Q_g = (H_gg − Σ Ybar_kᵀ Ybar_k)⁻¹: no per-node inverse and no backward sweep.
+bool bc_global_covariance(const BandArrow& a, Eigen::MatrixXd* global_cov) {
+  const size_t n = a.D.size();
+  const long ng = a.Hgg.rows();
+  Eigen::MatrixXd Sg = a.Hgg, S, V, Y, Ybar;
+  Eigen::LLT<Eigen::MatrixXd> f[2];  // node k's factor in f[k % 2]
+  for (size_t k = 0; k < n; ++k) {
+    Eigen::LLT<Eigen::MatrixXd>& llt = f[k % 2];
+    S = a.D[k];
+    Y = a.X[k];
+    if (k > 0) {
+      V = a.B[k - 1];
+      f[(k - 1) % 2].matrixL().solveInPlace(V);
+      S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
+      if (ng > 0) Y.noalias() -= V.transpose() * Ybar;
+    }
+    llt.compute(S);
+    if (llt.info() != Eigen::Success) return false;
+    if (ng > 0) {
+      llt.matrixL().solveInPlace(Y);
+      Sg.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose(), -1.0);
+      std::swap(Ybar, Y);
+    }
+  }
+  Eigen::MatrixXd Q;
+  if (ng > 0) {
+    const Eigen::LLT<Eigen::MatrixXd> lg(Sg);  // lower triangle
+    if (lg.info() != Eigen::Success) return false;
+    Q = lg.solve(Eigen::MatrixXd::Identity(ng, ng));
+    if (!Q.allFinite()) return false;
+  }
+  if (global_cov) *global_cov = Q;
   return true;
 }
 
@@ -111,6 +154,7 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   if (n == 0) return false;
   BandArrow a;
   if (!bc_information(problem, c, extras, globals, a)) return false;
+  if (!poses) return bc_global_covariance(a, global_cov);
   // Forward: S_k = D_k − B_{k−1}ᵀ S_{k−1}⁻¹ B_{k−1}, and Y_k = X_k − B_{k−1}ᵀ S_{k−1}⁻¹ Y_{k−1}
   // (the forward sweep of H_xx W = X); backward: W_k = S_k⁻¹ (Y_k − B_k W_{k+1}) = (H_xx⁻¹ X)_k
   // and Σ_k = S_k⁻¹ + G_k Σ_{k+1} G_kᵀ, G_k = S_k⁻¹ B_k, the blocks of H_xx⁻¹. The global blocks:

@@ -23,13 +23,16 @@ using Eigen::VectorXd;
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                   const std::unordered_map<const double*, int>& node_of, int first, int end) {
+                   const std::unordered_map<const double*, int>& node_of, int first, int end,
+                   bool globals) {
   blocks_.clear();
   terms_.clear();
   residuals_ = 0;
   const int n = end - first;
   if (n < 1) return false;
-  dim_.assign(static_cast<size_t>(n), 0);
+  n_ = n;
+  dim_.assign(static_cast<size_t>(n) + 1, 0);
+  xcols_.assign(static_cast<size_t>(n), 0);
   std::unordered_map<const double*, int> index;  // parameter block -> blocks_ (-1: constant)
   index.reserve(4 * static_cast<size_t>(n));
   std::vector<double*> params;
@@ -43,20 +46,23 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
            static_cast<int>(params.size()),
            {},
            {}};
-    int hi = -1;
+    int hi = -1, border_end = 0;
+    bool any = false;
     for (size_t i = 0; i < params.size(); ++i) {
       double* p = params[i];
       t.x[i] = p;
       auto it = index.find(p);
       if (it == index.end()) {
         const auto nit = node_of.find(p);
-        const bool variable = !problem.IsParameterBlockConstant(p) && nit != node_of.end() &&
-                              nit->second >= first && nit->second < end;
-        // A variable block that belongs to no node cannot be placed in the band.
-        if (!problem.IsParameterBlockConstant(p) && nit == node_of.end()) return false;
+        const bool constant = problem.IsParameterBlockConstant(p);
+        // A variable block that belongs to no node: a global, else not placeable in the band.
+        const bool global = !constant && nit == node_of.end();
+        if (global && !globals) return false;
+        const bool variable = global || (!constant && nit != node_of.end() &&
+                                         nit->second >= first && nit->second < end);
         int b = -1;
         if (variable) {
-          const int node = nit->second - first;
+          const int node = global ? n : nit->second - first;
           const int tangent = problem.ParameterBlockTangentSize(p);
           // Plus and the projected gradient work in kMaxDim-sized buffers: a larger block goes
           // to ceres::Solve instead of failing every Plus (and never moving).
@@ -65,18 +71,29 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
           blocks_.push_back({p, problem.ParameterBlockSize(p), tangent, problem.GetManifold(p),
                              node, dim_[static_cast<size_t>(node)]});
           dim_[static_cast<size_t>(node)] += tangent;
-          if (dim_[static_cast<size_t>(node)] > kMaxDim) return false;
+          if (dim_[static_cast<size_t>(node)] > (global ? kMaxGlobalDim : kMaxDim)) return false;
         }
         it = index.emplace(p, b).first;
       }
       t.block[i] = it->second;
-      if (it->second >= 0) {
-        t.node = std::min(t.node, blocks_[static_cast<size_t>(it->second)].node);
-        hi = std::max(hi, blocks_[static_cast<size_t>(it->second)].node);
+      if (it->second < 0) continue;
+      any = true;
+      const Block& blk = blocks_[static_cast<size_t>(it->second)];
+      if (blk.node == n) {
+        border_end = std::max(border_end, blk.offset + blk.tangent);
+        continue;
       }
+      t.node = std::min(t.node, blk.node);
+      hi = std::max(hi, blk.node);
     }
-    if (hi < 0) continue;  // all held: a constant term, no part of the minimisation
-    if (hi - t.node > 1) return false;
+    if (!any) continue;  // all held: a constant term, no part of the minimisation
+    if (hi < 0) {
+      t.node = n;  // globals only
+    } else {
+      if (hi - t.node > 1) return false;
+      for (int k = t.node; k <= hi; ++k)
+        xcols_[static_cast<size_t>(k)] = std::max(xcols_[static_cast<size_t>(k)], border_end);
+    }
     residuals_ += t.cost->num_residuals();
     terms_.push_back(t);
   }
@@ -88,15 +105,23 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
       at += static_cast<size_t>(blocks_[b].size * blocks_[b].tangent);
     }
   plus_jac_.resize(at);
-  diag_.resize(static_cast<size_t>(n));
-  off_.resize(static_cast<size_t>(n));
-  grad_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
+  g_ = dim_[static_cast<size_t>(n)];
+  // Index n: the globals (H_gg, their gradient; off_[n] is empty).
+  diag_.resize(static_cast<size_t>(n) + 1);
+  off_.resize(static_cast<size_t>(n) + 1);
+  grad_.resize(static_cast<size_t>(n) + 1);
+  X_.resize(g_ > 0 ? static_cast<size_t>(n) : 0);
+  ccols_.assign(static_cast<size_t>(n), 0);
+  for (int i = 0; i <= n; ++i) {
     const int d = dim_[static_cast<size_t>(i)];
     const int d1 = i + 1 < n ? dim_[static_cast<size_t>(i) + 1] : 0;
     diag_[static_cast<size_t>(i)].resize(d, d);
     off_[static_cast<size_t>(i)].resize(d, d1);
     grad_[static_cast<size_t>(i)].resize(d);
+    if (g_ == 0 || i == n) continue;
+    X_[static_cast<size_t>(i)].resize(d, xcols_[static_cast<size_t>(i)]);
+    ccols_[static_cast<size_t>(i)] =
+        std::max(i > 0 ? ccols_[static_cast<size_t>(i) - 1] : 0, xcols_[static_cast<size_t>(i)]);
   }
   return true;
 }
@@ -108,6 +133,8 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
       off_[i].setZero();
       grad_[i].setZero();
     }
+    for (MatrixXd& x : X_)
+      x.setZero();
     for (size_t b = 0; b < blocks_.size(); ++b)
       if (blocks_[b].manifold &&
           !blocks_[b].manifold->PlusJacobian(blocks_[b].x, plus_jac_.data() + plus_jac_at_[b]))
@@ -173,6 +200,7 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
         if (bi.node > bj.node) continue;  // the lower off-diagonal block is off_'s transpose
         const auto Jj = jt.middleCols(col[j], bj.tangent);
         MatrixXd& H = bi.node == bj.node ? diag_[static_cast<size_t>(bi.node)]
+                      : bj.node == n_    ? X_[static_cast<size_t>(bi.node)]
                                          : off_[static_cast<size_t>(bi.node)];
         H.block(bi.offset, bj.offset, bi.tangent, bj.tangent).noalias() +=
             Ji.transpose().lazyProduct(Jj);
@@ -185,7 +213,20 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
 
 void BandLm::scale_system() {
   // S H S in place (Ceres scales the Jacobian's columns by S, the same to rounding).
-  const size_t n = diag_.size();
+  const size_t n = static_cast<size_t>(n_);
+  if (g_ > 0) {
+    const VectorXd& sg = scale_[n];
+    for (Eigen::Index c = 0; c < g_; ++c) {
+      diag_[n].col(c) *= sg[c];
+      diag_[n].row(c) *= sg[c];
+    }
+    for (size_t i = 0; i < n; ++i) {
+      for (Eigen::Index c = 0; c < X_[i].cols(); ++c)
+        X_[i].col(c) *= sg[c];
+      for (Eigen::Index c = 0; c < X_[i].rows(); ++c)
+        X_[i].row(c) *= scale_[i][c];
+    }
+  }
   for (size_t i = 0; i < n; ++i) {
     const VectorXd& si = scale_[i];
     for (Eigen::Index c = 0; c < diag_[i].cols(); ++c)
@@ -208,15 +249,34 @@ bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
   // Forward: S_i = A_i - V^T V with V = L_{i-1}^-1 B_{i-1} (L L^T = S_{i-1}), z_i = b_i -
   // B_{i-1}^T S_{i-1}^-1 z_{i-1}; backward: y_i = S_i^-1 (z_i - B_i y_{i+1}). Only the factors
   // and z are kept per node (no S^-1 B block: a quarter less memory than storing it).
-  constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
-  const size_t n = diag_.size();
+  // With globals (batch_band.hpp) the forward sweep also carries Ybar_i = L_i^-1 Y_i, Y_i = X_i
+  // - V^T Ybar_{i-1}, into the globals' Schur complement G -= Ybar_i^T Ybar_i and right-hand
+  // side z_g -= Ybar_i^T L_i^-1 z_i; y_g = G^-1 z_g; then the band is solved again (forward and
+  // backward, the factors reused) with b_i - X_i y_g: no Y_i is stored.
+  const size_t n = static_cast<size_t>(n_);
+  const bool border = g_ > 0;
   schur_.resize(n);
-  y_.resize(n);
-  dx.resize(n);
+  y_.resize(n + 1);
+  dx.resize(n + 1);
+  const auto damp = [radius](MatrixXd& m, const MatrixXd& h) {
+    constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
+    m.diagonal() += h.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+  };
+  if (border) {
+    gs_ = diag_[n];
+    damp(gs_, diag_[n]);
+    zg_ = -scale_[n].cwiseProduct(grad_[n]);
+  }
+  Eigen::Index cprev = 0;
   for (size_t i = 0; i < n; ++i) {
     a_ = diag_[i];
-    a_.diagonal() += diag_[i].diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+    damp(a_, diag_[i]);
     y_[i] = -scale_[i].cwiseProduct(grad_[i]);
+    const Eigen::Index ci = border ? ccols_[i] : 0;
+    if (ci > 0) {
+      ycur_.setZero(a_.rows(), ci);
+      ycur_.leftCols(X_[i].cols()) = X_[i];
+    }
     if (i > 0) {
       b_ = off_[i - 1];
       schur_[i - 1].matrixL().solveInPlace(b_);
@@ -224,15 +284,41 @@ bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
       t_ = y_[i - 1];
       schur_[i - 1].solveInPlace(t_);
       y_[i].noalias() -= off_[i - 1].transpose() * t_;
+      if (cprev > 0) ycur_.leftCols(cprev).noalias() -= b_.transpose() * yprev_;
     }
     schur_[i].compute(a_);  // reads the lower triangle only
     if (schur_[i].info() != Eigen::Success) return false;
+    if (ci > 0) {
+      schur_[i].matrixL().solveInPlace(ycur_);
+      zbar_ = y_[i];
+      schur_[i].matrixL().solveInPlace(zbar_);
+      gs_.topLeftCorner(ci, ci).selfadjointView<Eigen::Lower>().rankUpdate(ycur_.transpose(), -1.0);
+      zg_.head(ci).noalias() -= ycur_.transpose() * zbar_;
+      std::swap(ycur_, yprev_);
+      cprev = ci;
+    }
+  }
+  if (border) {
+    gfac_.compute(gs_);  // lower triangle
+    if (gfac_.info() != Eigen::Success) return false;
+    y_[n] = gfac_.solve(zg_);
+    for (size_t i = 0; i < n; ++i) {
+      y_[i] = -scale_[i].cwiseProduct(grad_[i]);
+      y_[i].noalias() -= X_[i] * y_[n].head(X_[i].cols());
+      if (i > 0) {
+        t_ = y_[i - 1];
+        schur_[i - 1].solveInPlace(t_);
+        y_[i].noalias() -= off_[i - 1].transpose() * t_;
+      }
+    }
+  } else {
+    y_[n].resize(0);
   }
   for (size_t i = n; i-- > 0;) {
     if (i + 1 < n) y_[i].noalias() -= off_[i] * y_[i + 1];
     schur_[i].solveInPlace(y_[i]);
   }
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i <= n; ++i) {
     dx[i] = y_[i].cwiseProduct(scale_[i]);
     if (!dx[i].allFinite()) return false;
   }
@@ -242,10 +328,17 @@ bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
 double BandLm::model_decrease() const {
   // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
   // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.
+  const size_t n = static_cast<size_t>(n_);
   double m = 0.0;
-  for (size_t i = 0; i < y_.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     m -= grad_[i].dot(scale_[i].cwiseProduct(y_[i])) + 0.5 * y_[i].dot(diag_[i] * y_[i]);
-    if (i + 1 < y_.size()) m -= y_[i].dot(off_[i] * y_[i + 1]);
+    if (i + 1 < n) m -= y_[i].dot(off_[i] * y_[i + 1]);
+  }
+  if (g_ > 0) {
+    const VectorXd& yg = y_[n];
+    m -= grad_[n].dot(scale_[n].cwiseProduct(yg)) + 0.5 * yg.dot(diag_[n] * yg);
+    for (size_t i = 0; i < n; ++i)
+      m -= y_[i].dot(X_[i] * yg.head(X_[i].cols()));
   }
   return m;
 }

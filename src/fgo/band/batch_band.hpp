@@ -18,6 +18,13 @@ namespace plnav::fgo::detail {
 /// bias tightly coupled). BandLm solves them by a block Cholesky node by node: O(nodes * dim^3),
 /// no symbolic analysis, no Jacobian matrix and no J^T J product as ceres::Solve builds them.
 ///
+/// With globals, the variable blocks that belong to no node (the carrier-phase arc ambiguities)
+/// are the border of an arrowhead matrix: their rows X_k = H_k,g per node and H_gg. The step
+/// eliminates the nodes forward, accumulating the globals' Schur complement H_gg − Σ Y_kᵀ S_k⁻¹
+/// Y_k (Y_k: X_k after the elimination of the nodes before k, nonzero only in the columns of the
+/// globals met up to node k), solves it for the globals' step, then the nodes' band with that
+/// step moved to the right-hand side: O(nodes · (dim³ + dim²·g + dim·g²)) for g global columns.
+///
 /// The step control is Ceres 2.1's Levenberg-Marquardt (TrustRegionMinimizer with
 /// LevenbergMarquardtStrategy, the options' defaults otherwise): Jacobi scaling computed once from
 /// the first Jacobian, the damped diagonal diag(J^T J) clamped to [min_lm_diagonal,
@@ -33,9 +40,11 @@ class BandLm {
   /// `problem` are the variables, all others are held at their values. Returns false when the
   /// residual blocks do not have the band structure (a variable block of no node, variables of
   /// nodes more than one apart, more than kMaxParams blocks or a node of more than kMaxDim
-  /// tangent dimensions): the caller then uses ceres::Solve.
+  /// tangent dimensions): the caller then uses ceres::Solve. globals: a variable block of no
+  /// node is a global (border) block instead (at most kMaxGlobalDim tangent dimensions in all).
   bool build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-             const std::unordered_map<const double*, int>& node_of, int first, int end);
+             const std::unordered_map<const double*, int>& node_of, int first, int end,
+             bool globals = false);
   /// Minimises from the current parameter values, which it leaves at the last accepted point
   /// (Ceres' behaviour). Fills the summary fields the smoothers read: termination_type, message,
   /// initial_cost, final_cost, iterations (one per step tried, plus iteration 0),
@@ -45,6 +54,7 @@ class BandLm {
 
   static constexpr int kMaxParams = 6;
   static constexpr int kMaxDim = 32;
+  static constexpr int kMaxGlobalDim = 2000;
 
  private:
   struct Block {
@@ -52,7 +62,7 @@ class BandLm {
     int size;
     int tangent;
     const ceres::Manifold* manifold;  // nullptr: Euclidean
-    int node;                         // relative to first_
+    int node;                         // relative to first_; n_: a global (border) block
     int offset;                       // in the node's tangent vector
   };
   struct Term {
@@ -71,7 +81,16 @@ class BandLm {
 
   std::vector<Block> blocks_;
   std::vector<Term> terms_;
-  std::vector<int> dim_;  // tangent dimension per node
+  int n_ = 0;             // nodes; index n_ of dim_, diag_, grad_, scale_, y_: the globals
+  int g_ = 0;             // global tangent dimensions (0: a plain band)
+  std::vector<int> dim_;  // tangent dimension per node, then the globals'
+  // Border: X_[k] = H_k,g over the global columns [0, xcols_[k]) (the columns of the globals
+  // of node k's terms); ccols_[k] = max of xcols_ up to k (the columns of Y_k).
+  std::vector<Eigen::MatrixXd> X_;
+  std::vector<int> xcols_, ccols_;
+  Eigen::MatrixXd gs_, ycur_, yprev_;
+  Eigen::VectorXd zg_, zbar_;
+  Eigen::LLT<Eigen::MatrixXd> gfac_;
   int residuals_ = 0;
   // Normal equations: diag_[i] = H_ii, off_[i] = H_i,i+1 (scaled to S H S after each
   // evaluation, scale_system), grad_[i] = g_i (unscaled); the Jacobi scale S per node (fixed

@@ -225,11 +225,11 @@ std::unordered_map<const double*, int> node_of_blocks(const BatchChain& c,
 bool band_solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
                 const std::unordered_map<const double*, int>& node_of, int first, int end,
                 const FgoOptions& opt, const ceres::Solver::Options& so,
-                ceres::Solver::Summary* summary) {
+                ceres::Solver::Summary* summary, bool globals) {
   if (!opt.batch_band_solver || opt.batch_linear_solver != ceres::SPARSE_NORMAL_CHOLESKY)
     return false;
   BandLm lm;
-  if (!lm.build(problem, ids, node_of, first, end)) return false;
+  if (!lm.build(problem, ids, node_of, first, end, globals)) return false;
   lm.solve(so, summary);
   return true;
 }

@@ -48,10 +48,17 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
     amb[i] = implied[i].empty() ? 0.0 : median_m(implied[i]);
 }
 
-/// Solves the whole problem; returns the solver's iterations.
-int bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
+/// Solves the whole problem (the band solver with the arcs as its border, else ceres::Solve);
+/// returns the solver's iterations.
+int bp_solve(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
+             const FgoOptions& opt) {
+  const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(opt, false), &problem, &summary);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  if (!band_solve(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), opt,
+                  so, &summary, true))
+    ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
   return static_cast<int>(summary.iterations.size()) - 1;
@@ -176,7 +183,7 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   }
   TightResult::PhaseTimes& times = out.phase_times;
   auto t0 = std::chrono::steady_clock::now();
-  times.float_iterations = bp_solve(problem, opt);
+  times.float_iterations = bp_solve(problem, c, extras, opt);
   times.float_solve_s = bp_since(t0);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
   out.phase_chi2_per_factor = out.phase_chi2_float;
@@ -242,14 +249,14 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     }
     const std::vector<double> amb_float = amb;
     t0 = std::chrono::steady_clock::now();
-    times.fixed_iterations = bp_solve(problem, opt);
+    times.fixed_iterations = bp_solve(problem, c, extras, opt);
     const double chi2 = chi2_per_factor(problem, ids);
     if (chi2 > kFixChi2Ratio * out.phase_chi2_float + kFixChi2Slack) {
       // Validation failed: the float solution stays (the DD priors removed, solved again).
       for (ceres::ResidualBlockId id : held)
         problem.RemoveResidualBlock(id);
       amb = amb_float;
-      times.fixed_iterations += bp_solve(problem, opt);
+      times.fixed_iterations += bp_solve(problem, c, extras, opt);
       ar.reason = "validation";
       std::fill(fixed.begin(), fixed.end(), false);
     } else {

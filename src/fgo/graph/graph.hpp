@@ -175,10 +175,12 @@ std::unordered_map<const double*, int> node_of_blocks(const BatchChain& chain,
 /// [first, end) (node_of: node_of_blocks), all other blocks held: by BandLm (batch_band.hpp)
 /// when opt.batch_band_solver, opt.batch_linear_solver is SPARSE_NORMAL_CHOLESKY and the blocks
 /// have the band structure; else returns false and does nothing (the caller uses ceres::Solve).
+/// globals: variable blocks of no node (the carrier-phase arc ambiguities) are BandLm's border
+/// (batch_band.hpp) instead of a reason to return false.
 bool band_solve(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
                 const std::unordered_map<const double*, int>& node_of, int first, int end,
                 const FgoOptions& opt, const ceres::Solver::Options& so,
-                ceres::Solver::Summary* summary);
+                ceres::Solver::Summary* summary, bool globals = false);
 /// Solves the batch problem (band_solve over all nodes, else ceres::Solve), fills the report
 /// (timings from t_start) and the states; throws std::runtime_error when the solver has no
 /// usable solution. extras: as for warm_start.
