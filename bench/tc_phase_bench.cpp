@@ -19,6 +19,8 @@
 //   slip_every_s=S          mean time between slips per transmitter (default 600; 0: none)
 //   cov=0|1                 FgoOptions::compute_covariance, the runner's default 1
 //   band=0|1                FgoOptions::batch_band_solver (default 1)
+//   runs=N                  runs of each mode (default 1): the figures of the run with the least
+//                           CPU time (a shared machine: the others' load only adds)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -195,7 +197,7 @@ void tpb_print(const char* name, const TpbRun& x, const Trajectory& traj) {
 
 int main(int argc, char** argv) {
   double duration_s = 3600.0, slip_every_s = 600.0;
-  int sats = 8;
+  int sats = 8, runs = 1;
   std::string mode = "both";
   FgoOptions opt;
   opt.compute_covariance = true;
@@ -215,6 +217,8 @@ int main(int argc, char** argv) {
       slip_every_s = std::atof(value.c_str());
     } else if (key == "cov") {
       opt.compute_covariance = value == "1";
+    } else if (key == "runs") {
+      runs = std::atoi(value.c_str());
     } else if (key == "band") {
       opt.batch_band_solver = value == "1";
     } else {
@@ -222,7 +226,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (sats < 4 || sats > 8 || (mode != "both" && mode != "code" && mode != "carrier") ||
+  if (sats < 4 || sats > 8 || runs < 1 || (mode != "both" && mode != "code" && mode != "carrier") ||
       !(duration_s > 60.0)) {
     std::fprintf(stderr,
                  "usage: bench_tc_phase_bench [duration_s > 60] [mode=both|code|carrier] "
@@ -241,17 +245,25 @@ int main(int argc, char** argv) {
   const std::vector<GnssEpoch> epochs = tpb_epochs(traj, sky, duration_s, slip_every_s);
   opt.noise = model.noise();
   const NavState init = bench::truth_state(traj, traj.start_time_s());
-  std::printf("TC batch %.0f s, %d GPS + 2 PL, slips every %.0f s per transmitter, covariance %d\n",
-              duration_s, sats, slip_every_s, opt.compute_covariance ? 1 : 0);
+  std::printf(
+      "TC batch %.0f s, %d GPS + 2 PL, slips every %.0f s per transmitter, covariance %d, least "
+      "CPU of %d runs\n",
+      duration_s, sats, slip_every_s, opt.compute_covariance ? 1 : 0, runs);
   TpbRun code, carrier;
-  if (mode != "carrier") {
-    code = tpb_run(imu, epochs, init, opt, false);
-    tpb_print("code only", code, traj);
+  code.cpu_s = carrier.cpu_s = 1e300;
+  for (int i = 0; i < runs; ++i) {
+    // Alternating, so that a change of the machine's load affects both modes alike.
+    if (mode != "carrier") {
+      TpbRun x = tpb_run(imu, epochs, init, opt, false);
+      if (x.cpu_s < code.cpu_s) code = std::move(x);
+    }
+    if (mode != "code") {
+      TpbRun x = tpb_run(imu, epochs, init, opt, true);
+      if (x.cpu_s < carrier.cpu_s) carrier = std::move(x);
+    }
   }
-  if (mode != "code") {
-    carrier = tpb_run(imu, epochs, init, opt, true);
-    tpb_print("carrier  ", carrier, traj);
-  }
+  if (mode != "carrier") tpb_print("code only", code, traj);
+  if (mode != "code") tpb_print("carrier  ", carrier, traj);
   if (mode == "both")
     std::printf("carrier / code-only: wall %.2f, CPU %.2f\n", carrier.wall_s / code.wall_s,
                 carrier.cpu_s / code.cpu_s);

@@ -250,6 +250,46 @@ TEST_F(TcPhase, UndetectedSlipIsNotAWrongFix) {
   EXPECT_LT(fixed.max_m, 0.10);
 }
 
+TEST_F(TcPhase, BandSolverWithArcBorderMatchesCeresSolve) {
+  // The float and fixed solves by BandLm with the arcs as its border (G03's first arc ends at
+  // 29 s, so it is eliminated inside the sweep; the held DDs couple arcs only) against
+  // ceres::Solve (SPARSE_NORMAL_CHOLESKY) on the same problem: the same optimum.
+  const TcpData d = tcp_make(traj, sky, t0, 61, {2, 30, 7.0, true}, 12);
+  const TightResult band = run_batch_tight(imu, d.epochs, init, opt, tight);
+  FgoOptions ceres_opt = opt;
+  ceres_opt.batch_band_solver = false;
+  const TightResult ref = run_batch_tight(imu, d.epochs, init, ceres_opt, tight);
+  ASSERT_TRUE(band.ambiguity.accepted && ref.ambiguity.accepted);
+  ASSERT_EQ(band.arc_ambiguity_cyc.size(), ref.arc_ambiguity_cyc.size());
+  double worst_float_cyc = 0.0, worst_cyc = 0.0, worst_m = 0.0;
+  for (size_t i = 0; i < ref.arc_ambiguity_cyc.size(); ++i) {
+    worst_float_cyc = std::max(worst_float_cyc, std::abs(band.arc_ambiguity_float_cyc[i] -
+                                                         ref.arc_ambiguity_float_cyc[i]));
+    worst_cyc = std::max(worst_cyc, std::abs(band.arc_ambiguity_cyc[i] - ref.arc_ambiguity_cyc[i]));
+    EXPECT_EQ(band.arc_fixed[i], ref.arc_fixed[i]) << ref.phase_arc_names[i];
+  }
+  for (size_t k = 0; k < ref.smoother.states.size(); ++k)
+    worst_m = std::max(worst_m,
+                       (band.smoother.states[k].p_ecef_m - ref.smoother.states[k].p_ecef_m).norm());
+  std::printf(
+      "TcPhase band vs ceres::Solve: float N %.2e cyc, final N %.2e cyc, position %.2e m; "
+      "iterations float %d / %d, fixed %d / %d\n",
+      worst_float_cyc, worst_cyc, worst_m, band.phase_times.float_iterations,
+      ref.phase_times.float_iterations, band.phase_times.fixed_iterations,
+      ref.phase_times.fixed_iterations);
+  EXPECT_EQ(band.fixed_nodes, ref.fixed_nodes);
+  // BandLm takes Ceres' LM steps (batch_band.hpp): the same iterations, and the same point up to
+  // the rounding of the two factorisations (measured 6e-9 cycle, 2e-9 m; bounds 1e-7). A wrong
+  // step can still converge, only elsewhere inside the function tolerance (1e-10 of a cost of
+  // ~600 leaves ~3.5e-4 sigma: up to 2e-6 m of the 5 mm phase): the back substitution of the
+  // eliminated arc without its node coupling moved the float N by 7e-7 cycle.
+  EXPECT_EQ(band.phase_times.float_iterations, ref.phase_times.float_iterations);
+  EXPECT_EQ(band.phase_times.fixed_iterations, ref.phase_times.fixed_iterations);
+  EXPECT_LT(worst_float_cyc, 1e-7);
+  EXPECT_LT(worst_cyc, 1e-7);
+  EXPECT_LT(worst_m, 1e-7);
+}
+
 TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   double pose[7] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0};  // identity attitude
   double clock[2] = {5.0, 0.3};

@@ -159,48 +159,46 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   // (the forward sweep of H_xx W = X); backward: W_k = S_k⁻¹ (Y_k − B_k W_{k+1}) = (H_xx⁻¹ X)_k
   // and Σ_k = S_k⁻¹ + G_k Σ_{k+1} G_kᵀ, G_k = S_k⁻¹ B_k, the blocks of H_xx⁻¹. The global blocks:
   // Q_g = (H_gg − Σ X_kᵀ W_k)⁻¹; a node's marginal is Σ_k + W_k Q_g W_kᵀ.
-  std::vector<Eigen::MatrixXd> Sinv(n), Y(n);
+  // Y_k is formed in place of X_k, Σ Y_kᵀ S_k⁻¹ Y_k (= Σ X_kᵀ W_k) accumulated forward, and W_k
+  // made in the backward sweep beside Σ_k: no per-node Y or W is kept.
+  const long ng = a.Hgg.rows();
+  std::vector<Eigen::MatrixXd> Sinv(n);
+  Eigen::MatrixXd Sg = a.Hgg;
   for (size_t k = 0; k < n; ++k) {
     Eigen::MatrixXd S = a.D[k];
-    Y[k] = a.X[k];
     if (k > 0) {
       S -= a.B[k - 1].transpose() * Sinv[k - 1] * a.B[k - 1];
-      Y[k] -= a.B[k - 1].transpose() * (Sinv[k - 1] * Y[k - 1]);
+      if (ng > 0) a.X[k] -= a.B[k - 1].transpose() * (Sinv[k - 1] * a.X[k - 1]);
     }
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return false;
     Sinv[k] = llt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
     if (!Sinv[k].allFinite()) return false;
+    if (ng > 0) Sg -= a.X[k].transpose() * (Sinv[k] * a.X[k]);
   }
-  const long ng = a.Hgg.rows();
-  std::vector<Eigen::MatrixXd> W(n);
   Eigen::MatrixXd Q;
   if (ng > 0) {
-    W[n - 1] = Sinv[n - 1] * Y[n - 1];
-    for (size_t k = n - 1; k-- > 0;)
-      W[k] = Sinv[k] * (Y[k] - a.B[k] * W[k + 1]);
-    Eigen::MatrixXd Sg = a.Hgg;
-    for (size_t k = 0; k < n; ++k)
-      Sg -= a.X[k].transpose() * W[k];
     const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (Sg + Sg.transpose()));
     if (llt.info() != Eigen::Success) return false;
     Q = llt.solve(Eigen::MatrixXd::Identity(ng, ng));
     if (!Q.allFinite()) return false;
   }
   if (global_cov) *global_cov = Q;
-  if (!poses) return true;
-  auto pose_block = [&](const Eigen::MatrixXd& sigma, size_t k) {
+  Eigen::MatrixXd W;  // W_k = (H_xx⁻¹ X)_k, from W_{k+1}
+  auto pose_block = [&](const Eigen::MatrixXd& sigma) {
     Eigen::Matrix<double, 6, 6> P = sigma.topLeftCorner<6, 6>();
-    if (ng > 0) P += W[k].topRows<6>() * Q * W[k].topRows<6>().transpose();
+    if (ng > 0) P += W.topRows<6>() * Q * W.topRows<6>().transpose();
     return P;
   };
   poses->assign(n, Eigen::Matrix<double, 6, 6>::Zero());
   Eigen::MatrixXd sigma = Sinv[n - 1];
-  (*poses)[n - 1] = pose_block(sigma, n - 1);
+  if (ng > 0) W = Sinv[n - 1] * a.X[n - 1];
+  (*poses)[n - 1] = pose_block(sigma);
   for (size_t k = n - 1; k-- > 0;) {
     const Eigen::MatrixXd G = Sinv[k] * a.B[k];
     sigma = Sinv[k] + G * sigma * G.transpose();
-    (*poses)[k] = pose_block(sigma, k);
+    if (ng > 0) W = Sinv[k] * (a.X[k] - a.B[k] * W);
+    (*poses)[k] = pose_block(sigma);
   }
   return true;
 }

@@ -33,6 +33,8 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
   n_ = n;
   dim_.assign(static_cast<size_t>(n) + 1, 0);
   xcols_.assign(static_cast<size_t>(n), 0);
+  xglob_.assign(static_cast<size_t>(n), {});
+  std::vector<int> term_globals;
   std::unordered_map<const double*, int> index;  // parameter block -> blocks_ (-1: constant)
   index.reserve(4 * static_cast<size_t>(n));
   std::vector<double*> params;
@@ -48,6 +50,7 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
            {}};
     int hi = -1, border_end = 0;
     bool any = false;
+    term_globals.clear();
     for (size_t i = 0; i < params.size(); ++i) {
       double* p = params[i];
       t.x[i] = p;
@@ -81,6 +84,8 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
       const Block& blk = blocks_[static_cast<size_t>(it->second)];
       if (blk.node == n) {
         border_end = std::max(border_end, blk.offset + blk.tangent);
+        for (int c = 0; c < blk.tangent; ++c)
+          term_globals.push_back(blk.offset + c);
         continue;
       }
       t.node = std::min(t.node, blk.node);
@@ -91,8 +96,11 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
       t.node = n;  // globals only
     } else {
       if (hi - t.node > 1) return false;
-      for (int k = t.node; k <= hi; ++k)
+      for (int k = t.node; k <= hi; ++k) {
         xcols_[static_cast<size_t>(k)] = std::max(xcols_[static_cast<size_t>(k)], border_end);
+        std::vector<int>& xg = xglob_[static_cast<size_t>(k)];
+        xg.insert(xg.end(), term_globals.begin(), term_globals.end());
+      }
     }
     residuals_ += t.cost->num_residuals();
     terms_.push_back(t);
@@ -111,7 +119,7 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
   off_.resize(static_cast<size_t>(n) + 1);
   grad_.resize(static_cast<size_t>(n) + 1);
   X_.resize(g_ > 0 ? static_cast<size_t>(n) : 0);
-  ccols_.assign(static_cast<size_t>(n), 0);
+  glast_.assign(static_cast<size_t>(g_), -1);
   for (int i = 0; i <= n; ++i) {
     const int d = dim_[static_cast<size_t>(i)];
     const int d1 = i + 1 < n ? dim_[static_cast<size_t>(i) + 1] : 0;
@@ -120,8 +128,11 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
     grad_[static_cast<size_t>(i)].resize(d);
     if (g_ == 0 || i == n) continue;
     X_[static_cast<size_t>(i)].resize(d, xcols_[static_cast<size_t>(i)]);
-    ccols_[static_cast<size_t>(i)] =
-        std::max(i > 0 ? ccols_[static_cast<size_t>(i) - 1] : 0, xcols_[static_cast<size_t>(i)]);
+    std::vector<int>& xg = xglob_[static_cast<size_t>(i)];
+    std::sort(xg.begin(), xg.end());
+    xg.erase(std::unique(xg.begin(), xg.end()), xg.end());
+    for (int c : xg)
+      glast_[static_cast<size_t>(c)] = i;
   }
   return true;
 }
@@ -240,107 +251,6 @@ void BandLm::scale_system() {
     for (Eigen::Index c = 0; c < off_[i].rows(); ++c)
       off_[i].row(c) *= si[c];
   }
-}
-
-bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
-  // Solves (S H S + D / radius) y = -S g, dx = S y, with D = diag(S H S) clamped as Ceres'
-  // LevenbergMarquardtStrategy (min/max_lm_diagonal defaults): Schur elimination node by node.
-  // diag_ and off_ hold S H S already (scale_system).
-  // Forward: S_i = A_i - V^T V with V = L_{i-1}^-1 B_{i-1} (L L^T = S_{i-1}), z_i = b_i -
-  // B_{i-1}^T S_{i-1}^-1 z_{i-1}; backward: y_i = S_i^-1 (z_i - B_i y_{i+1}). Only the factors
-  // and z are kept per node (no S^-1 B block: a quarter less memory than storing it).
-  // With globals (batch_band.hpp) the forward sweep also carries Ybar_i = L_i^-1 Y_i, Y_i = X_i
-  // - V^T Ybar_{i-1}, into the globals' Schur complement G -= Ybar_i^T Ybar_i and right-hand
-  // side z_g -= Ybar_i^T L_i^-1 z_i; y_g = G^-1 z_g; then the band is solved again (forward and
-  // backward, the factors reused) with b_i - X_i y_g: no Y_i is stored.
-  const size_t n = static_cast<size_t>(n_);
-  const bool border = g_ > 0;
-  schur_.resize(n);
-  y_.resize(n + 1);
-  dx.resize(n + 1);
-  const auto damp = [radius](MatrixXd& m, const MatrixXd& h) {
-    constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
-    m.diagonal() += h.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
-  };
-  if (border) {
-    gs_ = diag_[n];
-    damp(gs_, diag_[n]);
-    zg_ = -scale_[n].cwiseProduct(grad_[n]);
-  }
-  Eigen::Index cprev = 0;
-  for (size_t i = 0; i < n; ++i) {
-    a_ = diag_[i];
-    damp(a_, diag_[i]);
-    y_[i] = -scale_[i].cwiseProduct(grad_[i]);
-    const Eigen::Index ci = border ? ccols_[i] : 0;
-    if (ci > 0) {
-      ycur_.setZero(a_.rows(), ci);
-      ycur_.leftCols(X_[i].cols()) = X_[i];
-    }
-    if (i > 0) {
-      b_ = off_[i - 1];
-      schur_[i - 1].matrixL().solveInPlace(b_);
-      a_.selfadjointView<Eigen::Lower>().rankUpdate(b_.transpose(), -1.0);
-      t_ = y_[i - 1];
-      schur_[i - 1].solveInPlace(t_);
-      y_[i].noalias() -= off_[i - 1].transpose() * t_;
-      if (cprev > 0) ycur_.leftCols(cprev).noalias() -= b_.transpose() * yprev_;
-    }
-    schur_[i].compute(a_);  // reads the lower triangle only
-    if (schur_[i].info() != Eigen::Success) return false;
-    if (ci > 0) {
-      schur_[i].matrixL().solveInPlace(ycur_);
-      zbar_ = y_[i];
-      schur_[i].matrixL().solveInPlace(zbar_);
-      gs_.topLeftCorner(ci, ci).selfadjointView<Eigen::Lower>().rankUpdate(ycur_.transpose(), -1.0);
-      zg_.head(ci).noalias() -= ycur_.transpose() * zbar_;
-      std::swap(ycur_, yprev_);
-      cprev = ci;
-    }
-  }
-  if (border) {
-    gfac_.compute(gs_);  // lower triangle
-    if (gfac_.info() != Eigen::Success) return false;
-    y_[n] = gfac_.solve(zg_);
-    for (size_t i = 0; i < n; ++i) {
-      y_[i] = -scale_[i].cwiseProduct(grad_[i]);
-      y_[i].noalias() -= X_[i] * y_[n].head(X_[i].cols());
-      if (i > 0) {
-        t_ = y_[i - 1];
-        schur_[i - 1].solveInPlace(t_);
-        y_[i].noalias() -= off_[i - 1].transpose() * t_;
-      }
-    }
-  } else {
-    y_[n].resize(0);
-  }
-  for (size_t i = n; i-- > 0;) {
-    if (i + 1 < n) y_[i].noalias() -= off_[i] * y_[i + 1];
-    schur_[i].solveInPlace(y_[i]);
-  }
-  for (size_t i = 0; i <= n; ++i) {
-    dx[i] = y_[i].cwiseProduct(scale_[i]);
-    if (!dx[i].allFinite()) return false;
-  }
-  return true;
-}
-
-double BandLm::model_decrease() const {
-  // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
-  // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.
-  const size_t n = static_cast<size_t>(n_);
-  double m = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    m -= grad_[i].dot(scale_[i].cwiseProduct(y_[i])) + 0.5 * y_[i].dot(diag_[i] * y_[i]);
-    if (i + 1 < n) m -= y_[i].dot(off_[i] * y_[i + 1]);
-  }
-  if (g_ > 0) {
-    const VectorXd& yg = y_[n];
-    m -= grad_[n].dot(scale_[n].cwiseProduct(yg)) + 0.5 * yg.dot(diag_[n] * yg);
-    for (size_t i = 0; i < n; ++i)
-      m -= y_[i].dot(X_[i] * yg.head(X_[i].cols()));
-  }
-  return m;
 }
 
 double BandLm::gradient_max_norm() const {

@@ -84,11 +84,25 @@ class BandLm {
   int n_ = 0;             // nodes; index n_ of dim_, diag_, grad_, scale_, y_: the globals
   int g_ = 0;             // global tangent dimensions (0: a plain band)
   std::vector<int> dim_;  // tangent dimension per node, then the globals'
-  // Border: X_[k] = H_k,g over the global columns [0, xcols_[k]) (the columns of the globals
-  // of node k's terms); ccols_[k] = max of xcols_ up to k (the columns of Y_k).
+  // Border: X_[k] = H_k,g over the global columns [0, xcols_[k]); xglob_[k]: the global
+  // columns of node k's terms (sorted); glast_[c]: the last node whose terms touch global column
+  // c (-1: none). The step (batch_band_step.cpp) keeps per node the coupling Y_k of node k with
+  // the live globals yk_[k] over the columns fk_[k], and per global eliminated inside the sweep
+  // its pivot record.
   std::vector<Eigen::MatrixXd> X_;
-  std::vector<int> xcols_, ccols_;
-  Eigen::MatrixXd gs_, ycur_, yprev_;
+  std::vector<int> xcols_, glast_;
+  std::vector<std::vector<int>> xglob_;
+  struct Eliminated {
+    int column;         // global column
+    int before_node;    // eliminated after node before_node - 1, before node before_node
+    double pivot, rhs;  // G_jj and z_j at its elimination
+    Eigen::VectorXd u;  // its coupling with node before_node
+    Eigen::VectorXd r;  // G_:,j over all globals (0 at the eliminated ones)
+  };
+  std::vector<Eliminated> eliminated_;
+  std::vector<Eigen::MatrixXd> yk_;
+  std::vector<std::vector<int>> fk_;
+  Eigen::MatrixXd gs_, ycur_, yprev_, gsub_;
   Eigen::VectorXd zg_, zbar_;
   Eigen::LLT<Eigen::MatrixXd> gfac_;
   int residuals_ = 0;

@@ -1,0 +1,200 @@
+// BandLm's damped Gauss-Newton step and its model decrease (batch_band.hpp): the block-
+// tridiagonal Cholesky node by node and, with global blocks, their elimination in the same
+// sweep. A global (a carrier-phase arc's ambiguity) is eliminated right after the last node that
+// touches it, so the sweep carries only the globals alive at a node (about one per tracked
+// signal), not every global met so far: the coupling of an eliminated global with the nodes
+// after it would otherwise fill in every later node's border row.
+#include <algorithm>
+
+#include "batch_band.hpp"
+
+namespace plnav::fgo::detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
+  // Solves (S H S + D / radius) y = -S g, dx = S y, with D = diag(S H S) clamped as Ceres'
+  // LevenbergMarquardtStrategy (min/max_lm_diagonal defaults): Schur elimination node by node.
+  // diag_ and off_ hold S H S already (scale_system).
+  // Forward: S_i = A_i - V^T V with V = L_{i-1}^-1 B_{i-1} (L L^T = S_{i-1}), z_i = b_i -
+  // B_{i-1}^T S_{i-1}^-1 z_{i-1}; backward: y_i = S_i^-1 (z_i - B_i y_{i+1}).
+  // Globals: F, the live globals, have the coupling Y_i (d_i x |F|) with node i: Y_i = X_i -
+  // V^T Ybar_{i-1}, Ybar = L^-1 Y; their Schur complement G -= Ybar^T Ybar, z_g -= Ybar^T
+  // L^-1 z_i. A global whose last node is i-1 is eliminated before node i: with u its
+  // coupling with node i, r = G_:,j and p = G_jj: A_i -= u u^T / p, Y_i -= u r_F^T / p, G -= r
+  // r^T / p, z_i -= u z_j / p, z_g -= r z_j / p. Back substitution in the reverse order:
+  // y_i = S_i^-1 (z_i - B_i y_{i+1} - Y_i y_F), y_j = (z_j - r^T y_g - u^T y_i) / p.
+  const size_t n = static_cast<size_t>(n_);
+  const bool border = g_ > 0;
+  schur_.resize(n);
+  y_.resize(n + 1);
+  dx.resize(n + 1);
+  const auto damp = [radius](MatrixXd& m, const MatrixXd& h) {
+    constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
+    m.diagonal() += h.diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
+  };
+  std::vector<char> gone;  // per global column: eliminated in the sweep
+  std::vector<int> live, next;
+  if (border) {
+    gs_ = diag_[n];  // full (evaluate fills both triangles)
+    damp(gs_, diag_[n]);
+    zg_ = -scale_[n].cwiseProduct(grad_[n]);
+    gone.assign(static_cast<size_t>(g_), 0);
+    eliminated_.clear();
+    yk_.resize(n);
+    fk_.resize(n);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    a_ = diag_[i];
+    damp(a_, diag_[i]);
+    y_[i] = -scale_[i].cwiseProduct(grad_[i]);
+    if (border) {
+      // F for node i: the live globals, then node i's new ones.
+      next = live;
+      for (int c : xglob_[i])
+        if (std::find(next.begin(), next.end(), c) == next.end()) next.push_back(c);
+      ycur_.setZero(a_.rows(), static_cast<Eigen::Index>(next.size()));
+      for (size_t q = 0; q < next.size(); ++q)
+        if (next[q] < X_[i].cols()) ycur_.col(static_cast<Eigen::Index>(q)) = X_[i].col(next[q]);
+    }
+    if (i > 0) {
+      b_ = off_[i - 1];
+      schur_[i - 1].matrixL().solveInPlace(b_);
+      a_.selfadjointView<Eigen::Lower>().rankUpdate(b_.transpose(), -1.0);
+      t_ = y_[i - 1];
+      schur_[i - 1].solveInPlace(t_);
+      y_[i].noalias() -= off_[i - 1].transpose() * t_;
+      if (!live.empty())
+        ycur_.leftCols(static_cast<Eigen::Index>(live.size())).noalias() -= b_.transpose() * yprev_;
+    }
+    // Eliminate the globals whose last node was i - 1.
+    for (size_t q = 0; q < next.size();) {
+      const int j = next[q];
+      if (glast_[static_cast<size_t>(j)] >= static_cast<int>(i)) {
+        ++q;
+        continue;
+      }
+      Eliminated e;
+      e.column = j;
+      e.before_node = static_cast<int>(i);
+      e.pivot = gs_(j, j);
+      if (!(e.pivot > 0.0)) return false;
+      e.rhs = zg_[j];
+      e.u = ycur_.col(static_cast<Eigen::Index>(q));
+      e.r = gs_.col(j);
+      e.r[j] = 0.0;
+      gone[static_cast<size_t>(j)] = 1;
+      a_.noalias() -= e.u * (e.u.transpose() / e.pivot);
+      y_[i].noalias() -= e.u * (e.rhs / e.pivot);
+      zg_.noalias() -= e.r * (e.rhs / e.pivot);
+      gs_.noalias() -= e.r * (e.r.transpose() / e.pivot);
+      gs_.row(j).setZero();
+      gs_.col(j).setZero();
+      // The other globals' coupling with node i; a global not yet in F that j couples to
+      // (a held DD) joins it.
+      for (int k = 0; k < g_; ++k) {
+        if (k == j || gone[static_cast<size_t>(k)] || e.r[k] == 0.0) continue;
+        auto it = std::find(next.begin(), next.end(), k);
+        if (it == next.end()) {
+          next.push_back(k);
+          ycur_.conservativeResize(Eigen::NoChange, ycur_.cols() + 1);
+          ycur_.col(ycur_.cols() - 1).setZero();
+          it = next.end() - 1;
+        }
+        ycur_.col(it - next.begin()).noalias() -= e.u * (e.r[k] / e.pivot);
+      }
+      // Drop column q.
+      const Eigen::Index last = ycur_.cols() - 1;
+      for (Eigen::Index c = static_cast<Eigen::Index>(q); c < last; ++c)
+        ycur_.col(c) = ycur_.col(c + 1);
+      ycur_.conservativeResize(Eigen::NoChange, last);
+      next.erase(next.begin() + static_cast<long>(q));
+      eliminated_.push_back(std::move(e));
+    }
+    schur_[i].compute(a_);  // reads the lower triangle only
+    if (schur_[i].info() != Eigen::Success) return false;
+    if (!border) continue;
+    yk_[i] = ycur_;
+    fk_[i] = next;
+    if (!next.empty()) {
+      schur_[i].matrixL().solveInPlace(ycur_);
+      zbar_ = y_[i];
+      schur_[i].matrixL().solveInPlace(zbar_);
+      const MatrixXd gy = ycur_.transpose() * ycur_;
+      const VectorXd zy = ycur_.transpose() * zbar_;
+      for (size_t p = 0; p < next.size(); ++p) {
+        zg_[next[p]] -= zy[static_cast<Eigen::Index>(p)];
+        for (size_t q = 0; q < next.size(); ++q)
+          gs_(next[p], next[q]) -= gy(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q));
+      }
+    }
+    std::swap(ycur_, yprev_);
+    live = next;
+  }
+  VectorXd yg;
+  if (border) {
+    // The globals left: their Schur complement's Cholesky.
+    std::vector<int> rest;
+    for (int k = 0; k < g_; ++k)
+      if (!gone[static_cast<size_t>(k)]) rest.push_back(k);
+    const Eigen::Index m = static_cast<Eigen::Index>(rest.size());
+    gsub_.resize(m, m);
+    VectorXd zs(m);
+    for (Eigen::Index p = 0; p < m; ++p) {
+      zs[p] = zg_[rest[static_cast<size_t>(p)]];
+      for (Eigen::Index q = 0; q < m; ++q)
+        gsub_(p, q) = gs_(rest[static_cast<size_t>(p)], rest[static_cast<size_t>(q)]);
+    }
+    yg = VectorXd::Zero(g_);
+    if (m > 0) {
+      gfac_.compute(gsub_);
+      if (gfac_.info() != Eigen::Success) return false;
+      const VectorXd ys = gfac_.solve(zs);
+      for (Eigen::Index p = 0; p < m; ++p)
+        yg[rest[static_cast<size_t>(p)]] = ys[p];
+    }
+  }
+  size_t e_next = eliminated_.size();  // eliminated_ in reverse order
+  VectorXd yf;
+  for (size_t i = n; i-- > 0;) {
+    if (i + 1 < n) y_[i].noalias() -= off_[i] * y_[i + 1];
+    if (border && !fk_[i].empty()) {
+      yf.resize(static_cast<Eigen::Index>(fk_[i].size()));
+      for (size_t q = 0; q < fk_[i].size(); ++q)
+        yf[static_cast<Eigen::Index>(q)] = yg[fk_[i][q]];
+      y_[i].noalias() -= yk_[i] * yf;
+    }
+    schur_[i].solveInPlace(y_[i]);
+    while (e_next > 0 && eliminated_[e_next - 1].before_node == static_cast<int>(i)) {
+      const Eliminated& e = eliminated_[--e_next];
+      yg[e.column] = (e.rhs - e.r.dot(yg) - e.u.dot(y_[i])) / e.pivot;
+    }
+  }
+  y_[n] = border ? yg : VectorXd();
+  for (size_t i = 0; i <= n; ++i) {
+    dx[i] = y_[i].cwiseProduct(scale_[i]);
+    if (!dx[i].allFinite()) return false;
+  }
+  return true;
+}
+
+double BandLm::model_decrease() const {
+  // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
+  // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.
+  const size_t n = static_cast<size_t>(n_);
+  double m = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    m -= grad_[i].dot(scale_[i].cwiseProduct(y_[i])) + 0.5 * y_[i].dot(diag_[i] * y_[i]);
+    if (i + 1 < n) m -= y_[i].dot(off_[i] * y_[i + 1]);
+  }
+  if (g_ > 0) {
+    const VectorXd& yg = y_[n];
+    m -= grad_[n].dot(scale_[n].cwiseProduct(yg)) + 0.5 * yg.dot(diag_[n] * yg);
+    for (size_t i = 0; i < n; ++i)
+      m -= y_[i].dot(X_[i] * yg.head(X_[i].cols()));
+  }
+  return m;
+}
+
+}  // namespace plnav::fgo::detail
