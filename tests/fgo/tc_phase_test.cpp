@@ -12,6 +12,7 @@
 
 #include <ceres/ceres.h>
 
+#include "fgo/band/batch_band.hpp"
 #include "fgo/graph/graph.hpp"
 #include "gradient_check.hpp"
 #include "plnav/core/error.hpp"
@@ -392,10 +393,28 @@ TEST(TcPhaseCovariance, ArrowRecursionMatchesCeresCovariance) {
   cov.GetCovarianceBlock(&g[1], &g[1], &ref_g(1, 1));
   ref_g(1, 0) = ref_g(0, 1);
   const double worst_g = (Qg - ref_g).cwiseAbs().maxCoeff() / ref_g.cwiseAbs().maxCoeff();
-  std::printf("arrow vs ceres::Covariance: poses %.2e, globals %.2e\n", worst, worst_g);
+  // BandLm's own covariance of the globals (what LAMBDA gets after the float solve) from its
+  // normal equations at the same point: no iteration, only the first evaluation.
+  detail::BandLm lm;
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  ASSERT_TRUE(lm.build(problem, ids, detail::node_of_blocks(c, {}), 0,
+                       static_cast<int>(c.nodes.size()), true));
+  ceres::Solver::Options so;
+  so.max_num_iterations = 0;
+  ceres::Solver::Summary summary;
+  lm.solve(so, &summary);
+  Eigen::MatrixXd Qlm;
+  ASSERT_TRUE(lm.global_covariance({&g[1], &g[0]}, &Qlm));  // the order asked for
+  Eigen::Matrix2d ref_swapped;
+  ref_swapped << ref_g(1, 1), ref_g(1, 0), ref_g(0, 1), ref_g(0, 0);
+  const double worst_lm = (Qlm - ref_swapped).cwiseAbs().maxCoeff() / ref_g.cwiseAbs().maxCoeff();
+  std::printf("arrow vs ceres::Covariance: poses %.2e, globals %.2e, BandLm globals %.2e\n", worst,
+              worst_g, worst_lm);
   // Two exact factorisations of the same J^T J (as BandCovariance.MatchesCeresCovariance).
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_g, 1e-6);
+  EXPECT_LT(worst_lm, 1e-6);
 }
 
 TEST_F(TcPhase, BadPhaseRowIsRefused) {

@@ -52,6 +52,13 @@ class BandLm {
   /// num_effective_parameters(_reduced), linear_solver_type_used.
   void solve(const ceres::Solver::Options& options, ceres::Solver::Summary* summary);
 
+  /// After solve(): the tangent covariance (J^T J)^-1 of the given global blocks (in that order)
+  /// with the nodes marginalised, from the normal equations of the last accepted point (those
+  /// solve() leaves: the final point's, robust loss applied as Ceres' Problem::Evaluate): the
+  /// undamped forward sweep with every global kept to the end. False when a block is not a
+  /// global of this build or a Schur complement is not positive definite.
+  bool global_covariance(const std::vector<double*>& globals, Eigen::MatrixXd* cov) const;
+
   static constexpr int kMaxParams = 6;
   static constexpr int kMaxDim = 32;
   static constexpr int kMaxGlobalDim = 2000;

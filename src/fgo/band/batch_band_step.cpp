@@ -179,6 +179,55 @@ bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
   return true;
 }
 
+bool BandLm::global_covariance(const std::vector<double*>& globals, MatrixXd* cov) const {
+  // diag_, off_, X_ hold S H S (scale_system): (S H S)^-1 = S^-1 H^-1 S^-1, so the globals'
+  // block of H^-1 is S_g [(S H S)^-1]_gg S_g. Forward sweep as step() without damping and
+  // without elimination: Y_i over the global columns met up to node i.
+  const size_t n = static_cast<size_t>(n_);
+  if (g_ == 0 || scale_.size() != n + 1) return false;
+  std::vector<int> col;
+  for (double* x : globals) {
+    const auto it = std::find_if(blocks_.begin(), blocks_.end(),
+                                 [&](const Block& b) { return b.x == x && b.node == n_; });
+    if (it == blocks_.end() || it->tangent != 1) return false;
+    col.push_back(it->offset);
+  }
+  MatrixXd G = diag_[n], a, v, y, ybar;
+  Eigen::LLT<MatrixXd> f[2];  // node i's factor in f[i % 2]
+  Eigen::Index cprev = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Index ci = std::max(cprev, X_[i].cols());
+    a = diag_[i];
+    y.setZero(a.rows(), ci);
+    y.leftCols(X_[i].cols()) = X_[i];
+    if (i > 0) {
+      v = off_[i - 1];
+      f[(i - 1) % 2].matrixL().solveInPlace(v);
+      a.selfadjointView<Eigen::Lower>().rankUpdate(v.transpose(), -1.0);
+      if (cprev > 0) y.leftCols(cprev).noalias() -= v.transpose() * ybar;
+    }
+    f[i % 2].compute(a);
+    if (f[i % 2].info() != Eigen::Success) return false;
+    if (ci > 0) {
+      f[i % 2].matrixL().solveInPlace(y);
+      G.topLeftCorner(ci, ci).selfadjointView<Eigen::Lower>().rankUpdate(y.transpose(), -1.0);
+    }
+    std::swap(y, ybar);
+    cprev = ci;
+  }
+  const Eigen::LLT<MatrixXd> lg(G);  // lower triangle
+  if (lg.info() != Eigen::Success) return false;
+  const MatrixXd inv = lg.solve(MatrixXd::Identity(g_, g_));
+  const Eigen::Index m = static_cast<Eigen::Index>(col.size());
+  cov->resize(m, m);
+  for (Eigen::Index p = 0; p < m; ++p)
+    for (Eigen::Index q = 0; q < m; ++q) {
+      const int cp = col[static_cast<size_t>(p)], cq = col[static_cast<size_t>(q)];
+      (*cov)(p, q) = scale_[n][cp] * inv(cp, cq) * scale_[n][cq];
+    }
+  return cov->allFinite();
+}
+
 double BandLm::model_decrease() const {
   // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
   // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "../band/batch_band.hpp"
 #include "../graph/tc_phase.hpp"
 #include "plnav/fgo/tc_factors.hpp"
 #include "plnav/rtk/lambda.hpp"
@@ -49,18 +50,31 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
 }
 
 /// Solves the whole problem (the band solver with the arcs as its border, else ceres::Solve);
-/// returns the solver's iterations.
+/// returns the solver's iterations. amb_cov (optional): with the band solver, the covariance of
+/// the arcs' ambiguities (amb order) at the solution (BandLm::global_covariance); else left empty.
 int bp_solve(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
-             const FgoOptions& opt) {
+             const FgoOptions& opt, std::vector<double>* amb = nullptr,
+             Eigen::MatrixXd* amb_cov = nullptr) {
   const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
-  if (!band_solve(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), opt,
-                  so, &summary, true))
+  BandLm lm;
+  const bool band =
+      opt.batch_band_solver && opt.batch_linear_solver == ceres::SPARSE_NORMAL_CHOLESKY &&
+      lm.build(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), true);
+  if (band)
+    lm.solve(so, &summary);
+  else
     ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
+  if (band && amb && amb_cov) {
+    std::vector<double*> blocks;
+    for (double& a : *amb)
+      blocks.push_back(&a);
+    if (!lm.global_covariance(blocks, amb_cov)) amb_cov->resize(0, 0);
+  }
   return static_cast<int>(summary.iterations.size()) - 1;
 }
 
@@ -115,16 +129,18 @@ BpFix bp_resolve(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const Tight
   return out;
 }
 
-/// Covariance (cycles²) of the ambiguities of the arcs `used`: the band recursion with the arcs
-/// as the arrow's border (band_arrow_covariances), else ceres::Covariance (SPARSE_QR).
+/// Covariance (cycles²) of the ambiguities of the arcs `used`: the float solve's (amb_cov, all
+/// arcs, when not empty), else the band recursion with the arcs as the arrow's border
+/// (band_arrow_covariances), else ceres::Covariance (SPARSE_QR).
 bool bp_covariance(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
                    const FgoOptions& opt, std::vector<double>& amb, const std::vector<int>& used,
-                   Eigen::MatrixXd& Q) {
+                   const Eigen::MatrixXd& amb_cov, Eigen::MatrixXd& Q) {
   std::vector<double*> globals;
   for (double& a : amb)
     globals.push_back(&a);
-  Eigen::MatrixXd all;
-  if (band_arrow_covariances(problem, c, extras, globals, nullptr, &all)) {
+  Eigen::MatrixXd all = amb_cov;
+  if (all.rows() == static_cast<long>(amb.size()) ||
+      band_arrow_covariances(problem, c, extras, globals, nullptr, &all)) {
     const long n = static_cast<long>(used.size());
     Q.resize(n, n);
     for (long i = 0; i < n; ++i)
@@ -183,7 +199,8 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   }
   TightResult::PhaseTimes& times = out.phase_times;
   auto t0 = std::chrono::steady_clock::now();
-  times.float_iterations = bp_solve(problem, c, extras, opt);
+  Eigen::MatrixXd amb_cov;  // of the float solution, from its band solve
+  times.float_iterations = bp_solve(problem, c, extras, opt, &amb, &amb_cov);
   times.float_solve_s = bp_since(t0);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
   out.phase_chi2_per_factor = out.phase_chi2_float;
@@ -216,7 +233,7 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   used.erase(std::unique(used.begin(), used.end()), used.end());
   Eigen::MatrixXd Qa;
   t0 = std::chrono::steady_clock::now();
-  const bool cov_ok = bp_covariance(problem, c, extras, opt, amb, used, Qa);
+  const bool cov_ok = bp_covariance(problem, c, extras, opt, amb, used, amb_cov, Qa);
   times.covariance_s = bp_since(t0);
   if (!cov_ok) {
     ar.reason = "covariance_failed";
