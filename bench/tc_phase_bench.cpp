@@ -14,7 +14,8 @@
 // each transmitter slips after exponential waits of mean slip_every_s (a new arc, a new integer).
 //
 // Usage: bench_tc_phase_bench [duration_s] [key=value ...]
-//   mode=both|code|carrier  which runs (one run per process gives its peak RSS: /usr/bin/time -v)
+//   mode=both|code|carrier|none  which runs (one run per process gives its peak RSS:
+//                           /usr/bin/time -v; none: the simulation only, to subtract)
 //   sats=N                  GPS satellites, 4..8 (default 8)
 //   slip_every_s=S          mean time between slips per transmitter (default 600; 0: none)
 //   cov=0|1                 FgoOptions::compute_covariance, the runner's default 1
@@ -226,10 +227,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (sats < 4 || sats > 8 || runs < 1 || (mode != "both" && mode != "code" && mode != "carrier") ||
+  if (sats < 4 || sats > 8 || runs < 1 ||
+      (mode != "both" && mode != "code" && mode != "carrier" && mode != "none") ||
       !(duration_s > 60.0)) {
     std::fprintf(stderr,
-                 "usage: bench_tc_phase_bench [duration_s > 60] [mode=both|code|carrier] "
+                 "usage: bench_tc_phase_bench [duration_s > 60] [mode=both|code|carrier|none] "
                  "[sats=4..8] [slip_every_s=S] [cov=0|1] [band=0|1]\n");
     return 2;
   }
@@ -253,17 +255,17 @@ int main(int argc, char** argv) {
   code.cpu_s = carrier.cpu_s = 1e300;
   for (int i = 0; i < runs; ++i) {
     // Alternating, so that a change of the machine's load affects both modes alike.
-    if (mode != "carrier") {
+    if (mode == "code" || mode == "both") {
       TpbRun x = tpb_run(imu, epochs, init, opt, false);
       if (x.cpu_s < code.cpu_s) code = std::move(x);
     }
-    if (mode != "code") {
+    if (mode == "carrier" || mode == "both") {
       TpbRun x = tpb_run(imu, epochs, init, opt, true);
       if (x.cpu_s < carrier.cpu_s) carrier = std::move(x);
     }
   }
-  if (mode != "carrier") tpb_print("code only", code, traj);
-  if (mode != "code") tpb_print("carrier  ", carrier, traj);
+  if (mode == "code" || mode == "both") tpb_print("code only", code, traj);
+  if (mode == "carrier" || mode == "both") tpb_print("carrier  ", carrier, traj);
   if (mode == "both")
     std::printf("carrier / code-only: wall %.2f, CPU %.2f\n", carrier.wall_s / code.wall_s,
                 carrier.cpu_s / code.cpu_s);
