@@ -19,6 +19,7 @@ namespace {
 struct BandArrow {
   std::vector<int> start;  // first column of node k; start[n]: first global column
   std::vector<Eigen::MatrixXd> D, B, X;
+  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
   Eigen::MatrixXd Hgg;
 };
 
@@ -53,6 +54,7 @@ bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtr
   a.D.assign(n, {});
   a.B.assign(n, {});
   a.X.assign(n, {});
+  a.xcols.assign(n, 0);
   for (size_t k = 0; k < n; ++k) {
     const int d = a.start[k + 1] - a.start[k];
     a.D[k] = Eigen::MatrixXd::Zero(d, d);
@@ -96,6 +98,7 @@ bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtr
         }
         if (nj == n) {
           a.X[ni](li, local[j]) += vij;
+          a.xcols[ni] = std::max(a.xcols[ni], local[j] + 1);
         } else if (ni == nj) {
           a.D[ni](li, local[j]) += vij;
         } else if (ni < nj) {
@@ -161,24 +164,35 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   // Q_g = (H_gg − Σ X_kᵀ W_k)⁻¹; a node's marginal is Σ_k + W_k Q_g W_kᵀ.
   // Y_k is formed in place of X_k, Σ Y_kᵀ S_k⁻¹ Y_k (= Σ X_kᵀ W_k) accumulated forward, and W_k
   // made in the backward sweep beside Σ_k: no per-node Y or W is kept.
+  // Y_k is zero beyond the columns of the globals met up to node k (c_k): the forward sweep
+  // works on those only, and Y_kᵀ S_k⁻¹ Y_k = Ybarᵀ Ybar (Ybar = L_k⁻¹ Y_k) on its lower triangle.
   const long ng = a.Hgg.rows();
   std::vector<Eigen::MatrixXd> Sinv(n);
-  Eigen::MatrixXd Sg = a.Hgg;
+  Eigen::MatrixXd Sg = a.Hgg, Ybar;
+  long cprev = 0;
   for (size_t k = 0; k < n; ++k) {
     Eigen::MatrixXd S = a.D[k];
+    const long ck = std::max<long>(cprev, a.xcols[k]);
     if (k > 0) {
       S -= a.B[k - 1].transpose() * Sinv[k - 1] * a.B[k - 1];
-      if (ng > 0) a.X[k] -= a.B[k - 1].transpose() * (Sinv[k - 1] * a.X[k - 1]);
+      if (cprev > 0)
+        a.X[k].leftCols(cprev) -=
+            a.B[k - 1].transpose() * (Sinv[k - 1] * a.X[k - 1].leftCols(cprev));
     }
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return false;
     Sinv[k] = llt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
     if (!Sinv[k].allFinite()) return false;
-    if (ng > 0) Sg -= a.X[k].transpose() * (Sinv[k] * a.X[k]);
+    if (ck > 0) {
+      Ybar = a.X[k].leftCols(ck);
+      llt.matrixL().solveInPlace(Ybar);
+      Sg.topLeftCorner(ck, ck).selfadjointView<Eigen::Lower>().rankUpdate(Ybar.transpose(), -1.0);
+    }
+    cprev = ck;
   }
   Eigen::MatrixXd Q;
   if (ng > 0) {
-    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (Sg + Sg.transpose()));
+    const Eigen::LLT<Eigen::MatrixXd> llt(Sg);  // lower triangle
     if (llt.info() != Eigen::Success) return false;
     Q = llt.solve(Eigen::MatrixXd::Identity(ng, ng));
     if (!Q.allFinite()) return false;
