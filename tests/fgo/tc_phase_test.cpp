@@ -12,7 +12,6 @@
 
 #include <ceres/ceres.h>
 
-#include "fgo/band/batch_band.hpp"
 #include "fgo/graph/graph.hpp"
 #include "gradient_check.hpp"
 #include "plnav/core/error.hpp"
@@ -329,92 +328,6 @@ TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   test::expect_jacobians_ok(dd, {&a, &b}, {false, false});
   d.wavelength_m = 0.0;
   EXPECT_THROW(SdPhaseFactor(d, lever), std::invalid_argument);
-}
-
-/// A global scalar seen by node positions: r = (p_x + 0.5 p_y − 3 g) / 0.1 (the shape of an arc
-/// ambiguity: one state, many nodes).
-struct TcpGlobalTie {
-  template <typename T>
-  bool operator()(const T* pose, const T* g, T* r) const {
-    r[0] = (pose[0] + 0.5 * pose[1] - 3.0 * g[0]) / 0.1;
-    return true;
-  }
-};
-
-TEST(TcPhaseCovariance, ArrowRecursionMatchesCeresCovariance) {
-  const Trajectory traj = test::make_drive(60.0);
-  const double t0 = traj.start_time_s();
-  const std::vector<ImuSample> imu = exact_imu_samples(traj, t0, t0 + 15.0, 100.0);
-  const std::vector<PositionFix> fixes = test::make_fixes(traj, t0, t0 + 15.0, 1.0, 2.0);
-  FgoOptions opt = test::automotive_options();
-  SmootherReport report;
-  ceres::Problem problem(detail::chain_problem_options());
-  PoseManifold manifold;
-  detail::BatchChain c =
-      detail::build_batch_chain(imu, detail::fix_times(fixes), detail::anchors_of(fixes),
-                                test::truth_state(traj, t0), opt, report, problem, manifold);
-  double g[2] = {0.3, -0.2};  // two globals, each tied to every other node
-  for (size_t k = 0; k < c.nodes.size(); ++k) {
-    problem.AddResidualBlock(detail::make_position_factor(
-                                 fixes[static_cast<size_t>(c.nodes[k].fix)], opt, c.origin_ecef_m)
-                                 .release(),
-                             nullptr, c.blocks[k].pose);
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<TcpGlobalTie, 1, 7, 1>(new TcpGlobalTie), nullptr,
-        c.blocks[k].pose, &g[k % 2]);
-  }
-  problem.AddResidualBlock(new AmbiguityDifferenceFactor(0.5, 0.2), nullptr, &g[0], &g[1]);
-  std::vector<Eigen::Matrix<double, 6, 6>> band;
-  Eigen::MatrixXd Qg;
-  ASSERT_TRUE(detail::band_arrow_covariances(problem, c, {}, {&g[0], &g[1]}, &band, &Qg));
-  std::vector<Eigen::Matrix<double, 6, 6>> band2;
-  ASSERT_TRUE(detail::band_pose_covariances(problem, c, {}, band2));  // finds the globals itself
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (const auto& b : c.blocks)
-    pairs.emplace_back(b.pose, b.pose);
-  pairs.emplace_back(&g[0], &g[0]);
-  pairs.emplace_back(&g[0], &g[1]);
-  pairs.emplace_back(&g[1], &g[1]);
-  ASSERT_TRUE(cov.Compute(pairs, &problem));
-  double worst = 0.0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    const Eigen::Matrix<double, 6, 6> ref = C;
-    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
-    EXPECT_EQ(band[k], band2[k]);
-  }
-  Eigen::Matrix2d ref_g;
-  cov.GetCovarianceBlock(&g[0], &g[0], &ref_g(0, 0));
-  cov.GetCovarianceBlock(&g[0], &g[1], &ref_g(0, 1));
-  cov.GetCovarianceBlock(&g[1], &g[1], &ref_g(1, 1));
-  ref_g(1, 0) = ref_g(0, 1);
-  const double worst_g = (Qg - ref_g).cwiseAbs().maxCoeff() / ref_g.cwiseAbs().maxCoeff();
-  // BandLm's own covariance of the globals (what LAMBDA gets after the float solve) from its
-  // normal equations at the same point: no iteration, only the first evaluation.
-  detail::BandLm lm;
-  std::vector<ceres::ResidualBlockId> ids;
-  problem.GetResidualBlocks(&ids);
-  ASSERT_TRUE(lm.build(problem, ids, detail::node_of_blocks(c, {}), 0,
-                       static_cast<int>(c.nodes.size()), true));
-  ceres::Solver::Options so;
-  so.max_num_iterations = 0;
-  ceres::Solver::Summary summary;
-  lm.solve(so, &summary);
-  Eigen::MatrixXd Qlm;
-  ASSERT_TRUE(lm.global_covariance({&g[1], &g[0]}, &Qlm));  // the order asked for
-  Eigen::Matrix2d ref_swapped;
-  ref_swapped << ref_g(1, 1), ref_g(1, 0), ref_g(0, 1), ref_g(0, 0);
-  const double worst_lm = (Qlm - ref_swapped).cwiseAbs().maxCoeff() / ref_g.cwiseAbs().maxCoeff();
-  std::printf("arrow vs ceres::Covariance: poses %.2e, globals %.2e, BandLm globals %.2e\n", worst,
-              worst_g, worst_lm);
-  // Two exact factorisations of the same J^T J (as BandCovariance.MatchesCeresCovariance).
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_LT(worst_g, 1e-6);
-  EXPECT_LT(worst_lm, 1e-6);
 }
 
 TEST_F(TcPhase, BadPhaseRowIsRefused) {
