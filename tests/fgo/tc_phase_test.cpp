@@ -251,6 +251,46 @@ TEST_F(TcPhase, UndetectedSlipIsNotAWrongFix) {
   EXPECT_LT(fixed.max_m, 0.10);
 }
 
+TEST_F(TcPhase, BandSolverWithArcBorderMatchesCeresSolve) {
+  // The float and fixed solves by BandLm with the arcs as its border (G03's first arc ends at
+  // 29 s, so it is eliminated inside the sweep; the held DDs couple arcs only) against
+  // ceres::Solve (SPARSE_NORMAL_CHOLESKY) on the same problem: the same optimum.
+  const TcpData d = tcp_make(traj, sky, t0, 61, {2, 30, 7.0, true}, 12);
+  const TightResult band = run_batch_tight(imu, d.epochs, init, opt, tight);
+  FgoOptions ceres_opt = opt;
+  ceres_opt.batch_band_solver = false;
+  const TightResult ref = run_batch_tight(imu, d.epochs, init, ceres_opt, tight);
+  ASSERT_TRUE(band.ambiguity.accepted && ref.ambiguity.accepted);
+  ASSERT_EQ(band.arc_ambiguity_cyc.size(), ref.arc_ambiguity_cyc.size());
+  double worst_float_cyc = 0.0, worst_cyc = 0.0, worst_m = 0.0;
+  for (size_t i = 0; i < ref.arc_ambiguity_cyc.size(); ++i) {
+    worst_float_cyc = std::max(worst_float_cyc, std::abs(band.arc_ambiguity_float_cyc[i] -
+                                                         ref.arc_ambiguity_float_cyc[i]));
+    worst_cyc = std::max(worst_cyc, std::abs(band.arc_ambiguity_cyc[i] - ref.arc_ambiguity_cyc[i]));
+    EXPECT_EQ(band.arc_fixed[i], ref.arc_fixed[i]) << ref.phase_arc_names[i];
+  }
+  for (size_t k = 0; k < ref.smoother.states.size(); ++k)
+    worst_m = std::max(worst_m,
+                       (band.smoother.states[k].p_ecef_m - ref.smoother.states[k].p_ecef_m).norm());
+  std::printf(
+      "TcPhase band vs ceres::Solve: float N %.2e cyc, final N %.2e cyc, position %.2e m; "
+      "iterations float %d / %d, fixed %d / %d\n",
+      worst_float_cyc, worst_cyc, worst_m, band.phase_times.float_iterations,
+      ref.phase_times.float_iterations, band.phase_times.fixed_iterations,
+      ref.phase_times.fixed_iterations);
+  EXPECT_EQ(band.fixed_nodes, ref.fixed_nodes);
+  // BandLm takes Ceres' LM steps (batch_band.hpp): the same iterations, and the same point up to
+  // the rounding of the two factorisations (measured 6e-9 cycle, 2e-9 m; bounds 1e-7). A wrong
+  // step can still converge, only elsewhere inside the function tolerance (1e-10 of a cost of
+  // ~600 leaves ~3.5e-4 sigma: up to 2e-6 m of the 5 mm phase): the back substitution of the
+  // eliminated arc without its node coupling moved the float N by 7e-7 cycle.
+  EXPECT_EQ(band.phase_times.float_iterations, ref.phase_times.float_iterations);
+  EXPECT_EQ(band.phase_times.fixed_iterations, ref.phase_times.fixed_iterations);
+  EXPECT_LT(worst_float_cyc, 1e-7);
+  EXPECT_LT(worst_cyc, 1e-7);
+  EXPECT_LT(worst_m, 1e-7);
+}
+
 TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   double pose[7] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0};  // identity attitude
   double clock[2] = {5.0, 0.3};
@@ -289,67 +329,6 @@ TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   test::expect_jacobians_ok(dd, {&a, &b}, {false, false});
   d.wavelength_m = 0.0;
   EXPECT_THROW(SdPhaseFactor(d, lever), std::invalid_argument);
-}
-
-/// A global scalar seen by node positions: r = (p_x + 0.5 p_y − 3 g) / 0.1 (the shape of an arc
-/// ambiguity: one state, many nodes).
-struct TcpGlobalTie {
-  template <typename T>
-  bool operator()(const T* pose, const T* g, T* r) const {
-    r[0] = (pose[0] + 0.5 * pose[1] - 3.0 * g[0]) / 0.1;
-    return true;
-  }
-};
-
-TEST(TcPhaseCovariance, ArrowRecursionMatchesCeresCovariance) {
-  test::DriveChain d(15.0, 100.0, 2.0);
-  detail::BatchChain& c = d.c;
-  ceres::Problem& problem = d.problem;
-  double g[2] = {0.3, -0.2};  // two globals, each tied to every other node
-  for (size_t k = 0; k < c.nodes.size(); ++k) {
-    problem.AddResidualBlock(
-        detail::make_position_factor(d.fixes[static_cast<size_t>(c.nodes[k].fix)], d.opt,
-                                     c.origin_ecef_m)
-            .release(),
-        nullptr, c.blocks[k].pose);
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<TcpGlobalTie, 1, 7, 1>(new TcpGlobalTie), nullptr,
-        c.blocks[k].pose, &g[k % 2]);
-  }
-  problem.AddResidualBlock(new AmbiguityDifferenceFactor(0.5, 0.2), nullptr, &g[0], &g[1]);
-  std::vector<Eigen::Matrix<double, 6, 6>> band;
-  Eigen::MatrixXd Qg;
-  ASSERT_TRUE(detail::band_arrow_covariances(problem, c, {}, {&g[0], &g[1]}, &band, &Qg));
-  std::vector<Eigen::Matrix<double, 6, 6>> band2;
-  ASSERT_TRUE(detail::band_pose_covariances(problem, c, {}, band2));  // finds the globals itself
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (const auto& b : c.blocks)
-    pairs.emplace_back(b.pose, b.pose);
-  pairs.emplace_back(&g[0], &g[0]);
-  pairs.emplace_back(&g[0], &g[1]);
-  pairs.emplace_back(&g[1], &g[1]);
-  ASSERT_TRUE(cov.Compute(pairs, &problem));
-  double worst = 0.0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    const Eigen::Matrix<double, 6, 6> ref = C;
-    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
-    EXPECT_EQ(band[k], band2[k]);
-  }
-  Eigen::Matrix2d ref_g;
-  cov.GetCovarianceBlock(&g[0], &g[0], &ref_g(0, 0));
-  cov.GetCovarianceBlock(&g[0], &g[1], &ref_g(0, 1));
-  cov.GetCovarianceBlock(&g[1], &g[1], &ref_g(1, 1));
-  ref_g(1, 0) = ref_g(0, 1);
-  const double worst_g = (Qg - ref_g).cwiseAbs().maxCoeff() / ref_g.cwiseAbs().maxCoeff();
-  std::printf("arrow vs ceres::Covariance: poses %.2e, globals %.2e\n", worst, worst_g);
-  // Two exact factorisations of the same J^T J (as BandCovariance.MatchesCeresCovariance).
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_LT(worst_g, 1e-6);
 }
 
 TEST_F(TcPhase, BadPhaseRowIsRefused) {

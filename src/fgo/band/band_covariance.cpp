@@ -19,6 +19,7 @@ namespace {
 struct BandArrow {
   std::vector<int> start;  // first column of node k; start[n]: first global column
   std::vector<Eigen::MatrixXd> D, B, X;
+  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
   Eigen::MatrixXd Hgg;
 };
 
@@ -53,6 +54,7 @@ bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtr
   a.D.assign(n, {});
   a.B.assign(n, {});
   a.X.assign(n, {});
+  a.xcols.assign(n, 0);
   for (size_t k = 0; k < n; ++k) {
     const int d = a.start[k + 1] - a.start[k];
     a.D[k] = Eigen::MatrixXd::Zero(d, d);
@@ -65,39 +67,83 @@ bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtr
     return static_cast<size_t>(std::upper_bound(a.start.begin(), a.start.end() - 1, column) -
                                a.start.begin() - 1);
   };
+  // Per row: each entry's node (n: a global) and column within its node's block, found once
+  // (not per pair), then the products of all entry pairs.
+  std::vector<size_t> node(16);
+  std::vector<int> local(16);
   for (int r = 0; r < J.num_rows; ++r) {
     const int b = J.rows[static_cast<size_t>(r)], e = J.rows[static_cast<size_t>(r) + 1];
     if (b == e) continue;
-    const int c0 = J.cols[static_cast<size_t>(b)];
-    const size_t lo = c0 < first_global ? node_of(c0) : n;  // columns are sorted within a row
-    for (int i = b; i < e; ++i) {
-      const int ci = J.cols[static_cast<size_t>(i)];
-      const bool gi = ci >= first_global;
-      const size_t ni = gi ? n : node_of(ci);
-      if (!gi && ni > lo + 1) return false;
-      for (int j = b; j < e; ++j) {
-        const int cj = J.cols[static_cast<size_t>(j)];
-        const bool gj = cj >= first_global;
-        const double v = J.values[static_cast<size_t>(i)] * J.values[static_cast<size_t>(j)];
-        if (gi && gj) {
-          a.Hgg(ci - first_global, cj - first_global) += v;
-          continue;
+    const size_t m = static_cast<size_t>(e - b);
+    node.resize(m);
+    local.resize(m);
+    size_t lo = n;
+    for (size_t i = 0; i < m; ++i) {
+      const int ci = J.cols[static_cast<size_t>(b) + i];
+      node[i] = ci >= first_global ? n : node_of(ci);
+      local[i] = ci - (ci >= first_global ? first_global : a.start[node[i]]);
+      lo = std::min(lo, node[i]);  // columns are sorted: the first entry's node is the lowest
+    }
+    const double* v = J.values.data() + b;
+    for (size_t i = 0; i < m; ++i) {
+      const size_t ni = node[i];
+      if (ni != n && ni > lo + 1) return false;
+      const int li = local[i];
+      for (size_t j = 0; j < m; ++j) {
+        const size_t nj = node[j];
+        const double vij = v[i] * v[j];
+        if (ni == n) {
+          if (nj == n) a.Hgg(li, local[j]) += vij;
+          continue;  // the node-global pairs are taken from the node side
         }
-        if (gi) continue;  // the node-global pairs are taken from the node side
-        if (gj) {
-          a.X[ni](ci - a.start[ni], cj - first_global) += v;
-          continue;
-        }
-        const size_t nj = node_of(cj);
-        if (nj > lo + 1) return false;
-        if (ni == nj) {
-          a.D[ni](ci - a.start[ni], cj - a.start[ni]) += v;
+        if (nj == n) {
+          a.X[ni](li, local[j]) += vij;
+          a.xcols[ni] = std::max(a.xcols[ni], local[j] + 1);
+        } else if (ni == nj) {
+          a.D[ni](li, local[j]) += vij;
         } else if (ni < nj) {
-          a.B[ni](ci - a.start[ni], cj - a.start[nj]) += v;
+          a.B[ni](li, local[j]) += vij;
         }
       }
     }
   }
+  return true;
+}
+
+/// The globals' covariance alone: the forward sweep with the Cholesky factors L_k of the
+/// Schur complements, V = L_{k−1}⁻¹ B_{k−1}, S_k = D_k − VᵀV, Ybar_k = L_k⁻¹ (X_k − Vᵀ Ybar_{k−1})
+/// and Q_g = (H_gg − Σ Ybar_kᵀ Ybar_k)⁻¹: no per-node inverse and no backward sweep.
+bool bc_global_covariance(const BandArrow& a, Eigen::MatrixXd* global_cov) {
+  const size_t n = a.D.size();
+  const long ng = a.Hgg.rows();
+  Eigen::MatrixXd Sg = a.Hgg, S, V, Y, Ybar;
+  Eigen::LLT<Eigen::MatrixXd> f[2];  // node k's factor in f[k % 2]
+  for (size_t k = 0; k < n; ++k) {
+    Eigen::LLT<Eigen::MatrixXd>& llt = f[k % 2];
+    S = a.D[k];
+    Y = a.X[k];
+    if (k > 0) {
+      V = a.B[k - 1];
+      f[(k - 1) % 2].matrixL().solveInPlace(V);
+      S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
+      if (ng > 0) Y.noalias() -= V.transpose() * Ybar;
+    }
+    llt.compute(S);
+    if (llt.info() != Eigen::Success) return false;
+    if (ng > 0) {
+      llt.matrixL().solveInPlace(Y);
+      Sg.selfadjointView<Eigen::Lower>().rankUpdate(Y.transpose(), -1.0);
+      std::swap(Ybar, Y);
+    }
+  }
+  Eigen::MatrixXd Q;
+  if (ng > 0) {
+    const Eigen::LLT<Eigen::MatrixXd> lg(Sg);  // lower triangle
+    if (lg.info() != Eigen::Success) return false;
+    Q = lg.solve(Eigen::MatrixXd::Identity(ng, ng));
+    if (!Q.allFinite()) return false;
+  }
+  if (global_cov) *global_cov = Q;
   return true;
 }
 
@@ -111,52 +157,62 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   if (n == 0) return false;
   BandArrow a;
   if (!bc_information(problem, c, extras, globals, a)) return false;
+  if (!poses) return bc_global_covariance(a, global_cov);
   // Forward: S_k = D_k − B_{k−1}ᵀ S_{k−1}⁻¹ B_{k−1}, and Y_k = X_k − B_{k−1}ᵀ S_{k−1}⁻¹ Y_{k−1}
   // (the forward sweep of H_xx W = X); backward: W_k = S_k⁻¹ (Y_k − B_k W_{k+1}) = (H_xx⁻¹ X)_k
   // and Σ_k = S_k⁻¹ + G_k Σ_{k+1} G_kᵀ, G_k = S_k⁻¹ B_k, the blocks of H_xx⁻¹. The global blocks:
   // Q_g = (H_gg − Σ X_kᵀ W_k)⁻¹; a node's marginal is Σ_k + W_k Q_g W_kᵀ.
-  std::vector<Eigen::MatrixXd> Sinv(n), Y(n);
+  // Y_k is formed in place of X_k, Σ Y_kᵀ S_k⁻¹ Y_k (= Σ X_kᵀ W_k) accumulated forward, and W_k
+  // made in the backward sweep beside Σ_k: no per-node Y or W is kept.
+  // Y_k is zero beyond the columns of the globals met up to node k (c_k): the forward sweep
+  // works on those only, and Y_kᵀ S_k⁻¹ Y_k = Ybarᵀ Ybar (Ybar = L_k⁻¹ Y_k) on its lower triangle.
+  const long ng = a.Hgg.rows();
+  std::vector<Eigen::MatrixXd> Sinv(n);
+  Eigen::MatrixXd Sg = a.Hgg, Ybar;
+  long cprev = 0;
   for (size_t k = 0; k < n; ++k) {
     Eigen::MatrixXd S = a.D[k];
-    Y[k] = a.X[k];
+    const long ck = std::max<long>(cprev, a.xcols[k]);
     if (k > 0) {
       S -= a.B[k - 1].transpose() * Sinv[k - 1] * a.B[k - 1];
-      Y[k] -= a.B[k - 1].transpose() * (Sinv[k - 1] * Y[k - 1]);
+      if (cprev > 0)
+        a.X[k].leftCols(cprev) -=
+            a.B[k - 1].transpose() * (Sinv[k - 1] * a.X[k - 1].leftCols(cprev));
     }
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) return false;
     Sinv[k] = llt.solve(Eigen::MatrixXd::Identity(S.rows(), S.cols()));
     if (!Sinv[k].allFinite()) return false;
+    if (ck > 0) {
+      Ybar = a.X[k].leftCols(ck);
+      llt.matrixL().solveInPlace(Ybar);
+      Sg.topLeftCorner(ck, ck).selfadjointView<Eigen::Lower>().rankUpdate(Ybar.transpose(), -1.0);
+    }
+    cprev = ck;
   }
-  const long ng = a.Hgg.rows();
-  std::vector<Eigen::MatrixXd> W(n);
   Eigen::MatrixXd Q;
   if (ng > 0) {
-    W[n - 1] = Sinv[n - 1] * Y[n - 1];
-    for (size_t k = n - 1; k-- > 0;)
-      W[k] = Sinv[k] * (Y[k] - a.B[k] * W[k + 1]);
-    Eigen::MatrixXd Sg = a.Hgg;
-    for (size_t k = 0; k < n; ++k)
-      Sg -= a.X[k].transpose() * W[k];
-    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (Sg + Sg.transpose()));
+    const Eigen::LLT<Eigen::MatrixXd> llt(Sg);  // lower triangle
     if (llt.info() != Eigen::Success) return false;
     Q = llt.solve(Eigen::MatrixXd::Identity(ng, ng));
     if (!Q.allFinite()) return false;
   }
   if (global_cov) *global_cov = Q;
-  if (!poses) return true;
-  auto pose_block = [&](const Eigen::MatrixXd& sigma, size_t k) {
+  Eigen::MatrixXd W;  // W_k = (H_xx⁻¹ X)_k, from W_{k+1}
+  auto pose_block = [&](const Eigen::MatrixXd& sigma) {
     Eigen::Matrix<double, 6, 6> P = sigma.topLeftCorner<6, 6>();
-    if (ng > 0) P += W[k].topRows<6>() * Q * W[k].topRows<6>().transpose();
+    if (ng > 0) P += W.topRows<6>() * Q * W.topRows<6>().transpose();
     return P;
   };
   poses->assign(n, Eigen::Matrix<double, 6, 6>::Zero());
   Eigen::MatrixXd sigma = Sinv[n - 1];
-  (*poses)[n - 1] = pose_block(sigma, n - 1);
+  if (ng > 0) W = Sinv[n - 1] * a.X[n - 1];
+  (*poses)[n - 1] = pose_block(sigma);
   for (size_t k = n - 1; k-- > 0;) {
     const Eigen::MatrixXd G = Sinv[k] * a.B[k];
     sigma = Sinv[k] + G * sigma * G.transpose();
-    (*poses)[k] = pose_block(sigma, k);
+    if (ng > 0) W = Sinv[k] * (a.X[k] - a.B[k] * W);
+    (*poses)[k] = pose_block(sigma);
   }
   return true;
 }

@@ -23,13 +23,18 @@ using Eigen::VectorXd;
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-                   const std::unordered_map<const double*, int>& node_of, int first, int end) {
+                   const std::unordered_map<const double*, int>& node_of, int first, int end,
+                   bool globals) {
   blocks_.clear();
   terms_.clear();
   residuals_ = 0;
   const int n = end - first;
   if (n < 1) return false;
-  dim_.assign(static_cast<size_t>(n), 0);
+  n_ = n;
+  dim_.assign(static_cast<size_t>(n) + 1, 0);
+  xcols_.assign(static_cast<size_t>(n), 0);
+  xglob_.assign(static_cast<size_t>(n), {});
+  std::vector<int> term_globals;
   std::unordered_map<const double*, int> index;  // parameter block -> blocks_ (-1: constant)
   index.reserve(4 * static_cast<size_t>(n));
   std::vector<double*> params;
@@ -43,20 +48,24 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
            static_cast<int>(params.size()),
            {},
            {}};
-    int hi = -1;
+    int hi = -1, border_end = 0;
+    bool any = false;
+    term_globals.clear();
     for (size_t i = 0; i < params.size(); ++i) {
       double* p = params[i];
       t.x[i] = p;
       auto it = index.find(p);
       if (it == index.end()) {
         const auto nit = node_of.find(p);
-        const bool variable = !problem.IsParameterBlockConstant(p) && nit != node_of.end() &&
-                              nit->second >= first && nit->second < end;
-        // A variable block that belongs to no node cannot be placed in the band.
-        if (!problem.IsParameterBlockConstant(p) && nit == node_of.end()) return false;
+        const bool constant = problem.IsParameterBlockConstant(p);
+        // A variable block that belongs to no node: a global, else not placeable in the band.
+        const bool global = !constant && nit == node_of.end();
+        if (global && !globals) return false;
+        const bool variable = global || (!constant && nit != node_of.end() &&
+                                         nit->second >= first && nit->second < end);
         int b = -1;
         if (variable) {
-          const int node = nit->second - first;
+          const int node = global ? n : nit->second - first;
           const int tangent = problem.ParameterBlockTangentSize(p);
           // Plus and the projected gradient work in kMaxDim-sized buffers: a larger block goes
           // to ceres::Solve instead of failing every Plus (and never moving).
@@ -65,18 +74,34 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
           blocks_.push_back({p, problem.ParameterBlockSize(p), tangent, problem.GetManifold(p),
                              node, dim_[static_cast<size_t>(node)]});
           dim_[static_cast<size_t>(node)] += tangent;
-          if (dim_[static_cast<size_t>(node)] > kMaxDim) return false;
+          if (dim_[static_cast<size_t>(node)] > (global ? kMaxGlobalDim : kMaxDim)) return false;
         }
         it = index.emplace(p, b).first;
       }
       t.block[i] = it->second;
-      if (it->second >= 0) {
-        t.node = std::min(t.node, blocks_[static_cast<size_t>(it->second)].node);
-        hi = std::max(hi, blocks_[static_cast<size_t>(it->second)].node);
+      if (it->second < 0) continue;
+      any = true;
+      const Block& blk = blocks_[static_cast<size_t>(it->second)];
+      if (blk.node == n) {
+        border_end = std::max(border_end, blk.offset + blk.tangent);
+        for (int c = 0; c < blk.tangent; ++c)
+          term_globals.push_back(blk.offset + c);
+        continue;
+      }
+      t.node = std::min(t.node, blk.node);
+      hi = std::max(hi, blk.node);
+    }
+    if (!any) continue;  // all held: a constant term, no part of the minimisation
+    if (hi < 0) {
+      t.node = n;  // globals only
+    } else {
+      if (hi - t.node > 1) return false;
+      for (int k = t.node; k <= hi; ++k) {
+        xcols_[static_cast<size_t>(k)] = std::max(xcols_[static_cast<size_t>(k)], border_end);
+        std::vector<int>& xg = xglob_[static_cast<size_t>(k)];
+        xg.insert(xg.end(), term_globals.begin(), term_globals.end());
       }
     }
-    if (hi < 0) continue;  // all held: a constant term, no part of the minimisation
-    if (hi - t.node > 1) return false;
     residuals_ += t.cost->num_residuals();
     terms_.push_back(t);
   }
@@ -88,15 +113,26 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
       at += static_cast<size_t>(blocks_[b].size * blocks_[b].tangent);
     }
   plus_jac_.resize(at);
-  diag_.resize(static_cast<size_t>(n));
-  off_.resize(static_cast<size_t>(n));
-  grad_.resize(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
+  g_ = dim_[static_cast<size_t>(n)];
+  // Index n: the globals (H_gg, their gradient; off_[n] is empty).
+  diag_.resize(static_cast<size_t>(n) + 1);
+  off_.resize(static_cast<size_t>(n) + 1);
+  grad_.resize(static_cast<size_t>(n) + 1);
+  X_.resize(g_ > 0 ? static_cast<size_t>(n) : 0);
+  glast_.assign(static_cast<size_t>(g_), -1);
+  for (int i = 0; i <= n; ++i) {
     const int d = dim_[static_cast<size_t>(i)];
     const int d1 = i + 1 < n ? dim_[static_cast<size_t>(i) + 1] : 0;
     diag_[static_cast<size_t>(i)].resize(d, d);
     off_[static_cast<size_t>(i)].resize(d, d1);
     grad_[static_cast<size_t>(i)].resize(d);
+    if (g_ == 0 || i == n) continue;
+    X_[static_cast<size_t>(i)].resize(d, xcols_[static_cast<size_t>(i)]);
+    std::vector<int>& xg = xglob_[static_cast<size_t>(i)];
+    std::sort(xg.begin(), xg.end());
+    xg.erase(std::unique(xg.begin(), xg.end()), xg.end());
+    for (int c : xg)
+      glast_[static_cast<size_t>(c)] = i;
   }
   return true;
 }
@@ -108,6 +144,8 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
       off_[i].setZero();
       grad_[i].setZero();
     }
+    for (MatrixXd& x : X_)
+      x.setZero();
     for (size_t b = 0; b < blocks_.size(); ++b)
       if (blocks_[b].manifold &&
           !blocks_[b].manifold->PlusJacobian(blocks_[b].x, plus_jac_.data() + plus_jac_at_[b]))
@@ -173,6 +211,7 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
         if (bi.node > bj.node) continue;  // the lower off-diagonal block is off_'s transpose
         const auto Jj = jt.middleCols(col[j], bj.tangent);
         MatrixXd& H = bi.node == bj.node ? diag_[static_cast<size_t>(bi.node)]
+                      : bj.node == n_    ? X_[static_cast<size_t>(bi.node)]
                                          : off_[static_cast<size_t>(bi.node)];
         H.block(bi.offset, bj.offset, bi.tangent, bj.tangent).noalias() +=
             Ji.transpose().lazyProduct(Jj);
@@ -185,7 +224,20 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
 
 void BandLm::scale_system() {
   // S H S in place (Ceres scales the Jacobian's columns by S, the same to rounding).
-  const size_t n = diag_.size();
+  const size_t n = static_cast<size_t>(n_);
+  if (g_ > 0) {
+    const VectorXd& sg = scale_[n];
+    for (Eigen::Index c = 0; c < g_; ++c) {
+      diag_[n].col(c) *= sg[c];
+      diag_[n].row(c) *= sg[c];
+    }
+    for (size_t i = 0; i < n; ++i) {
+      for (Eigen::Index c = 0; c < X_[i].cols(); ++c)
+        X_[i].col(c) *= sg[c];
+      for (Eigen::Index c = 0; c < X_[i].rows(); ++c)
+        X_[i].row(c) *= scale_[i][c];
+    }
+  }
   for (size_t i = 0; i < n; ++i) {
     const VectorXd& si = scale_[i];
     for (Eigen::Index c = 0; c < diag_[i].cols(); ++c)
@@ -199,55 +251,6 @@ void BandLm::scale_system() {
     for (Eigen::Index c = 0; c < off_[i].rows(); ++c)
       off_[i].row(c) *= si[c];
   }
-}
-
-bool BandLm::step(double radius, std::vector<VectorXd>& dx) {
-  // Solves (S H S + D / radius) y = -S g, dx = S y, with D = diag(S H S) clamped as Ceres'
-  // LevenbergMarquardtStrategy (min/max_lm_diagonal defaults): Schur elimination node by node.
-  // diag_ and off_ hold S H S already (scale_system).
-  // Forward: S_i = A_i - V^T V with V = L_{i-1}^-1 B_{i-1} (L L^T = S_{i-1}), z_i = b_i -
-  // B_{i-1}^T S_{i-1}^-1 z_{i-1}; backward: y_i = S_i^-1 (z_i - B_i y_{i+1}). Only the factors
-  // and z are kept per node (no S^-1 B block: a quarter less memory than storing it).
-  constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
-  const size_t n = diag_.size();
-  schur_.resize(n);
-  y_.resize(n);
-  dx.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    a_ = diag_[i];
-    a_.diagonal() += diag_[i].diagonal().cwiseMax(kMinDiagonal).cwiseMin(kMaxDiagonal) / radius;
-    y_[i] = -scale_[i].cwiseProduct(grad_[i]);
-    if (i > 0) {
-      b_ = off_[i - 1];
-      schur_[i - 1].matrixL().solveInPlace(b_);
-      a_.selfadjointView<Eigen::Lower>().rankUpdate(b_.transpose(), -1.0);
-      t_ = y_[i - 1];
-      schur_[i - 1].solveInPlace(t_);
-      y_[i].noalias() -= off_[i - 1].transpose() * t_;
-    }
-    schur_[i].compute(a_);  // reads the lower triangle only
-    if (schur_[i].info() != Eigen::Success) return false;
-  }
-  for (size_t i = n; i-- > 0;) {
-    if (i + 1 < n) y_[i].noalias() -= off_[i] * y_[i + 1];
-    schur_[i].solveInPlace(y_[i]);
-  }
-  for (size_t i = 0; i < n; ++i) {
-    dx[i] = y_[i].cwiseProduct(scale_[i]);
-    if (!dx[i].allFinite()) return false;
-  }
-  return true;
-}
-
-double BandLm::model_decrease() const {
-  // -(g^T dx + 0.5 dx^T H dx) with the undamped H, in the scaled variables y = dx / S: Ceres'
-  // -(J y)^T (f + J y / 2) on its column-scaled Jacobian J.
-  double m = 0.0;
-  for (size_t i = 0; i < y_.size(); ++i) {
-    m -= grad_[i].dot(scale_[i].cwiseProduct(y_[i])) + 0.5 * y_[i].dot(diag_[i] * y_[i]);
-    if (i + 1 < y_.size()) m -= y_[i].dot(off_[i] * y_[i + 1]);
-  }
-  return m;
 }
 
 double BandLm::gradient_max_norm() const {

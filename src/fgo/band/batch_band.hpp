@@ -18,6 +18,13 @@ namespace plnav::fgo::detail {
 /// bias tightly coupled). BandLm solves them by a block Cholesky node by node: O(nodes * dim^3),
 /// no symbolic analysis, no Jacobian matrix and no J^T J product as ceres::Solve builds them.
 ///
+/// With globals, the variable blocks that belong to no node (the carrier-phase arc ambiguities)
+/// are the border of an arrowhead matrix: their rows X_k = H_k,g per node and H_gg. The step
+/// eliminates the nodes forward, accumulating the globals' Schur complement H_gg − Σ Y_kᵀ S_k⁻¹
+/// Y_k (Y_k: X_k after the elimination of the nodes before k, nonzero only in the columns of the
+/// globals met up to node k), solves it for the globals' step, then the nodes' band with that
+/// step moved to the right-hand side: O(nodes · (dim³ + dim²·g + dim·g²)) for g global columns.
+///
 /// The step control is Ceres 2.1's Levenberg-Marquardt (TrustRegionMinimizer with
 /// LevenbergMarquardtStrategy, the options' defaults otherwise): Jacobi scaling computed once from
 /// the first Jacobian, the damped diagonal diag(J^T J) clamped to [min_lm_diagonal,
@@ -33,9 +40,11 @@ class BandLm {
   /// `problem` are the variables, all others are held at their values. Returns false when the
   /// residual blocks do not have the band structure (a variable block of no node, variables of
   /// nodes more than one apart, more than kMaxParams blocks or a node of more than kMaxDim
-  /// tangent dimensions): the caller then uses ceres::Solve.
+  /// tangent dimensions): the caller then uses ceres::Solve. globals: a variable block of no
+  /// node is a global (border) block instead (at most kMaxGlobalDim tangent dimensions in all).
   bool build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
-             const std::unordered_map<const double*, int>& node_of, int first, int end);
+             const std::unordered_map<const double*, int>& node_of, int first, int end,
+             bool globals = false);
   /// Minimises from the current parameter values, which it leaves at the last accepted point
   /// (Ceres' behaviour). Fills the summary fields the smoothers read: termination_type, message,
   /// initial_cost, final_cost, iterations (one per step tried, plus iteration 0),
@@ -43,8 +52,16 @@ class BandLm {
   /// num_effective_parameters(_reduced), linear_solver_type_used.
   void solve(const ceres::Solver::Options& options, ceres::Solver::Summary* summary);
 
+  /// After solve(): the tangent covariance (J^T J)^-1 of the given global blocks (in that order)
+  /// with the nodes marginalised, from the normal equations of the last accepted point (those
+  /// solve() leaves: the final point's, robust loss applied as Ceres' Problem::Evaluate): the
+  /// undamped forward sweep with every global kept to the end. False when a block is not a
+  /// global of this build or a Schur complement is not positive definite.
+  bool global_covariance(const std::vector<double*>& globals, Eigen::MatrixXd* cov) const;
+
   static constexpr int kMaxParams = 6;
   static constexpr int kMaxDim = 32;
+  static constexpr int kMaxGlobalDim = 2000;
 
  private:
   struct Block {
@@ -52,7 +69,7 @@ class BandLm {
     int size;
     int tangent;
     const ceres::Manifold* manifold;  // nullptr: Euclidean
-    int node;                         // relative to first_
+    int node;                         // relative to first_; n_: a global (border) block
     int offset;                       // in the node's tangent vector
   };
   struct Term {
@@ -71,7 +88,30 @@ class BandLm {
 
   std::vector<Block> blocks_;
   std::vector<Term> terms_;
-  std::vector<int> dim_;  // tangent dimension per node
+  int n_ = 0;             // nodes; index n_ of dim_, diag_, grad_, scale_, y_: the globals
+  int g_ = 0;             // global tangent dimensions (0: a plain band)
+  std::vector<int> dim_;  // tangent dimension per node, then the globals'
+  // Border: X_[k] = H_k,g over the global columns [0, xcols_[k]); xglob_[k]: the global
+  // columns of node k's terms (sorted); glast_[c]: the last node whose terms touch global column
+  // c (-1: none). The step (batch_band_step.cpp) keeps per node the coupling Y_k of node k with
+  // the live globals yk_[k] over the columns fk_[k], and per global eliminated inside the sweep
+  // its pivot record.
+  std::vector<Eigen::MatrixXd> X_;
+  std::vector<int> xcols_, glast_;
+  std::vector<std::vector<int>> xglob_;
+  struct Eliminated {
+    int column;         // global column
+    int before_node;    // eliminated after node before_node - 1, before node before_node
+    double pivot, rhs;  // G_jj and z_j at its elimination
+    Eigen::VectorXd u;  // its coupling with node before_node
+    Eigen::VectorXd r;  // G_:,j over all globals (0 at the eliminated ones)
+  };
+  std::vector<Eliminated> eliminated_;
+  std::vector<Eigen::MatrixXd> yk_;
+  std::vector<std::vector<int>> fk_;
+  Eigen::MatrixXd gs_, ycur_, yprev_, gsub_;
+  Eigen::VectorXd zg_, zbar_;
+  Eigen::LLT<Eigen::MatrixXd> gfac_;
   int residuals_ = 0;
   // Normal equations: diag_[i] = H_ii, off_[i] = H_i,i+1 (scaled to S H S after each
   // evaluation, scale_system), grad_[i] = g_i (unscaled); the Jacobi scale S per node (fixed

@@ -4,12 +4,14 @@
 #include "batch_phase.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 #include <Eigen/Dense>
 
+#include "../band/batch_band.hpp"
 #include "../graph/tc_phase.hpp"
 #include "plnav/core/median.hpp"
 #include "plnav/fgo/tc_factors.hpp"
@@ -48,11 +50,38 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
     amb[i] = implied[i].empty() ? 0.0 : upper_median(std::move(implied[i]));
 }
 
-void bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
+/// Solves the whole problem (the band solver with the arcs as its border, else ceres::Solve);
+/// returns the solver's iterations. amb_cov (optional): with the band solver, the covariance of
+/// the arcs' ambiguities (amb order) at the solution (BandLm::global_covariance); else left empty.
+int bp_solve(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
+             const FgoOptions& opt, std::vector<double>* amb = nullptr,
+             Eigen::MatrixXd* amb_cov = nullptr) {
+  const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(opt, false), &problem, &summary);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  BandLm lm;
+  const bool band =
+      opt.batch_band_solver && opt.batch_linear_solver == ceres::SPARSE_NORMAL_CHOLESKY &&
+      lm.build(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), true);
+  if (band)
+    lm.solve(so, &summary);
+  else
+    ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
+  if (band && amb && amb_cov) {
+    std::vector<double*> blocks;
+    for (double& a : *amb)
+      blocks.push_back(&a);
+    if (!lm.global_covariance(blocks, amb_cov)) amb_cov->resize(0, 0);
+  }
+  return static_cast<int>(summary.iterations.size()) - 1;
+}
+
+/// Seconds since t.
+double bp_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 /// The outcome of the integer search on the DD ambiguities.
@@ -101,16 +130,18 @@ BpFix bp_resolve(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const Tight
   return out;
 }
 
-/// Covariance (cycles²) of the ambiguities of the arcs `used`: the band recursion with the arcs
-/// as the arrow's border (band_arrow_covariances), else ceres::Covariance (SPARSE_QR).
+/// Covariance (cycles²) of the ambiguities of the arcs `used`: the float solve's (amb_cov, all
+/// arcs, when not empty), else the band recursion with the arcs as the arrow's border
+/// (band_arrow_covariances), else ceres::Covariance (SPARSE_QR).
 bool bp_covariance(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
                    const FgoOptions& opt, std::vector<double>& amb, const std::vector<int>& used,
-                   Eigen::MatrixXd& Q) {
+                   const Eigen::MatrixXd& amb_cov, Eigen::MatrixXd& Q) {
   std::vector<double*> globals;
   for (double& a : amb)
     globals.push_back(&a);
-  Eigen::MatrixXd all;
-  if (band_arrow_covariances(problem, c, extras, globals, nullptr, &all)) {
+  Eigen::MatrixXd all = amb_cov;
+  if (all.rows() == static_cast<long>(amb.size()) ||
+      band_arrow_covariances(problem, c, extras, globals, nullptr, &all)) {
     const long n = static_cast<long>(used.size());
     Q.resize(n, n);
     for (long i = 0; i < n; ++i)
@@ -167,7 +198,11 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     out.nodes[k].phases = static_cast<int>(epochs[size_t(c.nodes[k].fix)].phases.size());
     out.phase_factors += out.nodes[k].phases;
   }
-  bp_solve(problem, opt);
+  TightResult::PhaseTimes& times = out.phase_times;
+  auto t0 = std::chrono::steady_clock::now();
+  Eigen::MatrixXd amb_cov;  // of the float solution, from its band solve
+  times.float_iterations = bp_solve(problem, c, extras, opt, &amb, &amb_cov);
+  times.float_solve_s = bp_since(t0);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
   out.phase_chi2_per_factor = out.phase_chi2_float;
   for (const PhaseArc& a : arcs.arcs)
@@ -198,7 +233,10 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
   Eigen::MatrixXd Qa;
-  if (!bp_covariance(problem, c, extras, opt, amb, used, Qa)) {
+  t0 = std::chrono::steady_clock::now();
+  const bool cov_ok = bp_covariance(problem, c, extras, opt, amb, used, amb_cov, Qa);
+  times.covariance_s = bp_since(t0);
+  if (!cov_ok) {
     ar.reason = "covariance_failed";
     return;
   }
@@ -212,7 +250,9 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     T(k, col(basis.parent[size_t(k)])) = -1.0;
     a_dd[k] = amb[size_t(basis.child[size_t(k)])] - amb[size_t(basis.parent[size_t(k)])];
   }
+  t0 = std::chrono::steady_clock::now();
   const BpFix fix = bp_resolve(a_dd, T * Qa * T.transpose(), tight);
+  times.lambda_s = bp_since(t0);
   ar.ratio = fix.ratio;
   ar.reason = fix.reason;
   std::vector<bool> fixed(size_t(m), false);
@@ -226,14 +266,15 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
           &amb[size_t(basis.child[size_t(k)])], &amb[size_t(basis.parent[size_t(k)])]));
     }
     const std::vector<double> amb_float = amb;
-    bp_solve(problem, opt);
+    t0 = std::chrono::steady_clock::now();
+    times.fixed_iterations = bp_solve(problem, c, extras, opt);
     const double chi2 = chi2_per_factor(problem, ids);
     if (chi2 > kFixChi2Ratio * out.phase_chi2_float + kFixChi2Slack) {
       // Validation failed: the float solution stays (the DD priors removed, solved again).
       for (ceres::ResidualBlockId id : held)
         problem.RemoveResidualBlock(id);
       amb = amb_float;
-      bp_solve(problem, opt);
+      times.fixed_iterations += bp_solve(problem, c, extras, opt);
       ar.reason = "validation";
       std::fill(fixed.begin(), fixed.end(), false);
     } else {
@@ -244,6 +285,7 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
         out.arc_fixed[size_t(basis.child[size_t(k)])] = true;
     }
     out.arc_ambiguity_cyc = amb;
+    times.fixed_solve_s = bp_since(t0);
   }
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0 || !ar.accepted) continue;
