@@ -38,7 +38,9 @@ EngFix RtkFilter::Impl::resolve() {
   for (size_t g = 0; g < groups_.size(); ++g) {
     // Each group's AR reference: its highest fixable signal (any choice gives the same set).
     auto fixable = [&](const EngSignal& s) {
-      return s.phase && s.group == static_cast<int>(g) && !arcs_[s.state - kEngPos].half_cycle &&
+      const EngArc& a = arcs_[s.state - kEngPos];
+      return s.phase && s.group == static_cast<int>(g) && !a.half_cycle &&
+             a.epochs >= opt_.min_lock_epochs &&
              (s.sat->pseudolite || s.elevation_rad >= opt_.min_fix_elevation_rad);
     };
     // Satellites before pseudolites, then the highest.
@@ -78,7 +80,7 @@ EngFix RtkFilter::Impl::resolve() {
       sr.push_back(cand[i].r);
     }
     EngFix f;
-    const bool ok = try_fix(sk, sr, &f);
+    const bool ok = try_fix(sk, sr, n < cand.size(), &f);
     out.ratio = f.ratio;
     if (ok) {
       if (n < cand.size()) count("partial_fixes");
@@ -100,7 +102,8 @@ EngFix RtkFilter::Impl::resolve() {
   return out;
 }
 
-bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>& sr, EngFix* fix) {
+bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>& sr, bool partial,
+                              EngFix* fix) {
   const int na = static_cast<int>(sk.size());
   Eigen::VectorXd a(na);
   Eigen::MatrixXd qa(na, na), qxa(3, na);
@@ -120,6 +123,7 @@ bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>
   fix->ratio = std::isnan(lam.ratio) ? 0.0 : std::min(lam.ratio, kEngRatioCap);
   if (!(lam.ratio >= opt_.ratio_threshold)) return false;
   if (lam.bootstrap_success_rate < opt_.min_success_rate) return false;  // counted as ratio
+  if (partial && lam.bootstrap_success_rate < opt_.partial_min_success_rate) return false;
 
   const Eigen::VectorXd& zc = lam.candidates[0];
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(qa);
@@ -153,6 +157,34 @@ bool RtkFilter::Impl::validate_fix(const EngFix& fix, const Eigen::VectorXd& w) 
   const int culprit = phase_outlier(x_fix, kEngFixResidualSigmas, false);
   if (culprit >= 0 && fix_culprit_ < 0) fix_culprit_ = culprit;
   return culprit < 0;
+}
+
+bool RtkFilter::Impl::confirm_fix(const EngFix* fix) {
+  if (fix == nullptr) {
+    last_fix_.clear();
+    fix_streak_ = 0;
+    return false;
+  }
+  std::vector<EngFixedDd> now;
+  for (size_t i = 0; i < fix->sig_k.size(); ++i) {
+    const int k = sig_[fix->sig_k[i]].key, r = sig_[fix->sig_ref[i]].key;
+    now.push_back(
+        EngFixedDd{k, r, arc_number_[k], arc_number_[r], fix->z_cyc(static_cast<long>(i))});
+  }
+  // Agrees: every DD of the same two arcs in both sets has the same integer.
+  bool agree = !last_fix_.empty();
+  for (const EngFixedDd& d : now)
+    for (const EngFixedDd& p : last_fix_)
+      if (d.key == p.key && d.ref_key == p.ref_key && d.arc == p.arc && d.ref_arc == p.ref_arc &&
+          d.z_cyc != p.z_cyc)
+        agree = false;
+  fix_streak_ = agree ? fix_streak_ + 1 : 1;
+  last_fix_ = std::move(now);
+  if (fix_streak_ < opt_.fix_confirm_epochs) {
+    count("fix_unconfirmed");
+    return false;
+  }
+  return true;
 }
 
 void RtkFilter::Impl::hold(const EngFix& fix) {

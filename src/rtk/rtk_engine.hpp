@@ -14,6 +14,7 @@
 #include "plnav/gnss/carrier_rows.hpp"
 #include "plnav/rtk/cycle_slips.hpp"
 #include "plnav/rtk/rtk.hpp"
+#include "rtk_code_model.hpp"
 
 namespace plnav::rtk {
 
@@ -38,10 +39,11 @@ struct EngSignal {
   bool fresh = false;    ///< Its arc started this epoch.
   double lambda_m = 0.0;
   double elevation_rad = 0.0;
-  double var_phase_sd_m2 = 0.0;  ///< σ²(rover) + σ²(base) of the undifferenced phase (m²).
-  double var_code_sd_m2 = 0.0;   ///< Same for the code (m²).
-  double phase_sd_m = 0.0;       ///< λ(Φ_rover − Φ_base) (m).
-  double code_sd_m = 0.0;        ///< P_rover − P_base (m).
+  double var_phase_sd_m2 = 0.0;    ///< σ²(rover) + σ²(base) of the undifferenced phase (m²).
+  double var_code_sd_m2 = 0.0;     ///< Same for the code (m²), the measured factor applied.
+  double var_code_model_m2 = 0.0;  ///< The code variance of the elevation model alone (m²).
+  double phase_sd_m = 0.0;         ///< λ(Φ_rover − Φ_base) (m).
+  double code_sd_m = 0.0;          ///< P_rover − P_base (m).
 };
 
 /// Signals differenced against one reference: one system (PLs on GPS L1 join GPS) and band.
@@ -75,6 +77,13 @@ struct EngFix {
   Eigen::VectorXd z_cyc;            ///< Fixed DD ambiguities (cycles).
 };
 
+/// One DD integer of an accepted fix, by signal and arc (for the confirmation of the next).
+struct EngFixedDd {
+  int key = 0, ref_key = 0;
+  long arc = 0, ref_arc = 0;
+  double z_cyc = 0.0;
+};
+
 struct RtkFilter::Impl {
   Impl(const Eigen::Vector3d& base, const RtkOptions& o);
 
@@ -89,6 +98,10 @@ struct RtkFilter::Impl {
   void ensure_capacity(int slots);
   void reset_state();
   void mark_arcs_seen(double t_s);
+  /// Feeds this epoch's code minus phase of every arc to the code noise model.
+  void measure_code_noise();
+  /// Scales P when the measured code variance factor rose above the largest applied so far.
+  void inflate_for_code_noise();
   int count_transmitters() const;
   /// The epoch's solution from the updated state: code fallback, float or fixed (and hold).
   void solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolution* out);
@@ -118,16 +131,24 @@ struct RtkFilter::Impl {
 
   // rtk_ambiguity_fix.cpp.
   EngFix resolve();
-  bool try_fix(const std::vector<int>& sk, const std::vector<int>& sr, EngFix* fix);
+  /// partial: a subset after the full set failed (partial_min_success_rate applies too).
+  bool try_fix(const std::vector<int>& sk, const std::vector<int>& sr, bool partial, EngFix* fix);
   /// Every DD phase at the state conditioned on the fix (w = Q_a⁻¹ (â − z)) within its bound.
   bool validate_fix(const EngFix& fix, const Eigen::VectorXd& w);
   void hold(const EngFix& fix);
+  /// Records an accepted fix (nullptr: none this epoch); true when it is to be reported:
+  /// fix_confirm_epochs consecutive accepted sets agreeing on every common DD integer.
+  bool confirm_fix(const EngFix* fix);
 
   void count(const char* what, long n = 1) { counts_[what] += n; }
 
   RtkOptions opt_;
   Eigen::Vector3d base_ecef_m_;
   SlipDetector slips_;
+  CodeNoiseModel code_noise_;  ///< Code variance factor from code minus phase.
+  long epoch_index_ = 0;       ///< Epochs processed (time-valid ones).
+  /// Per code-noise class: the largest factor the state has been scaled for.
+  double code_factor_applied_[CodeNoiseModel::kClasses] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
   Eigen::VectorXd x_;  ///< [p_ecef_m (3); SD ambiguities (cycles)].
   Eigen::MatrixXd P_;
@@ -146,6 +167,8 @@ struct RtkFilter::Impl {
   std::map<int, int> last_ref_;     ///< sys_key -> last phase reference key.
 
   int consecutive_fixed_ = 0;
+  std::vector<EngFixedDd> last_fix_;  ///< The previous epoch's accepted set (empty: none).
+  int fix_streak_ = 0;                ///< Consecutive epochs with agreeing accepted sets.
   int fix_culprit_ = -1;  ///< The first failed validation's culprit this epoch (sig_ index).
   std::map<std::string, long> counts_;
 

@@ -77,6 +77,8 @@ long eng_drop_duplicates(CarrierEpoch& e) {
 RtkFilter::Impl::Impl(const Eigen::Vector3d& base, const RtkOptions& o)
     : opt_(o), base_ecef_m_(base), slips_(o.slips) {
   opt_.validate();
+  for (double& f : code_factor_applied_)
+    f = opt_.code_noise_prior_factor;  // the state starts with the prior's code variance
   if (!base.allFinite()) throw InputError("rtk: the base position is not finite");
   slot_of_key_.assign(kEngKeyCount, -1);
   arc_number_.assign(kEngKeyCount, 0);
@@ -197,7 +199,11 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.lambda_m = cs.wavelength_m;
       s.elevation_rad = sat.elevation_rad;
       s.var_phase_sd_m2 = 2.0 * var_phase;
-      s.var_code_sd_m2 = s.var_phase_sd_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
+      s.var_code_model_m2 = s.var_phase_sd_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
+      s.var_code_sd_m2 = s.var_code_model_m2;
+      if (opt_.code_noise == CodeNoise::kMeasured)
+        s.var_code_sd_m2 *= code_noise_.factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band),
+                                               opt_.code_noise_prior_factor);
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);
       if (s.code) s.code_sd_m = cs.rover.code_m - cs.base.code_m;
       const uint32_t b = i < bits.size() && j < bits[i].size() ? bits[i][j] : 0u;
@@ -292,6 +298,7 @@ RtkEpochSolution RtkFilter::Impl::update(const CarrierEpoch& e) {
     }
   }
   mark_arcs_seen(e.t_s);
+  measure_code_noise();
   out.n_sats = count_transmitters();
   solve_epoch(e, n_dd, &out);
   return out;
@@ -327,6 +334,7 @@ int RtkFilter::Impl::count_transmitters() const {
 void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolution* out) {
   if (n_dd < kEngMinPhaseDd) {
     consecutive_fixed_ = 0;
+    confirm_fix(nullptr);
     count("epochs_code_fallback");
     if (eng_has_fix(e)) {
       out->quality = Quality::kCode;
@@ -344,7 +352,7 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
   if (opt_.ar != ArMode::kOff) {
     const EngFix fix = resolve();
     out->ratio = fix.ratio;
-    if (fix.fixed) {
+    if (confirm_fix(fix.fixed ? &fix : nullptr)) {
       out->quality = Quality::kFixed;
       out->p_ecef_m = fix.p_ecef_m;
       out->cov_ecef_m2 = fix.cov_m2;

@@ -50,6 +50,10 @@ const char* to_string(Quality q) {
   return "?";
 }
 
+const char* to_string(CodeNoise c) {
+  return c == CodeNoise::kModel ? "model" : "measured";
+}
+
 void SlipOptions::validate() const {
   require_range(doppler_threshold_cyc, 0.0, 1e6, "slips.doppler_threshold_cyc");
   require_range(doppler_noise_factor, 0.0, 100.0, "slips.doppler_noise_factor");
@@ -62,9 +66,18 @@ void SlipOptions::validate() const {
 void RtkOptions::validate() const {
   require_range(ratio_threshold, 1.0, 1e3, "ratio_threshold");
   require_range(min_success_rate, 0.0, 1.0, "min_success_rate");
+  require_range(partial_min_success_rate, 0.0, 1.0, "partial_min_success_rate");
   if (min_fix_ambiguities < 1 || min_fix_ambiguities > 200) {
     throw InputError(
         fmt::format("rtk option min_fix_ambiguities = {} outside [1, 200]", min_fix_ambiguities));
+  }
+  if (min_lock_epochs < 1 || min_lock_epochs > 100000) {
+    throw InputError(
+        fmt::format("rtk option min_lock_epochs = {} outside [1, 100000]", min_lock_epochs));
+  }
+  if (fix_confirm_epochs < 1 || fix_confirm_epochs > 1000) {
+    throw InputError(
+        fmt::format("rtk option fix_confirm_epochs = {} outside [1, 1000]", fix_confirm_epochs));
   }
   require_range(min_fix_elevation_rad, 0.0, 1.5707963267948966, "min_fix_elevation");
   require_range(phase_sigma_a_m, 0.0, 1.0, "phase_sigma_a_m");
@@ -73,6 +86,7 @@ void RtkOptions::validate() const {
     throw InputError("rtk options phase_sigma_a_m and phase_sigma_b_m are both 0");
   }
   require_range(code_phase_ratio, 1.0, 1e4, "code_phase_ratio");
+  require_range(code_noise_prior_factor, 1.0, 1e4, "code_noise_prior_factor");
   require_range(pl_phase_sigma_m, 1e-5, 1.0, "pl_phase_sigma_m");
   require_range(ambiguity_rw_cyc_sqrt_s, 0.0, 1e3, "ambiguity_rw_cyc_sqrt_s");
   // 1e3 m: wider makes SD variances of ~1e13 cycles² next to mm-level DDs (precision lost).

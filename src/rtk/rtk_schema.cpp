@@ -63,11 +63,20 @@ void rtks_ar_keys(schema::Visitor& v, RtkOptions& o) {
   v.number("min_success_rate", o.min_success_rate, between(0.0, 1.0), "",
            "also require LAMBDA's bootstrap success rate (from the float covariance) at least "
            "this to accept a fix; 0 = off");
+  v.number("partial_min_success_rate", o.partial_min_success_rate, between(0.0, 1.0), "",
+           "the same bootstrap success-rate test for a partial fix (a subset, after the full "
+           "set failed), where a wrong set passes the ratio test most easily; 0 = off");
   v.boolean("partial_fixing", o.partial_fixing,
             "when the full set fails the ratio test, drop ambiguities (lowest elevation first) "
             "and try again while min_fix_ambiguities remain");
   v.integer("min_fix_ambiguities", o.min_fix_ambiguities, 1, 200, "",
             "fewest double-differenced ambiguities a fix may hold");
+  v.integer("min_lock_epochs", o.min_lock_epochs, 1, 100000, "epochs",
+            "an arc enters ambiguity resolution after this many epochs in lock (RTKLIB's "
+            "pos2-arlockcnt); 1 = at once");
+  v.integer("fix_confirm_epochs", o.fix_confirm_epochs, 1, 1000, "epochs",
+            "a fix is reported (Q = 1) once sets agreeing on every common DD integer were "
+            "accepted this many epochs in a row; earlier epochs stay float");
   v.scaled("min_fix_elevation_deg", o.min_fix_elevation_rad, kRtksDeg, between(0.0, 90.0), "deg",
            "satellites below this elevation are used float but not fixed");
   v.integer("hold_min_fix_epochs", o.hold_min_fix_epochs, 1, 100000, "epochs",
@@ -84,6 +93,15 @@ void rtks_filter_keys(schema::Visitor& v, RtkOptions& o) {
            "likewise (a and b not both 0; RTKLIB's 0.003)");
   v.number("code_phase_ratio", o.code_phase_ratio, between(1.0, 1e4), "",
            "code sigma = this × phase sigma (RTKLIB's eratio 100)");
+  v.choice("code_noise", o.code_noise,
+           {{"model", CodeNoise::kModel}, {"measured", CodeNoise::kMeasured}},
+           "`model`: the code variance is code_phase_ratio² × the phase model (white, as "
+           "RTKLIB); `measured`: that times max(1, s²(1 + ρ)/(1 − ρ)/σ²), s² and ρ the variance "
+           "and lag-1 correlation of the run's code-minus-phase arcs (docs/rtk.md \"Code "
+           "noise\")");
+  v.number("code_noise_prior_factor", o.code_noise_prior_factor, between(1.0, 1e4), "",
+           "code_noise measured: the code variance factor of a band (or the PLs) until its "
+           "code minus phase has been measured");
   v.number("pl_phase_sigma_m", o.pl_phase_sigma_m, between(1e-5, 1.0), "m",
            "pseudolite undifferenced phase sigma, no elevation model");
   v.number("ambiguity_rw_cyc_sqrt_s", o.ambiguity_rw_cyc_sqrt_s, nonneg(1e3), "cycles/sqrt(s)",

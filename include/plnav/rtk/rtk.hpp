@@ -31,11 +31,16 @@ enum class Mode { kKinematic, kStatic };
 /// kFixAndHold: as continuous, and after hold_min_fix_epochs fixed epochs the fixed
 /// ambiguities are fed back as tight pseudo-observations.
 enum class ArMode { kOff, kContinuous, kInstantaneous, kFixAndHold };
+/// The code variance the filter uses: kModel, the elevation model × code_phase_ratio (RTKLIB's,
+/// white); kMeasured, that model times the factor measured from code minus phase over the run
+/// (the time-correlated multipath averaged as white noise: docs/rtk.md "Code noise").
+enum class CodeNoise { kModel, kMeasured };
 /// The RTKLIB .pos Q values.
 enum class Quality : int { kNone = 0, kFixed = 1, kFloat = 2, kCode = 4 };
 const char* to_string(Mode m);
 const char* to_string(ArMode m);
-const char* to_string(Quality q);  ///< "none", "fixed", "float", "code".
+const char* to_string(Quality q);    ///< "none", "fixed", "float", "code".
+const char* to_string(CodeNoise c);  ///< "model", "measured".
 
 /// Options, validated once (validate() throws InputError naming the key).
 struct RtkOptions {
@@ -46,10 +51,19 @@ struct RtkOptions {
   /// A set is fixed only when LAMBDA's bootstrap success rate (Teunissen 1998, from the float
   /// covariance) is at least this; 0 = off (the default: RTKLIB has no such test).
   double min_success_rate = 0.0;
+  /// The same test for a partial fix (a subset after the full set failed), where a wrong set
+  /// passes the ratio test most easily (few DDs, little redundancy); 0 = off.
+  double partial_min_success_rate = 0.999;
   /// Partial fixing: when the full set fails, drop ambiguities (lowest elevation first) while
   /// at least this many remain.
   bool partial_fixing = true;
   int min_fix_ambiguities = 4;
+  /// An arc enters ambiguity resolution only after this many epochs in lock (RTKLIB's
+  /// pos2-arlockcnt); 1 = from its first epoch.
+  int min_lock_epochs = 1;
+  /// A fix is reported (Q = 1) only once sets that agree on every common DD integer were
+  /// accepted in this many consecutive epochs; before that the epoch is float. 1 = at once.
+  int fix_confirm_epochs = 1;
   /// Satellites below this elevation (rad) are used float but not fixed.
   double min_fix_elevation_rad = 0.0;
   /// Undifferenced phase sigma model σ² = a² + b²/sin²(el) (m); RTKLIB's 0.003, 0.003.
@@ -57,6 +71,12 @@ struct RtkOptions {
   double phase_sigma_b_m = 0.003;
   /// Code sigma = this × phase sigma (RTKLIB eratio 100).
   double code_phase_ratio = 100.0;
+  /// kMeasured: the code variance above times max(1, s²·(1 + ρ)/(1 − ρ) / σ²_model), s² and ρ
+  /// the variance and lag-1 correlation of the code-minus-phase arcs measured so far.
+  CodeNoise code_noise = CodeNoise::kMeasured;
+  /// kMeasured: the factor used for a class (band, pseudolites) until its code noise is
+  /// measured.
+  double code_noise_prior_factor = 1.0;
   /// Pseudolite undifferenced phase sigma (m), no elevation model (a PL sits near the horizon).
   double pl_phase_sigma_m = 0.005;
   /// Ambiguity random walk (cycles/√s), and the sigma (m, of λN) a new arc starts with.

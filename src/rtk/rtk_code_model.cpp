@@ -1,0 +1,177 @@
+// The RTK filter's code noise measured from code minus phase (rtk_code_model.hpp; docs/rtk.md
+// "Code noise from code minus phase").
+#include "rtk_code_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "rtk_engine.hpp"
+
+namespace plnav::rtk {
+namespace {
+
+/// An arc enters the pooled estimate from this many samples on: the arc mean it is centred on
+/// is then a tenth of a sample's variance for white noise (a shorter arc says little).
+constexpr long kCmcMinArcSamples = 10;
+/// ρ is clamped below this: g = (1 + ρ)/(1 − ρ) ≤ 199, a correlation time ≤ ~100 epochs (the
+/// pooled arcs of a short run cannot measure a longer one).
+constexpr double kCmcMaxRho = 0.99;
+/// The estimate is used once the pooled arcs hold this many independent samples, Σ(n − g)/g
+/// (the variance then has a relative standard deviation of about √(2/20) ≈ 0.3).
+constexpr double kCmcMinIndependent = 20.0;
+/// A CMC step beyond this (m) between consecutive epochs is no multipath (a receiver clock
+/// jump of the code, an undetected large slip): the arc's sums start again there.
+constexpr double kCmcMaxStep_m = 10.0;
+/// An arc enters the variance once its centred sum has this many degrees of freedom, n − h(n).
+constexpr double kCmcMinDof = 2.0;
+/// Retired arcs kept per class (the most recent; older ones are dropped).
+constexpr size_t kCmcMaxRetired = 1000;
+
+struct CmcSums {
+  double c0 = 0.0, c1 = 0.0, n = 0.0, np = 0.0;
+};
+
+/// Σ(y − ȳ)² and Σ(y_k − ȳ)(y_k−1 − ȳ) of one arc.
+void cmc_centred(const CmcArc& a, double* c0, double* c1) {
+  const double m = a.s1 / static_cast<double>(a.n);
+  *c0 = a.s2 - static_cast<double>(a.n) * m * m;
+  *c1 = a.sp - m * (a.pa + a.pb) + static_cast<double>(a.np) * m * m;
+}
+
+CmcEstimate cmc_pool(const std::vector<const CmcArc*>& arcs) {
+  CmcEstimate e;
+  // Pass 1: the lag-1 correlation of the centred samples.
+  CmcSums s;
+  for (const CmcArc* a : arcs) {
+    double c0 = 0.0, c1 = 0.0;
+    cmc_centred(*a, &c0, &c1);
+    s.c0 += c0;
+    s.c1 += c1;
+    s.n += static_cast<double>(a->n);
+    s.np += static_cast<double>(a->np);
+  }
+  if (!(s.c0 > 0.0) || s.np < 1.0) return e;
+  e.rho = std::clamp((s.c1 / s.np) / (s.c0 / s.n), 0.0, kCmcMaxRho);
+  const double g = (1.0 + e.rho) / (1.0 - e.rho);
+  // Pass 2: the variance. Centring on the arc's own mean removes n·Var(ȳ) = s²·h(n) of
+  // Σ(y − ȳ)², h(n) = 1 + 2 Σ_k (1 − k/n) ρ^k = g − 2ρ(1 − ρⁿ)/(n(1 − ρ)²) for AR(1), so
+  // E[Σ(y − ȳ)²] = s²·(n − h(n)).
+  double c0 = 0.0, dof = 0.0, vm = 0.0, n = 0.0;
+  for (const CmcArc* a : arcs) {
+    const double na = static_cast<double>(a->n);
+    const double h =
+        g - 2.0 * e.rho * (1.0 - std::pow(e.rho, na)) / (na * (1.0 - e.rho) * (1.0 - e.rho));
+    if (na - h < kCmcMinDof) continue;  // too short to say anything about s²
+    double a0 = 0.0, a1 = 0.0;
+    cmc_centred(*a, &a0, &a1);
+    c0 += a0;
+    dof += na - h;
+    vm += a->var_model_m2;
+    n += na;
+  }
+  if (dof / g < kCmcMinIndependent || !(vm > 0.0)) return e;
+  e.var_m2 = c0 / dof;
+  e.var_model_m2 = vm / n;
+  e.factor = std::max(1.0, e.var_m2 * g / e.var_model_m2);
+  e.valid = std::isfinite(e.factor);
+  return e;
+}
+
+}  // namespace
+
+void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m,
+                         double var_model_m2) {
+  if (!std::isfinite(cmc_m) || !std::isfinite(var_model_m2) || cls < 0 || cls >= kClasses) return;
+  auto it = live_.find(key);
+  if (it != live_.end()) {
+    const CmcArc& a = it->second.a;
+    const bool same = a.arc == arc && it->second.cls == cls;
+    if (!same || std::abs(cmc_m - a.first_m - a.last_y) > kCmcMaxStep_m) {
+      retire(it->second);
+      live_.erase(it);
+      it = live_.end();
+    }
+  }
+  bool continues = it != live_.end() && it->second.last_epoch + 1 == epoch;
+  if (it == live_.end()) {
+    Live l;
+    l.cls = cls;
+    l.a.arc = arc;
+    l.a.first_m = cmc_m;
+    it = live_.emplace(key, l).first;
+    continues = false;
+  }
+  CmcArc& a = it->second.a;
+  const double y = cmc_m - a.first_m;
+  if (continues && a.n > 0) {
+    ++a.np;
+    a.sp += y * a.last_y;
+    a.pa += y;
+    a.pb += a.last_y;
+  }
+  ++a.n;
+  a.s1 += y;
+  a.s2 += y * y;
+  a.last_y = y;
+  a.var_model_m2 += var_model_m2;
+  it->second.last_epoch = epoch;
+}
+
+void CodeNoiseModel::retire(const Live& l) {
+  if (l.a.n < kCmcMinArcSamples) return;
+  auto& r = retired_[l.cls];
+  r.push_back(l.a);
+  if (r.size() > kCmcMaxRetired) r.erase(r.begin());
+}
+
+void CodeNoiseModel::end_epoch() {
+  for (int cls = 0; cls < kClasses; ++cls) {
+    std::vector<const CmcArc*> arcs;
+    for (const CmcArc& a : retired_[cls])
+      arcs.push_back(&a);
+    for (const auto& [key, l] : live_)
+      if (l.cls == cls && l.a.n >= kCmcMinArcSamples) arcs.push_back(&l.a);
+    est_[cls] = cmc_pool(arcs);
+  }
+}
+
+void RtkFilter::Impl::inflate_for_code_noise() {
+  // The state so far was built with the code variance of the factor applied until now; when the
+  // measured factor rises above every factor applied before, the information the code gave is
+  // r = new / old times too optimistic. Scaling P by r is exact for what came from code and
+  // conservative for what came from phase (both are deweighted).
+  double r = 1.0;
+  for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
+    const double f = code_noise_.factor(cls, opt_.code_noise_prior_factor);
+    if (f > code_factor_applied_[cls]) {
+      r = std::max(r, f / code_factor_applied_[cls]);
+      code_factor_applied_[cls] = f;
+    }
+  }
+  if (r > 1.0) {
+    P_ *= r;
+    count("code_noise_inflations");
+  }
+}
+
+void RtkFilter::Impl::measure_code_noise() {
+  ++epoch_index_;
+  for (const auto& s : sig_) {
+    if (!s.phase || !s.code || s.state < 0) continue;
+    code_noise_.add(s.key, arc_number_[s.key],
+                    CodeNoiseModel::class_of(s.sat->pseudolite, s.sig->band), epoch_index_,
+                    s.code_sd_m - s.phase_sd_m, s.var_code_model_m2);
+  }
+  code_noise_.end_epoch();
+  if (opt_.code_noise == CodeNoise::kMeasured) inflate_for_code_noise();
+  // The factors in use now (× 100, for the run's summary and tests).
+  for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
+    if (!code_noise_.estimate(cls).valid) continue;
+    const std::string name = cls == 0 ? "pl" : "band" + std::to_string(cls);
+    counts_["code_noise_factor_x100_" + name] =
+        std::lround(100.0 * code_noise_.factor(cls, opt_.code_noise_prior_factor));
+  }
+}
+
+}  // namespace plnav::rtk
