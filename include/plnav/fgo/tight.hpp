@@ -86,10 +86,11 @@ struct TightOptions {
   double doppler_sigma_m_s = default_receiver_pair().sd_doppler_sigma_m_s;
   /// Receiver clock jumps (docs/fgo.md "Clock jumps"): repaired by default.
   ClockJumps clock_jumps = ClockJumps::kRepair;
-  /// Carrier phase (docs/fgo.md "Carrier phase"; batch, single differences only): every
+  /// Carrier phase (docs/fgo.md "Carrier phase"; single differences only): every
   /// GnssEpoch::phases row is a factor on the node's pose and clock and on its arc's float
   /// ambiguity (cycles); after the float solve the double differences of the ambiguities are
-  /// fixed by LAMBDA with the ratio test and the batch is solved again with them held.
+  /// fixed by LAMBDA with the ratio test and solved again with them held (the batch once over
+  /// the run; the fixed lag at every update, at the newest node).
   bool carrier_phase = false;
   /// Per-receiver zenith sigma of the carrier phase (m): a satellite's single difference gets
   /// sqrt(2)·phase_sigma_m·sqrt(1 + 1/sin²(elevation)) (RTKLIB's default error model, a = b =
@@ -101,6 +102,13 @@ struct TightOptions {
   /// largest variance one by one down to ar_min_ambiguities and try again.
   bool ar_partial = true;
   int ar_min_ambiguities = 4;
+  /// Fixed lag only (docs/fgo.md "Carrier phase in the fixed lag"): when a signal's phase
+  /// returns under a new arc name after a gap of at most phase_bridge_gap_s (s), the window
+  /// predicts its phase from the IMU-propagated pose and its old ambiguity, and continues the
+  /// old arc (ambiguity and fixed status kept) when the observation matches within 4 sigma of
+  /// that prediction (and the sigma is at most λ/8); else the new arc starts float.
+  bool phase_bridge = true;
+  double phase_bridge_gap_s = 5.0;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };
@@ -159,7 +167,13 @@ struct TightResult {
   std::vector<double> arc_ambiguity_float_cyc, arc_ambiguity_cyc;
   std::vector<int> arc_partner;
   std::vector<bool> arc_fixed;
-  /// Phase χ² per factor (as pseudorange_chi2_per_factor) of the float and the final solve.
+  /// Fixed lag (docs/fgo.md "Carrier phase in the fixed lag"): returns after a gap continued by
+  /// the IMU prediction (bridged) or started as a new arc (rejected); window updates with an AR
+  /// attempt, with a validated fix, and with a fix released by the validation.
+  long phase_bridged = 0, phase_bridge_rejected = 0;
+  long ar_updates = 0, ar_fixed_updates = 0, ar_validation_failures = 0;
+  /// Phase χ² per factor (as pseudorange_chi2_per_factor) of the float and the final solve
+  /// (fixed lag: of the window at the last update with an AR attempt).
   double phase_chi2_float = std::numeric_limits<double>::quiet_NaN();
   double phase_chi2_per_factor = std::numeric_limits<double>::quiet_NaN();
   /// Receiver clock jumps of the epochs (GnssEpoch::clock_jump_ms): repaired, left in the data

@@ -188,7 +188,7 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   v.boolean("carrier_phase", t.carrier_phase,
             "single-differenced carrier-phase factors with a float ambiguity per arc, fixed "
             "in double differences by LAMBDA after the float solve (\"Carrier phase\"; batch "
-            "with a base only)");
+            "and fixed lag, with a base only)");
   v.number("phase_sigma_m", t.phase_sigma_m, between(1e-4, 1.0), "m",
            "per-receiver zenith phase sigma: a satellite's single difference gets "
            "`sqrt(2)·σ·sqrt(1 + 1/sin²el)` (RTKLIB's default a = b = 0.003 m), a PL the "
@@ -200,6 +200,12 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "test passes");
   v.integer("ar_min_ambiguities", t.ar_min_ambiguities, 1, 1000, "",
             "fewest double differences a (partial) fix may have");
+  v.boolean("phase_bridge", t.phase_bridge,
+            "fixed lag: a phase returning under a new arc after a short gap continues the old "
+            "arc (ambiguity and fix kept) when it matches the window's IMU prediction within "
+            "4 sigma (\"Carrier phase in the fixed lag\")");
+  v.number("phase_bridge_gap_s", t.phase_bridge_gap_s, between(0.0, 60.0), "s",
+           "fixed lag: longest gap a phase_bridge may span");
 }
 
 }  // namespace

@@ -5,9 +5,11 @@
 #include <chrono>
 
 #include "../graph/tc_graph.hpp"
+#include "../graph/tc_phase.hpp"
 #include "fixed_lag_check.hpp"
 #include "plnav/core/error.hpp"
 #include "window.hpp"
+#include "window_phase.hpp"
 
 namespace plnav::fgo {
 
@@ -20,10 +22,6 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   detail::validate_imu(imu, opt, res.report);
   tight.validate();
   detail::validate_epochs(epochs);
-  if (tight.carrier_phase)
-    res.report.warnings.push_back(
-        "tight.carrier_phase: the fixed-lag smoother does not use carrier phase yet (batch "
-        "only); this run is code-only");
   const std::vector<detail::Node> nodes =
       detail::make_nodes(imu, detail::epoch_times(epochs), opt, res.report);
   // make_nodes counted every epoch inside the IMU span; a TC run reports the epochs whose
@@ -38,7 +36,15 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   detail::bias_starts_from_signals(
       epochs, [&](size_t) { return antenna_position(x0, opt.lever_arm_frd_m); }, biases);
   const size_t nb = biases.size();
-  detail::SlidingWindow sw(opt, {true, static_cast<int>(nb)});
+  // Carrier phase: one ambiguity slot per signal after the bias states (window_phase.hpp).
+  static const std::vector<GnssEpoch> kNoEpochs;
+  detail::WindowPhase phase(tight.carrier_phase ? epochs : kNoEpochs,
+                            detail::kBiasBlock + static_cast<int>(nb), opt, tight);
+  const size_t ns = static_cast<size_t>(phase.slots());
+  // The arcs as the batch counts them (and its checks of every phase row: InputError).
+  if (tight.carrier_phase)
+    out.phase_arcs = static_cast<int>(detail::phase_arcs(epochs).arcs.size());
+  detail::SlidingWindow sw(opt, {true, static_cast<int>(nb + ns)});
   const std::unique_ptr<ceres::LossFunction> loss = detail::make_loss(tight.loss, tight.loss_scale);
   auto& win = sw.nodes();
   std::vector<double> durations_s;  // per update: solve + marginalisation (s)
@@ -67,8 +73,11 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       values[b] = &n.bias[b];
     detail::set_bias_info(biases, values.data(), i);
   };
+  // A lagged node's `fixed`: its arcs under the holds validated at the update it left at.
   auto lagged_info = [&](const detail::WindowNode& n) {
     TightNodeInfo i = out.nodes[out.lagged_nodes.size()];
+    i.fixed_dd = phase.on_marginalise();
+    i.ambiguities_fixed = i.phases > 0 && i.fixed_dd >= 3;
     i.clock_m = n.clock[0];
     i.clock_drift_m_s = n.clock[1];
     bias_info(n, i);
@@ -85,8 +94,10 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       node->clock[1] = drift0;
       for (const detail::BiasState& b : biases)
         node->bias.push_back(b.start_m);
+      node->bias.resize(nb + ns, 0.0);
     } else {
       detail::WindowNode& last = *win.back();
+      phase.release_holds(last);
       const NavState xl = state_of(last);
       auto pre = cursor.integrate(last.t_s, t, xl.bg_rad_s, xl.ba_m_s2, opt.noise);
       xk = detail::predict(xl, *pre, opt, t);
@@ -104,12 +115,15 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
         detail::clock_from_signals(*e, antenna_position(xk, opt.lever_arm_frd_m), &node->clock[0]);
       for (detail::AttachedFactor& f : detail::make_link_factors(dt, !reset, tight, biases))
         last.factors.push_back(std::move(f));
+      phase.add_ties(last, dt);
     }
     node->x = detail::blocks_from_state(xk, origin);
     const Eigen::Vector3d p_pred_m(node->x.pose[0], node->x.pose[1], node->x.pose[2]);
     double var_epoch_m2 = -1.0;  // the jump check's measurement variance of this node
     TightNodeInfo info;
-    if (nodes[k].fix >= 0) {
+    std::vector<detail::AttachedFactor> own;  // the epoch's factors, attached after the bridge
+    const GnssEpoch* epoch = nodes[k].fix >= 0 ? &epochs[size_t(nodes[k].fix)] : nullptr;
+    if (epoch) {
       const GnssEpoch& e = epochs[size_t(nodes[k].fix)];
       var_epoch_m2 = detail::epoch_position_var_m2(e.pseudoranges, tight,
                                                    antenna_position(xk, opt.lever_arm_frd_m));
@@ -117,7 +131,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       detail::EpochFactors f =
           detail::make_epoch_factors(e, origin, omega_b, opt, tight, biases, loss.get());
       for (detail::AttachedFactor& a : f.factors)
-        node->factors.push_back(std::move(a));
+        own.push_back(std::move(a));
       info.pseudoranges = f.pseudoranges;
       info.range_rates = f.range_rates;
       out.pseudorange_factors += info.pseudoranges;
@@ -132,6 +146,13 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
                Eigen::Vector2d(node->clock[0], node->clock[1]), tight, biases))
         sw.add_prior(std::move(f));
     win.push_back(std::move(node));
+    // The phase rows after the node is in the window (the gap bridge predicts from it).
+    phase.add_epoch(sw, tight.carrier_phase ? epoch : nullptr, origin, loss.get(), own, out);
+    if (k == 0) phase.add_first_priors(sw);
+    if (tight.carrier_phase && epoch) {
+      info.phases = static_cast<int>(epoch->phases.size());
+      out.phase_factors += info.phases;
+    }
     const auto start = std::chrono::steady_clock::now();
     if (clock_seen) {
       std::string message;
@@ -141,6 +162,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
         if (k > 0)
           check.jump(t, Eigen::Vector3d(pose[0], pose[1], pose[2]) - p_pred_m,
                      reach.var_m2(t, std::max(0.0, var_epoch_m2), opt), res.report);
+        if (info.phases > 0) phase.resolve(sw, res.report, out, info);
       } else
         detail::count_unusable(t, message, res.report);
     } else {
@@ -161,8 +183,10 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     info.clock_m = latest.clock[0];
     info.clock_drift_m_s = latest.clock[1];
     bias_info(latest, info);
+    out.fixed_nodes += info.ambiguities_fixed ? 1 : 0;
     out.nodes.push_back(info);
   }
+  if (tight.carrier_phase) phase.report(sw, out);
   for (const auto& n : win) {
     res.lagged.push_back(state_of(*n));
     lagged_info(*n);

@@ -90,6 +90,14 @@ class SlidingWindow {
   /// InputError (marginalisation_error) when a factor on it cannot be evaluated or is not
   /// finite, or the prior would not be finite.
   std::unique_ptr<WindowNode> marginalise_front();
+  /// Covariance (tangent coordinates of the newest node, dim() x dim(), kinds at
+  /// tangent_offset) of the newest node's states given every factor of the window and its
+  /// prior, linearised at the current states (robust losses as in the solve): the last Schur
+  /// complement of the forward block elimination, inverted (window_covariance.cpp). False when
+  /// a factor cannot be evaluated or that block is not positive definite.
+  bool newest_covariance(Eigen::MatrixXd& cov);
+  /// Tangent offset of a block kind within a node.
+  int tangent_offset(int kind) const { return kind_offset_.at(static_cast<size_t>(kind)); }
 
  private:
   struct Snapshot {

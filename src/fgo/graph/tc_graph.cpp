@@ -31,6 +31,9 @@ void TightOptions::validate() const {
   if (!(ar_ratio_threshold >= 1.0) || !std::isfinite(ar_ratio_threshold))
     throw InputError("fuse: tight.ar_ratio_threshold must be a finite number >= 1 (got " +
                      std::to_string(ar_ratio_threshold) + ")");
+  if (!(phase_bridge_gap_s >= 0.0) || !std::isfinite(phase_bridge_gap_s))
+    throw InputError("fuse: tight.phase_bridge_gap_s must be a finite number >= 0 (got " +
+                     std::to_string(phase_bridge_gap_s) + ")");
   if (ar_min_ambiguities < 1)
     throw InputError("fuse: tight.ar_min_ambiguities must be >= 1 (got " +
                      std::to_string(ar_min_ambiguities) + ")");

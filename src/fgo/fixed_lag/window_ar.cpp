@@ -1,0 +1,229 @@
+// Integer ambiguity resolution in the fixed-lag window (window_phase.hpp; docs/fgo.md "Carrier
+// phase in the fixed lag"): after each float window solve, the double differences at the newest
+// node (per system and band, the pseudolites their own group; reference the highest-elevation
+// arc of the group there), their float values and covariance from the window's marginal
+// covariance of the newest node, LAMBDA with the ratio test and partial fixing, together with
+// the DDs held from earlier updates; the fixed set held at the newest node, solved, and released
+// again when the phase χ² rises as for a wrong integer.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+#include "plnav/fgo/tc_factors.hpp"
+#include "plnav/rtk/lambda.hpp"
+#include "window_phase.hpp"
+
+namespace plnav::fgo::detail {
+
+namespace {
+
+/// Sigma of a held DD (cycles), and the validation rule and per-node "fixed" threshold: the
+/// batch's values (src/fgo/batch/batch_phase.cpp, docs/fgo.md "Carrier phase").
+constexpr double kWarHoldSigma_cyc = 1e-3;
+constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
+constexpr int kWarMinFixedDdPerNode = 3;
+
+struct WarFix {
+  bool accepted = false;
+  std::vector<int> rows;
+  Eigen::VectorXd z;
+  double ratio = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;
+};
+
+/// LAMBDA with the ratio test; with ar_partial the set shrinks by its largest-variance DD down
+/// to ar_min_ambiguities (the batch's rule).
+WarFix war_search(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const TightOptions& t) {
+  WarFix out;
+  const int m = static_cast<int>(a.size());
+  std::vector<int> order(size_t(m), 0);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int p, int q) { return Q(p, p) < Q(q, q); });
+  out.reason = "too_few";
+  for (int n = m; n >= t.ar_min_ambiguities; --n) {
+    Eigen::VectorXd as(n);
+    Eigen::MatrixXd Qs(n, n);
+    for (int i = 0; i < n; ++i) {
+      as[i] = a[order[size_t(i)]];
+      for (int j = 0; j < n; ++j)
+        Qs(i, j) = Q(order[size_t(i)], order[size_t(j)]);
+    }
+    const rtk::LambdaResult r = rtk::lambda_search(as, 0.5 * (Qs + Qs.transpose()), 2);
+    if (!r.ok) {
+      out.reason = "lambda: " + r.reason;
+    } else {
+      if (n == m || !std::isfinite(out.ratio)) out.ratio = r.ratio;
+      if (r.ratio >= t.ar_ratio_threshold) {
+        out.accepted = true;
+        out.ratio = r.ratio;
+        out.rows.assign(order.begin(), order.begin() + n);
+        out.z = r.candidates[0];
+        out.reason.clear();
+        return out;
+      }
+      out.reason = "ratio";
+    }
+    if (!t.ar_partial) break;
+  }
+  return out;
+}
+
+/// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
+struct WarRelations {
+  std::vector<int> up;
+  std::vector<double> pot;
+  explicit WarRelations(int n) : up(size_t(n)), pot(size_t(n), 0.0) {
+    std::iota(up.begin(), up.end(), 0);
+  }
+  int find(int x) {
+    if (up[size_t(x)] == x) return x;
+    const int r = find(up[size_t(x)]);
+    pot[size_t(x)] += pot[size_t(up[size_t(x)])];
+    up[size_t(x)] = r;
+    return r;
+  }
+  /// N_a − N_b = z; false when it contradicts the relations already in.
+  bool join(int a, int b, double z) {
+    const int ra = find(a), rb = find(b);
+    if (ra == rb) return std::abs(pot[size_t(a)] - pot[size_t(b)] - z) < 0.5;
+    up[size_t(ra)] = rb;
+    pot[size_t(ra)] = z - pot[size_t(a)] + pot[size_t(b)];
+    return true;
+  }
+  /// N_a − N_b when known.
+  bool known(int a, int b, double* z) {
+    if (find(a) != find(b)) return false;
+    *z = pot[size_t(a)] - pot[size_t(b)];
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<WindowPhase::Dd> WindowPhase::newest_dds() const {
+  std::map<std::string, std::vector<int>> groups;
+  for (const SlotArc& a : records_.back().arcs)
+    groups[newest_group_[size_t(a.slot)]].push_back(a.slot);
+  std::vector<Dd> dds;
+  for (auto& [g, members] : groups) {
+    const int ref = *std::max_element(members.begin(), members.end(), [&](int p, int q) {
+      return newest_elevation_rad_[size_t(p)] < newest_elevation_rad_[size_t(q)];
+    });
+    for (int s : members)
+      if (s != ref) dds.push_back({s, ref});
+  }
+  return dds;
+}
+
+void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult& out,
+                          TightNodeInfo& info) {
+  if (records_.empty() || records_.back().arcs.empty()) return;
+  TightResult::AmbiguityResolution& ar = out.ambiguity;
+  const std::vector<Dd> dds = newest_dds();
+  const int m = static_cast<int>(dds.size());
+  if (m == 0) return;
+  ar.attempted = true;
+  ++out.ar_updates;
+  ar.double_differences = std::max(ar.double_differences, m);
+  WindowNode& newest = *sw.nodes().back();
+  const double chi2_float = window_chi2(sw);
+  out.phase_chi2_float = chi2_float;
+  out.phase_chi2_per_factor = chi2_float;
+
+  // Held relations of arcs still alive (their generation current).
+  WarRelations held(slots());
+  for (const HeldDd& h : held_)
+    if (gen_[size_t(h.a.slot)] == h.a.gen && gen_[size_t(h.b.slot)] == h.b.gen)
+      held.join(h.a.slot, h.b.slot, h.z);
+
+  WarFix fix;
+  Eigen::MatrixXd cov;
+  if (sw.newest_covariance(cov)) {
+    Eigen::VectorXd a(m);
+    Eigen::MatrixXd Q(m, m);
+    for (int i = 0; i < m; ++i) {
+      const int ci = sw.tangent_offset(kind(dds[size_t(i)].child)),
+                ri = sw.tangent_offset(kind(dds[size_t(i)].ref));
+      a[i] =
+          newest.block(kind(dds[size_t(i)].child))[0] - newest.block(kind(dds[size_t(i)].ref))[0];
+      for (int j = 0; j < m; ++j) {
+        const int cj = sw.tangent_offset(kind(dds[size_t(j)].child)),
+                  rj = sw.tangent_offset(kind(dds[size_t(j)].ref));
+        Q(i, j) = cov(ci, cj) - cov(ci, rj) - cov(ri, cj) + cov(ri, rj);
+      }
+    }
+    fix = war_search(a, Q, tight_);
+  } else {
+    fix.reason = "covariance_failed";
+  }
+  ar.ratio = fix.ratio;
+  ar.reason = fix.reason;
+
+  // The fixed set: LAMBDA's, then the held DDs it does not contradict (a contradiction: the
+  // held set is dropped, the new search wins).
+  WarRelations set(slots());
+  std::vector<HeldDd> chosen;
+  bool conflict = false;
+  auto take = [&](const Dd& d, double z) {
+    if (!set.join(d.child, d.ref, z)) return false;
+    chosen.push_back({{d.child, gen_[size_t(d.child)]}, {d.ref, gen_[size_t(d.ref)]}, z});
+    return true;
+  };
+  if (fix.accepted)
+    for (size_t i = 0; i < fix.rows.size(); ++i) {
+      const Dd& d = dds[size_t(fix.rows[i])];
+      double zh = 0.0;
+      if (held.known(d.child, d.ref, &zh) && std::abs(zh - fix.z[long(i)]) > 0.5) conflict = true;
+      take(d, fix.z[long(i)]);
+    }
+  if (!conflict)
+    for (const Dd& d : dds) {
+      double zh = 0.0;
+      if (held.known(d.child, d.ref, &zh)) take(d, zh);
+    }
+  if (chosen.empty()) {
+    if (conflict) held_.clear();
+    return;
+  }
+
+  // Fixed solve with the set held at the newest node; validated against the float χ².
+  std::vector<std::tuple<StateBlocks, double, double, std::vector<double>>> saved;
+  for (const auto& n : sw.nodes())
+    saved.emplace_back(n->x, n->clock[0], n->clock[1], n->bias);
+  for (const HeldDd& h : chosen)
+    newest.factors.push_back({std::make_unique<AmbiguityDifferenceFactor>(h.z, kWarHoldSigma_cyc),
+                              nullptr,
+                              {{0, kind(h.a.slot)}, {0, kind(h.b.slot)}}});
+  hold_factors_ = chosen.size();
+  const bool solved = sw.solve(report);
+  const double chi2_fixed = solved ? window_chi2(sw) : 0.0;
+  if (!solved || chi2_fixed > kWarChi2Ratio * chi2_float + kWarChi2Slack) {
+    release_holds(newest);
+    size_t i = 0;
+    for (const auto& n : sw.nodes()) {
+      std::tie(n->x, n->clock[0], n->clock[1], n->bias) = saved[i++];
+    }
+    held_.clear();
+    ++out.ar_validation_failures;
+    ar.reason = solved ? "validation" : "fixed_solve_failed";
+    return;
+  }
+  // Held from now on: this set, and the relations of arcs that are not at this node (in a gap)
+  // that it does not contradict.
+  for (const HeldDd& h : held_) {
+    const bool alive = gen_[size_t(h.a.slot)] == h.a.gen && gen_[size_t(h.b.slot)] == h.b.gen;
+    if (alive && set.find(h.a.slot) != set.find(h.b.slot) && set.join(h.a.slot, h.b.slot, h.z))
+      chosen.push_back(h);
+  }
+  held_ = chosen;
+  ar.accepted = true;
+  ar.fixed = static_cast<int>(hold_factors_);
+  out.phase_chi2_per_factor = chi2_fixed;
+  ++out.ar_fixed_updates;
+  info.fixed_dd = fixed_dd_of(records_.back().arcs, held_);
+  info.ambiguities_fixed = info.fixed_dd >= kWarMinFixedDdPerNode;
+}
+
+}  // namespace plnav::fgo::detail
