@@ -102,6 +102,10 @@ void fgo_own_keys(Visitor& v, FgoSettings& f) {
            "configured `prior` (the paper's evaluation). Not the run file's `init` section");
   v.boolean("tc", f.tc,
             "also run the tightly coupled smoother (without a base: undifferenced, TC-UD)");
+  v.choice("tc_solver", f.tc_fixed_lag, {{"batch", false}, {"fixed-lag", true}},
+           "the TC row's smoother: `batch` over the recording, or `fixed-lag` (the causal "
+           "states of the real-time window, solver.window_nodes; carrier phase: \"Carrier "
+           "phase in the fixed lag\")");
   v.boolean("ablations", f.ablations,
             "add the `lc_doppler` and `tc_no_doppler` rows per configuration (\"Ablations\")");
 }

@@ -173,6 +173,12 @@ std::string carrier_phase_summary(const fgo::TightResult& r, const PhaseRowCount
                      a.ratio);
   s += fmt::format(", {} of {} nodes fixed, phase chi2/dof {:.3g} (float {:.3g})", r.fixed_nodes,
                    r.nodes.size(), r.phase_chi2_per_factor, r.phase_chi2_float);
+  if (r.ar_updates > 0)  // the fixed lag: per update
+    s += fmt::format(
+        "; fixed lag: {} AR updates, {} fixed, {} released by the validation; gap returns {} "
+        "bridged, {} new arcs",
+        r.ar_updates, r.ar_fixed_updates, r.ar_validation_failures, r.phase_bridged,
+        r.phase_bridge_rejected);
   return s;
 }
 
@@ -234,7 +240,8 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
   fgo::FgoOptions tc_options = start.options;
   if (diagnostics) tc_options.compute_covariance = true;  // for the NEES (runner)
   const fgo::TightResult res =
-      fgo::run_batch_tight(rec.imu, epochs, start.state, tc_options, tight);
+      e.fgo.tc_fixed_lag ? fgo::run_fixed_lag_tight(rec.imu, epochs, start.state, tc_options, tight)
+                         : fgo::run_batch_tight(rec.imu, epochs, start.state, tc_options, tight);
   summary = fmt::format(
       "tc{}: {}; {} nodes ({} with signals, {} with fewer than 4), {} pseudorange and {} "
       "range-rate "

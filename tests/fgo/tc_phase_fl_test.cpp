@@ -106,7 +106,7 @@ TflData tfl_make(const Trajectory& traj, double t0, int n, const TflGap& gap, un
 }
 
 struct TflStats {
-  int fixed = 0, fixed_after_10s = 0, nodes_after_10s = 0;
+  int fixed = 0, fixed_after_15s = 0, nodes_after_15s = 0;
   double mean_m = 0.0, max_m = 0.0;
 };
 
@@ -115,10 +115,10 @@ TflStats tfl_stats(const Trajectory& traj, const TightResult& r, double t0) {
   TflStats s;
   for (size_t k = 0; k < r.smoother.states.size(); ++k) {
     const NavState& x = r.smoother.states[k];
-    const bool late = x.t_s >= t0 + 10.0;
-    s.nodes_after_10s += late ? 1 : 0;
+    const bool late = x.t_s >= t0 + 15.0;
+    s.nodes_after_15s += late ? 1 : 0;
     if (!r.nodes[k].ambiguities_fixed) continue;
-    s.fixed_after_10s += late ? 1 : 0;
+    s.fixed_after_15s += late ? 1 : 0;
     const double err =
         (antenna_position(x, kLever) - antenna_position(test::truth_state(traj, x.t_s), kLever))
             .norm();
@@ -170,14 +170,15 @@ TEST_F(TcPhaseFixedLag, FixesTheTrueDoubleDifferences) {
   const int checked = tfl_check_dd(r, d);
   std::printf(
       "TcPhaseFixedLag: %ld AR updates, %ld fixed, %ld released; %d fixed nodes (%d of %d after "
-      "10 s), 3D mean %.4f max %.4f m; %d held DDs checked\n",
-      r.ar_updates, r.ar_fixed_updates, r.ar_validation_failures, s.fixed, s.fixed_after_10s,
-      s.nodes_after_10s, s.mean_m, s.max_m, checked);
+      "15 s), 3D mean %.4f max %.4f m; %d held DDs checked\n",
+      r.ar_updates, r.ar_fixed_updates, r.ar_validation_failures, s.fixed, s.fixed_after_15s,
+      s.nodes_after_15s, s.mean_m, s.max_m, checked);
   // 7 GPS DDs + 1 PL-PL DD at the end, all held and equal to the truth.
   EXPECT_EQ(checked, 8);
-  // Causal: the float of one epoch (0.4 m code) cannot fix; after 10 s of phase in the window
-  // and its prior every epoch must (8 DDs, ratio far above 3 in this geometry).
-  EXPECT_EQ(s.fixed_after_10s, s.nodes_after_10s);
+  // Causal: the float of one epoch (0.4 m code) cannot fix; the search passes its ratio and
+  // success-rate tests after ~7 s and a first fix needs 5 confirming updates, so from 15 s on
+  // every epoch must be fixed (8 DDs, ratio far above 3 in this geometry).
+  EXPECT_EQ(s.fixed_after_15s, s.nodes_after_15s);
   // Fixed: per-epoch 1-sigma ~1 cm (SD phase 5 mm, PDOP ~2), causal (no smoothing from later
   // epochs): every fixed epoch within 5 cm (the bound), the mean within 2 cm.
   EXPECT_LT(s.max_m, 0.05);
@@ -187,7 +188,7 @@ TEST_F(TcPhaseFixedLag, FixesTheTrueDoubleDifferences) {
   long lagged_fixed = 0;
   for (const TightNodeInfo& i : r.lagged_nodes)
     lagged_fixed += i.ambiguities_fixed ? 1 : 0;
-  EXPECT_GE(lagged_fixed, s.fixed_after_10s);
+  EXPECT_GE(lagged_fixed, s.fixed_after_15s);
 }
 
 TEST_F(TcPhaseFixedLag, ArcBridgedAcrossAGapKeepsItsAmbiguity) {
@@ -205,7 +206,7 @@ TEST_F(TcPhaseFixedLag, ArcBridgedAcrossAGapKeepsItsAmbiguity) {
   ASSERT_NE(it, r.phase_arc_names.end());
   EXPECT_TRUE(r.arc_fixed[size_t(it - r.phase_arc_names.begin())]);
   EXPECT_EQ(checked, 8);
-  EXPECT_EQ(s.fixed_after_10s, s.nodes_after_10s);
+  EXPECT_EQ(s.fixed_after_15s, s.nodes_after_15s);
   EXPECT_LT(s.max_m, 0.05);
 }
 

@@ -98,6 +98,9 @@ struct FgoSettings {
   /// without one): 'fgo: {tc: false}' turns it off. Its options are the fgo run file's 'tight'
   /// section (docs/fgo.md).
   bool tc = true;
+  /// 'tc_solver: fixed-lag': the TC row from the fixed-lag smoother's causal states (default
+  /// 'batch').
+  bool tc_fixed_lag = false;
   /// 'ablations: true' (default): two more rows per configuration (docs/run.md "Ablations"):
   /// lc_doppler (FGO plus per-epoch Doppler LS velocity factors; SD or UD range rates) and
   /// tc_no_doppler (TC with tight.use_doppler false, needs tc).

@@ -11,6 +11,8 @@
 #include <numeric>
 #include <tuple>
 
+#include <Eigen/Cholesky>
+
 #include "plnav/fgo/tc_factors.hpp"
 #include "plnav/rtk/lambda.hpp"
 #include "window_phase.hpp"
@@ -24,6 +26,17 @@ namespace {
 constexpr double kWarHoldSigma_cyc = 1e-3;
 constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
 constexpr int kWarMinFixedDdPerNode = 3;
+/// First fixes need a bootstrapped success rate (the ADOP approximation) of at least this, and
+/// the same integer set from the search at kWarConfirmUpdates consecutive updates. Why: on the
+/// simulated drives the code is biased by metres for tens of seconds (the start of
+/// examples/parking_lot, seed 1: 4-5 m while the window's position sigma is 0.1-0.5 m), so the
+/// float is far from the truth in its own metric, and LAMBDA's ratio test (it compares the two
+/// best candidates only) passed wrong sets at ratio 3-5 whose position sat 2.6-4.8 m off. Such a
+/// set changes from update to update as the geometry moves the biased float; a right one stays.
+/// 5 updates (5 s at 1 Hz) removed every fix > 0.15 m off on seed 1 of both drives (3: one
+/// left at 2.6 m); the success rate alone removed the static-start ones only.
+constexpr double kWarMinSuccessRate = 0.999;
+constexpr int kWarConfirmUpdates = 5;
 
 struct WarFix {
   bool accepted = false;
@@ -32,6 +45,20 @@ struct WarFix {
   double ratio = std::numeric_limits<double>::quiet_NaN();
   std::string reason;
 };
+
+/// Success rate of integer bootstrapping, approximated by the ADOP (Teunissen): P ≈ (2Φ(1 /
+/// (2·ADOP)) − 1)^n, ADOP = det(Q)^(1/(2n)) cycles (invariant under LAMBDA's decorrelation).
+double war_success_rate(const Eigen::MatrixXd& Q) {
+  Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (Q + Q.transpose()));
+  if (llt.info() != Eigen::Success) return 0.0;
+  const long n = Q.rows();
+  double log_det = 0.0;
+  for (long i = 0; i < n; ++i)
+    log_det += 2.0 * std::log(llt.matrixL()(i, i));
+  const double adop = std::exp(log_det / (2.0 * static_cast<double>(n)));
+  const double p1 = std::erf(1.0 / (2.0 * adop) / std::sqrt(2.0));  // 2Φ(x) − 1 = erf(x/√2)
+  return std::pow(p1, static_cast<double>(n));
+}
 
 /// LAMBDA with the ratio test; with ar_partial the set shrinks by its largest-variance DD down
 /// to ar_min_ambiguities (the batch's rule).
@@ -55,7 +82,9 @@ WarFix war_search(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const Tigh
       out.reason = "lambda: " + r.reason;
     } else {
       if (n == m || !std::isfinite(out.ratio)) out.ratio = r.ratio;
-      if (r.ratio >= t.ar_ratio_threshold) {
+      const bool precise = war_success_rate(Qs) >= kWarMinSuccessRate;
+      if (r.ratio >= t.ar_ratio_threshold && !precise) out.reason = "success_rate";
+      if (r.ratio >= t.ar_ratio_threshold && precise) {
         out.accepted = true;
         out.ratio = r.ratio;
         out.rows.assign(order.begin(), order.begin() + n);
@@ -63,7 +92,7 @@ WarFix war_search(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const Tigh
         out.reason.clear();
         return out;
       }
-      out.reason = "ratio";
+      if (out.reason != "success_rate") out.reason = "ratio";
     }
     if (!t.ar_partial) break;
   }
@@ -140,9 +169,10 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
 
   WarFix fix;
   Eigen::MatrixXd cov;
-  if (sw.newest_covariance(cov)) {
-    Eigen::VectorXd a(m);
-    Eigen::MatrixXd Q(m, m);
+  Eigen::VectorXd a(m);
+  Eigen::MatrixXd Q(m, m);
+  const bool have_cov = sw.newest_covariance(cov);
+  if (have_cov) {
     for (int i = 0; i < m; ++i) {
       const int ci = sw.tangent_offset(kind(dds[size_t(i)].child)),
                 ri = sw.tangent_offset(kind(dds[size_t(i)].ref));
@@ -171,6 +201,30 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
     chosen.push_back({{d.child, gen_[size_t(d.child)]}, {d.ref, gen_[size_t(d.ref)]}, z});
     return true;
   };
+  // Confirmation: a new integer set is taken only when the search gave the same set at
+  // kWarConfirmUpdates consecutive updates.
+  if (fix.accepted) {
+    std::vector<HeldDd> found;
+    for (size_t i = 0; i < fix.rows.size(); ++i) {
+      const Dd& d = dds[size_t(fix.rows[i])];
+      found.push_back(
+          {{d.child, gen_[size_t(d.child)]}, {d.ref, gen_[size_t(d.ref)]}, fix.z[long(i)]});
+    }
+    const bool same = found.size() == pending_.size() &&
+                      std::equal(found.begin(), found.end(), pending_.begin(),
+                                 [](const HeldDd& x, const HeldDd& y) {
+                                   return x.a == y.a && x.b == y.b && x.z == y.z;
+                                 });
+    pending_count_ = same ? pending_count_ + 1 : 1;
+    pending_ = found;
+    if (pending_count_ < kWarConfirmUpdates) {
+      fix.accepted = false;
+      ar.reason = "confirming";
+    }
+  } else {
+    pending_.clear();
+    pending_count_ = 0;
+  }
   if (fix.accepted)
     for (size_t i = 0; i < fix.rows.size(); ++i) {
       const Dd& d = dds[size_t(fix.rows[i])];
@@ -178,15 +232,14 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       if (held.known(d.child, d.ref, &zh) && std::abs(zh - fix.z[long(i)]) > 0.5) conflict = true;
       take(d, fix.z[long(i)]);
     }
+  // The held DDs at this node (validated earlier) join the set.
   if (!conflict)
     for (const Dd& d : dds) {
       double zh = 0.0;
       if (held.known(d.child, d.ref, &zh)) take(d, zh);
     }
-  if (chosen.empty()) {
-    if (conflict) held_.clear();
-    return;
-  }
+  if (conflict) held_.clear();
+  if (chosen.empty()) return;
 
   // Fixed solve with the set held at the newest node; validated against the float χ².
   std::vector<std::tuple<StateBlocks, double, double, std::vector<double>>> saved;

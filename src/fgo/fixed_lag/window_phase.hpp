@@ -111,8 +111,10 @@ class WindowPhase {
   std::vector<double> offset_cyc_, last_row_t_s_;
   std::vector<long> tie_index_;
   std::deque<PhaseNodeRecord> records_;
-  std::vector<HeldDd> held_;  // validated at the last update
-  size_t hold_factors_ = 0;   // hold factors at the end of the newest node's factors
+  std::vector<HeldDd> held_;     // validated at the last update
+  std::vector<HeldDd> pending_;  // the search's set awaiting confirmation
+  int pending_count_ = 0;
+  size_t hold_factors_ = 0;  // hold factors at the end of the newest node's factors
   std::vector<double> newest_elevation_rad_;  // per slot at the newest node
   std::vector<std::string> newest_group_;
   // Within add_epoch: the rows continuing their slot's arc, and the newest node's covariance

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Carrier phase in the fixed-lag TC (docs/fgo.md "Carrier phase in the fixed lag"), seeds 1..N:
+# `plnav simulate` of examples/parking_lot and examples/parking_garage, then `plnav run` of the
+# simulated experiment with `fgo: {tc_solver: fixed-lag, tight: {carrier_phase: true}}` (the
+# TC row is the fixed lag's causal output, the `fixed` flag of each node as the newest), scored
+# against truth.csv (antenna) by bench/tc_phase_fl_eval.py: fix rate from 30 s, 3D MAE over the
+# fixed epochs, wrong fixes (fixed and > 0.10 m off), the re-fix time after each stretch with
+# fewer than 4 signals. The estimator is told none of the simulator's values. Prints figures;
+# not a test (~1 min per seed and scenario).
+#
+#   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
+#   (defaults: 20, build/plnav, GPS+2PL)
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+seeds="${1:-20}"
+plnav="$(realpath "${2:-$here/../build/plnav}")"
+shift $(( $# >= 2 ? 2 : $# ))
+configs=("$@")
+[[ ${#configs[@]} -eq 0 ]] && configs=(GPS+2PL)
+[[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
+ex="$(realpath "$here/../examples")"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+for name in parking_lot parking_garage; do
+  sc="$tmp/$name.yaml"
+  sed -E "s#^nav_file: (.*)#nav_file: $ex/$name/\1#" "$ex/$name/scenario.yaml" > "$sc"
+  for seed in $(seq 1 "$seeds"); do
+    d="$tmp/$name/$seed"
+    "$plnav" simulate "$sc" --out "$d" --seed "$seed" > /dev/null 2>&1
+    python3 - "$d/experiment.yaml" "${configs[@]}" <<'PY'
+import sys, yaml
+p, keep = sys.argv[1], set(sys.argv[2:])
+e = yaml.safe_load(open(p))
+e['configurations'] = [c for c in e['configurations'] if c['name'] in keep]
+e['fgo'] = {'tc': True, 'tc_solver': 'fixed-lag', 'ablations': False,
+            'tight': {'carrier_phase': True}}
+e['outputs'] = {'plots': False, 'kml': False}
+yaml.safe_dump(e, open(p, 'w'), sort_keys=False)
+PY
+    "$plnav" run "$d/experiment.yaml" --out "$d/out" > "$d/run.log" 2>&1 || {
+      echo "$name seed $seed: plnav run failed:"; tail -3 "$d/run.log"; continue; }
+    for cfg in "${configs[@]}"; do
+      echo "$name $cfg seed=$seed $(python3 "$here/tc_phase_fl_eval.py" "$d/out/${cfg}_tc.csv" \
+        "$d/truth.csv") $(grep -o 'fixed lag: [^;]*; gap returns [^;]*new arcs' "$d/run.log" |
+        head -1 | tr ' ' '_')"
+    done
+  done
+done
