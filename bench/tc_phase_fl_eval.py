@@ -2,11 +2,11 @@
 """Scores a fixed-lag TC + carrier-phase trajectory (<cfg>_tc.csv of `plnav run`, causal states,
 `fixed` column) against the simulated truth.csv (antenna): fix rate from t0 + 30 s, 3D MAE over
 the fixed epochs, wrong fixes (labelled fixed and > 0.10 m off), and the re-fix time after each
-stretch with fewer than 4 signals (from the first epoch with >= 4 signals again to the first
-fixed epoch; `signals_used` counts the pseudoranges, and every phase row has one, so it bounds
-the phase signals from above). Prints one line of key=value; used by bench/tc_phase_fl_seeds.sh.
+blocked stretch: from its end (seconds after the first epoch, given by the caller from the
+scenario's sky mask; only for scoring) to the first fixed epoch ('inf': none). Prints one line
+of key=value; used by bench/tc_phase_fl_seeds.sh.
 
-  tc_phase_fl_eval.py TC_CSV TRUTH_CSV
+  tc_phase_fl_eval.py TC_CSV TRUTH_CSV [STRETCH_END_S ...]
 """
 import csv
 import math
@@ -40,27 +40,15 @@ def main():
         return
     t0 = pts[0][0]
     late = [p for p in pts if p[0] >= t0 + 30.0]
+    late60 = [p for p in pts if p[0] >= t0 + 60.0]
     fixed = [p for p in late if p[2]]
     wrong = [p for p in pts if p[2] and p[1] > 0.10]
     mae = sum(p[1] for p in fixed) / len(fixed) if fixed else float('nan')
-    # Re-fix after each stretch with < 4 signals (after the first 30 s).
     refix = []
-    i = 0
-    while i < len(pts):
-        if pts[i][3] < 4 and pts[i][0] >= t0 + 30.0:
-            j = i
-            while j < len(pts) and pts[j][3] < 4:
-                j += 1
-            if j >= len(pts):
-                break
-            back = pts[j][0]
-            k = j
-            while k < len(pts) and not pts[k][2]:
-                k += 1
-            refix.append(pts[k][0] - back if k < len(pts) else float('inf'))
-            i = j
-        else:
-            i += 1
+    for end_s in (float(x) for x in sys.argv[3:]):
+        after = [p[0] for p in pts if p[0] >= t0 + end_s - 1e-6 and p[2]]
+        refix.append(after[0] - (t0 + end_s) if after else float('inf'))
+    print('fix_rate_60={:.3f} '.format(sum(p[2] for p in late60) / max(1, len(late60))), end='')
     print('epochs={} late={} fixed_late={} fix_rate={:.3f} mae_fixed_m={:.4f} wrong={} '
           'max_fixed_err_m={:.4f} refix_s={}'.format(
               len(pts), len(late), len(fixed), len(fixed) / max(1, len(late)), mae, len(wrong),

@@ -4,9 +4,10 @@
 # simulated experiment with `fgo: {tc_solver: fixed-lag, tight: {carrier_phase: true}}` (the
 # TC row is the fixed lag's causal output, the `fixed` flag of each node as the newest), scored
 # against truth.csv (antenna) by bench/tc_phase_fl_eval.py: fix rate from 30 s, 3D MAE over the
-# fixed epochs, wrong fixes (fixed and > 0.10 m off), the re-fix time after each stretch with
-# fewer than 4 signals. The estimator is told none of the simulator's values. Prints figures;
-# not a test (~1 min per seed and scenario).
+# fixed epochs, wrong fixes (fixed and > 0.10 m off), and for the garage the re-fix time after
+# its blocked stretches end (file times 80, 105 and 125 s: drive 50, 75, 95 s of its
+# rover_sky_mask; the last one ends the 3-signal stretch). The estimator is told none of the
+# simulator's values. Prints figures; not a test (a few seconds per seed and scenario).
 #
 #   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
 #   (defaults: 20, build/plnav, GPS+2PL)
@@ -22,6 +23,7 @@ ex="$(realpath "$here/../examples")"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
+declare -A ends=([parking_lot]="" [parking_garage]="80 105 125")
 for name in parking_lot parking_garage; do
   sc="$tmp/$name.yaml"
   sed -E "s#^nav_file: (.*)#nav_file: $ex/$name/\1#" "$ex/$name/scenario.yaml" > "$sc"
@@ -42,7 +44,7 @@ PY
       echo "$name seed $seed: plnav run failed:"; tail -3 "$d/run.log"; continue; }
     for cfg in "${configs[@]}"; do
       echo "$name $cfg seed=$seed $(python3 "$here/tc_phase_fl_eval.py" "$d/out/${cfg}_tc.csv" \
-        "$d/truth.csv") $(grep -o 'fixed lag: [^;]*; gap returns [^;]*new arcs' "$d/run.log" |
+        "$d/truth.csv" ${ends[$name]}) $(grep -o 'fixed lag: [^;]*; gap returns [^;]*new arcs' "$d/run.log" |
         head -1 | tr ' ' '_')"
     done
   done

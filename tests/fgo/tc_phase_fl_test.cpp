@@ -170,9 +170,10 @@ TEST_F(TcPhaseFixedLag, FixesTheTrueDoubleDifferences) {
   const int checked = tfl_check_dd(r, d);
   std::printf(
       "TcPhaseFixedLag: %ld AR updates, %ld fixed, %ld released; %d fixed nodes (%d of %d after "
-      "15 s), 3D mean %.4f max %.4f m; %d held DDs checked\n",
+      "15 s), 3D mean %.4f max %.4f m; %d held DDs checked; update median %.2f ms, max %.2f ms\n",
       r.ar_updates, r.ar_fixed_updates, r.ar_validation_failures, s.fixed, s.fixed_after_15s,
-      s.nodes_after_15s, s.mean_m, s.max_m, checked);
+      s.nodes_after_15s, s.mean_m, s.max_m, checked, 1e3 * r.smoother.report.update_median_s,
+      1e3 * r.smoother.report.update_max_s);
   // 7 GPS DDs + 1 PL-PL DD at the end, all held and equal to the truth.
   EXPECT_EQ(checked, 8);
   // Causal: the float of one epoch (0.4 m code) cannot fix; the search passes its ratio and
