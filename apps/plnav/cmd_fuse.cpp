@@ -326,6 +326,12 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
           tr.ambiguity.accepted ? std::to_string(tr.ambiguity.fixed) + " fixed" : "not fixed",
           tr.ambiguity.reason.empty() ? "ok" : tr.ambiguity.reason, tr.ambiguity.ratio,
           tr.fixed_nodes, tr.nodes.size());
+    if (c.tight.carrier_phase && mode != "batch")
+      jump_line += fmt::format(
+          "\nplnav fuse: carrier phase (fixed lag): {} arcs, {} AR updates, {} fixed, {} released "
+          "by the validation; gap returns {} bridged, {} new arcs; {} of {} nodes fixed",
+          tr.phase_arcs, tr.ar_updates, tr.ar_fixed_updates, tr.ar_validation_failures,
+          tr.phase_bridged, tr.phase_bridge_rejected, tr.fixed_nodes, tr.nodes.size());
     s.r = std::move(tr.smoother);
     s.nodes = std::move(tr.nodes);
     s.lagged_nodes = std::move(tr.lagged_nodes);
