@@ -7,8 +7,9 @@ Per run, inside the experiment's evaluation window (from evaluation.start_s, 30 
 "after the first 30 s"): the share of epochs labelled fixed (`fixed` column of <cfg>_tc.csv),
 the 3D error over them, wrong fixes (an epoch labelled fixed more than 0.10 m off: issue 22),
 and the re-fix times: for each blocked stretch (a run of epochs with fewer than 4 signals at the
-configuration's signals with L1 phase in the rover RINEX: the GPS satellites, at most ls.max_gps
-of them as the LS path takes them, plus the configuration's PLs), the time from the first epoch
+configuration's signals with L1 phase in the rover RINEX, without the half-cycle flag, which the
+TC drops: the GPS satellites, at most ls.max_gps of them as the LS path takes them, plus the
+configuration's PLs), the time from the first epoch
 with 4 or more again to the first epoch labelled fixed (inf: none before the next stretch or the
 end).
 """
@@ -58,7 +59,8 @@ def tcs_pl_sats(pl_yaml):
 
 
 def tcs_signal_counts(rover_obs, max_gps, pl_sats):
-    """GPS tow -> the configuration's signals with L1C phase (GPS capped at max_gps)."""
+    """GPS tow -> the configuration's signals with L1C phase and no half-cycle flag (GPS capped
+    at max_gps)."""
     counts, gps, pls, tow, types, header = {}, {}, {}, None, {}, True
     for line in open(rover_obs):
         if header:
@@ -75,8 +77,10 @@ def tcs_signal_counts(rover_obs, max_gps, pl_sats):
         if sat[0] not in types or 'L1C' not in types[sat[0]]:
             continue
         k = types[sat[0]].index('L1C')
-        if not line[3 + 16 * k:3 + 16 * k + 14].strip():
-            continue
+        field = line[3 + 16 * k:3 + 16 * k + 16]
+        lli = field[14:15].strip()
+        if not field[:14].strip() or (lli and int(lli) & 2):
+            continue  # no phase, or the half-cycle flag: the TC drops that row
         if sat[0] == 'G':
             gps[tow] += 1
         elif sat in pl_sats:
