@@ -126,7 +126,7 @@ void add_phase_rows(std::vector<GnssEpoch>& epochs, const LsRun& run, const LsIn
           ++cnt.skipped["no_code_row"];
           continue;
         }
-        r.sigma_m = tcp_sigma_m(sat, tc.phase_sigma_m);
+        r.sigma_m = tcp_sigma_m(sat, tc.phase_sigma_m) * tc.phase_sigma_scale;
         r.elevation_rad = sat.elevation_rad;
         epochs[k].phases.push_back(r);
         ++cnt.rows;

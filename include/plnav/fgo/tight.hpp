@@ -95,12 +95,34 @@ struct TightOptions {
   /// sqrt(2)·phase_sigma_m·sqrt(1 + 1/sin²(elevation)) (RTKLIB's default error model, a = b =
   /// 0.003 m), a pseudolite the zenith value 2·phase_sigma_m. Used by the measurement path.
   double phase_sigma_m = 0.003;
+  /// Multiplies every phase sigma, as pseudorange_sigma_scale the pseudoranges': carrier
+  /// multipath comes from the same reflections as the code's, so it is correlated over the same
+  /// time, and white weights over-count its epochs. Default: the rover class's
+  /// pseudorange_sigma_scale (sqrt of the AR(1) variance factor of its multipath τ at 1 Hz).
+  double phase_sigma_scale = default_receiver_pair().pseudorange_sigma_scale;
   /// Ratio test: second-best over best squared norm of LAMBDA's candidates must reach this.
   double ar_ratio_threshold = 3.0;
   /// Partial fixing: when the full set fails the ratio test, drop the double differences of
   /// largest variance one by one down to ar_min_ambiguities and try again.
   bool ar_partial = true;
   int ar_min_ambiguities = 4;
+  /// Integer resolution per stretch (docs/fgo.md "Carrier phase"): the run is cut at the epochs
+  /// with fewer than 4 phase rows, each DD belongs to the stretch where its two arcs share most
+  /// epochs, and LAMBDA (ratio test, partial fixing) runs per stretch in time order on that
+  /// stretch's DDs conditioned on those already fixed, each accepted stretch validated by its own
+  /// fixed solve. false: one LAMBDA on every DD of the run.
+  bool ar_per_stretch = true;
+  /// A node is labelled fixed with at least this many fixed DDs among its arcs (TightNodeInfo::
+  /// fixed_dd): 3 determine the position, the 4th is the redundancy through which a carrier
+  /// error (multipath, a float PL arc's pull) shows as a residual instead of a position error.
+  int fixed_min_dd = 4;
+  /// A node is labelled fixed only when the 3D formal sigma of its fixed antenna position
+  /// (sqrt of the covariance's trace, scaled by the phase variance factor) is at most this (m);
+  /// 0 = no bound (the DD count alone).
+  double fixed_max_sigma_m = 0.03;
+  /// Variance component estimation: the phase χ²/dof of the float solve (at least 1) scales the
+  /// formal covariance of the fixed positions (TightResult::phase_variance_factor).
+  bool phase_variance_factor = true;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };
@@ -120,6 +142,9 @@ struct TightNodeInfo {
   /// fixed-connected arcs at the node minus one per group); ambiguities_fixed when ≥ 3.
   int fixed_dd = 0;
   bool ambiguities_fixed = false;
+  /// 3D formal sigma (m) of the fixed antenna position with the phase variance factor; NaN
+  /// when not computed (no fixed DD, or fixed_max_sigma_m 0).
+  double fixed_sigma_3d_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// SmootherResult plus the clock states; states[k] and nodes[k] refer to the same node.
@@ -150,8 +175,15 @@ struct TightResult {
     double ratio = std::numeric_limits<double>::quiet_NaN();  ///< Of the accepted (or full) set.
     /// Why not accepted: "no_dd", "covariance_failed", "lambda: <reason>", "ratio", "validation".
     std::string reason;
+    /// Stretches (tight.ar_per_stretch; 1 without it) with DDs, and those with a fix accepted.
+    int stretches = 0, stretches_fixed = 0;
   } ambiguity;
   long fixed_nodes = 0;  ///< Nodes with TightNodeInfo::ambiguities_fixed.
+  /// Nodes with enough fixed DDs left float by tight.fixed_max_sigma_m.
+  long fixed_nodes_sigma_rejected = 0;
+  /// The phase variance factor of the float solve (χ²/dof, at least 1; 1 when
+  /// tight.phase_variance_factor is off).
+  double phase_variance_factor = 1.0;
   /// Per arc (PhaseRow::arc, first-seen order): its float and final ambiguity (cycles), its DD
   /// partner (index into phase_arc_names; -1 for a group's reference or a float-only arc) and
   /// whether N − N_partner is fixed in the final solve.

@@ -11,8 +11,8 @@
 #include <Eigen/Dense>
 
 #include "../graph/tc_phase.hpp"
+#include "batch_phase_ar.hpp"
 #include "plnav/fgo/tc_factors.hpp"
-#include "plnav/rtk/lambda.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -21,9 +21,6 @@ namespace {
 /// Sigma of a held DD ambiguity (cycles): tight enough to pin it, loose enough for the
 /// solver's conditioning (1e-3 cycle = 0.2 mm on L1).
 constexpr double kFixedDdSigma_cyc = 1e-3;
-/// A node is labelled fixed with at least this many fixed DDs among its arcs: three position
-/// unknowns per epoch.
-constexpr int kMinFixedDdPerNode = 3;
 /// The fixed solve is rejected (float kept) when its phase χ²/factor exceeds the float one by
 /// this factor plus kFixChi2Slack: a wrong integer shows as phase residuals of centimetres.
 constexpr double kFixChi2Ratio = 2.0, kFixChi2Slack = 0.5;
@@ -52,52 +49,6 @@ void bp_solve(ceres::Problem& problem, const FgoOptions& opt) {
   ceres::Solve(solver_options(opt, false), &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
-}
-
-/// The outcome of the integer search on the DD ambiguities.
-struct BpFix {
-  bool accepted = false;
-  std::vector<int> rows;  ///< DD basis rows fixed.
-  Eigen::VectorXd z;      ///< Their integers (cycles).
-  double ratio = std::numeric_limits<double>::quiet_NaN();
-  std::string reason;
-};
-
-/// LAMBDA with the ratio test on the full set; with ar_partial, the set shrinks by its
-/// largest-variance DD until the test passes or fewer than ar_min_ambiguities remain.
-BpFix bp_resolve(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const TightOptions& t) {
-  BpFix out;
-  const int m = static_cast<int>(a.size());
-  std::vector<int> order(size_t(m), 0);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int p, int q) { return Q(p, p) < Q(q, q); });
-  out.reason = "too_few";
-  for (int n = m; n >= t.ar_min_ambiguities; --n) {
-    Eigen::VectorXd as(n);
-    Eigen::MatrixXd Qs(n, n);
-    for (int i = 0; i < n; ++i) {
-      as[i] = a[order[size_t(i)]];
-      for (int j = 0; j < n; ++j)
-        Qs(i, j) = Q(order[size_t(i)], order[size_t(j)]);
-    }
-    const rtk::LambdaResult r = rtk::lambda_search(as, 0.5 * (Qs + Qs.transpose()), 2);
-    if (!r.ok) {
-      out.reason = "lambda: " + r.reason;
-    } else {
-      if (n == m || !std::isfinite(out.ratio)) out.ratio = r.ratio;
-      if (r.ratio >= t.ar_ratio_threshold) {
-        out.accepted = true;
-        out.ratio = r.ratio;
-        out.rows.assign(order.begin(), order.begin() + n);
-        out.z = r.candidates[0];
-        out.reason.clear();
-        return out;
-      }
-      out.reason = "ratio";
-    }
-    if (!t.ar_partial) break;
-  }
-  return out;
 }
 
 /// Covariance (cycles²) of the ambiguities of the arcs `used`: the band recursion with the arcs
@@ -137,6 +88,148 @@ bool bp_covariance(ceres::Problem& problem, const BatchChain& c, const NodeExtra
   return Q.allFinite();
 }
 
+/// A phase factor and the epoch it belongs to (for the per-stretch χ²).
+struct BpFactor {
+  size_t epoch = 0;
+  ceres::ResidualBlockId id = nullptr;
+};
+
+std::vector<ceres::ResidualBlockId> bp_ids(const std::vector<BpFactor>& f, size_t first = 0,
+                                           size_t last = std::numeric_limits<size_t>::max()) {
+  std::vector<ceres::ResidualBlockId> ids;
+  for (const BpFactor& x : f)
+    if (x.epoch >= first && x.epoch <= last) ids.push_back(x.id);
+  return ids;
+}
+
+/// The float DDs of the basis and their covariance (cycles²); false when the covariance fails.
+bool bp_float_dds(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
+                  const FgoOptions& opt, std::vector<double>& amb, const DdBasis& basis,
+                  Eigen::VectorXd& a_dd, Eigen::MatrixXd& Q_dd) {
+  const int m = static_cast<int>(basis.child.size());
+  std::vector<int> used;
+  for (int k = 0; k < m; ++k) {
+    used.push_back(basis.child[size_t(k)]);
+    used.push_back(basis.parent[size_t(k)]);
+  }
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  Eigen::MatrixXd Qa;
+  if (!bp_covariance(problem, c, extras, opt, amb, used, Qa)) return false;
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, static_cast<long>(used.size()));
+  a_dd.resize(m);
+  const auto col = [&](int arc) {
+    return std::lower_bound(used.begin(), used.end(), arc) - used.begin();
+  };
+  for (int k = 0; k < m; ++k) {
+    T(k, col(basis.child[size_t(k)])) = 1.0;
+    T(k, col(basis.parent[size_t(k)])) = -1.0;
+    a_dd[k] = amb[size_t(basis.child[size_t(k)])] - amb[size_t(basis.parent[size_t(k)])];
+  }
+  Q_dd = T * Qa * T.transpose();
+  return true;
+}
+
+/// Per stretch in time order: LAMBDA on its DDs not yet fixed, conditioned on those fixed; an
+/// accepted set is held and solved, and kept when the stretch's phase χ²/factor passes the
+/// validation. Returns per basis row whether it is fixed; fills ar.
+std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const FgoOptions& opt,
+                                   const TightOptions& tight, const std::vector<BpStretch>& st,
+                                   const DdBasis& basis, const Eigen::VectorXd& a_dd,
+                                   const Eigen::MatrixXd& Q_dd, const std::vector<BpFactor>& f,
+                                   std::vector<double>& amb, TightResult::AmbiguityResolution& ar) {
+  const size_t m = basis.child.size();
+  std::vector<bool> fixed(m, false);
+  std::vector<int> fixed_rows;
+  std::vector<double> fixed_z;
+  ar.stretches = static_cast<int>(st.size());
+  ar.reason = st.empty() ? "no_dd" : "";
+  std::string first_reason;
+  for (const BpStretch& s : st) {
+    std::vector<int> rows;
+    for (int k : s.dd_rows)
+      if (!fixed[size_t(k)]) rows.push_back(k);
+    Eigen::VectorXd a_c;
+    Eigen::MatrixXd Q_c;
+    bp_conditional(a_dd, Q_dd, fixed_rows, fixed_z, rows, a_c, Q_c);
+    const BpFix fix = bp_resolve(a_c, Q_c, tight);
+    if (!std::isfinite(ar.ratio) || (fix.accepted && fix.ratio < ar.ratio)) ar.ratio = fix.ratio;
+    if (!fix.accepted) {
+      if (first_reason.empty()) first_reason = fix.reason;
+      continue;
+    }
+    const std::vector<ceres::ResidualBlockId> ids = bp_ids(f, s.first_epoch, s.last_epoch);
+    const double chi2_before = chi2_per_factor(problem, ids);
+    std::vector<ceres::ResidualBlockId> held;
+    for (size_t i = 0; i < fix.rows.size(); ++i) {
+      const int k = rows[size_t(fix.rows[i])];
+      held.push_back(problem.AddResidualBlock(
+          new AmbiguityDifferenceFactor(fix.z[static_cast<long>(i)], kFixedDdSigma_cyc), nullptr,
+          &amb[size_t(basis.child[size_t(k)])], &amb[size_t(basis.parent[size_t(k)])]));
+    }
+    const std::vector<double> amb_before = amb;
+    bp_solve(problem, opt);
+    if (chi2_per_factor(problem, ids) > kFixChi2Ratio * chi2_before + kFixChi2Slack) {
+      // Validation failed: this stretch's DD priors removed, solved again.
+      for (ceres::ResidualBlockId id : held)
+        problem.RemoveResidualBlock(id);
+      amb = amb_before;
+      bp_solve(problem, opt);
+      if (first_reason.empty()) first_reason = "validation";
+      continue;
+    }
+    ++ar.stretches_fixed;
+    if (fix.ratio < ar.ratio || ar.stretches_fixed == 1) ar.ratio = fix.ratio;
+    for (size_t i = 0; i < fix.rows.size(); ++i) {
+      const int k = rows[size_t(fix.rows[i])];
+      fixed[size_t(k)] = true;
+      fixed_rows.push_back(k);
+      fixed_z.push_back(fix.z[static_cast<long>(i)]);
+    }
+  }
+  ar.accepted = ar.stretches_fixed > 0;
+  ar.fixed = static_cast<int>(fixed_rows.size());
+  if (!ar.accepted && ar.reason.empty())
+    ar.reason = first_reason.empty() ? "too_few" : first_reason;
+  return fixed;
+}
+
+/// The labels: a node is fixed with at least tight.fixed_min_dd fixed DDs among its arcs and,
+/// with tight.fixed_max_sigma_m, a 3D formal sigma of its antenna position (scaled by the
+/// phase variance factor) at most that bound.
+void bp_label_nodes(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
+                    const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
+                    const TightOptions& tight, const PhaseArcs& arcs, const DdBasis& basis,
+                    const std::vector<bool>& fixed, std::vector<double>& amb, TightResult& out) {
+  std::vector<Eigen::Matrix<double, 6, 6>> poses;
+  bool have_cov = false;
+  if (tight.fixed_max_sigma_m > 0.0) {
+    std::vector<double*> globals;
+    for (double& a : amb)
+      globals.push_back(&a);
+    have_cov = band_arrow_covariances(problem, c, extras, globals, &poses, nullptr);
+  }
+  for (size_t k = 0; k < c.nodes.size(); ++k) {
+    if (c.nodes[k].fix < 0) continue;
+    TightNodeInfo& info = out.nodes[k];
+    info.fixed_dd = fixed_dd_at_epoch(epochs[size_t(c.nodes[k].fix)], arcs, basis, fixed);
+    info.ambiguities_fixed = info.fixed_dd >= tight.fixed_min_dd;
+    if (info.ambiguities_fixed && tight.fixed_max_sigma_m > 0.0) {
+      if (have_cov) {
+        const NavState s = state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m);
+        const Eigen::Matrix3d C = antenna_cov_enu(s, poses[k], opt.lever_arm_frd_m);
+        info.fixed_sigma_3d_m = std::sqrt(std::max(0.0, C.trace() * out.phase_variance_factor));
+      }
+      // Without a covariance (band recursion refused) no node is labelled fixed.
+      if (!(info.fixed_sigma_3d_m <= tight.fixed_max_sigma_m)) {
+        info.ambiguities_fixed = false;
+        ++out.fixed_nodes_sigma_rejected;
+      }
+    }
+    out.fixed_nodes += info.ambiguities_fixed ? 1 : 0;
+  }
+}
+
 }  // namespace
 
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
@@ -157,18 +250,24 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
     problem.AddParameterBlock(&a, 1);
   out.phase_arcs = static_cast<int>(arcs.arcs.size());
 
-  std::vector<ceres::ResidualBlockId> ids;
+  std::vector<BpFactor> factors;
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0) continue;
-    for (AttachedFactor& f :
-         make_phase_factors(epochs[size_t(c.nodes[k].fix)], arcs, c.origin_ecef_m, opt, loss))
-      ids.push_back(attach(std::move(f), k));
-    out.nodes[k].phases = static_cast<int>(epochs[size_t(c.nodes[k].fix)].phases.size());
+    const size_t e = size_t(c.nodes[k].fix);
+    for (AttachedFactor& f : make_phase_factors(epochs[e], arcs, c.origin_ecef_m, opt, loss))
+      factors.push_back({e, attach(std::move(f), k)});
+    out.nodes[k].phases = static_cast<int>(epochs[e].phases.size());
     out.phase_factors += out.nodes[k].phases;
   }
   bp_solve(problem, opt);
+  const std::vector<ceres::ResidualBlockId> ids = bp_ids(factors);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
   out.phase_chi2_per_factor = out.phase_chi2_float;
+  // Variance component estimation: χ² over its redundancy (the factors less one ambiguity per
+  // arc), never below 1 (the label bound only ever gets stricter).
+  const double dof = double(ids.size()) - double(arcs.arcs.size());
+  if (tight.phase_variance_factor && dof > 0.0)
+    out.phase_variance_factor = std::max(1.0, out.phase_chi2_float * double(ids.size()) / dof);
   for (const PhaseArc& a : arcs.arcs)
     out.phase_arc_names.push_back(a.name);
   out.arc_ambiguity_float_cyc = amb;
@@ -176,81 +275,32 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   out.arc_partner.assign(amb.size(), -1);
   out.arc_fixed.assign(amb.size(), false);
 
-  // The DD basis and the float DD ambiguities with their covariance.
   TightResult::AmbiguityResolution& ar = out.ambiguity;
   ar.attempted = true;
   choose_dd_tree(arcs);
   const DdBasis basis = dd_basis(arcs);
   for (size_t i = 0; i < arcs.arcs.size(); ++i)
     out.arc_partner[i] = arcs.arcs[i].parent;
-  const int m = static_cast<int>(basis.child.size());
-  ar.double_differences = m;
-  if (m == 0) {
+  ar.double_differences = static_cast<int>(basis.child.size());
+  if (basis.child.empty()) {
     ar.reason = "no_dd";
     return;
   }
-  std::vector<int> used;
-  for (int k = 0; k < m; ++k) {
-    used.push_back(basis.child[size_t(k)]);
-    used.push_back(basis.parent[size_t(k)]);
-  }
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  Eigen::MatrixXd Qa;
-  if (!bp_covariance(problem, c, extras, opt, amb, used, Qa)) {
+  Eigen::VectorXd a_dd;
+  Eigen::MatrixXd Q_dd;
+  if (!bp_float_dds(problem, c, extras, opt, amb, basis, a_dd, Q_dd)) {
     ar.reason = "covariance_failed";
     return;
   }
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, static_cast<long>(used.size()));
-  Eigen::VectorXd a_dd(m);
-  const auto col = [&](int arc) {
-    return std::lower_bound(used.begin(), used.end(), arc) - used.begin();
-  };
-  for (int k = 0; k < m; ++k) {
-    T(k, col(basis.child[size_t(k)])) = 1.0;
-    T(k, col(basis.parent[size_t(k)])) = -1.0;
-    a_dd[k] = amb[size_t(basis.child[size_t(k)])] - amb[size_t(basis.parent[size_t(k)])];
-  }
-  const BpFix fix = bp_resolve(a_dd, T * Qa * T.transpose(), tight);
-  ar.ratio = fix.ratio;
-  ar.reason = fix.reason;
-  std::vector<bool> fixed(size_t(m), false);
-  if (fix.accepted) {
-    std::vector<ceres::ResidualBlockId> held;
-    for (size_t i = 0; i < fix.rows.size(); ++i) {
-      const int k = fix.rows[i];
-      fixed[size_t(k)] = true;
-      held.push_back(problem.AddResidualBlock(
-          new AmbiguityDifferenceFactor(fix.z[static_cast<long>(i)], kFixedDdSigma_cyc), nullptr,
-          &amb[size_t(basis.child[size_t(k)])], &amb[size_t(basis.parent[size_t(k)])]));
-    }
-    const std::vector<double> amb_float = amb;
-    bp_solve(problem, opt);
-    const double chi2 = chi2_per_factor(problem, ids);
-    if (chi2 > kFixChi2Ratio * out.phase_chi2_float + kFixChi2Slack) {
-      // Validation failed: the float solution stays (the DD priors removed, solved again).
-      for (ceres::ResidualBlockId id : held)
-        problem.RemoveResidualBlock(id);
-      amb = amb_float;
-      bp_solve(problem, opt);
-      ar.reason = "validation";
-      std::fill(fixed.begin(), fixed.end(), false);
-    } else {
-      ar.accepted = true;
-      ar.fixed = static_cast<int>(fix.rows.size());
-      out.phase_chi2_per_factor = chi2;
-      for (int k : fix.rows)
-        out.arc_fixed[size_t(basis.child[size_t(k)])] = true;
-    }
-    out.arc_ambiguity_cyc = amb;
-  }
-  for (size_t k = 0; k < n; ++k) {
-    if (c.nodes[k].fix < 0 || !ar.accepted) continue;
-    TightNodeInfo& info = out.nodes[k];
-    info.fixed_dd = fixed_dd_at_epoch(epochs[size_t(c.nodes[k].fix)], arcs, basis, fixed);
-    info.ambiguities_fixed = info.fixed_dd >= kMinFixedDdPerNode;
-    out.fixed_nodes += info.ambiguities_fixed ? 1 : 0;
-  }
+  const std::vector<BpStretch> st = bp_stretches(epochs, arcs, basis, tight.ar_per_stretch);
+  const std::vector<bool> fixed =
+      bp_fix_stretches(problem, opt, tight, st, basis, a_dd, Q_dd, factors, amb, ar);
+  if (!ar.accepted) return;
+  out.phase_chi2_per_factor = chi2_per_factor(problem, ids);
+  out.arc_ambiguity_cyc = amb;
+  for (size_t k = 0; k < fixed.size(); ++k)
+    if (fixed[k]) out.arc_fixed[size_t(basis.child[k])] = true;
+  bp_label_nodes(problem, c, extras, epochs, opt, tight, arcs, basis, fixed, amb, out);
 }
 
 }  // namespace plnav::fgo::detail

@@ -193,6 +193,10 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
            "per-receiver zenith phase sigma: a satellite's single difference gets "
            "`sqrt(2)·σ·sqrt(1 + 1/sin²el)` (RTKLIB's default a = b = 0.003 m), a PL the "
            "zenith value `2σ`");
+  v.number("phase_sigma_scale", t.phase_sigma_scale, between(kMinSigmaScale, kMaxSigmaScale), "",
+           "multiplies every phase sigma: carrier multipath is correlated over the code's "
+           "multipath τ, so the same `sqrt(coth(1 s/(2τ)))` as `pseudorange_sigma_scale` "
+           "(\"Carrier phase\"); default the class's");
   v.number("ar_ratio_threshold", t.ar_ratio_threshold, between(1.0, 1000.0), "",
            "ratio test of the integer fix: second-best / best squared norm");
   v.boolean("ar_partial", t.ar_partial,
@@ -200,6 +204,19 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "test passes");
   v.integer("ar_min_ambiguities", t.ar_min_ambiguities, 1, 1000, "",
             "fewest double differences a (partial) fix may have");
+  v.boolean("ar_per_stretch", t.ar_per_stretch,
+            "integer resolution per stretch between the epochs with fewer than 4 phase rows, "
+            "in time order, each conditioned on the DDs already fixed (\"Carrier phase\"); "
+            "`false`: one LAMBDA on every DD of the run");
+  v.integer("fixed_min_dd", t.fixed_min_dd, 1, 1000, "",
+            "fewest fixed double differences among an epoch's arcs for its label `fixed`: 3 "
+            "fix the position, the 4th is the redundancy that shows a carrier error");
+  v.number("fixed_max_sigma_m", t.fixed_max_sigma_m, between(0.0, 100.0), "m",
+           "an epoch is labelled fixed only when the 3D formal sigma of its fixed position "
+           "(with the phase variance factor) is at most this; 0 = no bound");
+  v.boolean("phase_variance_factor", t.phase_variance_factor,
+            "scale the fixed positions' formal covariance by the float solve's phase χ²/dof "
+            "(at least 1)");
 }
 
 }  // namespace

@@ -28,9 +28,16 @@ void TightOptions::validate() const {
   positive(doppler_sigma_m_s, "doppler_sigma_m_s");
   positive(pseudorange_sigma_scale, "pseudorange_sigma_scale");
   positive(phase_sigma_m, "phase_sigma_m");
+  positive(phase_sigma_scale, "phase_sigma_scale");
   if (!(ar_ratio_threshold >= 1.0) || !std::isfinite(ar_ratio_threshold))
     throw InputError("fuse: tight.ar_ratio_threshold must be a finite number >= 1 (got " +
                      std::to_string(ar_ratio_threshold) + ")");
+  if (!(fixed_max_sigma_m >= 0.0) || !std::isfinite(fixed_max_sigma_m))
+    throw InputError("fuse: tight.fixed_max_sigma_m must be a finite number >= 0 (got " +
+                     std::to_string(fixed_max_sigma_m) + ")");
+  if (fixed_min_dd < 1)
+    throw InputError("fuse: tight.fixed_min_dd must be >= 1 (got " + std::to_string(fixed_min_dd) +
+                     ")");
   if (ar_min_ambiguities < 1)
     throw InputError("fuse: tight.ar_min_ambiguities must be >= 1 (got " +
                      std::to_string(ar_min_ambiguities) + ")");
