@@ -250,6 +250,63 @@ TEST_F(TcPhase, UndetectedSlipIsNotAWrongFix) {
   EXPECT_LT(fixed.max_m, 0.10);
 }
 
+/// A blocked stretch: in epochs [from, to) only the transmitters `keep` are seen (code and
+/// phase); from `to` on every other transmitter is back on a new arc ("/2") with a new integer,
+/// as a re-acquired track.
+void tcp_block(TcpData& d, int from, int to, const std::vector<std::string>& keep) {
+  const auto kept = [&](const std::string& id) {
+    return std::find(keep.begin(), keep.end(), id) != keep.end();
+  };
+  for (int k = from; k < static_cast<int>(d.epochs.size()); ++k) {
+    GnssEpoch& e = d.epochs[size_t(k)];
+    if (k < to) {
+      std::erase_if(e.pseudoranges, [&](const PseudorangeRow& p) { return !kept(p.signal); });
+      std::erase_if(e.phases, [&](const PhaseRow& r) { return !kept(r.signal); });
+      continue;
+    }
+    for (PhaseRow& r : e.phases) {
+      if (kept(r.signal)) continue;
+      const std::string arc = r.signal + "/1/2";
+      const double jump_cyc = 1000.0 + 37.0 * double(r.signal.back() - '0');  // new integer
+      r.arc = arc;
+      r.observed_m += kTcpLambdaL1_m * jump_cyc;
+      d.arcs[arc].n_cyc = d.arcs[r.signal + "/1/1"].n_cyc + jump_cyc;
+    }
+  }
+}
+
+TEST_F(TcPhase, EveryStretchIsFixedAgainAfterABlockedOne) {
+  // Epochs 25..34 see only G01, G02 and PL01 (3 signals); after them every other track is a
+  // new arc. The DDs of the second stretch are fixed in their own LAMBDA, conditioned on the
+  // first stretch's, and its epochs are labelled fixed from the first epoch back.
+  TcpData d = tcp_make(traj, sky, t0, 61, {}, 15);
+  tcp_block(d, 25, 35, {"G01", "G02", "PL01"});
+  const TightResult r = run_batch_tight(imu, d.epochs, init, opt, tight);
+  tcp_check_dd(r, d);  // every fixed DD equals the truth
+  const TcpErrors fixed = tcp_errors(traj, r, true);
+  std::printf(
+      "TcPhase stretches: %d of %d stretches fixed, %d of %d DD, %ld fixed nodes, max %.4f\n",
+      r.ambiguity.stretches_fixed, r.ambiguity.stretches, r.ambiguity.fixed,
+      r.ambiguity.double_differences, r.fixed_nodes, fixed.max_m);
+  ASSERT_TRUE(r.ambiguity.accepted) << r.ambiguity.reason;
+  EXPECT_EQ(r.ambiguity.stretches, 2);
+  EXPECT_EQ(r.ambiguity.stretches_fixed, 2);
+  // Every node outside the blocked epochs is fixed (fixed_dd: 7 GPS + 1 PL DD before, the same
+  // after on the new arcs); the 10 blocked nodes have 1 DD each and stay float.
+  for (size_t k = 0; k < r.nodes.size(); ++k) {
+    const double dt = r.smoother.states[k].t_s - t0;
+    const bool blocked = dt > 24.5 && dt < 34.5;
+    EXPECT_EQ(r.nodes[k].ambiguities_fixed, !blocked) << "node at " << dt << " s";
+  }
+  // The clean case's bound (FloatConverges...: 4 sigma of the fixed position).
+  EXPECT_LT(fixed.max_m, 0.04);
+  // One LAMBDA over the run's DDs (the former rule) is the ablation: it must not do better.
+  tight.ar_per_stretch = false;
+  const TightResult joint = run_batch_tight(imu, d.epochs, init, opt, tight);
+  EXPECT_EQ(joint.ambiguity.stretches, 1);
+  EXPECT_LE(joint.fixed_nodes, r.fixed_nodes);
+}
+
 TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   double pose[7] = {1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0};  // identity attitude
   double clock[2] = {5.0, 0.3};
@@ -363,6 +420,12 @@ TEST_F(TcPhase, BadPhaseRowIsRefused) {
   d.epochs[3].phases[0].wavelength_m = 0.0;
   EXPECT_THROW(run_batch_tight(imu, d.epochs, init, opt, tight), InputError);
   tight.ar_ratio_threshold = 0.5;
+  EXPECT_THROW(tight.validate(), InputError);
+  tight.ar_ratio_threshold = 3.0;
+  tight.fixed_max_sigma_m = -0.01;
+  EXPECT_THROW(tight.validate(), InputError);
+  tight.fixed_max_sigma_m = 0.03;
+  tight.fixed_min_dd = 0;
   EXPECT_THROW(tight.validate(), InputError);
 }
 
