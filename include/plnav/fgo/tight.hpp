@@ -113,9 +113,9 @@ struct TightOptions {
   /// fixed solve. false: one LAMBDA on every DD of the run.
   bool ar_per_stretch = true;
   /// A node is labelled fixed with at least this many fixed DDs among its arcs (TightNodeInfo::
-  /// fixed_dd): 3 determine the position, the 4th is the redundancy through which a carrier
-  /// error (multipath, a float PL arc's pull) shows as a residual instead of a position error.
-  int fixed_min_dd = 4;
+  /// fixed_dd): three position unknowns. 4 asks for one redundant DD as well (docs/fgo.md
+  /// "Carrier phase": measured, no gain once fixed_max_sigma_m is on).
+  int fixed_min_dd = 3;
   /// A node is labelled fixed only when the 3D formal sigma of its fixed antenna position
   /// (sqrt of the covariance's trace, scaled by the phase variance factor) is at most this (m);
   /// 0 = no bound (the DD count alone).

@@ -209,8 +209,8 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "in time order, each conditioned on the DDs already fixed (\"Carrier phase\"); "
             "`false`: one LAMBDA on every DD of the run");
   v.integer("fixed_min_dd", t.fixed_min_dd, 1, 1000, "",
-            "fewest fixed double differences among an epoch's arcs for its label `fixed`: 3 "
-            "fix the position, the 4th is the redundancy that shows a carrier error");
+            "fewest fixed double differences among an epoch's arcs for its label `fixed` (3: the "
+            "position's unknowns)");
   v.number("fixed_max_sigma_m", t.fixed_max_sigma_m, between(0.0, 100.0), "m",
            "an epoch is labelled fixed only when the 3D formal sigma of its fixed position "
            "(with the phase variance factor) is at most this; 0 = no bound");
