@@ -95,11 +95,13 @@ struct TightOptions {
   /// sqrt(2)·phase_sigma_m·sqrt(1 + 1/sin²(elevation)) (RTKLIB's default error model, a = b =
   /// 0.003 m), a pseudolite the zenith value 2·phase_sigma_m. Used by the measurement path.
   double phase_sigma_m = 0.003;
-  /// Multiplies every phase sigma, as pseudorange_sigma_scale the pseudoranges': carrier
-  /// multipath comes from the same reflections as the code's, so it is correlated over the same
-  /// time, and white weights over-count its epochs. Default: the rover class's
-  /// pseudorange_sigma_scale (sqrt of the AR(1) variance factor of its multipath τ at 1 Hz).
-  double phase_sigma_scale = default_receiver_pair().pseudorange_sigma_scale;
+  /// Multiplies every phase sigma. Carrier multipath comes from the same reflections as the
+  /// code's and is correlated over the same time, so white weights over-count its epochs; the
+  /// rover class's pseudorange_sigma_scale (5.48 for ublox) makes the covariance consistent
+  /// (NEES ~5 instead of ~75) and, with fixed_max_sigma_m, removes every wrong fix of the
+  /// 20-seed campaign, at the cost of the fixed share (docs/fgo.md "Carrier phase"). Default 1:
+  /// the parking-lot figures of issue 22 (>= 90 % fixed) hold only unscaled.
+  double phase_sigma_scale = 1.0;
   /// Ratio test: second-best over best squared norm of LAMBDA's candidates must reach this.
   double ar_ratio_threshold = 3.0;
   /// Partial fixing: when the full set fails the ratio test, drop the double differences of

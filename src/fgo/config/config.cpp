@@ -66,7 +66,6 @@ void apply_receiver_classes(const ReceiverPairDefaults& d, FuseConfig& c) {
   c.tight.clock_white_frequency_m_sqrt_s = d.sd_clock_white_frequency_m_sqrt_s;
   c.tight.clock_random_walk_frequency_m_s_sqrt_s = d.sd_clock_random_walk_frequency_m_s_sqrt_s;
   c.tight.pseudorange_sigma_scale = d.pseudorange_sigma_scale;
-  c.tight.phase_sigma_scale = d.pseudorange_sigma_scale;
 }
 
 void apply_undifferenced_defaults(const ReceiverClass& rover,

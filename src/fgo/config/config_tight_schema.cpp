@@ -194,9 +194,10 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
            "`sqrt(2)·σ·sqrt(1 + 1/sin²el)` (RTKLIB's default a = b = 0.003 m), a PL the "
            "zenith value `2σ`");
   v.number("phase_sigma_scale", t.phase_sigma_scale, between(kMinSigmaScale, kMaxSigmaScale), "",
-           "multiplies every phase sigma: carrier multipath is correlated over the code's "
-           "multipath τ, so the same `sqrt(coth(1 s/(2τ)))` as `pseudorange_sigma_scale` "
-           "(\"Carrier phase\"); default the class's");
+           "multiplies every phase sigma; the class's `pseudorange_sigma_scale` (ublox 5.48: "
+           "carrier multipath correlated over the code's τ) gives a consistent covariance and, "
+           "with `fixed_max_sigma_m`, no wrong fix, at a lower fixed share (\"Carrier "
+           "phase\")");
   v.number("ar_ratio_threshold", t.ar_ratio_threshold, between(1.0, 1000.0), "",
            "ratio test of the integer fix: second-best / best squared norm");
   v.boolean("ar_partial", t.ar_partial,
