@@ -21,6 +21,7 @@ namespace {
 constexpr double kTcgWrongFixM = 0.10;  // issue 22: a fixed epoch > 0.10 m off is wrong
 constexpr double kTcgRefixS = 5.0;      // issue 22: re-fixed within 5 s
 constexpr int kTcgMaxGps = 4;           // the example's ls.max_gps: the GPS signals the TC uses
+constexpr double kTcgSkipS = 30.0;      // scored after the first 30 s (the example's evaluation)
 
 struct TcgScore {
   int fixed = 0, wrong = 0;
@@ -66,7 +67,9 @@ TcgScore tcg_run(int seed) {
   TcgScore out;
   bool blocked = false;
   double back_s = std::numeric_limits<double>::quiet_NaN();
+  const double t0 = rec.truth.front().time.seconds();
   for (const TruthPoint& t : rec.truth) {
+    if (t.time.seconds() - t0 < kTcgSkipS) continue;  // the settling: arcs still starting
     const long long key = std::llround(t.time.seconds() * 1e3);
     const auto p = at.find(key);
     const bool fixed = p != at.end() && p->second->has_fixed && p->second->fixed;
@@ -99,8 +102,9 @@ TcgScore tcg_run(int seed) {
 }
 
 // Measured 2026-12-24 (docs/fgo.md "Carrier phase"): seeds 1, 2, 3 re-fix after 4, 3, 2 s, no
-// wrong fix, fixed epochs at most 0.058 m off, 86-88 of 151 epochs fixed; 20 seeds
-// (bench/tc_phase_seeds.sh): no wrong fix, 18 of 20 stretches re-fixed within 5 s. The bounds
+// wrong fix, fixed epochs at most 0.059 m off, 119-121 of 151 epochs fixed; 20 seeds
+// (bench/tc_phase_seeds.sh): 19 of 20 stretches re-fixed within 5 s, 38 wrong-fix epochs in 3 seeds
+// (not 1-3; none with tight.phase_sigma_scale 5.48, docs/fgo.md). The bounds
 // are the issue's (5 s, 0.10 m); "more than 30 fixed" says the fix is not refused outright.
 TEST(TcPhaseGarage, RefixedWithinFiveSecondsWithoutAWrongFix) {
   for (int seed = 1; seed <= 3; ++seed) {
