@@ -193,6 +193,11 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
            "per-receiver zenith phase sigma: a satellite's single difference gets "
            "`sqrt(2)·σ·sqrt(1 + 1/sin²el)` (RTKLIB's default a = b = 0.003 m), a PL the "
            "zenith value `2σ`");
+  v.number("phase_sigma_scale", t.phase_sigma_scale, between(kMinSigmaScale, kMaxSigmaScale), "",
+           "multiplies every phase sigma; the class's `pseudorange_sigma_scale` (ublox 5.48: "
+           "carrier multipath correlated over the code's τ) gives a consistent covariance and, "
+           "with `fixed_max_sigma_m`, no wrong fix, at a lower fixed share (\"Carrier "
+           "phase\")");
   v.number("ar_ratio_threshold", t.ar_ratio_threshold, between(1.0, 1000.0), "",
            "ratio test of the integer fix: second-best / best squared norm");
   v.boolean("ar_partial", t.ar_partial,
@@ -206,6 +211,19 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "4 sigma (\"Carrier phase in the fixed lag\")");
   v.number("phase_bridge_gap_s", t.phase_bridge_gap_s, between(0.0, 60.0), "s",
            "fixed lag: longest gap a phase_bridge may span");
+  v.boolean("ar_per_stretch", t.ar_per_stretch,
+            "integer resolution per stretch between the epochs with fewer than 4 phase rows, "
+            "in time order, each conditioned on the DDs already fixed (\"Carrier phase\"); "
+            "`false`: one LAMBDA on every DD of the run");
+  v.integer("fixed_min_dd", t.fixed_min_dd, 1, 1000, "",
+            "fewest fixed double differences among an epoch's arcs for its label `fixed` (3: the "
+            "position's unknowns)");
+  v.number("fixed_max_sigma_m", t.fixed_max_sigma_m, between(0.0, 100.0), "m",
+           "an epoch is labelled fixed only when the 3D formal sigma of its fixed position "
+           "(with the phase variance factor) is at most this; 0 = no bound");
+  v.boolean("phase_variance_factor", t.phase_variance_factor,
+            "scale the fixed positions' formal covariance by the float solve's phase χ²/dof "
+            "(at least 1)");
 }
 
 }  // namespace
