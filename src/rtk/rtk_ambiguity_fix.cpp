@@ -38,9 +38,10 @@ EngFix RtkFilter::Impl::resolve() {
   for (size_t g = 0; g < groups_.size(); ++g) {
     // Each group's AR reference: its highest fixable signal (any choice gives the same set).
     auto fixable = [&](const EngSignal& s) {
+      // A code-only signal has no arc state (state -1): test before indexing the arcs.
+      if (!s.phase || s.state < kEngPos || s.group != static_cast<int>(g)) return false;
       const EngArc& a = arcs_[s.state - kEngPos];
-      return s.phase && s.group == static_cast<int>(g) && !a.half_cycle &&
-             a.epochs >= opt_.min_lock_epochs &&
+      return !a.half_cycle && a.epochs >= opt_.min_lock_epochs &&
              (s.sat->pseudolite || s.elevation_rad >= opt_.min_fix_elevation_rad);
     };
     // Satellites before pseudolites, then the highest.
@@ -171,13 +172,17 @@ bool RtkFilter::Impl::confirm_fix(const EngFix* fix) {
     now.push_back(
         EngFixedDd{k, r, arc_number_[k], arc_number_[r], fix->z_cyc(static_cast<long>(i))});
   }
-  // Agrees: every DD of the same two arcs in both sets has the same integer.
-  bool agree = !last_fix_.empty();
+  // Agrees: the two sets share at least one DD of the same two arcs, and every shared DD has
+  // the same integer (disjoint sets, e.g. after a reference change, do not confirm each other).
+  bool agree = false;
+  bool contradicts = false;
   for (const EngFixedDd& d : now)
     for (const EngFixedDd& p : last_fix_)
-      if (d.key == p.key && d.ref_key == p.ref_key && d.arc == p.arc && d.ref_arc == p.ref_arc &&
-          d.z_cyc != p.z_cyc)
-        agree = false;
+      if (d.key == p.key && d.ref_key == p.ref_key && d.arc == p.arc && d.ref_arc == p.ref_arc) {
+        agree = true;
+        contradicts = contradicts || d.z_cyc != p.z_cyc;
+      }
+  agree = agree && !contradicts;
   fix_streak_ = agree ? fix_streak_ + 1 : 1;
   last_fix_ = std::move(now);
   if (fix_streak_ < opt_.fix_confirm_epochs) {

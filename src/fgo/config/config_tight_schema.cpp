@@ -218,12 +218,13 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   v.integer("fixed_min_dd", t.fixed_min_dd, 1, 1000, "",
             "fewest fixed double differences among an epoch's arcs for its label `fixed` (3: the "
             "position's unknowns)");
-  v.number("fixed_max_sigma_m", t.fixed_max_sigma_m, between(0.0, 100.0), "m",
-           "an epoch is labelled fixed only when the 3D formal sigma of its fixed position "
-           "(with the phase variance factor) is at most this; 0 = no bound");
+  v.number(
+      "fixed_max_sigma_m", t.fixed_max_sigma_m, between(0.0, 100.0), "m",
+      "batch: an epoch is labelled fixed only when the 3D formal sigma of its fixed position "
+      "(with the phase variance factor) is at most this; 0 = no bound; the fixed lag has none yet");
   v.boolean("phase_variance_factor", t.phase_variance_factor,
-            "scale the fixed positions' formal covariance by the float solve's phase χ²/dof "
-            "(at least 1)");
+            "batch: scale the fixed positions' formal covariance by the float solve's phase "
+            "χ²/dof (at least 1)");
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
   auto lagged_info = [&](const detail::WindowNode& n) {
     TightNodeInfo i = out.nodes[out.lagged_nodes.size()];
     i.fixed_dd = phase.on_marginalise();
-    i.ambiguities_fixed = i.phases > 0 && i.fixed_dd >= 3;
+    i.ambiguities_fixed = i.phases > 0 && i.fixed_dd >= tight.fixed_min_dd;
     i.clock_m = n.clock[0];
     i.clock_drift_m_s = n.clock[1];
     bias_info(n, i);
@@ -154,6 +154,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
       out.phase_factors += info.phases;
     }
     const auto start = std::chrono::steady_clock::now();
+    phase.begin_update();
     if (clock_seen) {
       std::string message;
       if (sw.solve(res.report, &message)) {

@@ -25,7 +25,6 @@ namespace {
 /// batch's values (src/fgo/batch/batch_phase.cpp, docs/fgo.md "Carrier phase").
 constexpr double kWarHoldSigma_cyc = 1e-3;
 constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
-constexpr int kWarMinFixedDdPerNode = 3;
 /// First fixes need a bootstrapped success rate (the ADOP approximation) of at least this, and
 /// the same integer set from the search at kWarConfirmUpdates consecutive updates. Why: on the
 /// simulated drives the code is biased by metres for tens of seconds (the start of
@@ -210,6 +209,12 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       found.push_back(
           {{d.child, gen_[size_t(d.child)]}, {d.ref, gen_[size_t(d.ref)]}, fix.z[long(i)]});
     }
+    // The same set whatever order the search lists it in (it sorts by variance, which two DDs
+    // of similar variance swap from update to update).
+    std::sort(found.begin(), found.end(), [](const HeldDd& x, const HeldDd& y) {
+      return std::tie(x.a.slot, x.a.gen, x.b.slot, x.b.gen) <
+             std::tie(y.a.slot, y.a.gen, y.b.slot, y.b.gen);
+    });
     const bool same = found.size() == pending_.size() &&
                       std::equal(found.begin(), found.end(), pending_.begin(),
                                  [](const HeldDd& x, const HeldDd& y) {
@@ -271,12 +276,13 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       chosen.push_back(h);
   }
   held_ = chosen;
+  holds_in_solve_ = true;
   ar.accepted = true;
   ar.fixed = static_cast<int>(hold_factors_);
   out.phase_chi2_per_factor = chi2_fixed;
   ++out.ar_fixed_updates;
   info.fixed_dd = fixed_dd_of(records_.back().arcs, held_);
-  info.ambiguities_fixed = info.fixed_dd >= kWarMinFixedDdPerNode;
+  info.ambiguities_fixed = info.fixed_dd >= tight_.fixed_min_dd;
 }
 
 }  // namespace plnav::fgo::detail

@@ -290,7 +290,7 @@ void WindowPhase::report(SlidingWindow& sw, TightResult& out) const {
 
 int WindowPhase::on_marginalise() {
   if (records_.empty()) return 0;
-  const int n = fixed_dd_of(records_.front().arcs, held_);
+  const int n = holds_in_solve_ ? fixed_dd_of(records_.front().arcs, held_) : 0;
   records_.pop_front();
   return n;
 }

@@ -76,8 +76,12 @@ class WindowPhase {
   /// After a successful float solve: AR at the newest node, the fixed solve, its validation;
   /// fills the newest node's phase info.
   void resolve(SlidingWindow& sw, SmootherReport& report, TightResult& out, TightNodeInfo& info);
-  /// As the front node leaves the window: its fixed-DD count under the holds validated at the
-  /// last update (the lagged output's flag), and its record dropped.
+  /// Before the update's window solve: no holds are in it yet (resolve() sets them when it
+  /// fixes), so a node leaving after a solve without holds is not labelled fixed.
+  void begin_update() { holds_in_solve_ = false; }
+  /// As the front node leaves the window: its fixed-DD count under the holds validated and
+  /// applied in this update's solve (0 when the solve had none: the lagged output's flag), and
+  /// its record dropped.
   int on_marginalise();
   /// At the end of the run: per slot its last arc (TightResult::phase_arc_names), its ambiguity
   /// at the newest node (cycles, arc_ambiguity_cyc; the float field holds the same), and the
@@ -114,7 +118,8 @@ class WindowPhase {
   std::vector<HeldDd> held_;     // validated at the last update
   std::vector<HeldDd> pending_;  // the search's set awaiting confirmation
   int pending_count_ = 0;
-  size_t hold_factors_ = 0;  // hold factors at the end of the newest node's factors
+  bool holds_in_solve_ = false;  // this update's window solution has the held set applied
+  size_t hold_factors_ = 0;      // hold factors at the end of the newest node's factors
   std::vector<double> newest_elevation_rad_;  // per slot at the newest node
   std::vector<std::string> newest_group_;
   // Within add_epoch: the rows continuing their slot's arc, and the newest node's covariance
