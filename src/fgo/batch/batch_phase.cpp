@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "../band/batch_band.hpp"
+#include "../graph/phase_ar.hpp"
 #include "../graph/tc_phase.hpp"
 #include "batch_phase_ar.hpp"
 #include "plnav/core/median.hpp"
@@ -187,7 +188,7 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
     Eigen::MatrixXd Q_c;
     bp_conditional(a_dd, Q_dd, fixed_rows, fixed_z, rows, a_c, Q_c);
     auto t0 = std::chrono::steady_clock::now();
-    const BpFix fix = bp_resolve(a_c, Q_c, tight);
+    const DdIntegerFix fix = resolve_dd_integers(a_c, Q_c, tight);
     times.lambda_s += bp_since(t0);
     if (!std::isfinite(ar.ratio) || (fix.accepted && fix.ratio < ar.ratio)) ar.ratio = fix.ratio;
     if (!fix.accepted) {

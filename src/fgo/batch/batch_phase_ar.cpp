@@ -1,14 +1,10 @@
 // The integer resolution of the carrier-phase batch (batch_phase_ar.hpp; docs/fgo.md "Carrier
-// phase"): stretches, LAMBDA with the ratio test and partial fixing, conditional float DDs.
+// phase"): stretches, conditional float DDs.
 #include "batch_phase_ar.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <numeric>
 
 #include <Eigen/Dense>
-
-#include "plnav/rtk/lambda.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -41,41 +37,6 @@ std::vector<BpStretch> bp_stretches(const std::vector<GnssEpoch>& epochs, const 
   std::vector<BpStretch> out;
   for (BpStretch& s : all)
     if (!s.dd_rows.empty()) out.push_back(std::move(s));
-  return out;
-}
-
-BpFix bp_resolve(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const TightOptions& t) {
-  BpFix out;
-  const int m = static_cast<int>(a.size());
-  std::vector<int> order(size_t(m), 0);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int p, int q) { return Q(p, p) < Q(q, q); });
-  out.reason = "too_few";
-  for (int n = m; n >= t.ar_min_ambiguities; --n) {
-    Eigen::VectorXd as(n);
-    Eigen::MatrixXd Qs(n, n);
-    for (int i = 0; i < n; ++i) {
-      as[i] = a[order[size_t(i)]];
-      for (int j = 0; j < n; ++j)
-        Qs(i, j) = Q(order[size_t(i)], order[size_t(j)]);
-    }
-    const rtk::LambdaResult r = rtk::lambda_search(as, 0.5 * (Qs + Qs.transpose()), 2);
-    if (!r.ok) {
-      out.reason = "lambda: " + r.reason;
-    } else {
-      if (n == m || !std::isfinite(out.ratio)) out.ratio = r.ratio;
-      if (r.ratio >= t.ar_ratio_threshold) {
-        out.accepted = true;
-        out.ratio = r.ratio;
-        out.rows.assign(order.begin(), order.begin() + n);
-        out.z = r.candidates[0];
-        out.reason.clear();
-        return out;
-      }
-      out.reason = "ratio";
-    }
-    if (!t.ar_partial) break;
-  }
   return out;
 }
 

@@ -1,9 +1,7 @@
 #pragma once
 // Internal: the integer resolution of the carrier-phase batch (batch_phase.cpp; docs/fgo.md
-// "Carrier phase"): the stretches of a run between its blocked epochs, LAMBDA with the ratio
-// test and partial fixing, and the float DDs of a stretch conditioned on the DDs already fixed.
-#include <limits>
-#include <string>
+// "Carrier phase"): the stretches of a run between its blocked epochs and the float DDs of a
+// stretch conditioned on the DDs already fixed (the integer search: ../graph/phase_ar.hpp).
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,19 +26,6 @@ struct BpStretch {
 /// blocked epochs belongs to no stretch (float).
 std::vector<BpStretch> bp_stretches(const std::vector<GnssEpoch>& epochs, const PhaseArcs& arcs,
                                     const DdBasis& basis, bool per_stretch);
-
-/// The outcome of the integer search on a set of DD ambiguities.
-struct BpFix {
-  bool accepted = false;
-  std::vector<int> rows;  ///< Positions (into the searched set) fixed.
-  Eigen::VectorXd z;      ///< Their integers (cycles), in rows' order.
-  double ratio = std::numeric_limits<double>::quiet_NaN();
-  std::string reason;
-};
-
-/// LAMBDA with the ratio test on the full set; with ar_partial, the set shrinks by its
-/// largest-variance DD until the test passes or fewer than ar_min_ambiguities remain.
-BpFix bp_resolve(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const TightOptions& t);
 
 /// The float DDs `rows` of (a, Q) conditioned on the DDs `fixed` being the integers z_fixed:
 /// a_c = a_r − Q_rf Q_ff⁻¹ (a_f − z_f), Q_c = Q_rr − Q_rf Q_ff⁻¹ Q_fr (cycles, cycles²).

@@ -11,10 +11,8 @@
 #include <numeric>
 #include <tuple>
 
-#include <Eigen/Cholesky>
-
+#include "../graph/phase_ar.hpp"
 #include "plnav/fgo/tc_factors.hpp"
-#include "plnav/rtk/lambda.hpp"
 #include "window_phase.hpp"
 
 namespace plnav::fgo::detail {
@@ -37,67 +35,6 @@ constexpr int kWarMinFixedDdPerNode = 3;
 /// left at 2.6 m); the success rate alone removed the static-start ones only.
 constexpr double kWarMinSuccessRate = 0.999;
 constexpr int kWarConfirmUpdates = 5;
-
-struct WarFix {
-  bool accepted = false;
-  std::vector<int> rows;
-  Eigen::VectorXd z;
-  double ratio = std::numeric_limits<double>::quiet_NaN();
-  std::string reason;
-};
-
-/// Success rate of integer bootstrapping, approximated by the ADOP (Teunissen): P ≈ (2Φ(1 /
-/// (2·ADOP)) − 1)^n, ADOP = det(Q)^(1/(2n)) cycles (invariant under LAMBDA's decorrelation).
-double war_success_rate(const Eigen::MatrixXd& Q) {
-  Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (Q + Q.transpose()));
-  if (llt.info() != Eigen::Success) return 0.0;
-  const long n = Q.rows();
-  double log_det = 0.0;
-  for (long i = 0; i < n; ++i)
-    log_det += 2.0 * std::log(llt.matrixL()(i, i));
-  const double adop = std::exp(log_det / (2.0 * static_cast<double>(n)));
-  const double p1 = std::erf(1.0 / (2.0 * adop) / std::sqrt(2.0));  // 2Φ(x) − 1 = erf(x/√2)
-  return std::pow(p1, static_cast<double>(n));
-}
-
-/// LAMBDA with the ratio test; with ar_partial the set shrinks by its largest-variance DD down
-/// to ar_min_ambiguities (the batch's rule).
-WarFix war_search(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q, const TightOptions& t) {
-  WarFix out;
-  const int m = static_cast<int>(a.size());
-  std::vector<int> order(size_t(m), 0);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int p, int q) { return Q(p, p) < Q(q, q); });
-  out.reason = "too_few";
-  for (int n = m; n >= t.ar_min_ambiguities; --n) {
-    Eigen::VectorXd as(n);
-    Eigen::MatrixXd Qs(n, n);
-    for (int i = 0; i < n; ++i) {
-      as[i] = a[order[size_t(i)]];
-      for (int j = 0; j < n; ++j)
-        Qs(i, j) = Q(order[size_t(i)], order[size_t(j)]);
-    }
-    const rtk::LambdaResult r = rtk::lambda_search(as, 0.5 * (Qs + Qs.transpose()), 2);
-    if (!r.ok) {
-      out.reason = "lambda: " + r.reason;
-    } else {
-      if (n == m || !std::isfinite(out.ratio)) out.ratio = r.ratio;
-      const bool precise = war_success_rate(Qs) >= kWarMinSuccessRate;
-      if (r.ratio >= t.ar_ratio_threshold && !precise) out.reason = "success_rate";
-      if (r.ratio >= t.ar_ratio_threshold && precise) {
-        out.accepted = true;
-        out.ratio = r.ratio;
-        out.rows.assign(order.begin(), order.begin() + n);
-        out.z = r.candidates[0];
-        out.reason.clear();
-        return out;
-      }
-      if (out.reason != "success_rate") out.reason = "ratio";
-    }
-    if (!t.ar_partial) break;
-  }
-  return out;
-}
 
 /// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
 struct WarRelations {
@@ -167,7 +104,7 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
     if (gen_[size_t(h.a.slot)] == h.a.gen && gen_[size_t(h.b.slot)] == h.b.gen)
       held.join(h.a.slot, h.b.slot, h.z);
 
-  WarFix fix;
+  DdIntegerFix fix;
   Eigen::MatrixXd cov;
   Eigen::VectorXd a(m);
   Eigen::MatrixXd Q(m, m);
@@ -184,7 +121,7 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
         Q(i, j) = cov(ci, cj) - cov(ci, rj) - cov(ri, cj) + cov(ri, rj);
       }
     }
-    fix = war_search(a, Q, tight_);
+    fix = resolve_dd_integers(a, Q, tight_, kWarMinSuccessRate);
   } else {
     fix.reason = "covariance_failed";
   }
