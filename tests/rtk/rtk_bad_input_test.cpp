@@ -68,6 +68,31 @@ TEST(RtkBad, NoPhaseFallsBackToCode) {
   EXPECT_EQ(run.first_fix_epoch, -1);
 }
 
+TEST(RtkBad, CodeOnlySatelliteAmongPhaseSignalsIsNotFixed) {
+  // Two satellites keep their code but lose the phase at both receivers in every epoch: they
+  // have no ambiguity state, and the integer fix must skip them before it looks at their arc
+  // (the review's finding: it indexed the arcs with state -1). The rest fixes as before.
+  PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
+  const auto& p = test::eng_matrtklib_cached(dir, "G", 1);
+  auto epochs = p.epochs;
+  for (auto& e : epochs) {
+    for (size_t i = 0; i < e.sats.size() && i < 2; ++i) {
+      for (auto& g : e.sats[i].signals) {
+        g.rover.phase_cyc = std::nan("");
+        g.base.phase_cyc = std::nan("");
+      }
+    }
+  }
+  const RtkRun run = run_rtk(epochs, p.base_ecef_m, RtkOptions{});
+  ASSERT_EQ(run.epochs.size(), epochs.size());
+  EXPECT_EQ(eng_wrong_fixes(run, test::eng_matrtklib_rover()), 0);
+  // The other GPS L1 satellites still fix nearly every epoch (301/301 with all of them;
+  // measured 296 with two left code-only; bound 280 leaves room for a changed AR rule).
+  EXPECT_GT(eng_fixed(run), 280);
+  std::printf("[ RTK figure ] two code-only satellites: %ld/%zu fixed\n", eng_fixed(run),
+              run.epochs.size());
+}
+
 TEST(RtkBad, LossOfLockEveryEpochNeverWrong) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
   const auto& p = test::eng_matrtklib_cached(dir, "G", 2);
