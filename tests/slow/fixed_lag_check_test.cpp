@@ -2,12 +2,13 @@
 // per update, and the jump of the newest node beyond the IMU's reach) raises no false alarm on
 // clean runs: the shipped default over three seeds and the garage example (its canyon
 // stretches and outages), LC and TC fixed lag, GPS-only and GPS+2PL, truth start as plnav run.
+// In tests/slow: sixteen smoother runs, 20 s under the sanitizers.
 #include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
-#include "exp_fixture.hpp"
+#include "exp/exp_fixture.hpp"
 #include "plnav/exp/fgo_stage.hpp"
 #include "plnav/exp/runner.hpp"
 #include "plnav/exp/simulate_experiment.hpp"
