@@ -7,18 +7,18 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <random>
 
 #include <ceres/ceres.h>
 
 #include "drive_chain.hpp"
 #include "fgo/graph/graph.hpp"
 #include "gradient_check.hpp"
+#include "phase_sim.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/tc_factors.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
+#include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -26,176 +26,28 @@ namespace {
 using Eigen::Vector3d;
 using test::kLever;
 
-constexpr double kTcpLambdaL1_m = 299792458.0 / 1575.42e6;
-constexpr double kTcpCodeSigma_m = 0.4, kTcpPhaseSigma_m = 0.005;
+using test::kPhaseSimLambdaL1_m;
+using test::phase_sim_check_dd;
+using test::phase_sim_errors;
+using test::phase_sim_make;
+using test::PhaseSimData;
+using test::PhaseSimErrors;
 
-/// Transmitters: 8 satellites 2e7 m away (ENU directions) and 2 pseudolites near the drive.
-struct TcpSky {
-  Vector3d base;
-  std::vector<Vector3d> tx;
-  std::vector<double> el_rad;
-  std::vector<bool> pl;
-  explicit TcpSky(const Llh& origin) {
-    const Vector3d o = ecef_from_llh(origin);
-    const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
-    base = o + R * Vector3d(40.0, -25.0, 1.5);
-    const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
-                 az[8] = {0, 70, 140, 200, 250, 300, 20, 110};
-    for (int i = 0; i < 8; ++i) {
-      const double e = el[i] * kDegToRad, a = az[i] * kDegToRad;
-      tx.push_back(o +
-                   R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
-                       2.0e7);
-      el_rad.push_back(e);
-      pl.push_back(false);
-    }
-    tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
-    tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
-    for (int i = 0; i < 2; ++i) {
-      el_rad.push_back(0.0);
-      pl.push_back(true);
-    }
-  }
-};
-
-double tcp_clock_m(double t) {
-  return 120.0 + 0.8 * t;
-}
-
-/// The truth of one arc: its SD ambiguity (cycles) as observed (integer + group phase bias).
-struct TcpArcTruth {
-  double n_cyc = 0.0;
-};
-
-/// A phase slip: transmitter tx jumps by cycles from epoch k on (a new arc when split).
-struct TcpSlip {
-  int tx = -1, epoch = 0;
-  double cycles = 0.0;
-  bool split = true;
-};
-
-struct TcpData {
-  std::vector<GnssEpoch> epochs;
-  std::map<std::string, TcpArcTruth> arcs;
-};
-
-TcpData tcp_make(const Trajectory& traj, const TcpSky& sky, double t0, int n, const TcpSlip& slip,
-                 unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::uniform_int_distribution<int> ni(-50000, 50000);
-  // Receivers' phase-bias difference (cycles), one per group: not an integer.
-  const double bias_gps = 0.37, bias_pl = -0.21;
-  std::vector<double> n_int;
-  for (size_t i = 0; i < sky.tx.size(); ++i)
-    n_int.push_back(ni(gen));
-  TcpData d;
-  for (int k = 0; k < n; ++k) {
-    GnssEpoch e;
-    e.t_s = t0 + k;
-    const Vector3d p_ant = antenna_position(test::truth_state(traj, e.t_s), kLever);
-    for (size_t i = 0; i < sky.tx.size(); ++i) {
-      const bool pl = sky.pl[i];
-      const std::string id = pl ? "PL0" + std::to_string(i - 7) : "G0" + std::to_string(i + 1);
-      PseudorangeRow p;
-      p.signal = id;
-      p.pseudolite = pl;
-      p.tx_ecef_m = sky.tx[i];
-      p.constant_m = -(p.tx_ecef_m - sky.base).norm();
-      const double rho = (p.tx_ecef_m - p_ant).norm() + p.constant_m + tcp_clock_m(e.t_s - t0);
-      p.observed_m = rho + kTcpCodeSigma_m * nd(gen);
-      p.sigma_m = kTcpCodeSigma_m;
-      e.pseudoranges.push_back(p);
-      PhaseRow r;
-      r.signal = id;
-      r.pseudolite = pl;
-      r.system = pl ? 'P' : 'G';
-      r.band = 1;
-      const bool slipped = static_cast<int>(i) == slip.tx && k >= slip.epoch;
-      r.arc = id + "/1/" + (slipped && slip.split ? "2" : "1");
-      r.tx_ecef_m = p.tx_ecef_m;
-      r.constant_m = p.constant_m;
-      r.wavelength_m = kTcpLambdaL1_m;
-      r.sigma_m = kTcpPhaseSigma_m;
-      r.elevation_rad = sky.el_rad[i];
-      const double n_cyc = n_int[i] + (pl ? bias_pl : bias_gps) + (slipped ? slip.cycles : 0.0);
-      r.observed_m = rho + kTcpLambdaL1_m * n_cyc + kTcpPhaseSigma_m * nd(gen);
-      d.arcs[r.arc].n_cyc = n_cyc;
-      e.phases.push_back(r);
-    }
-    e.has_fix = true;  // an LS-like start: metres off
-    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
-    d.epochs.push_back(e);
-  }
-  return d;
-}
-
-struct TcpErrors {
-  double mean_m = 0.0, max_m = 0.0;
-  int count = 0;
-};
-
-/// Antenna errors over the nodes with fixed ambiguities (fixed_only) or all nodes.
-TcpErrors tcp_errors(const Trajectory& traj, const TightResult& r, bool fixed_only) {
-  TcpErrors e;
-  for (size_t k = 0; k < r.smoother.states.size(); ++k) {
-    if (fixed_only && !r.nodes[k].ambiguities_fixed) continue;
-    const NavState& s = r.smoother.states[k];
-    const double err =
-        (antenna_position(s, kLever) - antenna_position(test::truth_state(traj, s.t_s), kLever))
-            .norm();
-    e.mean_m += err;
-    e.max_m = std::max(e.max_m, err);
-    ++e.count;
-  }
-  if (e.count > 0) e.mean_m /= e.count;
-  return e;
-}
-
-/// Every fixed arc's DD (N − N_partner) against the truth; returns the largest float error.
-double tcp_check_dd(const TightResult& r, const TcpData& d) {
-  double worst_float = 0.0;
-  for (size_t i = 0; i < r.phase_arc_names.size(); ++i) {
-    const int p = r.arc_partner[i];
-    if (p < 0) continue;
-    const double truth =
-        d.arcs.at(r.phase_arc_names[i]).n_cyc - d.arcs.at(r.phase_arc_names[size_t(p)]).n_cyc;
-    EXPECT_NEAR(truth, std::round(truth), 1e-9) << "the DD truth is an integer";
-    const double fl = r.arc_ambiguity_float_cyc[i] - r.arc_ambiguity_float_cyc[size_t(p)];
-    worst_float = std::max(worst_float, std::abs(fl - truth));
-    if (!r.arc_fixed[i]) continue;
-    const double fx = r.arc_ambiguity_cyc[i] - r.arc_ambiguity_cyc[size_t(p)];
-    EXPECT_NEAR(fx, truth, 0.01) << r.phase_arc_names[i] << " - " << r.phase_arc_names[size_t(p)];
-  }
-  return worst_float;
-}
-
-class TcPhase : public ::testing::Test {
+class TcPhase : public test::TcDrive {
  protected:
-  void SetUp() override {
-    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 100.0);
-    t0 = traj.start_time_s();
-    init = test::truth_state(traj, t0);
-    opt = test::automotive_options();
-    tight.carrier_phase = true;
-  }
-  Trajectory traj = test::make_drive(60.0);
-  TcpSky sky{Llh{48.08, 11.64, 520.0}};
-  std::vector<ImuSample> imu;
-  double t0 = 0.0;
-  NavState init;
-  FgoOptions opt;
-  TightOptions tight;
+  TcPhase() : TcDrive(60.0, 100.0) { tight.carrier_phase = true; }
+  test::TcSky sky;
 };
 
 TEST_F(TcPhase, FloatConvergesAndFixEqualsTheTrueDoubleDifferences) {
-  const TcpData d = tcp_make(traj, sky, t0, 61, {}, 11);
+  const PhaseSimData d = phase_sim_make(traj, sky, t0, 61, {}, 11);
   const TightResult r = run_batch_tight(imu, d.epochs, init, opt, tight);
   TightOptions code_only = tight;
   code_only.carrier_phase = false;
   const TightResult c = run_batch_tight(imu, d.epochs, init, opt, code_only);
-  const double worst_float = tcp_check_dd(r, d);
-  const TcpErrors fixed = tcp_errors(traj, r, true), code = tcp_errors(traj, c, false);
+  const double worst_float = phase_sim_check_dd(r, d).worst_float_cyc;
+  const PhaseSimErrors fixed = phase_sim_errors(traj, r, true),
+                       code = phase_sim_errors(traj, c, false);
   std::printf(
       "TcPhase: %d arcs, %d DD, %d fixed, ratio %.3g, float DD error max %.3f cyc; fixed nodes "
       "%ld/%zu, 3D mean %.4f m max %.4f m; code-only mean %.3f m\n",
@@ -220,10 +72,11 @@ TEST_F(TcPhase, FloatConvergesAndFixEqualsTheTrueDoubleDifferences) {
 
 TEST_F(TcPhase, SlipStartsANewArcAndIsFixedRight) {
   // G03 slips by 7 cycles at 30 s; the detector's new arc name splits it.
-  const TcpData d = tcp_make(traj, sky, t0, 61, {2, 30, 7.0, true}, 12);
+  const PhaseSimData d =
+      phase_sim_make(traj, sky, t0, 61, {.tx = 2, .epoch = 30, .cycles = 7.0}, 12);
   const TightResult r = run_batch_tight(imu, d.epochs, init, opt, tight);
-  const double worst_float = tcp_check_dd(r, d);
-  const TcpErrors fixed = tcp_errors(traj, r, true);
+  const double worst_float = phase_sim_check_dd(r, d).worst_float_cyc;
+  const PhaseSimErrors fixed = phase_sim_errors(traj, r, true);
   std::printf(
       "TcPhase slip: %d arcs, %d fixed of %d DD, ratio %.3g, float %.3f cyc, fixed "
       "mean %.4f max %.4f m over %d nodes\n",
@@ -242,9 +95,10 @@ TEST_F(TcPhase, SlipStartsANewArcAndIsFixedRight) {
 TEST_F(TcPhase, UndetectedSlipIsNotAWrongFix) {
   // The same 7-cycle slip left in one arc: no integer fits both halves, so either the fix is
   // refused or, if accepted, the labelled epochs stay within the wrong-fix bound (0.10 m).
-  const TcpData d = tcp_make(traj, sky, t0, 61, {2, 30, 7.0, false}, 13);
+  const PhaseSimData d = phase_sim_make(
+      traj, sky, t0, 61, {.tx = 2, .epoch = 30, .cycles = 7.0, .new_arc = false}, 13);
   const TightResult r = run_batch_tight(imu, d.epochs, init, opt, tight);
-  const TcpErrors fixed = tcp_errors(traj, r, true);
+  const PhaseSimErrors fixed = phase_sim_errors(traj, r, true);
   std::printf("TcPhase undetected slip: accepted %d (%s), ratio %.3g, %d fixed nodes, max %.4f\n",
               r.ambiguity.accepted, r.ambiguity.reason.c_str(), r.ambiguity.ratio, fixed.count,
               fixed.max_m);
@@ -255,7 +109,8 @@ TEST_F(TcPhase, BandSolverWithArcBorderMatchesCeresSolve) {
   // The float and fixed solves by BandLm with the arcs as its border (G03's first arc ends at
   // 29 s, so it is eliminated inside the sweep; the held DDs couple arcs only) against
   // ceres::Solve (SPARSE_NORMAL_CHOLESKY) on the same problem: the same optimum.
-  const TcpData d = tcp_make(traj, sky, t0, 61, {2, 30, 7.0, true}, 12);
+  const PhaseSimData d =
+      phase_sim_make(traj, sky, t0, 61, {.tx = 2, .epoch = 30, .cycles = 7.0}, 12);
   const TightResult band = run_batch_tight(imu, d.epochs, init, opt, tight);
   FgoOptions ceres_opt = opt;
   ceres_opt.batch_band_solver = false;
@@ -291,40 +146,15 @@ TEST_F(TcPhase, BandSolverWithArcBorderMatchesCeresSolve) {
   EXPECT_LT(worst_m, 1e-7);
 }
 
-/// A blocked stretch: in epochs [from, to) only the transmitters `keep` are seen (code and
-/// phase); from `to` on every other transmitter is back on a new arc ("/2") with a new integer,
-/// as a re-acquired track.
-void tcp_block(TcpData& d, int from, int to, const std::vector<std::string>& keep) {
-  const auto kept = [&](const std::string& id) {
-    return std::find(keep.begin(), keep.end(), id) != keep.end();
-  };
-  for (int k = from; k < static_cast<int>(d.epochs.size()); ++k) {
-    GnssEpoch& e = d.epochs[size_t(k)];
-    if (k < to) {
-      std::erase_if(e.pseudoranges, [&](const PseudorangeRow& p) { return !kept(p.signal); });
-      std::erase_if(e.phases, [&](const PhaseRow& r) { return !kept(r.signal); });
-      continue;
-    }
-    for (PhaseRow& r : e.phases) {
-      if (kept(r.signal)) continue;
-      const std::string arc = r.signal + "/1/2";
-      const double jump_cyc = 1000.0 + 37.0 * double(r.signal.back() - '0');  // new integer
-      r.arc = arc;
-      r.observed_m += kTcpLambdaL1_m * jump_cyc;
-      d.arcs[arc].n_cyc = d.arcs[r.signal + "/1/1"].n_cyc + jump_cyc;
-    }
-  }
-}
-
 TEST_F(TcPhase, EveryStretchIsFixedAgainAfterABlockedOne) {
   // Epochs 25..34 see only G01, G02 and PL01 (3 signals); after them every other track is a
   // new arc. The DDs of the second stretch are fixed in their own LAMBDA, conditioned on the
   // first stretch's, and its epochs are labelled fixed from the first epoch back.
-  TcpData d = tcp_make(traj, sky, t0, 61, {}, 15);
-  tcp_block(d, 25, 35, {"G01", "G02", "PL01"});
+  PhaseSimData d = phase_sim_make(traj, sky, t0, 61, {}, 15);
+  test::phase_sim_block(d, 25, 35, {"G01", "G02", "PL01"});
   const TightResult r = run_batch_tight(imu, d.epochs, init, opt, tight);
-  tcp_check_dd(r, d);  // every fixed DD equals the truth
-  const TcpErrors fixed = tcp_errors(traj, r, true);
+  phase_sim_check_dd(r, d);  // every fixed DD equals the truth
+  const PhaseSimErrors fixed = phase_sim_errors(traj, r, true);
   std::printf(
       "TcPhase stretches: %d of %d stretches fixed, %d of %d DD, %ld fixed nodes, max %.4f\n",
       r.ambiguity.stretches_fixed, r.ambiguity.stretches, r.ambiguity.fixed,
@@ -358,14 +188,14 @@ TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
   d.observed_m = 321.0;
   d.constant_m = -17.0;
   d.range_scale = 1.0003;
-  d.wavelength_m = kTcpLambdaL1_m;
+  d.wavelength_m = kPhaseSimLambdaL1_m;
   d.sigma_m = 0.004;
   const SdPhaseFactor f(d, lever);
   double r = 0.0;
   const double* x[3] = {pose, clock, &amb_cyc};
   ASSERT_TRUE(f.Evaluate(x, &r, nullptr));
   const double rho = std::hypot(40.0, 3.0);
-  EXPECT_NEAR(r, (1.0003 * rho - 17.0 + 5.0 + kTcpLambdaL1_m * 1234.25 - 321.0) / 0.004, 1e-6);
+  EXPECT_NEAR(r, (1.0003 * rho - 17.0 + 5.0 + kPhaseSimLambdaL1_m * 1234.25 - 321.0) / 0.004, 1e-6);
   // Jacobians at random poses, near-field and satellite-far transmitters.
   test::Rng rng;
   for (int t = 0; t < 6; ++t) {
@@ -389,7 +219,7 @@ TEST(TcPhaseFactor, ResidualIsTheModelAndJacobiansAgreeWithNumeric) {
 }
 
 TEST_F(TcPhase, BadPhaseRowIsRefused) {
-  TcpData d = tcp_make(traj, sky, t0, 10, {}, 14);
+  PhaseSimData d = phase_sim_make(traj, sky, t0, 10, {}, 14);
   d.epochs[3].phases[0].wavelength_m = 0.0;
   EXPECT_THROW(run_batch_tight(imu, d.epochs, init, opt, tight), InputError);
   tight.ar_ratio_threshold = 0.5;
