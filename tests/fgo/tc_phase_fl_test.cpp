@@ -30,6 +30,24 @@ using test::PhaseSimErrors;
 class TcPhaseFixedLag : public test::TcDrive {
  protected:
   TcPhaseFixedLag() : TcDrive(60.0, 100.0) { tight.carrier_phase = true; }
+  /// The fixed lag over the gap case: G03 (35 deg) has no phase for 2 s from 30 s, after the
+  /// gap the detector's new arc name, its ambiguity moved by slip_cycles inside the gap.
+  struct TflGapRun {
+    TightResult r;
+    PhaseSimErrors s;  // over the fixed nodes; late: from 15 s on
+    int checked = 0;   // fixed DDs checked against the truth
+  };
+  TflGapRun run_gap(double slip_cycles, unsigned seed, const char* label) {
+    const PhaseSimData d = phase_sim_make(
+        traj, sky, t0, 61, {.tx = 2, .epoch = 30, .gap_epochs = 2, .cycles = slip_cycles}, seed);
+    TflGapRun g;
+    g.r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
+    g.s = phase_sim_errors(traj, g.r, true, t0 + 15.0);
+    g.checked = phase_sim_check_dd(g.r, d).fixed;
+    std::printf("TcPhaseFixedLag %s: bridged %ld, rejected %ld, %d fixed nodes, max %.4f m\n",
+                label, g.r.phase_bridged, g.r.phase_bridge_rejected, g.s.count, g.s.max_m);
+    return g;
+  }
   test::TcSky sky;
 };
 
@@ -63,40 +81,27 @@ TEST_F(TcPhaseFixedLag, FixesTheTrueDoubleDifferences) {
 }
 
 TEST_F(TcPhaseFixedLag, ArcBridgedAcrossAGapKeepsItsAmbiguity) {
-  // G03 (35 deg) has no phase for 2 s from 30 s; after the gap the detector's new arc name.
-  const PhaseSimData d =
-      phase_sim_make(traj, sky, t0, 61, {.tx = 2, .epoch = 30, .gap_epochs = 2}, 22);
-  const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
-  const PhaseSimErrors s = phase_sim_errors(traj, r, true, t0 + 15.0);
-  const int checked = phase_sim_check_dd(r, d).fixed;
-  std::printf("TcPhaseFixedLag bridge: bridged %ld, rejected %ld, %d fixed nodes, max %.4f m\n",
-              r.phase_bridged, r.phase_bridge_rejected, s.count, s.max_m);
-  EXPECT_EQ(r.phase_bridged, 1);
-  EXPECT_EQ(r.phase_bridge_rejected, 0);
+  const TflGapRun g = run_gap(0.0, 22, "bridge");
+  EXPECT_EQ(g.r.phase_bridged, 1);
+  EXPECT_EQ(g.r.phase_bridge_rejected, 0);
   // The bridged arc is still held at the end (its fix kept) with the true DD.
-  const auto it = std::find(r.phase_arc_names.begin(), r.phase_arc_names.end(), "G03/1/2");
-  ASSERT_NE(it, r.phase_arc_names.end());
-  EXPECT_TRUE(r.arc_fixed[size_t(it - r.phase_arc_names.begin())]);
-  EXPECT_EQ(checked, 8);
-  EXPECT_EQ(s.late_fixed, s.late_nodes);
-  EXPECT_LT(s.max_m, 0.05);
+  const auto it = std::find(g.r.phase_arc_names.begin(), g.r.phase_arc_names.end(), "G03/1/2");
+  ASSERT_NE(it, g.r.phase_arc_names.end());
+  EXPECT_TRUE(g.r.arc_fixed[size_t(it - g.r.phase_arc_names.begin())]);
+  EXPECT_EQ(g.checked, 8);
+  EXPECT_EQ(g.s.late_fixed, g.s.late_nodes);
+  EXPECT_LT(g.s.max_m, 0.05);
 }
 
 TEST_F(TcPhaseFixedLag, SlipDuringTheGapStartsANewArcWithoutAWrongFix) {
   // The same gap with a 7-cycle slip inside it: the prediction must reject the bridge.
-  const PhaseSimData d =
-      phase_sim_make(traj, sky, t0, 61, {.tx = 2, .epoch = 30, .gap_epochs = 2, .cycles = 7.0}, 23);
-  const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
-  const PhaseSimErrors s = phase_sim_errors(traj, r, true, t0 + 15.0);
-  const int checked = phase_sim_check_dd(r, d).fixed;
-  std::printf("TcPhaseFixedLag slip in gap: bridged %ld, rejected %ld, %d fixed, max %.4f m\n",
-              r.phase_bridged, r.phase_bridge_rejected, s.count, s.max_m);
-  EXPECT_EQ(r.phase_bridged, 0);
-  EXPECT_EQ(r.phase_bridge_rejected, 1);
+  const TflGapRun g = run_gap(7.0, 23, "slip in gap");
+  EXPECT_EQ(g.r.phase_bridged, 0);
+  EXPECT_EQ(g.r.phase_bridge_rejected, 1);
   // No wrong fix: every held DD (the new arc's too, once it joins) is the truth, and no epoch
   // labelled fixed is more than 0.10 m off (the wrong-fix bound).
-  EXPECT_GE(checked, 7);
-  EXPECT_LT(s.max_m, 0.10);
+  EXPECT_GE(g.checked, 7);
+  EXPECT_LT(g.s.max_m, 0.10);
 }
 
 }  // namespace
