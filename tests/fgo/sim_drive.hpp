@@ -1,6 +1,7 @@
 #pragma once
 // Simulated drives for the smoother tests: exact trajectory (plnav/imu), its IMU (exact or with
 // the MEMS error model), antenna fixes at 1 Hz (exact or with white noise), truth lookup.
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -61,6 +62,22 @@ inline double mean_antenna_error_m(const Trajectory& traj, const std::vector<Nav
     sum +=
         (antenna_position(s, kLever) - antenna_position(truth_state(traj, s.t_s), kLever)).norm();
   return sum / static_cast<double>(states.size());
+}
+
+/// The antenna velocity (ECEF, m/s) at t_s by a central difference of the exact trajectory over
+/// [ta_s, tb_s] = t_s ± 1 ms, clipped to the drive: independent of the factors' lever-arm model.
+struct AntennaVelocityCd {
+  double ta_s = 0.0, tb_s = 0.0;
+  Eigen::Vector3d v_ecef_m_s = Eigen::Vector3d::Zero();
+};
+inline AntennaVelocityCd antenna_velocity_cd(const Trajectory& traj, double t_s) {
+  AntennaVelocityCd v;
+  v.ta_s = std::max(t_s - 1e-3, traj.start_time_s());
+  v.tb_s = std::min(t_s + 1e-3, traj.end_time_s());
+  v.v_ecef_m_s = (antenna_position(truth_state(traj, v.tb_s), kLever) -
+                  antenna_position(truth_state(traj, v.ta_s), kLever)) /
+                 (v.tb_s - v.ta_s);
+  return v;
 }
 
 /// Antenna fixes at rate_hz over [t0, t1] with white noise sigma_m per ENU axis (0 = exact).

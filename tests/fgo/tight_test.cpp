@@ -8,6 +8,7 @@
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
+#include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -17,39 +18,11 @@ using test::kLever;
 
 constexpr double kPlTropoPerM = 3.2e-4;  // N_s 1e-6 of a ground-level atmosphere
 
-/// Transmitters around the drive's origin: 8 satellites (ENU directions, 2e7 m away) and 2
-/// pseudolites 80-120 m from the start, a few metres up.
-struct Sky {
-  Vector3d base;
-  std::vector<Vector3d> tx;
-  std::vector<bool> pl;
-  explicit Sky(const Llh& origin) {
-    const Vector3d o = ecef_from_llh(origin);
-    const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
-    base = o + R * Vector3d(40.0, -25.0, 1.5);
-    const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
-                 az[8] = {0, 70, 140, 200, 250, 300, 20, 110};
-    for (int i = 0; i < 8; ++i) {
-      const double e = el[i] * kDegToRad, a = az[i] * kDegToRad;
-      tx.push_back(o +
-                   R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
-                       2.0e7);
-      pl.push_back(false);
-    }
-    tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
-    pl.push_back(true);
-    tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
-    pl.push_back(true);
-  }
-};
-
-// Constant drift: the clock process factor then costs nothing at the truth (a noise-free case).
-double true_clock_m(double t) {
-  return 120.0 + 0.8 * t;
-}  // t from the start
+using test::tc_clock_m;
+using test::TcSky;
 
 /// Epochs at 1 Hz; signals(k) lists the transmitter indices seen at epoch k.
-std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, double t0, int n,
+std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const TcSky& sky, double t0, int n,
                                    const std::function<std::vector<int>(int)>& signals,
                                    bool doppler) {
   std::vector<GnssEpoch> out;
@@ -58,13 +31,7 @@ std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, doubl
     e.t_s = t0 + k;
     const NavState s = test::truth_state(traj, e.t_s);
     const Vector3d p_ant = antenna_position(s, kLever);
-    // Antenna velocity by a central difference of the exact trajectory (independent of the
-    // factor's lever-arm model).
-    const double ta = std::max(e.t_s - 1e-3, traj.start_time_s()),
-                 tb = std::min(e.t_s + 1e-3, traj.end_time_s());
-    const Vector3d v_ant = (antenna_position(test::truth_state(traj, tb), kLever) -
-                            antenna_position(test::truth_state(traj, ta), kLever)) /
-                           (tb - ta);
+    const test::AntennaVelocityCd v = test::antenna_velocity_cd(traj, e.t_s);
     const std::vector<int> idx = signals(k);
     for (int i : idx) {
       PseudorangeRow p;
@@ -78,15 +45,15 @@ std::vector<GnssEpoch> make_epochs(const Trajectory& traj, const Sky& sky, doubl
       p.range_scale = p.pseudolite ? 1.0 + kPlTropoPerM : 1.0;
       p.constant_m = -p.range_scale * (p.tx_ecef_m - sky.base).norm();
       p.observed_m =
-          p.range_scale * (p.tx_ecef_m - p_ant).norm() + p.constant_m + true_clock_m(e.t_s - t0);
+          p.range_scale * (p.tx_ecef_m - p_ant).norm() + p.constant_m + tc_clock_m(e.t_s - t0);
       p.sigma_m = p.pseudolite ? 0.7 : 0.5;
       e.pseudoranges.push_back(p);
       if (!doppler) continue;
       RangeRateRow r;
       r.signal = p.signal;
       r.tx_ecef_m = p.tx_ecef_m;  // fixed transmitters: no velocity, no base-side term
-      r.observed_m_s = (p.tx_ecef_m - p_ant).normalized().dot(-v_ant) +
-                       (true_clock_m(tb - t0) - true_clock_m(ta - t0)) / (tb - ta);
+      r.observed_m_s = (p.tx_ecef_m - p_ant).normalized().dot(-v.v_ecef_m_s) +
+                       (tc_clock_m(v.tb_s - t0) - tc_clock_m(v.ta_s - t0)) / (v.tb_s - v.ta_s);
       r.sigma_m_s = 0.05;
       e.range_rates.push_back(r);
     }
@@ -113,37 +80,25 @@ TightErrors errors(const Trajectory& traj, const TightResult& r, double t0, doub
     e.max_pos_m =
         std::max(e.max_pos_m, (antenna_position(s, kLever) - antenna_position(t, kLever)).norm());
     e.max_att_deg = std::max(e.max_att_deg, test::attitude_error_deg(s, t));
-    e.max_clock_m =
-        std::max(e.max_clock_m, std::abs(r.nodes[k].clock_m - true_clock_m(s.t_s - t0)));
+    e.max_clock_m = std::max(e.max_clock_m, std::abs(r.nodes[k].clock_m - tc_clock_m(s.t_s - t0)));
   }
   return e;
 }
 
-class TightDrive : public ::testing::Test {
+class TightDrive : public test::TcDrive {
  protected:
-  void SetUp() override {
-    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 200.0);
-    t0 = traj.start_time_s();
-    init = test::truth_state(traj, t0);
-    opt = test::automotive_options();
-    tight.loss = RobustLoss::kNone;
-  }
+  TightDrive() : TcDrive(80.0, 200.0) { tight.loss = RobustLoss::kNone; }
   /// All 10 signals, except 3 signals in [20, 32) s and 2 signals in [45, 57) s.
   static std::vector<int> degraded(int k) {
     if (k >= 20 && k < 32) return {0, 4, 8};  // 2 satellites + 1 PL
     if (k >= 45 && k < 57) return {1, 9};     // 1 satellite + 1 PL
     return {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   }
-  Trajectory traj = test::make_drive(80.0);
-  std::vector<ImuSample> imu;
-  double t0 = 0.0;
-  NavState init;
-  FgoOptions opt;
-  TightOptions tight;
+  TcSky sky;
 };
 
 TEST_F(TightDrive, NoiseFreeRecoversTruthWith4To2Signals) {
-  const auto epochs = make_epochs(traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 81, degraded, false);
+  const auto epochs = make_epochs(traj, sky, t0, 81, degraded, false);
   const TightResult r = run_batch_tight(imu, epochs, init, opt, tight);
   ASSERT_EQ(r.smoother.states.size(), 81u);
   EXPECT_EQ(r.nodes[25].pseudoranges, 3);
@@ -162,7 +117,7 @@ TEST_F(TightDrive, NoiseFreeRecoversTruthWith4To2Signals) {
 
 TEST_F(TightDrive, NoiseFreeWithFourSignalsEverywhereAndDoppler) {
   const auto epochs = make_epochs(
-      traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 81,
+      traj, sky, t0, 81,
       [](int k) {
         return k < 10 ? std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7} : std::vector<int>{0, 3, 5, 8};
       },
@@ -177,7 +132,7 @@ TEST_F(TightDrive, NoiseFreeWithFourSignalsEverywhereAndDoppler) {
 }
 
 TEST_F(TightDrive, PlBiasStateRecoversAnOffset) {
-  auto epochs = make_epochs(traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 81, degraded, false);
+  auto epochs = make_epochs(traj, sky, t0, 81, degraded, false);
   for (auto& e : epochs)
     for (auto& p : e.pseudoranges)
       if (p.pseudolite) p.observed_m += 7.5;  // unsynchronised PLs: a GPS-PL bias of 7.5 m
@@ -189,7 +144,7 @@ TEST_F(TightDrive, PlBiasStateRecoversAnOffset) {
 }
 
 TEST_F(TightDrive, BadInputIsRefused) {
-  auto epochs = make_epochs(traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 10, degraded, false);
+  auto epochs = make_epochs(traj, sky, t0, 10, degraded, false);
   tight.clock_white_frequency_m_sqrt_s = 0.0;
   EXPECT_THROW(run_batch_tight(imu, epochs, init, opt, tight), InputError);
   tight = TightOptions{};
@@ -214,7 +169,7 @@ namespace plnav::fgo {
 namespace {
 
 TEST_F(TightDrive, FixedLagNoiseFreeCausalAndLagged) {
-  const auto epochs = make_epochs(traj, Sky(Llh{48.08, 11.64, 520.0}), t0, 81, degraded, true);
+  const auto epochs = make_epochs(traj, sky, t0, 81, degraded, true);
   std::vector<NavState> lagged;
   const TightResult r = run_fixed_lag_tight(imu, epochs, init, opt, tight, &lagged);
   ASSERT_EQ(r.smoother.states.size(), 81u);
@@ -254,7 +209,7 @@ TEST(TightWarmStart, ChunkedRunConvergesAsWellAsTheDirectSolve) {
   m.seed = 5;
   const std::vector<ImuSample> imu = simulate_imu(traj, m, t0, t0 + span_s).samples;
   std::vector<GnssEpoch> epochs = make_epochs(
-      traj, Sky(Llh{48.08, 11.64, 520.0}), t0, static_cast<int>(span_s),
+      traj, TcSky(), t0, static_cast<int>(span_s),
       [](int) { return std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}; }, false);
   std::mt19937 gen(11);
   std::normal_distribution<double> nd(0.0, 1.0);

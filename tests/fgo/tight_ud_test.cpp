@@ -85,11 +85,7 @@ std::vector<GnssEpoch> make_ud_epochs(const Trajectory& traj, const UdSky& sky, 
     e.undifferenced = true;
     const NavState s = test::truth_state(traj, e.t_s);
     const Vector3d p_ant = antenna_position(s, kLever);
-    const double ta = std::max(e.t_s - 1e-3, traj.start_time_s()),
-                 tb = std::min(e.t_s + 1e-3, traj.end_time_s());
-    const Vector3d v_ant = (antenna_position(test::truth_state(traj, tb), kLever) -
-                            antenna_position(test::truth_state(traj, ta), kLever)) /
-                           (tb - ta);
+    const Vector3d v_ant = test::antenna_velocity_cd(traj, e.t_s).v_ecef_m_s;
     int pl = 0;
     for (int i : idx) {
       const UdTx kind = sky.kind[size_t(i)];
