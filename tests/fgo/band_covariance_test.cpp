@@ -34,20 +34,9 @@ TEST(BandCovariance, MatchesCeresCovariance) {
   }
   std::vector<Eigen::Matrix<double, 6, 6>> band;
   ASSERT_TRUE(detail::band_pose_covariances(problem, c, {}, band));
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (const auto& b : c.blocks)
-    pairs.emplace_back(b.pose, b.pose);
-  ASSERT_TRUE(cov.Compute(pairs, &problem));
-  double worst = 0.0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    const Eigen::Matrix<double, 6, 6> ref = C;
-    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
-  }
+  const test::CeresPoseCovariance ref = test::ceres_pose_covariance(problem, c, band);
+  ASSERT_TRUE(ref.cov);
+  const double worst = ref.worst_rel;
   std::printf("band vs ceres::Covariance: largest relative difference %.2e\n", worst);
   // Two exact factorisations of the same J^T J: rounding only (the information spans ~1e10).
   EXPECT_LT(worst, 1e-6);

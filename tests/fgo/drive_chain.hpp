@@ -4,6 +4,10 @@
 /// banded covariances and solver: exact IMU samples, 1 Hz position fixes, the automotive
 /// options, and the problem and manifold the chain's blocks live in.
 
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -35,5 +39,39 @@ struct DriveChain {
   PoseManifold manifold;
   detail::BatchChain c;
 };
+
+/// ceres::Covariance (SPARSE_QR) of a chain's pose blocks (plus `extra` pairs), and the largest
+/// relative difference of the pose covariances `band` (tangent space, one per node) from it:
+/// max over the nodes of max|band_k − C_k| / max|C_k|.
+struct CeresPoseCovariance {
+  std::unique_ptr<ceres::Covariance> cov;  ///< null if Compute failed
+  double worst_rel = std::numeric_limits<double>::infinity();
+};
+inline CeresPoseCovariance ceres_pose_covariance(
+    ceres::Problem& problem, const detail::BatchChain& c,
+    const std::vector<Eigen::Matrix<double, 6, 6>>& band,
+    const std::vector<std::pair<const double*, const double*>>& extra = {}) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  CeresPoseCovariance out;
+  out.cov = std::make_unique<ceres::Covariance>(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const auto& b : c.blocks)
+    pairs.emplace_back(b.pose, b.pose);
+  pairs.insert(pairs.end(), extra.begin(), extra.end());
+  if (!out.cov->Compute(pairs, &problem)) {
+    out.cov.reset();
+    return out;
+  }
+  double worst = 0.0;
+  for (size_t k = 0; k < c.blocks.size(); ++k) {
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
+    out.cov->GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
+    const Eigen::Matrix<double, 6, 6> ref = C;
+    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
+  }
+  out.worst_rel = worst;
+  return out;
+}
 
 }  // namespace plnav::fgo::test

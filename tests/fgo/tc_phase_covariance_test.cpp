@@ -49,24 +49,13 @@ TEST(TcPhaseCovariance, ArrowRecursionMatchesCeresCovariance) {
   ASSERT_TRUE(detail::band_arrow_covariances(problem, c, {}, {&g[0], &g[1]}, &band, &Qg));
   std::vector<Eigen::Matrix<double, 6, 6>> band2;
   ASSERT_TRUE(detail::band_pose_covariances(problem, c, {}, band2));  // finds the globals itself
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (const auto& b : c.blocks)
-    pairs.emplace_back(b.pose, b.pose);
-  pairs.emplace_back(&g[0], &g[0]);
-  pairs.emplace_back(&g[0], &g[1]);
-  pairs.emplace_back(&g[1], &g[1]);
-  ASSERT_TRUE(cov.Compute(pairs, &problem));
-  double worst = 0.0;
-  for (size_t k = 0; k < c.blocks.size(); ++k) {
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-    cov.GetCovarianceBlockInTangentSpace(c.blocks[k].pose, c.blocks[k].pose, C.data());
-    const Eigen::Matrix<double, 6, 6> ref = C;
-    worst = std::max(worst, (band[k] - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
+  const test::CeresPoseCovariance ref = test::ceres_pose_covariance(
+      problem, c, band, {{&g[0], &g[0]}, {&g[0], &g[1]}, {&g[1], &g[1]}});
+  ASSERT_TRUE(ref.cov);
+  const double worst = ref.worst_rel;
+  for (size_t k = 0; k < c.blocks.size(); ++k)
     EXPECT_EQ(band[k], band2[k]);
-  }
+  const ceres::Covariance& cov = *ref.cov;
   Eigen::Matrix2d ref_g;
   cov.GetCovarianceBlock(&g[0], &g[0], &ref_g(0, 0));
   cov.GetCovarianceBlock(&g[0], &g[1], &ref_g(0, 1));
