@@ -7,6 +7,10 @@ scenario's sky mask; only for scoring) to the first fixed epoch ('inf': none). P
 of key=value; used by bench/tc_phase_fl_seeds.sh.
 
   tc_phase_fl_eval.py TC_CSV TRUTH_CSV [STRETCH_END_S ...]
+  tc_phase_fl_eval.py --summary < CAMPAIGN_OUTPUT   (the lines of bench/tc_phase_fl_seeds.sh:
+      per drive the mean fixed share from 30 s (min-max) and from 60 s, the 3D MAE over the
+      fixed epochs (mean, median of seeds), wrong epochs (seeds), seeds with a fix, and per
+      blocked stretch the seeds re-fixed within 5 s and the median re-fix time)
 """
 import csv
 import math
@@ -56,5 +60,37 @@ def main():
               ','.join('{:.0f}'.format(x) for x in refix) or '-'))
 
 
+def summary(lines):
+    drives = {}
+    for line in lines:
+        parts = line.split()
+        if len(parts) < 4 or '=' not in parts[3]:
+            continue
+        kv = dict(p.split('=', 1) for p in parts[2:] if '=' in p)
+        drives.setdefault(parts[0], []).append(kv)
+    for name, runs in drives.items():
+        fr = [float(r['fix_rate']) for r in runs]
+        fr60 = [float(r['fix_rate_60']) for r in runs]
+        mae = sorted(float(r['mae_fixed_m']) for r in runs if r['mae_fixed_m'] != 'nan')
+        wrong = [int(r['wrong']) for r in runs]
+        out = ('{}: {} seeds, fixed from 30 s {:.1f} % ({:.1f}-{:.1f}), from 60 s {:.1f} %, '
+               'MAE fixed {} m (median {}), wrong {} epochs ({} seeds), seeds with a fix {}').format(
+            name, len(runs), 100 * sum(fr) / len(fr), 100 * min(fr), 100 * max(fr),
+            100 * sum(fr60) / len(fr60),
+            '{:.3f}'.format(sum(mae) / len(mae)) if mae else 'nan',
+            '{:.3f}'.format(mae[len(mae) // 2]) if mae else 'nan', sum(wrong),
+            sum(w > 0 for w in wrong), sum(int(r['fixed_late']) > 0 for r in runs))
+        refix = [r['refix_s'].split(',') for r in runs if r.get('refix_s', '-') != '-']
+        for i in range(len(refix[0]) if refix else 0):
+            t = sorted(float(x[i]) for x in refix)
+            out += '; stretch {}: {} of {} re-fixed <= 5 s, median {:.0f} s, {} never'.format(
+                i + 1, sum(x <= 5 for x in t), len(t), t[len(t) // 2],
+                sum(math.isinf(x) for x in t))
+        print(out)
+
+
 if __name__ == '__main__':
-    main()
+    if len(sys.argv) > 1 and sys.argv[1] == '--summary':
+        summary(sys.stdin)
+    else:
+        main()

@@ -10,33 +10,40 @@
 # simulator's values. Prints figures; not a test (a few seconds per seed and scenario).
 #
 #   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
-#   (defaults: 20, build/plnav, GPS+2PL)
+#   (defaults: 20, build/plnav, GPS+2PL; SEEDS is N for seeds 1..N or FIRST:N for seeds
+#   FIRST..FIRST+N-1, e.g. 21:20 for the hold-out seeds 21..40). Environment: TC_FL_KEEP=DIR
+#   keeps the simulated runs in DIR; TC_FL_DRIVES="parking_garage" runs only those drives;
+#   TC_FL_TIGHT='{"phase_sigma_scale": 5.48}' adds keys to the run's fgo.tight.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-seeds="${1:-20}"
+seeds_arg="${1:-20}"
+if [[ "$seeds_arg" == *:* ]]; then first="${seeds_arg%%:*}"; count="${seeds_arg##*:}"
+else first=1; count="$seeds_arg"; fi
 plnav="$(realpath "${2:-$here/../build/plnav}")"
 shift $(( $# >= 2 ? 2 : $# ))
 configs=("$@")
+tight_json="${TC_FL_TIGHT:-}"
+[[ -n "$tight_json" ]] || tight_json='{}'
 [[ ${#configs[@]} -eq 0 ]] && configs=(GPS+2PL)
 [[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
 ex="$(realpath "$here/../examples")"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+if [[ -n "${TC_FL_KEEP:-}" ]]; then tmp="$TC_FL_KEEP"; mkdir -p "$tmp"
+else tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT; fi
 
 declare -A ends=([parking_lot]="" [parking_garage]="80 105 125")
-for name in parking_lot parking_garage; do
+for name in ${TC_FL_DRIVES:-parking_lot parking_garage}; do
   sc="$tmp/$name.yaml"
   sed -E "s#^nav_file: (.*)#nav_file: $ex/$name/\1#" "$ex/$name/scenario.yaml" > "$sc"
-  for seed in $(seq 1 "$seeds"); do
+  for seed in $(seq "$first" $((first + count - 1))); do
     d="$tmp/$name/$seed"
     "$plnav" simulate "$sc" --out "$d" --seed "$seed" > /dev/null 2>&1
-    python3 - "$d/experiment.yaml" "${configs[@]}" <<'PY'
-import sys, yaml
+    TIGHT="$tight_json" python3 - "$d/experiment.yaml" "${configs[@]}" <<'PY'
+import json, os, sys, yaml
 p, keep = sys.argv[1], set(sys.argv[2:])
 e = yaml.safe_load(open(p))
 e['configurations'] = [c for c in e['configurations'] if c['name'] in keep]
 e['fgo'] = {'tc': True, 'tc_solver': 'fixed-lag', 'ablations': False,
-            'tight': {'carrier_phase': True}}
+            'tight': {'carrier_phase': True, **json.loads(os.environ['TIGHT'])}}
 e['outputs'] = {'plots': False, 'kml': False}
 yaml.safe_dump(e, open(p, 'w'), sort_keys=False)
 PY

@@ -116,6 +116,15 @@ struct TightOptions {
   /// that prediction (and the sigma is at most λ/8); else the new arc starts float.
   bool phase_bridge = true;
   double phase_bridge_gap_s = 5.0;
+  /// Fixed lag only: the integer search at each update runs on the DDs not yet held,
+  /// conditioned on the held ones (a_c = a − Q_uh Q_hh⁻¹ (a_h − z_h), as the batch's per-stretch
+  /// search), with partial fixing down to 1 DD when at least fixed_min_dd DDs are held at the
+  /// node; false: one search on every DD at the node, the held ones joining afterwards.
+  bool ar_condition_on_held = true;
+  /// Fixed lag only: a held relation between two arcs enters the marginal prior (as the front
+  /// node leaves the window) once both arcs have been held through this many consecutive
+  /// validated updates; 0 = never (the holds stay at the newest node only).
+  int ar_prior_hold_updates = 5;
   /// Integer resolution per stretch (docs/fgo.md "Carrier phase"): the run is cut at the epochs
   /// with fewer than 4 phase rows, each DD belongs to the stretch where its two arcs share most
   /// epochs, and LAMBDA (ratio test, partial fixing) runs per stretch in time order on that
@@ -214,6 +223,8 @@ struct TightResult {
   /// attempt, with a validated fix, and with a fix released by the validation.
   long phase_bridged = 0, phase_bridge_rejected = 0;
   long ar_updates = 0, ar_fixed_updates = 0, ar_validation_failures = 0;
+  /// Fixed lag: held relations carried into the marginal prior (ar_prior_hold_updates).
+  long ar_prior_holds = 0;
   /// Phase χ² per factor (as pseudorange_chi2_per_factor) of the float and the final solve
   /// (fixed lag: of the window at the last update with an AR attempt).
   double phase_chi2_float = std::numeric_limits<double>::quiet_NaN();

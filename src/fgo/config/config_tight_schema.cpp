@@ -211,6 +211,13 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "4 sigma (\"Carrier phase in the fixed lag\")");
   v.number("phase_bridge_gap_s", t.phase_bridge_gap_s, between(0.0, 60.0), "s",
            "fixed lag: longest gap a phase_bridge may span");
+  v.boolean("ar_condition_on_held", t.ar_condition_on_held,
+            "fixed lag: the integer search runs on the DDs not yet held, conditioned on the "
+            "held ones (partial down to 1 DD when `fixed_min_dd` are held); `false`: one "
+            "search on every DD at the node (\"Carrier phase in the fixed lag\")");
+  v.integer("ar_prior_hold_updates", t.ar_prior_hold_updates, 0, 1000, "",
+            "fixed lag: a held relation enters the marginal prior once both arcs were held "
+            "through this many validated updates; 0 = never");
   v.boolean("ar_per_stretch", t.ar_per_stretch,
             "integer resolution per stretch between the epochs with fewer than 4 phase rows, "
             "in time order, each conditioned on the DDs already fixed (\"Carrier phase\"); "

@@ -171,6 +171,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
     }
     if (var_epoch_m2 > 0.0 && info.pseudoranges > 0) reach.fix(t, var_epoch_m2);
     if (static_cast<int>(win.size()) > opt.window_nodes) {
+      if (tight.carrier_phase) phase.carry_holds(*win.front(), out);
       const std::unique_ptr<detail::WindowNode> d = sw.marginalise_front();
       res.lagged.push_back(state_of(*d));
       lagged_info(*d);

@@ -11,6 +11,8 @@
 #include <numeric>
 #include <tuple>
 
+#include <Eigen/Cholesky>
+
 #include "../graph/phase_ar.hpp"
 #include "plnav/fgo/tc_factors.hpp"
 #include "window_phase.hpp"
@@ -65,7 +67,97 @@ struct WarRelations {
   }
 };
 
+/// The integer search on the free DDs (rows of a, Q) conditioned on the known ones held at
+/// known_z: a_f − Q_fk Q_kk⁻¹ (a_k − z_k) with Q_ff − Q_fk Q_kk⁻¹ Q_kf, the float of a solve
+/// with the known ones held. With at least t.fixed_min_dd known (a fixed position) partial
+/// fixing may go down to one DD: a wrong integer of the new DD would then show against the
+/// fixed ones in the validation instead of moving the whole solution. The result's rows index
+/// a.
+DdIntegerFix war_search_free(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
+                             const std::vector<int>& free_rows, const std::vector<int>& known_rows,
+                             const std::vector<double>& known_z, const TightOptions& t) {
+  DdIntegerFix fix;
+  const long nf = static_cast<long>(free_rows.size()), nk = static_cast<long>(known_rows.size());
+  if (nf == 0) {
+    fix.reason = "all_held";
+    return fix;
+  }
+  Eigen::VectorXd af(nf);
+  Eigen::MatrixXd Qff(nf, nf), Qfk(nf, nk);
+  for (long i = 0; i < nf; ++i) {
+    af[i] = a[free_rows[size_t(i)]];
+    for (long j = 0; j < nf; ++j)
+      Qff(i, j) = Q(free_rows[size_t(i)], free_rows[size_t(j)]);
+    for (long j = 0; j < nk; ++j)
+      Qfk(i, j) = Q(free_rows[size_t(i)], known_rows[size_t(j)]);
+  }
+  TightOptions opt = t;
+  if (nk > 0) {
+    Eigen::VectorXd dk(nk);
+    Eigen::MatrixXd Qkk(nk, nk);
+    for (long i = 0; i < nk; ++i) {
+      dk[i] = a[known_rows[size_t(i)]] - known_z[size_t(i)];
+      for (long j = 0; j < nk; ++j)
+        Qkk(i, j) = Q(known_rows[size_t(i)], known_rows[size_t(j)]);
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Qkk + Qkk.transpose()));
+    if (ldlt.info() != Eigen::Success) {
+      fix.reason = "covariance_failed";
+      return fix;
+    }
+    af -= Qfk * ldlt.solve(dk);
+    Qff -= Qfk * ldlt.solve(Qfk.transpose());
+    if (nk >= t.fixed_min_dd) opt.ar_min_ambiguities = 1;
+  }
+  fix = resolve_dd_integers(af, Qff, opt, kWarMinSuccessRate);
+  for (int& r : fix.rows)
+    r = free_rows[size_t(r)];
+  return fix;
+}
+
 }  // namespace
+
+void WindowPhase::update_ages(const std::vector<HeldDd>& held) {
+  std::vector<bool> in(size_t(slots()), false);
+  for (const HeldDd& h : held)
+    for (const SlotArc& s : {h.a, h.b})
+      if (gen_[size_t(s.slot)] == s.gen) in[size_t(s.slot)] = true;
+  for (int s = 0; s < slots(); ++s)
+    held_age_[size_t(s)] = in[size_t(s)] ? held_age_[size_t(s)] + 1 : 0;
+}
+
+void WindowPhase::carry_holds(WindowNode& front, TightResult& out) {
+  if (tight_.ar_prior_hold_updates <= 0 || records_.empty()) return;
+  const std::vector<long>& gens = records_.front().gens;
+  auto at_front = [&](const HeldDd& h) {
+    return gens[size_t(h.a.slot)] == h.a.gen && gens[size_t(h.b.slot)] == h.b.gen;
+  };
+  // The relations in the prior that still concern the front node's arcs (the others left with
+  // their arcs' last nodes).
+  in_prior_.erase(std::remove_if(in_prior_.begin(), in_prior_.end(),
+                                 [&](const HeldDd& h) {
+                                   return gens[size_t(h.a.slot)] > h.a.gen ||
+                                          gens[size_t(h.b.slot)] > h.b.gen;
+                                 }),
+                  in_prior_.end());
+  WarRelations prior(slots());
+  for (const HeldDd& h : in_prior_)
+    if (at_front(h)) prior.join(h.a.slot, h.b.slot, h.z);
+  const int k = tight_.ar_prior_hold_updates;
+  for (const HeldDd& h : held_) {
+    const bool current = gen_[size_t(h.a.slot)] == h.a.gen && gen_[size_t(h.b.slot)] == h.b.gen;
+    if (!current || !at_front(h) || held_age_[size_t(h.a.slot)] < k ||
+        held_age_[size_t(h.b.slot)] < k)
+      continue;
+    double z = 0.0;
+    if (prior.known(h.a.slot, h.b.slot, &z) || !prior.join(h.a.slot, h.b.slot, h.z)) continue;
+    front.factors.push_back({std::make_unique<AmbiguityDifferenceFactor>(h.z, kWarHoldSigma_cyc),
+                             nullptr,
+                             {{0, kind(h.a.slot)}, {0, kind(h.b.slot)}}});
+    in_prior_.push_back(h);
+    ++out.ar_prior_holds;
+  }
+}
 
 std::vector<WindowPhase::Dd> WindowPhase::newest_dds() const {
   std::map<std::string, std::vector<int>> groups;
@@ -88,7 +180,10 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
   TightResult::AmbiguityResolution& ar = out.ambiguity;
   const std::vector<Dd> dds = newest_dds();
   const int m = static_cast<int>(dds.size());
-  if (m == 0) return;
+  if (m == 0) {
+    update_ages({});
+    return;
+  }
   ar.attempted = true;
   ++out.ar_updates;
   ar.double_differences = std::max(ar.double_differences, m);
@@ -103,6 +198,18 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
     if (gen_[size_t(h.a.slot)] == h.a.gen && gen_[size_t(h.b.slot)] == h.b.gen)
       held.join(h.a.slot, h.b.slot, h.z);
 
+  // The DDs at this node already known under the held relations, and the free ones.
+  std::vector<int> known_rows, free_rows;
+  std::vector<double> known_z;
+  for (int i = 0; i < m; ++i) {
+    double zh = 0.0;
+    if (tight_.ar_condition_on_held && held.known(dds[size_t(i)].child, dds[size_t(i)].ref, &zh)) {
+      known_rows.push_back(i);
+      known_z.push_back(zh);
+    } else {
+      free_rows.push_back(i);
+    }
+  }
   DdIntegerFix fix;
   Eigen::MatrixXd cov;
   Eigen::VectorXd a(m);
@@ -120,7 +227,7 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
         Q(i, j) = cov(ci, cj) - cov(ci, rj) - cov(ri, cj) + cov(ri, rj);
       }
     }
-    fix = resolve_dd_integers(a, Q, tight_, kWarMinSuccessRate);
+    fix = war_search_free(a, Q, free_rows, known_rows, known_z, tight_);
   } else {
     fix.reason = "covariance_failed";
   }
@@ -181,7 +288,10 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       if (held.known(d.child, d.ref, &zh)) take(d, zh);
     }
   if (conflict) held_.clear();
-  if (chosen.empty()) return;
+  if (chosen.empty()) {
+    update_ages({});
+    return;
+  }
 
   // Fixed solve with the set held at the newest node; validated against the float χ².
   std::vector<std::tuple<StateBlocks, double, double, std::vector<double>>> saved;
@@ -201,6 +311,7 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       std::tie(n->x, n->clock[0], n->clock[1], n->bias) = saved[i++];
     }
     held_.clear();
+    update_ages({});
     ++out.ar_validation_failures;
     ar.reason = solved ? "validation" : "fixed_solve_failed";
     return;
@@ -213,6 +324,7 @@ void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult
       chosen.push_back(h);
   }
   held_ = chosen;
+  update_ages(held_);
   holds_in_solve_ = true;
   ar.accepted = true;
   ar.fixed = static_cast<int>(hold_factors_);

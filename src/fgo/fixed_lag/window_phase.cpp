@@ -40,6 +40,7 @@ WindowPhase::WindowPhase(const std::vector<GnssEpoch>& epochs, int first_kind,
   offset_cyc_.assign(n, 0.0);
   last_row_t_s_.assign(n, -1e300);
   tie_index_.assign(n, -1);
+  held_age_.assign(n, 0);
   newest_elevation_rad_.assign(n, 0.0);
   newest_group_.assign(n, "");
 }
@@ -177,6 +178,7 @@ void WindowPhase::add_epoch(SlidingWindow& sw, const GnssEpoch* e, const Eigen::
     // A new arc: its own generation, the tie from the previous node cut, the start value
     // implied by the predicted antenna and clock.
     ++gen_[u];
+    held_age_[u] = 0;
     arc_name_[u] = r->arc;
     if (tie_index_[u] >= 0) cut.push_back(static_cast<int>(tie_index_[u]));
     tie_index_[u] = -1;
@@ -209,6 +211,7 @@ void WindowPhase::add_epoch(SlidingWindow& sw, const GnssEpoch* e, const Eigen::
   for (const auto& [r, s] : changed)
     attach(*r, s);
   continuing_.clear();
+  rec.gens = gen_;
   records_.push_back(std::move(rec));
 }
 

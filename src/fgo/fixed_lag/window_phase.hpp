@@ -45,9 +45,11 @@ struct HeldDd {
   double z = 0.0;
 };
 
-/// Per window node: its arcs and the indices of its phase factors in WindowNode::factors.
+/// Per window node: its arcs, every slot's generation there, and the indices of its phase
+/// factors in WindowNode::factors.
 struct PhaseNodeRecord {
   std::vector<SlotArc> arcs;
+  std::vector<long> gens;
   std::vector<size_t> factor_index;
   std::vector<int> slot_of_factor;
 };
@@ -83,6 +85,11 @@ class WindowPhase {
   /// applied in this update's solve (0 when the solve had none: the lagged output's flag), and
   /// its record dropped.
   int on_marginalise();
+  /// Before the front node is marginalised: the held relations whose two arcs have been held
+  /// through tight.ar_prior_hold_updates validated updates and are the front node's arcs, and
+  /// that the prior does not hold yet, as hold factors on the front node (so the marginal prior
+  /// carries them).
+  void carry_holds(WindowNode& front, TightResult& out);
   /// At the end of the run: per slot its last arc (TightResult::phase_arc_names), its ambiguity
   /// at the newest node (cycles, arc_ambiguity_cyc; the float field holds the same), and the
   /// held relations as partner / fixed flags.
@@ -118,6 +125,13 @@ class WindowPhase {
   std::vector<HeldDd> held_;     // validated at the last update
   std::vector<HeldDd> pending_;  // the search's set awaiting confirmation
   int pending_count_ = 0;
+  // Per slot: validated updates in a row whose held set connected its current arc (reset by
+  // a new arc or an update that does not hold it); the relations already in the marginal prior.
+  std::vector<int> held_age_;
+  std::vector<HeldDd> in_prior_;
+  /// After an update: held_age_ + 1 for every slot whose current arc is in held, 0 for the
+  /// others.
+  void update_ages(const std::vector<HeldDd>& held);
   bool holds_in_solve_ = false;  // this update's window solution has the held set applied
   size_t hold_factors_ = 0;      // hold factors at the end of the newest node's factors
   std::vector<double> newest_elevation_rad_;  // per slot at the newest node

@@ -33,6 +33,9 @@ void TightOptions::validate() const {
   if (!(ar_ratio_threshold >= 1.0) || !std::isfinite(ar_ratio_threshold))
     throw InputError("fuse: tight.ar_ratio_threshold must be a finite number >= 1 (got " +
                      std::to_string(ar_ratio_threshold) + ")");
+  if (ar_prior_hold_updates < 0)
+    throw InputError("fuse: tight.ar_prior_hold_updates must be >= 0 (got " +
+                     std::to_string(ar_prior_hold_updates) + ")");
   if (!(phase_bridge_gap_s >= 0.0) || !std::isfinite(phase_bridge_gap_s))
     throw InputError("fuse: tight.phase_bridge_gap_s must be a finite number >= 0 (got " +
                      std::to_string(phase_bridge_gap_s) + ")");

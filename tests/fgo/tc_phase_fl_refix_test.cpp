@@ -1,0 +1,232 @@
+// Carrier phase in the tightly coupled fixed lag (docs/fgo.md "Carrier phase in the fixed
+// lag"): the re-fix after a garage-like blocked stretch, and the lagged label after an update
+// without holds. Simulated drive with an independent truth: the exact trajectory, noisy
+// single-differenced pseudoranges and carrier phases from fixed transmitters (6 satellites, 2
+// pseudolites), integer SD ambiguities plus a non-integer phase-bias difference per group (only
+// double differences are integers). In the blocked stretch only the two highest satellites and
+// PL01 are received (code and phase), as examples/parking_garage's ramp (G29, G25, PL01);
+// after it every transmitter returns under a new arc name (a 20 s gap: beyond
+// tight.phase_bridge_gap_s, so every returning arc starts float).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "plnav/fgo/tight.hpp"
+#include "sim_drive.hpp"
+
+namespace plnav::fgo {
+namespace {
+
+using Eigen::Vector3d;
+using test::kLever;
+
+constexpr double kTfrLambda_m = 299792458.0 / 1575.42e6;
+constexpr double kTfrCodeSigma_m = 0.4, kTfrPhaseSigma_m = 0.005;
+constexpr int kTfrSats = 6;
+// The blocked stretch (s after the first epoch): [35, 55); the two highest satellites (0, 1)
+// and PL01 (index kTfrSats) stay.
+constexpr int kTfrBlockFirst = 35, kTfrBlockEnd = 55;
+
+struct TfrData {
+  std::vector<GnssEpoch> epochs;
+  std::map<std::string, double> n_cyc;  // per arc: its SD ambiguity as observed (cycles)
+};
+
+bool tfr_kept(size_t tx) {
+  return tx == 0 || tx == 1 || tx == kTfrSats;
+}
+
+/// n epochs at 1 Hz from t0; no_phase_at: epochs without any phase row (IMU-and-code only).
+TfrData tfr_make(const Trajectory& traj, double t0, int n, unsigned seed, int no_phase_from = -1,
+                 int no_phase_to = -1) {
+  const Llh origin{48.08, 11.64, 520.0};
+  const Vector3d o = ecef_from_llh(origin);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
+  const Vector3d base = o + R * Vector3d(40.0, -25.0, 1.5);
+  std::vector<Vector3d> tx;
+  std::vector<double> el;
+  const double el_deg[kTfrSats] = {85, 62, 40, 29, 23, 54},
+               az_deg[kTfrSats] = {10, 100, 200, 50, 290, 280};
+  for (int i = 0; i < kTfrSats; ++i) {
+    const double e = el_deg[i] * kDegToRad, a = az_deg[i] * kDegToRad;
+    tx.push_back(o +
+                 R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
+                     2.0e7);
+    el.push_back(e);
+  }
+  tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
+  tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
+  el.push_back(0.0);
+  el.push_back(0.0);
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::uniform_int_distribution<int> ni(-50000, 50000);
+  std::vector<double> n_int;
+  for (size_t i = 0; i < tx.size(); ++i)
+    n_int.push_back(ni(gen));
+  TfrData d;
+  for (int k = 0; k < n; ++k) {
+    GnssEpoch e;
+    e.t_s = t0 + k;
+    const Vector3d p_ant = antenna_position(test::truth_state(traj, e.t_s), kLever);
+    const bool blocked = k >= kTfrBlockFirst && k < kTfrBlockEnd;
+    for (size_t i = 0; i < tx.size(); ++i) {
+      if (blocked && !tfr_kept(i)) continue;
+      const bool pl = i >= kTfrSats;
+      const std::string id =
+          pl ? "PL0" + std::to_string(i - kTfrSats + 1) : "G0" + std::to_string(i + 1);
+      PseudorangeRow p;
+      p.signal = id;
+      p.pseudolite = pl;
+      p.tx_ecef_m = tx[i];
+      p.constant_m = -(tx[i] - base).norm();
+      const double rho = (tx[i] - p_ant).norm() + p.constant_m + 120.0 + 0.8 * k;
+      p.observed_m = rho + kTfrCodeSigma_m * nd(gen);
+      p.sigma_m = kTfrCodeSigma_m;
+      e.pseudoranges.push_back(p);
+      const double noise = nd(gen);
+      if (k >= no_phase_from && k < no_phase_to) continue;
+      // A new arc after the stretch for every transmitter that was blocked.
+      const bool after = !tfr_kept(i) && k >= kTfrBlockEnd;
+      PhaseRow r;
+      r.signal = id;
+      r.pseudolite = pl;
+      r.system = pl ? 'P' : 'G';
+      r.band = 1;
+      r.arc = id + "/1/" + (after ? "2" : "1");
+      r.tx_ecef_m = tx[i];
+      r.constant_m = p.constant_m;
+      r.wavelength_m = kTfrLambda_m;
+      r.sigma_m = kTfrPhaseSigma_m;
+      r.elevation_rad = el[i];
+      const double n_cyc = n_int[i] + (pl ? -0.21 : 0.37);
+      r.observed_m = rho + kTfrLambda_m * n_cyc + kTfrPhaseSigma_m * noise;
+      d.n_cyc[r.arc] = n_cyc;
+      e.phases.push_back(r);
+    }
+    e.has_fix = true;  // an LS-like start: metres off
+    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
+    d.epochs.push_back(e);
+  }
+  return d;
+}
+
+/// Seconds from the stretch's end to the first causal node labelled fixed (inf: none); the
+/// largest causal antenna error over the fixed nodes.
+struct TfrRefix {
+  double refix_s = INFINITY, max_fixed_err_m = 0.0;
+  int fixed_before = 0;  // fixed nodes before the stretch
+};
+
+TfrRefix tfr_refix(const Trajectory& traj, const TightResult& r, double t0) {
+  TfrRefix out;
+  for (size_t k = 0; k < r.smoother.states.size(); ++k) {
+    if (!r.nodes[k].ambiguities_fixed) continue;
+    const NavState& x = r.smoother.states[k];
+    const double err =
+        (antenna_position(x, kLever) - antenna_position(test::truth_state(traj, x.t_s), kLever))
+            .norm();
+    out.max_fixed_err_m = std::max(out.max_fixed_err_m, err);
+    const double since_end_s = x.t_s - (t0 + kTfrBlockEnd);
+    if (x.t_s < t0 + kTfrBlockFirst) ++out.fixed_before;
+    if (since_end_s >= -1e-6) out.refix_s = std::min(out.refix_s, since_end_s);
+  }
+  return out;
+}
+
+class TcPhaseFixedLagRefix : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 100.0);
+    t0 = traj.start_time_s();
+    init = test::truth_state(traj, t0);
+    opt = test::automotive_options();
+    tight.carrier_phase = true;
+  }
+  Trajectory traj = test::make_drive(80.0);
+  std::vector<ImuSample> imu;
+  double t0 = 0.0;
+  NavState init;
+  FgoOptions opt;
+  TightOptions tight;
+};
+
+TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
+  const TfrData d = tfr_make(traj, t0, 81, 31);
+  const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
+  const TfrRefix s = tfr_refix(traj, r, t0);
+  // The ablation: the same data without the two remedies (search conditioned on the held DDs,
+  // held relations in the marginal prior).
+  TightOptions off = tight;
+  off.ar_condition_on_held = false;
+  off.ar_prior_hold_updates = 0;
+  const TightResult r_off = run_fixed_lag_tight(imu, d.epochs, init, opt, off);
+  const TfrRefix s_off = tfr_refix(traj, r_off, t0);
+  std::printf(
+      "TcPhaseFixedLagRefix: re-fix %.0f s after the stretch (remedies off: %.0f s), %d fixed "
+      "before it, max fixed error %.4f m (off: %.4f m), %ld relations into the prior, %ld "
+      "released; update median %.2f ms\n",
+      s.refix_s, s_off.refix_s, s.fixed_before, s.max_fixed_err_m, s_off.max_fixed_err_m,
+      r.ar_prior_holds, r.ar_validation_failures, 1e3 * r.smoother.report.update_median_s);
+  // Fixed before the stretch (35 s of open sky: the first fix after ~7 s + 5 confirming updates).
+  EXPECT_GT(s.fixed_before, 10);
+  // The acceptance of issue 22: the first fixed epoch within 5 s of the stretch's end.
+  EXPECT_LE(s.refix_s, 5.0);
+  // Every fixed epoch within 5 cm (per-epoch 1-sigma ~1 cm: SD phase 5 mm, PDOP ~2; the
+  // issue's bound for a fixed epoch).
+  EXPECT_LT(s.max_fixed_err_m, 0.05);
+  EXPECT_GT(r.ar_prior_holds, 0);
+  // The held DDs at the end are the true integers (held at 1e-3 cycle: within 0.01 cycle).
+  int checked = 0;
+  for (size_t i = 0; i < r.phase_arc_names.size(); ++i) {
+    if (!r.arc_fixed[i]) continue;
+    const size_t p = size_t(r.arc_partner[i]);
+    const double truth = d.n_cyc.at(r.phase_arc_names[i]) - d.n_cyc.at(r.phase_arc_names[p]);
+    EXPECT_NEAR(r.arc_ambiguity_cyc[i] - r.arc_ambiguity_cyc[p], truth, 0.01)
+        << r.phase_arc_names[i] << " - " << r.phase_arc_names[p];
+    ++checked;
+  }
+  // 5 GPS DDs + the PL pair at the end, all of them held.
+  EXPECT_EQ(checked, 6);
+}
+
+// A review fix (src/fgo/fixed_lag: WindowPhase::begin_update, holds_in_solve_): a node that
+// leaves the window after an update whose window solve had no holds (no phase at that update:
+// the newest node is IMU-and-code only, so there are no DDs to hold) is not labelled fixed,
+// even though the relations validated before are still kept for later.
+TEST_F(TcPhaseFixedLagRefix, LaggedNodeNotFixedAfterAnUpdateWithoutHolds) {
+  // The first 31 epochs (open sky: the stretch starts at 35 s); no phase at epochs [20, 26).
+  const TfrData d = tfr_make(traj, t0, 31, 32, 20, 26);
+  std::vector<NavState> lagged;
+  const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight, &lagged);
+  ASSERT_EQ(r.lagged_nodes.size(), lagged.size());
+  ASSERT_EQ(r.lagged_nodes.size(), r.nodes.size());
+  // The node that left at each update: update k (node k as the newest) marginalises node
+  // k - window_nodes.
+  const size_t w = static_cast<size_t>(opt.window_nodes);
+  int fixed_before_gap = 0, checked = 0;
+  for (size_t k = w; k < r.nodes.size(); ++k) {
+    const bool update_without_phase = r.nodes[k].phases == 0;
+    const TightNodeInfo& left = r.lagged_nodes[k - w];
+    if (update_without_phase) {
+      EXPECT_FALSE(left.ambiguities_fixed)
+          << "node " << k - w << " left at update " << k << " whose solve had no holds";
+      ++checked;
+    } else if (k < 20 && left.ambiguities_fixed) {
+      ++fixed_before_gap;
+    }
+  }
+  EXPECT_EQ(checked, 6);  // the 6 updates without phase
+  // The test can fail the other way only if something was fixed before: the lagged nodes that
+  // left at updates with phase before the gap were fixed.
+  EXPECT_GT(fixed_before_gap, 0);
+  // After the gap the fix returns (its relations were kept): the last causal node is fixed.
+  EXPECT_TRUE(r.nodes.back().ambiguities_fixed);
+}
+
+}  // namespace
+}  // namespace plnav::fgo
