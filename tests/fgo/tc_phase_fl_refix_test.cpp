@@ -157,6 +157,7 @@ class TcPhaseFixedLagRefix : public ::testing::Test {
 
 TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
   const TfrData d = tfr_make(traj, t0, 81, 31);
+  tight.ar_prior_hold_updates = 5;  // the held relations into the prior (default 0)
   const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
   const TfrRefix s = tfr_refix(traj, r, t0);
   // The ablation: the same data without the two remedies (search conditioned on the held DDs,

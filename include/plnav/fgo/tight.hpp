@@ -123,8 +123,11 @@ struct TightOptions {
   bool ar_condition_on_held = true;
   /// Fixed lag only: a held relation between two arcs enters the marginal prior (as the front
   /// node leaves the window) once both arcs have been held through this many consecutive
-  /// validated updates; 0 = never (the holds stay at the newest node only).
-  int ar_prior_hold_updates = 5;
+  /// validated updates; 0 = never (the holds stay at the newest node only). Default 0: with 5,
+  /// the simulated campaigns' seeds 1-20 lost wrong fixes but the hold-out seeds 21-40 gained
+  /// them (garage 38 -> 61 wrong epochs): a wrong set that passes the tests is then locked in
+  /// (docs/fgo.md "Carrier phase in the fixed lag").
+  int ar_prior_hold_updates = 0;
   /// Integer resolution per stretch (docs/fgo.md "Carrier phase"): the run is cut at the epochs
   /// with fewer than 4 phase rows, each DD belongs to the stretch where its two arcs share most
   /// epochs, and LAMBDA (ratio test, partial fixing) runs per stretch in time order on that
