@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/text_file.hpp"
 #include "plnav/core/schema.hpp"
 
 namespace plnav::test {
@@ -20,13 +21,7 @@ namespace plnav::test {
 inline void expect_docs_table(const std::string& doc, const std::string& marker,
                               const std::string& table) {
   const std::string path = (std::filesystem::path(PLNAV_SOURCE_DIR) / "docs" / doc).string();
-  std::string text;
-  {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
+  std::string text = read_file(path);
   ASSERT_FALSE(text.empty()) << path;
   if (const char* u = std::getenv("PLNAV_UPDATE_DOCS"); u && std::string(u) == "1") {
     text = schema::replace_generated(text, marker, table);

@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/table.hpp"
 #include "plnav/io/trajectory.hpp"
@@ -22,18 +24,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string cli() {
-  if (const char* env = std::getenv("PLNAV_CLI")) return env;
-  return std::string(PLNAV_BINARY_DIR) + "/plnav";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Truth moving east at 2 m/s from a Munich origin, 1 Hz, 11 epochs.
 struct Case {
@@ -83,11 +73,11 @@ Case make_case(const std::string& name) {
 }
 
 int run(const std::string& args, const fs::path& log) {
-  return std::system((cli() + " evaluate " + args + " > " + log.string() + " 2>&1").c_str());
+  return test::run_plnav_logged("evaluate " + args, log);
 }
 
 TEST(CliEvaluate, MetricsJsonTablesPlotsKml) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   const Case c = make_case("cli_eval");
   const fs::path out = c.dir / "out";
   const std::string args = fmt::format(
@@ -96,8 +86,8 @@ TEST(CliEvaluate, MetricsJsonTablesPlotsKml) {
       c.truth.string(), c.ls.string(), c.fgo.string(), (c.dir / "r.json").string(),
       (c.dir / "r.md").string(), (c.dir / "r.csv").string(), out.string(),
       (c.dir / "r.kml").string());
-  ASSERT_EQ(run(args, c.dir / "log.txt"), 0) << slurp(c.dir / "log.txt");
-  const nlohmann::json j = nlohmann::json::parse(slurp(c.dir / "r.json"));
+  ASSERT_EQ(run(args, c.dir / "log.txt"), 0) << test::read_file(c.dir / "log.txt");
+  const nlohmann::json j = nlohmann::json::parse(test::read_file(c.dir / "r.json"));
   ASSERT_EQ(j["configurations"].size(), 1u);  // same name: one configuration, ls and fgo
   const auto& g = j["configurations"][0];
   EXPECT_EQ(g["ls"]["epochs"], 10);  // the failed epoch is skipped
@@ -106,61 +96,64 @@ TEST(CliEvaluate, MetricsJsonTablesPlotsKml) {
   EXPECT_NEAR(g["fgo"]["mae_2d_m"].get<double>(), 0.0, 1e-4);
   EXPECT_NEAR(g["fgo"]["mae_3d_m"].get<double>(), 1.0, 1e-4);
   EXPECT_NEAR(g["mean_pdop"].get<double>(), 2.0, 1e-12);
-  const std::string md = slurp(c.dir / "r.md");
+  const std::string md = test::read_file(c.dir / "r.md");
   EXPECT_NE(md.find("| GPS | 2.00 | 1.50 | 1.20 | LS | 5.00 | 5.00 | 5.00 | 5.00 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(slurp(c.dir / "log.txt").find("signals"), std::string::npos);  // table printed
+  EXPECT_NE(test::read_file(c.dir / "log.txt").find("signals"),
+            std::string::npos);  // table printed
   for (const char* f : {"trajectory_enu.svg", "error_2d.svg", "error_3d.svg", "dop_GPS_ls.svg"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  EXPECT_NE(slurp(c.dir / "r.kml").find("<LineString>"), std::string::npos);
+  EXPECT_NE(test::read_file(c.dir / "r.kml").find("<LineString>"), std::string::npos);
 }
 
 TEST(CliEvaluate, BadInputExitsWithFileAndLine) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   const Case c = make_case("cli_eval_bad");
-  std::string ls = slurp(c.ls);
+  std::string ls = test::read_file(c.ls);
   ls.replace(ls.find("ok,0,1"), 2, "ok,x");  // a letter where a number belongs: wrong fields
   std::ofstream(c.dir / "bad.csv") << ls;
   const fs::path log = c.dir / "log.txt";
   EXPECT_NE(
       run(fmt::format("--truth {} --est {}", c.truth.string(), (c.dir / "bad.csv").string()), log),
       0);
-  EXPECT_NE(slurp(log).find("bad.csv:2:"), std::string::npos) << slurp(log);
+  EXPECT_NE(test::read_file(log).find("bad.csv:2:"), std::string::npos) << test::read_file(log);
   EXPECT_NE(
       run(fmt::format("--truth {} --est {} --name a --name b", c.truth.string(), c.ls.string()),
           log),
       0);
-  EXPECT_NE(slurp(log).find("--name"), std::string::npos) << slurp(log);
+  EXPECT_NE(test::read_file(log).find("--name"), std::string::npos) << test::read_file(log);
 }
 
 // A full disk must fail the command with the file named, not exit 0 with a truncated file.
 // Writing to /dev/full fails with ENOSPC; the outputs here are small enough to sit in the stream
 // buffer until close, which is where the failure used to be lost.
 TEST(CliEvaluate, WriteErrorsFailWithThePath) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
   const Case c = make_case("cli_eval_full");
   const fs::path log = c.dir / "log.txt";
   const std::string in = fmt::format("--truth {} --est {}", c.truth.string(), c.ls.string());
   for (const char* opt : {"--json", "--md", "--csv", "--kml"}) {
-    EXPECT_NE(run(in + " " + opt + " /dev/full", log), 0) << opt << ": " << slurp(log);
-    EXPECT_NE(slurp(log).find("/dev/full: write failed"), std::string::npos)
-        << opt << ": " << slurp(log);
+    EXPECT_NE(run(in + " " + opt + " /dev/full", log), 0) << opt << ": " << test::read_file(log);
+    EXPECT_NE(test::read_file(log).find("/dev/full: write failed"), std::string::npos)
+        << opt << ": " << test::read_file(log);
   }
   // The table on standard output.
-  const std::string cmd = cli() + " evaluate " + in + " > /dev/full 2> " + log.string();
-  EXPECT_NE(std::system(cmd.c_str()), 0) << slurp(log);
-  EXPECT_NE(slurp(log).find("cannot write the table to standard output"), std::string::npos)
-      << slurp(log);
+  const std::string cmd =
+      test::plnav_cli_path() + " evaluate " + in + " > /dev/full 2> " + log.string();
+  EXPECT_NE(std::system(cmd.c_str()), 0) << test::read_file(log);
+  EXPECT_NE(test::read_file(log).find("cannot write the table to standard output"),
+            std::string::npos)
+      << test::read_file(log);
   // And what used to work still does.
-  EXPECT_EQ(run(in + " --json " + (c.dir / "ok.json").string(), log), 0) << slurp(log);
+  EXPECT_EQ(run(in + " --json " + (c.dir / "ok.json").string(), log), 0) << test::read_file(log);
 }
 
 // The reference in a user's own format: plain CSV in local ENU metres with --origin, and an
 // RTKLIB .pos; --from/--to restrict the evaluated epochs (WEEK:TOW or seconds from the first).
 TEST(CliEvaluate, OwnReferenceFormatsAndTimeRange) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   const Case c = make_case("cli_eval_own");
   // The same antenna truth as make_case: 2 m/s east from the Munich origin, 1 Hz.
   std::string enu = "gps_s,e_m,n_m,u_m\n";
@@ -175,8 +168,8 @@ TEST(CliEvaluate, OwnReferenceFormatsAndTimeRange) {
                               c.ls.string(), json, extra),
                   log),
               0)
-        << slurp(log);
-    return nlohmann::json::parse(slurp(json))["configurations"][0]["ls"];
+        << test::read_file(log);
+    return nlohmann::json::parse(test::read_file(json))["configurations"][0]["ls"];
   };
   // 10 ls epochs (one failed), each 5 m off horizontally: as against truth.csv.
   auto j = ls_json("--origin 48.08,11.638,540");
@@ -190,7 +183,8 @@ TEST(CliEvaluate, OwnReferenceFormatsAndTimeRange) {
   EXPECT_NE(
       run(fmt::format("--truth {} --est {}", (c.dir / "ref_enu.csv").string(), c.ls.string()), log),
       0);
-  EXPECT_NE(slurp(log).find("ref_enu.csv:1: local ENU"), std::string::npos) << slurp(log);
+  EXPECT_NE(test::read_file(log).find("ref_enu.csv:1: local ENU"), std::string::npos)
+      << test::read_file(log);
   // An RTKLIB .pos reference written by plnav from the truth.csv's antenna points.
   std::vector<TrajectoryPoint> ref = read_trajectory(c.truth.string());
   write_trajectory_pos((c.dir / "ref.pos").string(), ref);
@@ -198,29 +192,29 @@ TEST(CliEvaluate, OwnReferenceFormatsAndTimeRange) {
                             c.fgo.string(), json),
                 log),
             0)
-      << slurp(log);
-  const auto g = nlohmann::json::parse(slurp(json))["configurations"][0]["fgo"];
+      << test::read_file(log);
+  const auto g = nlohmann::json::parse(test::read_file(json))["configurations"][0]["fgo"];
   EXPECT_NEAR(g["mae_3d_m"].get<double>(), 1.0, 1e-3);  // 1 m up, as against truth.csv
   // A bad --from.
   EXPECT_NE(
       run(fmt::format("--truth {} --est {} --from 2190:x", c.truth.string(), c.ls.string()), log),
       0);
-  EXPECT_NE(slurp(log).find("--from"), std::string::npos) << slurp(log);
+  EXPECT_NE(test::read_file(log).find("--from"), std::string::npos) << test::read_file(log);
 }
 
 // `plnav ls --base-xyz` and `--max-pdop` and the `used` column, on the GSI 0759/3040 pair
 // (../shared/data/rtklib_gsi_0759_3040, 120 epochs, 3.3 km baseline).
 TEST(CliLs, BaseXyzMaxPdopAndUsedColumn) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   PLNAV_DATA_OR_SKIP(data, "rtklib_gsi_0759_3040");
   const fs::path dir = test::temp_dir("cli_ls_opts");
   const std::string in =
       fmt::format("--rover {} --base {} --nav {}", (data / "07590920.05o").string(),
                   (data / "30400920.05o").string(), (data / "07590920.05n").string());
   auto ls = [&](const std::string& extra, const fs::path& out) {
-    const std::string cmd = cli() + " ls " + in + " " + extra + " --out " + out.string() + " 2> " +
-                            (dir / "log.txt").string();
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "log.txt");
+    const std::string cmd = test::plnav_cli_path() + " ls " + in + " " + extra + " --out " +
+                            out.string() + " 2> " + (dir / "log.txt").string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << test::read_file(dir / "log.txt");
   };
   // Base 3040's GSI coordinates (DATA.md) and the same point moved 10 m east.
   const Eigen::Vector3d b(-3978242.4348, 3382841.1715, 3649902.7667);
@@ -256,7 +250,7 @@ TEST(CliLs, BaseXyzMaxPdopAndUsedColumn) {
   // plnav (full precision) can differ only for epochs within 5e-4 of the cut.
   EXPECT_NEAR(static_cast<double>(pc.size()), static_cast<double>(below), 2.0);
   EXPECT_EQ(rc.skipped_status, ra.skipped_status + static_cast<long>(pa.size() - pc.size()));
-  EXPECT_NE(slurp(dir / "log.txt").find("epochs with PDOP above"), std::string::npos);
+  EXPECT_NE(test::read_file(dir / "log.txt").find("epochs with PDOP above"), std::string::npos);
   // used: one id per satellite/PL of the solution, n_sat + n_pl of them, GPS ids.
   const TextLines t = read_lines((dir / "a.csv").string());
   const TableHeader h(t.path, 1, t.lines[0]);
@@ -273,25 +267,27 @@ TEST(CliLs, BaseXyzMaxPdopAndUsedColumn) {
   }
   EXPECT_GT(rows, 100);
   // Bad values.
-  const std::string bad =
-      cli() + " ls " + in + " --base-xyz 0,0,0 2> " + (dir / "log.txt").string() + " > /dev/null";
+  const std::string bad = test::plnav_cli_path() + " ls " + in + " --base-xyz 0,0,0 2> " +
+                          (dir / "log.txt").string() + " > /dev/null";
   EXPECT_NE(std::system(bad.c_str()), 0);
-  EXPECT_NE(slurp(dir / "log.txt").find("--base-xyz"), std::string::npos) << slurp(dir / "log.txt");
+  EXPECT_NE(test::read_file(dir / "log.txt").find("--base-xyz"), std::string::npos)
+      << test::read_file(dir / "log.txt");
 }
 
 // `plnav run` whose table cannot be written to standard output fails (the default scenario,
 // simulated into a temporary folder: ~0.6 s in Release).
 TEST(CliRun, TableToFullStdoutFails) {
-  if (!fs::exists(cli())) GTEST_SKIP() << "CLI not built: " << cli();
+  PLNAV_CLI_OR_SKIP();
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
   const fs::path dir = test::temp_dir("cli_run_full");
   const fs::path log = dir / "log.txt";
-  const std::string cmd =
-      cli() + " run --quiet --out " + (dir / "out").string() + " > /dev/full 2> " + log.string();
-  EXPECT_NE(std::system(cmd.c_str()), 0) << slurp(log);
-  EXPECT_NE(slurp(log).find("plnav run: error: cannot write the table to standard output"),
-            std::string::npos)
-      << slurp(log);
+  const std::string cmd = test::plnav_cli_path() + " run --quiet --out " + (dir / "out").string() +
+                          " > /dev/full 2> " + log.string();
+  EXPECT_NE(std::system(cmd.c_str()), 0) << test::read_file(log);
+  EXPECT_NE(
+      test::read_file(log).find("plnav run: error: cannot write the table to standard output"),
+      std::string::npos)
+      << test::read_file(log);
 }
 
 }  // namespace

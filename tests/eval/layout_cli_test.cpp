@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/core/gps_time.hpp"
 
@@ -20,20 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string layout_cli() {
-  if (const char* env = std::getenv("PLNAV_CLI")) return env;
-  return std::string(PLNAV_BINARY_DIR) + "/plnav";
-}
-
-std::string layout_slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 int evaluate_layout(const std::string& args, const fs::path& log) {
-  return std::system((layout_cli() + " evaluate " + args + " > " + log.string() + " 2>&1").c_str());
+  return test::run_plnav_logged("evaluate " + args, log);
 }
 
 const Llh kEvalOrigin{48.08, 11.64, 520.0};
@@ -72,7 +62,7 @@ std::string origin_arg() {
 }
 
 TEST(EvaluateLayout, HeaderlessNedWeekTowEstimate) {
-  if (!fs::exists(layout_cli())) GTEST_SKIP() << "CLI not built";
+  PLNAV_CLI_OR_SKIP();
   const LayoutFiles f = layout_files("eval_layout_ned");
   const fs::path log = f.dir / "log.txt", json = f.dir / "r.json";
   ASSERT_EQ(
@@ -81,8 +71,8 @@ TEST(EvaluateLayout, HeaderlessNedWeekTowEstimate) {
                                   f.ref.string(), f.est_ned.string(), origin_arg(), json.string()),
                       log),
       0)
-      << layout_slurp(log);
-  const auto e = nlohmann::json::parse(layout_slurp(json))["configurations"][0]["est"];
+      << test::read_file(log);
+  const auto e = nlohmann::json::parse(test::read_file(json))["configurations"][0]["est"];
   EXPECT_EQ(e["epochs"], 11);
   // 3 m north, 4 m down at every epoch; 1e-3 m: 4-decimal files, the local axes 20 m apart
   // differ by 3e-6 rad.
@@ -95,34 +85,34 @@ TEST(EvaluateLayout, HeaderlessNedWeekTowEstimate) {
                                   f.ref.string(), f.est_ned.string(), origin_arg(), json.string()),
                       log),
       0)
-      << layout_slurp(log);
-  EXPECT_NEAR(nlohmann::json::parse(layout_slurp(json))["configurations"][0]["est"]["mae_3d_m"]
+      << test::read_file(log);
+  EXPECT_NEAR(nlohmann::json::parse(test::read_file(json))["configurations"][0]["est"]["mae_3d_m"]
                   .get<double>(),
               5.0, 1e-3);
 }
 
 // Item 4: evaluate's missing-origin error names --origin, not fuse's positions.origin_llh.
 TEST(EvaluateLayout, MissingOriginNamesTheOriginOption) {
-  if (!fs::exists(layout_cli())) GTEST_SKIP() << "CLI not built";
+  PLNAV_CLI_OR_SKIP();
   const LayoutFiles f = layout_files("eval_layout_origin");
   const fs::path log = f.dir / "log.txt";
   EXPECT_NE(evaluate_layout(
                 fmt::format("--truth {} --est {}", f.ref.string(), f.est_enu_named.string()), log),
             0);
-  const std::string out = layout_slurp(log);
+  const std::string out = test::read_file(log);
   EXPECT_NE(out.find("--origin"), std::string::npos) << out;
   EXPECT_EQ(out.find("positions.origin_llh"), std::string::npos) << out;
 }
 
 // Item 2: an estimate a day off the reference fails and prints both spans and the options.
 TEST(EvaluateLayout, NoOverlapPrintsBothSpans) {
-  if (!fs::exists(layout_cli())) GTEST_SKIP() << "CLI not built";
+  PLNAV_CLI_OR_SKIP();
   const LayoutFiles f = layout_files("eval_layout_span", 86400.0);
   const fs::path log = f.dir / "log.txt";
   const std::string args =
       fmt::format("--truth {} --est {} {}", f.ref.string(), f.est_enu_named.string(), origin_arg());
   EXPECT_NE(evaluate_layout(args, log), 0);
-  const std::string out = layout_slurp(log);
+  const std::string out = test::read_file(log);
   EXPECT_NE(out.find("0 of the estimate epochs lie in the reference span"), std::string::npos)
       << out;
   EXPECT_NE(out.find("estimate starts 86400.000 s = 1.000 days after reference"), std::string::npos)
@@ -132,29 +122,30 @@ TEST(EvaluateLayout, NoOverlapPrintsBothSpans) {
   // --est-time-offset-s -86400 puts it back: 3D error 5 m.
   const fs::path json = f.dir / "r.json";
   ASSERT_EQ(evaluate_layout(args + " --est-time-offset-s -86400 --json " + json.string(), log), 0)
-      << layout_slurp(log);
-  const auto e = nlohmann::json::parse(layout_slurp(json))["configurations"][0]["est"];
+      << test::read_file(log);
+  const auto e = nlohmann::json::parse(test::read_file(json))["configurations"][0]["est"];
   EXPECT_EQ(e["epochs"], 11);
   EXPECT_NEAR(e["mae_3d_m"].get<double>(), 5.0, 1e-3);
 }
 
 TEST(EvaluateLayout, BadLayoutOptionsAreRefused) {
-  if (!fs::exists(layout_cli())) GTEST_SKIP() << "CLI not built";
+  PLNAV_CLI_OR_SKIP();
   const LayoutFiles f = layout_files("eval_layout_bad");
   const fs::path log = f.dir / "log.txt";
   const std::string base =
       fmt::format("--truth {} --est {} {}", f.ref.string(), f.est_ned.string(), origin_arg());
   EXPECT_NE(evaluate_layout(base + " --est-format neu", log), 0);
-  EXPECT_NE(layout_slurp(log).find("--est-format"), std::string::npos) << layout_slurp(log);
+  EXPECT_NE(test::read_file(log).find("--est-format"), std::string::npos) << test::read_file(log);
   EXPECT_NE(evaluate_layout(base + " --est-time tai", log), 0);
-  EXPECT_NE(layout_slurp(log).find("--est-time"), std::string::npos) << layout_slurp(log);
+  EXPECT_NE(test::read_file(log).find("--est-time"), std::string::npos) << test::read_file(log);
   EXPECT_NE(evaluate_layout(base + " --est-format ned --est-columns 0,1,x,3", log), 0);
-  EXPECT_NE(layout_slurp(log).find("--est-columns: 'x' is not a column number"), std::string::npos)
-      << layout_slurp(log);
+  EXPECT_NE(test::read_file(log).find("--est-columns: 'x' is not a column number"),
+            std::string::npos)
+      << test::read_file(log);
   // A column map without a frame.
   EXPECT_NE(evaluate_layout(base + " --est-columns 0,1,2,3", log), 0);
-  EXPECT_NE(layout_slurp(log).find("--est-columns needs the frame"), std::string::npos)
-      << layout_slurp(log);
+  EXPECT_NE(test::read_file(log).find("--est-columns needs the frame"), std::string::npos)
+      << test::read_file(log);
 }
 
 }  // namespace

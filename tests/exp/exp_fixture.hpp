@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/exp/runner.hpp"
 #include "plnav/exp/simulate_experiment.hpp"
 
@@ -29,18 +30,6 @@ inline const std::filesystem::path& simulated_default() {
     return d;
   }();
   return dir;
-}
-
-inline std::string read_file(const std::filesystem::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-inline void write_file(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream os(p);
-  os << text;
 }
 
 /// Text of the experiment.yaml that the simulator wrote for the default scenario.

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/run_plnav.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/eval/results.hpp"
 
@@ -24,23 +25,9 @@ namespace fs = std::filesystem;
 const fs::path kCorpus = fs::path(PLNAV_SOURCE_DIR) / "fuzz" / "corpus" / "parking_lot";
 const fs::path kNav = fs::path(PLNAV_SOURCE_DIR) / "examples" / "parking_lot" / "brdc0010.22n";
 
-fs::path cli() {
-  return fs::path(PLNAV_BINARY_DIR) / "plnav";
-}
-
-/// Skips when the CLI was not built, except under CI=true, where that is a failure.
-#define PLNAV_CLI_OR_SKIP()                                        \
-  if (!fs::exists(cli())) {                                        \
-    if (test::in_ci()) FAIL() << "CLI not built in CI: " << cli(); \
-    GTEST_SKIP() << "CLI not built: " << cli();                    \
-  }                                                                \
-  static_assert(true, "")
-
 /// Runs `plnav <args>` with stdout and stderr into dir/log.txt; returns the exit status.
 int plnav_logged_in(const std::string& args, const fs::path& dir) {
-  const std::string cmd =
-      fmt::format("{} {} > {} 2>&1", cli().string(), args, (dir / "log.txt").string());
-  return std::system(cmd.c_str());
+  return test::run_plnav_logged(args, dir / "log.txt");
 }
 
 /// Writes a distinct "previous output" into each of files (creating their folders) and returns

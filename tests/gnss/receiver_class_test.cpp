@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/text_file.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/yaml_reader.hpp"
 #include "plnav/gnss/receiver_class.hpp"
@@ -102,10 +103,9 @@ TEST(ReceiverClass, UnknownNameNamesTheValidOnes) {
 }
 
 TEST(ReceiverClass, DocsHoldTheGeneratedTable) {
-  std::ifstream is(std::filesystem::path(PLNAV_SOURCE_DIR) / "docs" / "ls.md");
-  std::stringstream ss;
-  ss << is.rdbuf();
-  EXPECT_NE(ss.str().find(receiver_class_markdown()), std::string::npos)
+  EXPECT_NE(test::read_file(std::filesystem::path(PLNAV_SOURCE_DIR) / "docs" / "ls.md")
+                .find(receiver_class_markdown()),
+            std::string::npos)
       << "docs/ls.md \"Receiver classes\" must hold this table verbatim:\n"
       << receiver_class_markdown();
 }

@@ -15,6 +15,7 @@
 
 #include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/io/trajectory.hpp"
 
@@ -29,18 +30,11 @@ const fs::path kWalkExamples = fs::path(PLNAV_SOURCE_DIR) / "examples" / "walk";
 const char* const kIonoCoeffs =
     "1.118e-08,-7.451e-09,-5.961e-08,1.192e-07,1.167e+05,-2.294e+05,-1.311e+05,1.049e+06";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 /// A copy of an example run file in dir with its relative paths made absolute (every file of
 /// tests/data, and the positions file `spp_csv` of the LC run files).
 fs::path example_copy(const std::string& name, const fs::path& data, const fs::path& spp_csv,
                       const fs::path& dir) {
-  std::string t = slurp(kWalkExamples / name);
+  std::string t = test::read_file(kWalkExamples / name);
   const std::string prefix = "../../tests/data/rtklibexplorer_gnss_imu/walk_0827/";
   EXPECT_NE(t.find(prefix), std::string::npos) << name;
   for (size_t at = t.find(prefix); at != std::string::npos; at = t.find(prefix, at))
@@ -108,14 +102,14 @@ TEST(WalkLcSpp, LooselyCoupledSppAgainstTheRtkReference) {
                             kIonoCoeffs, spp.string()),
                 dir / "ls.log"),
             0)
-      << slurp(dir / "ls.log");
+      << test::read_file(dir / "ls.log");
   for (const char* name : {"lc_spp.yaml", "lc_spp_withhold.yaml"}) {
     const fs::path cfg = example_copy(name, data, spp, dir);
     ASSERT_EQ(test::run_plnav_logged(fmt::format("fuse --config {} --out {}", cfg.string(),
                                                  (dir / (std::string(name) + ".csv")).string()),
                                      dir / "fuse.log"),
               0)
-        << slurp(dir / "fuse.log");
+        << test::read_file(dir / "fuse.log");
   }
   const auto ls = read_trajectory(spp.string());
   const auto lc = read_trajectory((dir / "lc_spp.yaml.csv").string());
@@ -178,14 +172,14 @@ fs::path run_walk(const fs::path& data, const fs::path& dir,
                             kIonoCoeffs, spp.string()),
                 dir / "ls.log"),
             0)
-      << slurp(dir / "ls.log");
+      << test::read_file(dir / "ls.log");
   for (const char* name : runs) {
     const fs::path cfg = example_copy(name, data, spp, dir);
     EXPECT_EQ(test::run_plnav_logged(fmt::format("fuse --config {} --out {}", cfg.string(),
                                                  (dir / (std::string(name) + ".csv")).string()),
                                      dir / "fuse.log"),
               0)
-        << slurp(dir / "fuse.log");
+        << test::read_file(dir / "fuse.log");
   }
   return spp;
 }

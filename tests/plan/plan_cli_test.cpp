@@ -8,24 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "common/run_plnav.hpp"
+#include "common/text_file.hpp"
 #include "plan_test_util.hpp"
 
 namespace plnav::plan {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string plan_cli() {
-  if (const char* env = std::getenv("PLNAV_CLI")) return env;
-  return std::string(PLNAV_BINARY_DIR) + "/plnav";
-}
-
-std::string slurp_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct CliRun {
   int rc = 0;
@@ -49,16 +39,16 @@ CliRun run_plan_cli(const std::string& name, const std::string& extra, const std
       << extra;
   const fs::path log = dir / "log.txt";
   CliRun r;
-  const std::string cmd = plan_cli() + " plan " + (dir / "PLAN.yaml").string() + " --out " +
-                          (dir / "out").string() + " " + args + " > " + log.string() + " 2>&1";
-  r.rc = std::system(cmd.c_str());
-  r.log = slurp_file(log);
+  r.rc = test::run_plnav_logged(
+      "plan " + (dir / "PLAN.yaml").string() + " --out " + (dir / "out").string() + " " + args,
+      log);
+  r.log = test::read_file(log);
   fs::remove_all(dir);
   return r;
 }
 
 TEST(PlanCli, ThreadsSameRuleAndMessageAsTheFile) {
-  if (!fs::exists(plan_cli())) GTEST_SKIP() << "CLI not built: " << plan_cli();
+  PLNAV_CLI_OR_SKIP();
   const std::string rule = "must be an integer in [0, 256] (0 = all cores), got ";
   const CliRun cli = run_plan_cli("threads_cli", "", "--threads -2");
   EXPECT_NE(cli.rc, 0) << cli.log;  // was accepted
@@ -70,7 +60,7 @@ TEST(PlanCli, ThreadsSameRuleAndMessageAsTheFile) {
 }
 
 TEST(PlanCli, StdoutEachStatisticOnce) {
-  if (!fs::exists(plan_cli())) GTEST_SKIP() << "CLI not built: " << plan_cli();
+  PLNAV_CLI_OR_SKIP();
   const CliRun r = run_plan_cli("stdout", "objective: {metric: vdop, statistic: mean}\n", "");
   ASSERT_EQ(r.rc, 0) << r.log;
   std::istringstream in(r.log);
@@ -86,7 +76,7 @@ TEST(PlanCli, StdoutEachStatisticOnce) {
 }
 
 TEST(PlanCli, UnsolvableAreaExitsWithTheCause) {
-  if (!fs::exists(plan_cli())) GTEST_SKIP() << "CLI not built: " << plan_cli();
+  PLNAV_CLI_OR_SKIP();
   const CliRun r = run_plan_cli("unsolvable", "signals: {elevation_mask_deg: 89}\n", "");
   EXPECT_NE(r.rc, 0) << r.log;  // was rc 0 with a "best single"
   EXPECT_NE(r.log.find("nothing in the area is solvable"), std::string::npos) << r.log;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/text_file.hpp"
 #include "plan_config_same.hpp"
 #include "plan_test_util.hpp"
 #include "plnav/gnss/pl_config.hpp"
@@ -15,13 +16,6 @@
 
 namespace plnav::plan {
 namespace {
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
   const std::string text =
@@ -73,7 +67,7 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
     EXPECT_NE(pl.pseudolites[i + 1].sat.to_string(), "E51");
   }
 
-  const auto j = nlohmann::json::parse(read(dir / "plan.json"));
+  const auto j = nlohmann::json::parse(test::read_file(dir / "plan.json"));
   EXPECT_EQ(j["method"], "exhaustive");
   EXPECT_EQ(j["optimal"], true);  // every set evaluated
   EXPECT_EQ(j["signals"]["elevation_mask_deg"], 15.0);
@@ -90,7 +84,7 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
 
   // grid.csv: header + one row per point; the mean of the per-point means is the objective
   // (every point has the same number of epochs).
-  std::istringstream csv(read(dir / "grid.csv"));
+  std::istringstream csv(test::read_file(dir / "grid.csv"));
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("e_m,n_m,u_m,lat_deg,lon_deg,h_m,pdop_mean_before,pdop_mean_after", 0), 0u);
@@ -108,12 +102,13 @@ TEST(PlanOutputs, SmallPlanWritesConsistentFiles) {
   EXPECT_EQ(rows, 63u);
   EXPECT_NEAR(sum / double(rows), run.chosen.objective, 1e-8);  // 9 digits in the file
 
-  const std::string svg = read(dir / "map_pdop_after.svg");
+  const std::string svg = test::read_file(dir / "map_pdop_after.svg");
   EXPECT_NE(svg.find("class=\"colour-bar\""), std::string::npos);
   EXPECT_NE(svg.find("pdop, mean over epochs (unitless)"), std::string::npos);
   EXPECT_NE(svg.find("class=\"pl-chosen\""), std::string::npos);
   EXPECT_NE(svg.find("class=\"base\""), std::string::npos);
-  EXPECT_NE(read(dir / "map_lt4_before.svg").find("fewer than 4 signals (%)"), std::string::npos);
+  EXPECT_NE(test::read_file(dir / "map_lt4_before.svg").find("fewer than 4 signals (%)"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

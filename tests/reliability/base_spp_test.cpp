@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "exp/exp_fixture.hpp"
@@ -28,14 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string plnav_cli() {
-  if (const char* env = std::getenv("PLNAV_CLI")) return env;
-  return std::string(PLNAV_BINARY_DIR) + "/plnav";
-}
-
 /// Runs cmd with stdout and stderr into log; returns the exit status and the log's text.
 std::pair<int, std::string> run_logged(const std::string& cmd, const fs::path& log) {
-  const int rc = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
+  const int rc = test::system_logged(cmd, log);
   return {rc, test::read_file(log)};
 }
 
@@ -80,12 +76,13 @@ TEST(BaseSpp, MatRtklibBaseSppIsNearTheSurveyedPosition) {
 }
 
 TEST(BaseSpp, LsRefusesAGivenBaseFarFromItsSpp) {
-  if (!fs::exists(plnav_cli())) GTEST_SKIP() << "CLI not built: " << plnav_cli();
+  PLNAV_CLI_OR_SKIP();
   PLNAV_DATA_OR_SKIP(data, "matrtklib_static_mosaic");
   const fs::path dir = test::temp_dir("base_spp_ls");
-  const std::string ls = fmt::format("{} ls --rover {} --base {} --nav {} --out {} ", plnav_cli(),
-                                     (data / "rover.obs").string(), (data / "base.obs").string(),
-                                     (data / "base.nav").string(), (dir / "a.csv").string());
+  const std::string ls =
+      fmt::format("{} ls --rover {} --base {} --nav {} --out {} ", test::plnav_cli_path(),
+                  (data / "rover.obs").string(), (data / "base.obs").string(),
+                  (data / "base.nav").string(), (dir / "a.csv").string());
   const EnuFrame f(matrtklib_base());
   // 300 m east: within the header check's 1 km, beyond the SPP's 100 m.
   const Eigen::Vector3d far = f.ecef_from_enu(Eigen::Vector3d(300.0, 0.0, 0.0));
@@ -110,7 +107,7 @@ TEST(BaseSpp, LsRefusesAGivenBaseFarFromItsSpp) {
 // A wrong APPROX POSITION XYZ, 500 m (and 866 km) off, used because no position is given:
 // before, only the generic "using the header" warning; now refused at the header's line.
 TEST(BaseSpp, LsRefusesAWrongHeaderPosition) {
-  if (!fs::exists(plnav_cli())) GTEST_SKIP() << "CLI not built: " << plnav_cli();
+  PLNAV_CLI_OR_SKIP();
   PLNAV_DATA_OR_SKIP(data, "matrtklib_static_mosaic");
   const fs::path dir = test::temp_dir("base_spp_header");
   const EnuFrame f(matrtklib_base());
@@ -119,8 +116,8 @@ TEST(BaseSpp, LsRefusesAWrongHeaderPosition) {
     const fs::path base = dir / "base_wrong_header.obs";
     write_with_header_position(data / "base.obs", base, f.ecef_from_enu(enu));
     const auto [rc, m] =
-        run_logged(fmt::format("{} ls --rover {} --base {} --nav {} --out {}", plnav_cli(),
-                               (data / "rover.obs").string(), base.string(),
+        run_logged(fmt::format("{} ls --rover {} --base {} --nav {} --out {}",
+                               test::plnav_cli_path(), (data / "rover.obs").string(), base.string(),
                                (data / "base.nav").string(), (dir / "a.csv").string()),
                    dir / "log");
     EXPECT_NE(rc, 0) << m;
@@ -134,7 +131,7 @@ TEST(BaseSpp, LsRefusesAWrongHeaderPosition) {
 // The tightly coupled plnav fuse on the simulated default: a gnss.base_llh_deg_m 300 m from the
 // true base, and a base file whose header is 500 m off.
 TEST(BaseSpp, FuseTightRefusesABaseFarFromItsSpp) {
-  if (!fs::exists(plnav_cli())) GTEST_SKIP() << "CLI not built: " << plnav_cli();
+  PLNAV_CLI_OR_SKIP();
   const fs::path data = test::simulated_default();
   const fs::path dir = test::temp_dir("base_spp_fuse");
   const RinexObs base = read_rinex_obs((data / "base.obs").string());
@@ -157,7 +154,7 @@ TEST(BaseSpp, FuseTightRefusesABaseFarFromItsSpp) {
       dir / "run.yaml",
       yaml(data / "base.obs", fmt::format("  base_llh_deg_m: [{:.9f}, {:.9f}, {:.3f}]\n",
                                           far.lat_deg, far.lon_deg, far.h_m)));
-  const std::string fuse = fmt::format("{} fuse --config {} --out {}", plnav_cli(),
+  const std::string fuse = fmt::format("{} fuse --config {} --out {}", test::plnav_cli_path(),
                                        (dir / "run.yaml").string(), (dir / "out.csv").string());
   const auto [rc, m] = run_logged(fuse, dir / "log");
   EXPECT_NE(rc, 0) << m;

@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/fgo/config.hpp"
 
 namespace plnav {
@@ -19,16 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string fuse_log_of(const std::string& args, const fs::path& log) {
-  const std::string exe = std::string(PLNAV_BINARY_DIR) + "/plnav";
-  (void)std::system((exe + " fuse " + args + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  (void)test::run_plnav_logged("fuse " + args, log);
+  return test::read_file(log);
 }
 
 TEST(FuseLogCli, PrintedConfigurationParsesBackAndInitNamesItsKeys) {
-  if (!fs::exists(std::string(PLNAV_BINARY_DIR) + "/plnav")) GTEST_SKIP() << "CLI not built";
+  PLNAV_CLI_OR_SKIP();
   PLNAV_DATA_OR_SKIP(data, "rtklibexplorer_gnss_imu");
   const fs::path dir = test::temp_dir("fuse_log_cli");
   // The walk (examples/walk/run.yaml) for 20 s, started from a configured state at its first

@@ -11,6 +11,7 @@
 
 #include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/core/geodesy.hpp"
 #include "plnav/io/positions.hpp"
 
@@ -19,16 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string cli_slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // "LAT LON H" of a position file (base_position.txt, rover_position.txt).
 std::string cli_llh_text(const fs::path& p) {
-  std::string t = cli_slurp(p);
+  std::string t = test::read_file(p);
   while (!t.empty() && (t.back() == '\n' || t.back() == ' '))
     t.pop_back();
   return t;
@@ -53,7 +47,7 @@ CliRun cli_rtk(const std::string& name, const std::string& args) {
   CliRun r;
   const fs::path out = dir / "sol.pos", log = dir / "log.txt";
   r.status = test::run_plnav_logged("rtk " + args + " --out " + out.string(), log);
-  r.log = cli_slurp(log);
+  r.log = test::read_file(log);
   if (r.status == 0) r.pos = read_positions(out.string());
   return r;
 }
@@ -257,7 +251,7 @@ TEST(RtkCli, PrintedConfigurationReadsBackAsARunFile) {
       " rtk --print-config --mode static --ar fix-and-hold --partial-fixing=false "
       "--min-fix-elevation-deg 12.5 --elev-mask 10 --systems GE --slips-max-gap-s 7";
   ASSERT_EQ(std::system((exe.string() + opts + " > " + (dir / "a.yaml").string()).c_str()), 0);
-  const std::string a = cli_slurp(dir / "a.yaml");
+  const std::string a = test::read_file(dir / "a.yaml");
   EXPECT_NE(a.find("partial_fixing: false"), std::string::npos) << a;
   EXPECT_NE(a.find("min_fix_elevation_deg: 12.5"), std::string::npos) << a;
   EXPECT_NE(a.find("max_gap_s: 7"), std::string::npos) << a;
@@ -265,7 +259,7 @@ TEST(RtkCli, PrintedConfigurationReadsBackAsARunFile) {
                          (dir / "a.yaml").string() + " > " + (dir / "b.yaml").string())
                             .c_str()),
             0);
-  EXPECT_EQ(cli_slurp(dir / "b.yaml"), a);
+  EXPECT_EQ(test::read_file(dir / "b.yaml"), a);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/rtk/rtk.hpp"
@@ -106,13 +107,6 @@ std::string fz_write(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string fz_slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// Hand check: a phase of 9,999,999,999.999 cycles (the largest F14.3 value) on one rover
 /// satellite (both bands) from epoch 10 on: the code − phase detector restarts its arcs, the
 /// run never fixes wrongly.
@@ -149,7 +143,7 @@ TEST(RtkFuzz, LargestF143PhaseNeverWrongFix) {
 /// reader refuses the file, naming it and the line.
 TEST(RtkFuzz, OverflowingPhaseColumnIsInputError) {
   const std::string src = test::source_path("fuzz/corpus/rtk/rover20.obs");
-  std::string text = fz_slurp(src);
+  std::string text = test::read_file(src);
   const std::string field = "108205345.40907";  // G05 L1C of epoch 1, with LLI/SSI " 7"
   const size_t at = text.find(field);
   ASSERT_NE(at, std::string::npos);
