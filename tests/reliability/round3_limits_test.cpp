@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
@@ -216,10 +217,7 @@ TEST(Round3, ImuMagnitudeIsPrintedNotInf) {
 // --- Scenario (item 5) -----------------------------------------------------------------------
 
 TEST(Round3, ScenarioGnssRateIsCheckedAtItsLine) {
-  std::ifstream in(test::source_path("examples/parking_lot/scenario.yaml"));
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  s = std::regex_replace(s, std::regex("nav_file: brdc0010.22n"),
-                         "nav_file: " + test::source_path("examples/parking_lot/brdc0010.22n"));
+  const std::string s = test::parking_lot_scenario_text();
   const std::string t =
       std::regex_replace(s, std::regex("gnss_rate_hz: 1\n"), "gnss_rate_hz: 1e-9\n",
                          std::regex_constants::format_first_only);

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
@@ -305,14 +306,6 @@ TEST(SimSlip, NoNoiseHasNoRandomCarrierErrors) {
   EXPECT_GT(signals, 1000);  // the same scenario slips > 100 times with noise (test above)
 }
 
-/// The whole text of a file.
-std::string sim_slip_read(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(SimSlip, LliDigitsSurviveTheRinexFileAndTheSeedGivesTheSameBytes) {
   Scenario sc = sim_slip_low_cn0();  // slips, half cycles and re-acquisitions all present
   const Simulation sim = simulate(sc);
@@ -335,8 +328,8 @@ TEST(SimSlip, LliDigitsSurviveTheRinexFileAndTheSeedGivesTheSameBytes) {
   EXPECT_GT(by_lli[kLliSlip | kLliHalfCycle], 0);  // a re-acquired arc's first epoch
   const auto dir2 = test::temp_dir("sim_slip_rinex2");
   write_simulation(sc, simulate(sc), dir2.string());
-  EXPECT_EQ(sim_slip_read(dir / "rover.obs"), sim_slip_read(dir2 / "rover.obs"));
-  EXPECT_EQ(sim_slip_read(dir / "base.obs"), sim_slip_read(dir2 / "base.obs"));
+  EXPECT_EQ(test::read_file(dir / "rover.obs"), test::read_file(dir2 / "rover.obs"));
+  EXPECT_EQ(test::read_file(dir / "base.obs"), test::read_file(dir2 / "base.obs"));
 }
 
 TEST(SimSlip, ClassTablesAsDocumented) {
@@ -364,8 +357,7 @@ TEST(SimSlip, ClassTablesAsDocumented) {
 }
 
 TEST(SimSlip, CarrierKeysOverrideTheClassAndBadValuesNameTheirLine) {
-  std::ifstream in(kSimSlipGarage);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = test::read_file(kSimSlipGarage);
   text = std::regex_replace(text, std::regex("nav_file: \\.\\./"),
                             "nav_file: " + test::source_path("examples/"));
   auto with = [&](const std::string& entry) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
+#include "common/text_file.hpp"
 #include "plnav/gnss/pl_config.hpp"
 #include "plnav/io/truth.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
@@ -14,11 +15,6 @@
 
 namespace plnav::sim {
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 Scenario example(double duration_s = 20.0) {
   Scenario sc = load_scenario(test::source_path("examples/parking_lot/scenario.yaml"));
@@ -84,11 +80,12 @@ TEST(SimFiles, SameSeedSameBytesOtherSeedOtherNoise) {
   write_simulation(sc, simulate(sc), d3.string());
   for (const char* f :
        {"rover.obs", "base.obs", "imu.csv", "truth.csv", "pl.yaml", "experiment.yaml"}) {
-    EXPECT_EQ(slurp(d1 / f), slurp(d2 / f)) << f;
+    EXPECT_EQ(test::read_file(d1 / f), test::read_file(d2 / f)) << f;
   }
-  EXPECT_NE(slurp(d1 / "rover.obs"), slurp(d3 / "rover.obs"));
-  EXPECT_NE(slurp(d1 / "imu.csv"), slurp(d3 / "imu.csv"));
-  EXPECT_EQ(slurp(d1 / "truth.csv"), slurp(d3 / "truth.csv"));  // truth has no noise
+  EXPECT_NE(test::read_file(d1 / "rover.obs"), test::read_file(d3 / "rover.obs"));
+  EXPECT_NE(test::read_file(d1 / "imu.csv"), test::read_file(d3 / "imu.csv"));
+  EXPECT_EQ(test::read_file(d1 / "truth.csv"),
+            test::read_file(d3 / "truth.csv"));  // truth has no noise
 }
 
 }  // namespace

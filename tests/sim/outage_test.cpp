@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
@@ -14,25 +15,17 @@
 #include "plnav/rinex/rinex_obs.hpp"
 #include "plnav/sim/scenario.hpp"
 #include "plnav/sim/simulate.hpp"
+#include "scenario_files.hpp"
 
 namespace plnav::sim {
 namespace {
 
 const std::string kExample = test::source_path("examples/parking_lot/");
+const test::ScenarioFiles kOutageFiles{"outage_"};
 
 /// The shipped example (settling 30 s, drive 80 s) with `outages_yaml` appended.
 std::string example_with(const std::string& outages_yaml) {
-  std::ifstream in(kExample + "scenario.yaml");
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  s = std::regex_replace(s, std::regex("nav_file: brdc0010.22n"),
-                         "nav_file: " + kExample + "brdc0010.22n");
-  return s + outages_yaml;
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string p = (test::temp_dir("outage_" + name) / "scenario.yaml").string();
-  std::ofstream(p) << text;
-  return p;
+  return test::parking_lot_scenario_text() + outages_yaml;
 }
 
 using test::line_of;
@@ -40,7 +33,7 @@ using test::line_of;
 TEST(Outages, LoadSortedWithTheirLines) {
   const std::string t = example_with(
       "outages:\n  - {start_s: 50, duration_s: 5}\n  - {start_s: 10, duration_s: 10.5}\n");
-  const Scenario s = load_scenario(write("ok", t));
+  const Scenario s = load_scenario(kOutageFiles.write("ok", t));
   ASSERT_EQ(s.outages.size(), 2u);
   EXPECT_DOUBLE_EQ(s.outages[0].start_s, 10.0);
   EXPECT_DOUBLE_EQ(s.outages[0].duration_s, 10.5);
@@ -54,8 +47,8 @@ TEST(Outages, LoadSortedWithTheirLines) {
   EXPECT_TRUE(s.in_outage(s.start + 84.0));
   EXPECT_FALSE(s.in_outage(s.start + 85.0));  // half-open: the end is tracked again
   // An outage may end exactly at the end of the drive (its last epoch stays).
-  EXPECT_NO_THROW(load_scenario(write("to_end", example_with("outages: [{start_s: 70, "
-                                                             "duration_s: 10}]\n"))));
+  EXPECT_NO_THROW(load_scenario(kOutageFiles.write("to_end", example_with("outages: [{start_s: 70, "
+                                                                          "duration_s: 10}]\n"))));
 }
 
 TEST(Outages, BadEntriesNameTheLine) {
@@ -82,22 +75,16 @@ TEST(Outages, BadEntriesNameTheLine) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string t = example_with(c.yaml);
-    const std::string p = write(c.name, t);
-    try {
-      load_scenario(p);
-      ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), p);
-      EXPECT_EQ(e.line(), line_of(t, c.line_needle)) << e.what();
-      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
-    }
+    const InputError e = kOutageFiles.load_error(c.name, t);
+    EXPECT_EQ(e.line(), line_of(t, c.line_needle)) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
   }
 }
 
 TEST(Outages, FirstEpochWithoutSettlingIsRefused) {
   const std::string t = std::regex_replace(example_with("outages: [{start_s: 0, duration_s: 5}]\n"),
                                            std::regex("settling_s: 30"), "settling_s: 0");
-  EXPECT_THROW(load_scenario(write("first_epoch", t)), InputError);
+  EXPECT_THROW(load_scenario(kOutageFiles.write("first_epoch", t)), InputError);
 }
 
 TEST(Outages, RoverObsHasEveryEpochButTheOutage) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
@@ -17,14 +18,6 @@
 
 namespace plnav::sim {
 namespace {
-
-const std::string kNav = test::source_path("examples/parking_lot/brdc0010.22n");
-
-std::string example_text() {
-  std::ifstream in(test::source_path("examples/parking_lot/scenario.yaml"));
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return std::regex_replace(s, std::regex("nav_file: brdc0010.22n"), "nav_file: " + kNav);
-}
 
 using test::line_of;
 
@@ -77,9 +70,9 @@ TEST(ScenarioLimits, OutOfRangeKeysNameFileLineAndKey) {
        "drift_m_s: 1e300", "errors.rover.clock.drift_m_s"},
   };
   for (const Case& c : cases) {
-    const std::string t = std::regex_replace(example_text(), std::regex(c.from), c.to,
-                                             std::regex_constants::format_first_only);
-    ASSERT_NE(t, example_text()) << c.from;
+    const std::string t = std::regex_replace(test::parking_lot_scenario_text(), std::regex(c.from),
+                                             c.to, std::regex_constants::format_first_only);
+    ASSERT_NE(t, test::parking_lot_scenario_text()) << c.from;
     const auto dir = test::temp_dir("scenario_limits");
     const std::string p = (dir / "scenario.yaml").string();
     std::ofstream(p) << t;
@@ -100,8 +93,8 @@ TEST(ScenarioLimits, OutOfRangeKeysNameFileLineAndKey) {
 
 TEST(ScenarioLimits, ValuesInsideTheLimitsStillLoad) {
   // The limits are inclusive: the example with its lever arm at the 50 m limit loads.
-  std::string t = std::regex_replace(example_text(), std::regex("\\[0.0, 0.0, -0.1249\\]"),
-                                     "[0.0, 0.0, -50.0]");
+  std::string t = std::regex_replace(test::parking_lot_scenario_text(),
+                                     std::regex("\\[0.0, 0.0, -0.1249\\]"), "[0.0, 0.0, -50.0]");
   const auto dir = test::temp_dir("scenario_limits_ok");
   const std::string p = (dir / "scenario.yaml").string();
   std::ofstream(p) << t;
@@ -113,7 +106,7 @@ TEST(ScenarioLimits, EveryPositionFormGivesTheSamePoint) {
   // digits (ECEF to 1e-6 m, LLH to 1e-10 deg ~ 1e-5 m), so within 2e-5 m.
   const auto dir = test::temp_dir("scenario_forms");
   const std::string p = (dir / "scenario.yaml").string();
-  std::ofstream(p) << example_text();
+  std::ofstream(p) << test::parking_lot_scenario_text();
   const Scenario enu = load_scenario(p);
   const Eigen::Vector3d x = enu.pseudolites[0].position_ecef_m;
   const Llh l = llh_from_ecef(x);
@@ -121,9 +114,10 @@ TEST(ScenarioLimits, EveryPositionFormGivesTheSamePoint) {
        {fmt::format("position_ecef_m: [{:.6f}, {:.6f}, {:.6f}]", x.x(), x.y(), x.z()),
         fmt::format("position_llh_deg_m: [{:.10f}, {:.10f}, {:.6f}]", l.lat_deg, l.lon_deg,
                     l.h_m)}) {
-    const std::string t = std::regex_replace(
-        example_text(), std::regex("position_enu_m: \\[-66.0, -24.0, 3.0\\]"), form);
-    ASSERT_NE(t, example_text());  // PL01's ENU line was replaced
+    const std::string t =
+        std::regex_replace(test::parking_lot_scenario_text(),
+                           std::regex("position_enu_m: \\[-66.0, -24.0, 3.0\\]"), form);
+    ASSERT_NE(t, test::parking_lot_scenario_text());  // PL01's ENU line was replaced
     std::ofstream(p) << t;
     EXPECT_LT((load_scenario(p).pseudolites[0].position_ecef_m - x).norm(), 2e-5) << form;
   }

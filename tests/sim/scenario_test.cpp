@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/sim/scenario.hpp"
+#include "scenario_files.hpp"
 
 namespace plnav::sim {
 namespace {
@@ -16,34 +18,7 @@ namespace {
 // file of its folder with helpers of the same names.
 namespace scenario_example {
 
-const std::string kNav = test::source_path("examples/parking_lot/brdc0010.22n");
-
-std::string example_text() {
-  std::ifstream in(test::source_path("examples/parking_lot/scenario.yaml"));
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // Point the nav file at the example's copy from wherever the test writes its variant.
-  return std::regex_replace(s, std::regex("nav_file: brdc0010.22n"), "nav_file: " + kNav);
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const auto dir = test::temp_dir("scenario_" + name);
-  const std::string p = (dir / "scenario.yaml").string();
-  std::ofstream(p) << text;
-  return p;
-}
-
-/// Loads text and returns the InputError it must raise.
-InputError load_error(const std::string& name, const std::string& text) {
-  const std::string p = write(name, text);
-  try {
-    load_scenario(p);
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), p) << e.what();
-    return e;
-  }
-  ADD_FAILURE() << name << ": no error";
-  return InputError("none");
-}
+const test::ScenarioFiles kScenarioFiles{"scenario_"};
 
 using test::line_of;
 
@@ -71,38 +46,41 @@ TEST(Scenario, ExampleLoads) {
 }
 
 TEST(Scenario, UnknownKeyNamesTheLine) {
-  std::string t = example_text();
+  std::string t = test::parking_lot_scenario_text();
   t = std::regex_replace(t, std::regex("settling_s: 30"), "settling_s: 30\nsettle_time_s: 5");
-  const InputError e = load_error("unknown_key", t);
+  const InputError e = kScenarioFiles.load_error("unknown_key", t);
   EXPECT_EQ(e.line(), line_of(t, "settle_time_s"));
   EXPECT_NE(std::string(e.what()).find("unknown key 'settle_time_s'"), std::string::npos);
 }
 
 TEST(Scenario, UnknownNestedKey) {
-  std::string t = std::regex_replace(example_text(), std::regex("tau_s: 60"), "tau_s: 60, taus: 3");
-  const InputError e = load_error("nested_key", t);
+  std::string t = std::regex_replace(test::parking_lot_scenario_text(), std::regex("tau_s: 60"),
+                                     "tau_s: 60, taus: 3");
+  const InputError e = kScenarioFiles.load_error("nested_key", t);
   EXPECT_EQ(e.line(), line_of(t, "taus: 3"));
 }
 
 TEST(Scenario, MissingNavFile) {
-  std::string t =
-      std::regex_replace(example_text(), std::regex("nav_file: .*"), "nav_file: no_such_file.22n");
-  const InputError e = load_error("missing_nav", t);
+  std::string t = std::regex_replace(test::parking_lot_scenario_text(), std::regex("nav_file: .*"),
+                                     "nav_file: no_such_file.22n");
+  const InputError e = kScenarioFiles.load_error("missing_nav", t);
   EXPECT_EQ(e.line(), line_of(t, "nav_file:"));
   EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos);
 }
 
 TEST(Scenario, PseudoliteIdClashesWithARealSatellite) {
   // G05 is in the IGS merged file: a PL may not pretend to be it.
-  std::string t = std::regex_replace(example_text(), std::regex("sat: E52"), "sat: G05");
-  const InputError e = load_error("pl_clash", t);
+  std::string t =
+      std::regex_replace(test::parking_lot_scenario_text(), std::regex("sat: E52"), "sat: G05");
+  const InputError e = kScenarioFiles.load_error("pl_clash", t);
   EXPECT_EQ(e.line(), line_of(t, "id: PL02"));
   EXPECT_NE(std::string(e.what()).find("real satellite"), std::string::npos);
 }
 
 TEST(Scenario, DuplicatePseudoliteSat) {
-  std::string t = std::regex_replace(example_text(), std::regex("sat: E52"), "sat: E51");
-  EXPECT_EQ(load_error("pl_dup", t).line(), line_of(t, "id: PL02"));
+  std::string t =
+      std::regex_replace(test::parking_lot_scenario_text(), std::regex("sat: E52"), "sat: E51");
+  EXPECT_EQ(kScenarioFiles.load_error("pl_dup", t).line(), line_of(t, "id: PL02"));
 }
 
 TEST(Scenario, TimeOutsideNavValidity) {
@@ -110,9 +88,10 @@ TEST(Scenario, TimeOutsideNavValidity) {
   // is 2 h for the 4 h fit interval).
   for (const char* when :
        {"\"2022-01-02 02:30:00\"", "\"2021-12-31 21:00:00\"", "{week: 2191, tow_s: 10000}"}) {
-    std::string t = std::regex_replace(example_text(), std::regex("start_time: .*"),
-                                       std::string("start_time: ") + when);
-    const InputError e = load_error("outside_nav", t);
+    std::string t =
+        std::regex_replace(test::parking_lot_scenario_text(), std::regex("start_time: .*"),
+                           std::string("start_time: ") + when);
+    const InputError e = kScenarioFiles.load_error("outside_nav", t);
     EXPECT_EQ(e.line(), line_of(t, "start_time:")) << when;
     EXPECT_NE(std::string(e.what()).find("outside the validity"), std::string::npos) << e.what();
   }
@@ -138,15 +117,16 @@ TEST(Scenario, BadValues) {
       {"pseudolites:\n", "pseudolites: {a: 1}\n"},
   };
   for (const auto& [from, to] : cases) {
-    const std::string t = std::regex_replace(example_text(), std::regex(from), to);
-    ASSERT_NE(t, example_text()) << from;
-    const InputError e = load_error("bad_value", t);
+    const std::string t =
+        std::regex_replace(test::parking_lot_scenario_text(), std::regex(from), to);
+    ASSERT_NE(t, test::parking_lot_scenario_text()) << from;
+    const InputError e = kScenarioFiles.load_error("bad_value", t);
     EXPECT_GT(e.line(), 0) << to << ": " << e.what();
   }
 }
 
 TEST(Scenario, YamlSyntaxErrorAndMissingFile) {
-  const InputError e = load_error("syntax", "name: [unclosed\nseed: 1\n");
+  const InputError e = kScenarioFiles.load_error("syntax", "name: [unclosed\nseed: 1\n");
   EXPECT_GT(e.line(), 0);
   EXPECT_THROW(load_scenario("/no/such/scenario.yaml"), InputError);
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/constants.hpp"
@@ -15,6 +16,7 @@
 #include "plnav/core/geodesy.hpp"
 #include "plnav/sim/scenario.hpp"
 #include "plnav/sim/simulate.hpp"
+#include "scenario_files.hpp"
 
 namespace plnav::sim {
 namespace {
@@ -22,31 +24,7 @@ namespace sim_options_test {
 
 const std::string kDir = test::source_path("examples/parking_lot/");
 const double kLambda = kSpeedOfLight_m_s / kFreqL1_Hz;
-
-std::string example_text() {
-  std::ifstream in(kDir + "scenario.yaml");
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return std::regex_replace(s, std::regex("nav_file: brdc0010.22n"),
-                            "nav_file: " + kDir + "brdc0010.22n");
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string p = (test::temp_dir("sim_options_" + name) / "scenario.yaml").string();
-  std::ofstream(p) << text;
-  return p;
-}
-
-InputError load_error(const std::string& name, const std::string& text) {
-  const std::string p = write(name, text);
-  try {
-    load_scenario(p);
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), p);
-    return e;
-  }
-  ADD_FAILURE() << name << ": no error";
-  return InputError("none");
-}
+const test::ScenarioFiles kSimOptionsFiles{"sim_options_"};
 
 Scenario short_example() {
   Scenario sc = load_scenario(kDir + "scenario.yaml");
@@ -58,34 +36,36 @@ Scenario short_example() {
 }
 
 TEST(SimOptions, PseudoliteSigmaKeyIsAnEstimatorSetting) {
-  const std::string t = std::regex_replace(example_text(), std::regex("    sat: E52\n"),
-                                           "    sat: E52\n    sigma_m: 1.8\n");
-  const InputError e = load_error("pl_sigma", t);
+  const std::string t =
+      std::regex_replace(test::parking_lot_scenario_text(), std::regex("    sat: E52\n"),
+                         "    sat: E52\n    sigma_m: 1.8\n");
+  const InputError e = kSimOptionsFiles.load_error("pl_sigma", t);
   EXPECT_EQ(e.line(), test::line_of(t, "sigma_m: 1.8"));
   EXPECT_NE(std::string(e.what()).find("ls.pl_sigma_m"), std::string::npos) << e.what();
 }
 
 TEST(SimOptions, GlobalThermalNeedsAnIdealReceiver) {
   const std::string th = "errors:\n  thermal: {doppler_sigma_hz: 0.1}\n";
-  std::string t = std::regex_replace(example_text(), std::regex("errors:\n"), th);
-  const InputError e = load_error("thermal", t);
+  std::string t =
+      std::regex_replace(test::parking_lot_scenario_text(), std::regex("errors:\n"), th);
+  const InputError e = kSimOptionsFiles.load_error("thermal", t);
   EXPECT_EQ(e.line(), test::line_of(t, "thermal:"));
   EXPECT_NE(std::string(e.what()).find("errors.rover.thermal"), std::string::npos) << e.what();
   // With one ideal receiver it is that receiver's noise.
   t = std::regex_replace(t, std::regex("  base: .*\n    receiver_class: ublox"),
                          "  base:\n    receiver_class: ideal");
-  const Scenario s = load_scenario(write("thermal_ideal", t));
+  const Scenario s = load_scenario(kSimOptionsFiles.write("thermal_ideal", t));
   EXPECT_DOUBLE_EQ(s.base_errors.thermal.doppler_sigma_hz, 0.1);
   EXPECT_EQ(s.rover_errors.doppler.model, DopplerNoiseModel::kFll);
 }
 
 TEST(SimOptions, ClassValuesOverriddenPerKey) {
   std::string t = std::regex_replace(
-      example_text(), std::regex("  rover: .*\n    receiver_class: ublox\n"),
+      test::parking_lot_scenario_text(), std::regex("  rover: .*\n    receiver_class: ublox\n"),
       "  rover:\n    receiver_class: ublox\n    doppler: {loop_bandwidth_hz: 5, multipath: "
       "{speed_gain: 0.1}}\n    thermal: {code_sigma_at_ref_m: 0.5}\n"
       "    clock: {h0_s: 8e-19, bias_m: 100}\n");
-  const Scenario s = load_scenario(write("override", t));
+  const Scenario s = load_scenario(kSimOptionsFiles.write("override", t));
   const ReceiverErrors& r = s.rover_errors;
   EXPECT_DOUBLE_EQ(r.doppler.loop_bandwidth_hz, 5.0);
   EXPECT_DOUBLE_EQ(r.doppler.multipath.speed_gain, 0.1);
@@ -99,10 +79,10 @@ TEST(SimOptions, ClassValuesOverriddenPerKey) {
   EXPECT_EQ(r.clock_class.behaviour, ClockBehaviour::kMsJumps);
   // A ms_jumps clock cannot start beyond 0.5 ms.
   t = std::regex_replace(t, std::regex("bias_m: 100"), "bias_m: 150000");
-  EXPECT_EQ(load_error("big_bias", t).line(), test::line_of(t, "bias_m: 150000"));
+  EXPECT_EQ(kSimOptionsFiles.load_error("big_bias", t).line(), test::line_of(t, "bias_m: 150000"));
   t = std::regex_replace(t, std::regex("receiver_class: ublox\n    doppler"),
                          "receiver_class: trimble\n    doppler");
-  EXPECT_EQ(load_error("bad_class", t).line(), test::line_of(t, "trimble"));
+  EXPECT_EQ(kSimOptionsFiles.load_error("bad_class", t).line(), test::line_of(t, "trimble"));
 }
 
 TEST(SimOptions, BadClassKeysNameTheirLine) {
@@ -116,16 +96,17 @@ TEST(SimOptions, BadClassKeysNameTheirLine) {
       {"    thermal: {phase_sigma_m: -1}\n", "errors.rover.thermal.phase_sigma_m"},
   };
   for (const auto& [entry, what] : cases) {
-    const std::string t =
-        std::regex_replace(example_text(), std::regex("  rover: .*\n    receiver_class: ublox\n"),
-                           "  rover:\n    receiver_class: ublox\n" + entry);
-    const InputError e = load_error("bad_class_key", t);
+    const std::string t = std::regex_replace(test::parking_lot_scenario_text(),
+                                             std::regex("  rover: .*\n    receiver_class: ublox\n"),
+                                             "  rover:\n    receiver_class: ublox\n" + entry);
+    const InputError e = kSimOptionsFiles.load_error("bad_class_key", t);
     EXPECT_EQ(e.line(), test::line_of(t, entry.substr(4, entry.size() - 5))) << entry;
     EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
   }
-  const std::string t = std::regex_replace(example_text(), std::regex("errors:\n"),
-                                           "errors:\n  survey: {base_sigma_m: -0.1}\n");
-  EXPECT_EQ(load_error("bad_survey", t).line(), test::line_of(t, "survey:"));
+  const std::string t =
+      std::regex_replace(test::parking_lot_scenario_text(), std::regex("errors:\n"),
+                         "errors:\n  survey: {base_sigma_m: -0.1}\n");
+  EXPECT_EQ(kSimOptionsFiles.load_error("bad_survey", t).line(), test::line_of(t, "survey:"));
 }
 
 TEST(SimOptions, WrittenFilesCarryNoErrorModelValue) {

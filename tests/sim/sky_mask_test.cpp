@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/example_scenario.hpp"
 #include "common/test_data.hpp"
 #include "common/text_lines.hpp"
 #include "plnav/core/constants.hpp"
@@ -23,12 +24,14 @@
 #include "plnav/sim/scenario.hpp"
 #include "plnav/sim/simulate.hpp"
 #include "plnav/sim/sky_mask.hpp"
+#include "scenario_files.hpp"
 
 namespace plnav::sim {
 namespace {
 
 constexpr double kD = kDegToRad;
 const std::string kExample = test::source_path("examples/parking_lot/");
+const test::ScenarioFiles kSkyMaskFiles{"skymask_"};
 
 TEST(SkySector, WrapsThroughNorthAndIsHalfOpen) {
   const SkySector s{300 * kD, 60 * kD, 40 * kD};
@@ -85,17 +88,7 @@ TEST(SkyMask, WindowEdgesSectorsAndGlobalMask) {
 
 /// The shipped example (settling 30 s, drive 80 s) with `yaml` appended.
 std::string example_with(const std::string& yaml) {
-  std::ifstream in(kExample + "scenario.yaml");
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  s = std::regex_replace(s, std::regex("nav_file: brdc0010.22n"),
-                         "nav_file: " + kExample + "brdc0010.22n");
-  return s + yaml;
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const std::string p = (test::temp_dir("skymask_" + name) / "scenario.yaml").string();
-  std::ofstream(p) << text;
-  return p;
+  return test::parking_lot_scenario_text() + yaml;
 }
 
 using test::line_of;
@@ -108,7 +101,7 @@ TEST(SkyMaskScenario, LoadsSortedInRadians) {
       "  - start_s: 20\n    duration_s: 30\n    sectors:\n"
       "      - {az_from_deg: 0, az_to_deg: 180, elevation_deg: 60}\n"
       "      - {az_from_deg: 180, az_to_deg: 360, elevation_deg: -5}\n");
-  const Scenario s = load_scenario(write("ok", t));
+  const Scenario s = load_scenario(kSkyMaskFiles.write("ok", t));
   ASSERT_EQ(s.rover_sky_mask.size(), 2u);
   EXPECT_DOUBLE_EQ(s.rover_sky_mask[0].window.start_s, 20.0);  // sorted by start
   EXPECT_EQ(s.rover_sky_mask[0].window.line, line_of(t, "start_s: 20"));
@@ -181,15 +174,9 @@ TEST(SkyMaskScenario, BadEntriesNameTheLine) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string t = example_with(c.yaml);
-    const std::string p = write(c.name, t);
-    try {
-      load_scenario(p);
-      ADD_FAILURE() << "no error";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), p);
-      EXPECT_EQ(e.line(), line_of(t, c.line_needle)) << e.what();
-      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
-    }
+    const InputError e = kSkyMaskFiles.load_error(c.name, t);
+    EXPECT_EQ(e.line(), line_of(t, c.line_needle)) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
   }
 }
 
@@ -202,7 +189,7 @@ std::string with_pl02(const std::string& lines) {
 
 TEST(PseudoliteBlocked, LoadsAndRefusesBadWindows) {
   const std::string ok = with_pl02("    rover_blocked: [{start_s: 30, duration_s: 5}]\n");
-  const Scenario s = load_scenario(write("pl_ok", ok));
+  const Scenario s = load_scenario(kSkyMaskFiles.write("pl_ok", ok));
   ASSERT_EQ(s.pseudolites[1].rover_blocked.size(), 1u);
   EXPECT_DOUBLE_EQ(s.pseudolites[1].rover_blocked[0].duration_s, 5.0);
   EXPECT_TRUE(s.pseudolites[0].rover_blocked.empty());
@@ -217,7 +204,7 @@ TEST(PseudoliteBlocked, LoadsAndRefusesBadWindows) {
   for (const auto& [lines, message] : bad) {
     SCOPED_TRACE(lines);
     const std::string t = with_pl02(lines);
-    const std::string p = write("pl_bad", t);
+    const std::string p = kSkyMaskFiles.write("pl_bad", t);
     try {
       load_scenario(p);
       ADD_FAILURE() << "no error";
