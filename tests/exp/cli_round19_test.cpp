@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "cli_runs.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/constants.hpp"
 #include "plnav/core/text.hpp"
@@ -23,15 +24,6 @@ namespace plnav {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kPlnav = fs::path(PLNAV_BINARY_DIR) / "plnav";
-
-/// Runs `plnav <args>` with stdout and stderr into dir; returns the exit status.
-int plnav_in(const fs::path& dir, const std::string& args) {
-  const std::string cmd = fmt::format("{} {} > {} 2> {}", kPlnav.string(), args,
-                                      (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
-  return std::system(cmd.c_str());
-}
 
 /// A CSV file as rows of fields, the header's names mapped to column indices.
 struct Csv {
@@ -70,12 +62,6 @@ std::string tc_run_file(const std::string& extra) {
   return test::tc_default_run_file(test::simulated_default(), "", extra);
 }
 
-int fuse(const fs::path& dir, const std::string& yaml, const std::string& args = "") {
-  test::write_file(dir / "run.yaml", yaml);
-  return plnav_in(dir, fmt::format("fuse --config {} --out {} {}", (dir / "run.yaml").string(),
-                                   (dir / "out.csv").string(), args));
-}
-
 long count_of(const std::string& log, const std::string& pattern) {
   std::smatch m;
   if (!std::regex_search(log, m, std::regex(pattern))) return -1;
@@ -86,12 +72,12 @@ long count_of(const std::string& log, const std::string& pattern) {
 // `plnav --help` starts with a capital letter.
 TEST(Round19Cli, UnknownCommandIsNamedAndHelpIsCapitalised) {
   const fs::path dir = test::temp_dir("r19_cli_help");
-  EXPECT_NE(plnav_in(dir, "foo"), 0);
+  EXPECT_NE(test::plnav_in(dir, "foo"), 0);
   const std::string err = test::read_file(dir / "stderr.txt");
   EXPECT_NE(err.find("unknown command 'foo'"), std::string::npos) << err;
   for (const char* c : {"evaluate", "fuse", "ls", "merge", "plan", "rtk", "run", "simulate"})
     EXPECT_NE(err.find(std::string("  ") + c + " "), std::string::npos) << c << "\n" << err;
-  ASSERT_EQ(plnav_in(dir, "--help"), 0);
+  ASSERT_EQ(test::plnav_in(dir, "--help"), 0);
   const std::string help = test::read_file(dir / "stdout.txt");
   const std::regex line(R"(\n  ([a-z]+) +(\S))");
   int n = 0;
@@ -124,7 +110,7 @@ TEST(Round19Cli, OneElevationMaskDefault) {
 // clock states and signal counts, checked against plnav ls on the same files.
 TEST(Round19Cli, TightBothSolversClockColumnsAndEpochCount) {
   const fs::path dir = test::temp_dir("r19_tc_both");
-  ASSERT_EQ(fuse(dir, tc_run_file("solver: {mode: [batch, fixed-lag]}\n")), 0)
+  ASSERT_EQ(test::fuse_in(dir, tc_run_file("solver: {mode: [batch, fixed-lag]}\n")), 0)
       << test::read_file(dir / "stderr.txt");
   const std::string log = test::read_file(dir / "stderr.txt");
   EXPECT_NE(log.find("mode: [batch, fixed-lag]"), std::string::npos) << log;
@@ -154,18 +140,18 @@ TEST(Round19Cli, TightBothSolversClockColumnsAndEpochCount) {
   // The same bytes as the single runs.
   const std::string both_batch = test::read_file(dir / "out.csv");
   const std::string both_lag = test::read_file(dir / "out_fixed_lag.csv");
-  ASSERT_EQ(fuse(dir, tc_run_file(""), "--mode batch"), 0);
+  ASSERT_EQ(test::fuse_in(dir, tc_run_file(""), "--mode batch"), 0);
   EXPECT_EQ(test::read_file(dir / "out.csv"), both_batch);
-  ASSERT_EQ(fuse(dir, tc_run_file(""), "--mode fixed-lag"), 0);
+  ASSERT_EQ(test::fuse_in(dir, tc_run_file(""), "--mode fixed-lag"), 0);
   EXPECT_EQ(test::read_file(dir / "out.csv"), both_lag);
 
   // plnav ls with the same selection: the same signal count per epoch and nearly the same
   // relative clock c*dt_rb (LS solves it per epoch, the TC smooths it with the clock model).
   const fs::path d = test::simulated_default();
-  ASSERT_EQ(plnav_in(dir, fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --nav "
-                                      "{0}/brdc0010.22n --pl-config {0}/pl.yaml --max-gps 4 "
-                                      "--elev-mask 10 --pls PL01,PL02 --out {1}",
-                                      d.string(), (dir / "ls.csv").string())),
+  ASSERT_EQ(test::plnav_in(dir, fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --nav "
+                                            "{0}/brdc0010.22n --pl-config {0}/pl.yaml --max-gps 4 "
+                                            "--elev-mask 10 --pls PL01,PL02 --out {1}",
+                                            d.string(), (dir / "ls.csv").string())),
             0)
       << test::read_file(dir / "stderr.txt");
   const Csv ls = read_csv(dir / "ls.csv");
@@ -214,7 +200,7 @@ TEST(Round19Cli, TightBothSolversClockColumnsAndEpochCount) {
 
 TEST(Round19Cli, ModeListRefusesTwiceTheSameSolver) {
   const fs::path dir = test::temp_dir("r19_tc_mode_bad");
-  EXPECT_NE(fuse(dir, tc_run_file("solver: {mode: [batch, batch]}\n")), 0);
+  EXPECT_NE(test::fuse_in(dir, tc_run_file("solver: {mode: [batch, batch]}\n")), 0);
   const std::string err = test::read_file(dir / "stderr.txt");
   EXPECT_NE(err.find("run.yaml:12"), std::string::npos) << err;
   EXPECT_NE(err.find("[batch, fixed-lag]"), std::string::npos) << err;
@@ -226,15 +212,15 @@ TEST(Round19Cli, RunSimulatesAScenarioFile) {
   const fs::path dir = test::temp_dir("r19_run_scenario");
   const fs::path garage =
       fs::path(PLNAV_SOURCE_DIR) / "examples" / "parking_garage" / "scenario.yaml";
-  ASSERT_EQ(plnav_in(dir, fmt::format("run {} --out {} --quiet", garage.string(),
-                                      (dir / "out").string())),
+  ASSERT_EQ(test::plnav_in(dir, fmt::format("run {} --out {} --quiet", garage.string(),
+                                            (dir / "out").string())),
             0)
       << test::read_file(dir / "stderr.txt");
   EXPECT_TRUE(fs::exists(dir / "out" / "data" / "experiment.yaml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));
   EXPECT_NE(test::read_file(dir / "stdout.txt").find("GPS+2PL"), std::string::npos);
   test::write_file(dir / "neither.yaml", "name: x\nfoo: 1\n");
-  EXPECT_NE(plnav_in(dir, "run " + (dir / "neither.yaml").string()), 0);
+  EXPECT_NE(test::plnav_in(dir, "run " + (dir / "neither.yaml").string()), 0);
   const std::string err = test::read_file(dir / "stderr.txt");
   EXPECT_NE(err.find("neither.yaml"), std::string::npos) << err;
   EXPECT_NE(err.find("is neither an experiment"), std::string::npos) << err;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "cli_runs.hpp"
 #include "common/clock_jump_inject.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
@@ -19,15 +20,6 @@ namespace fs = std::filesystem;
 
 std::string jump_run_file(const fs::path& data, const fs::path& rover, const std::string& extra) {
   return test::tc_default_run_file(data, rover, "  pl_sigma_m: 1.8\n" + extra);
-}
-
-int fuse_cli(const fs::path& dir, const std::string& yaml, const std::string& args) {
-  test::write_file(dir / "run.yaml", yaml);
-  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
-  const std::string cmd = fmt::format("{} fuse --config {} --out {} {} > {} 2> {}", exe.string(),
-                                      (dir / "run.yaml").string(), (dir / "out.csv").string(), args,
-                                      (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
-  return std::system(cmd.c_str());
 }
 
 TEST(FuseClockJumps, RepairedByDefaultStrictFailsWhenOff) {
@@ -43,11 +35,11 @@ TEST(FuseClockJumps, RepairedByDefaultStrictFailsWhenOff) {
       jump_run_file(data, dir / "rover_jump.obs", "tight: {clock_jumps: off}\n");
   for (const std::string mode : {"batch", "fixed-lag"}) {
     // Clean: no jump, and under --strict no false alarm of the fixed-lag check.
-    ASSERT_EQ(fuse_cli(dir, clean, "--strict --mode " + mode), 0)
+    ASSERT_EQ(test::fuse_in(dir, clean, "--strict --mode " + mode), 0)
         << test::read_file(dir / "stderr.txt");
     EXPECT_NE(test::read_file(dir / "stderr.txt").find("clock jumps: none"), std::string::npos);
     // Repaired: counted, no trust warning, --strict passes.
-    ASSERT_EQ(fuse_cli(dir, jump, "--strict --mode " + mode), 0)
+    ASSERT_EQ(test::fuse_in(dir, jump, "--strict --mode " + mode), 0)
         << test::read_file(dir / "stderr.txt");
     std::string log = test::read_file(dir / "stderr.txt");
     EXPECT_NE(log.find("clock jumps: 1 repaired (t = " + at.to_string(1) + " +1 ms)"),
@@ -56,7 +48,7 @@ TEST(FuseClockJumps, RepairedByDefaultStrictFailsWhenOff) {
     EXPECT_NE(log.find("clock_jumps: repair"), std::string::npos) << log;  // resolved config
     // Off: still detected, a trust warning, --strict exits non-zero and writes nothing.
     fs::remove(dir / "out.csv");
-    EXPECT_NE(fuse_cli(dir, off, "--strict --mode " + mode), 0) << mode;
+    EXPECT_NE(test::fuse_in(dir, off, "--strict --mode " + mode), 0) << mode;
     log = test::read_file(dir / "stderr.txt");
     EXPECT_NE(log.find("clock jumps: 1 NOT repaired"), std::string::npos) << log;
     EXPECT_NE(log.find("--strict"), std::string::npos) << log;
@@ -68,8 +60,9 @@ TEST(FuseClockJumps, RepairedByDefaultStrictFailsWhenOff) {
     }
   }
   // A bad value names the key.
-  EXPECT_NE(
-      fuse_cli(dir, jump_run_file(data, data / "rover.obs", "tight: {clock_jumps: fix}\n"), ""), 0);
+  EXPECT_NE(test::fuse_in(
+                dir, jump_run_file(data, data / "rover.obs", "tight: {clock_jumps: fix}\n"), ""),
+            0);
   EXPECT_NE(test::read_file(dir / "stderr.txt").find("clock_jumps"), std::string::npos);
 }
 

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "cli_runs.hpp"
 #include "common/run_plnav.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/core/geodesy.hpp"
@@ -56,19 +57,11 @@ TEST(FuseDivergence, PositionStepOf50mWarnsWithTheTimeAndFailsStrict) {
   if (!fs::exists(fs::path(PLNAV_BINARY_DIR) / "plnav")) GTEST_SKIP() << "CLI not built";
   const fs::path sim = test::simulated_default();
   const fs::path dir = test::temp_dir("exp_fuse_divergence");
-  std::smatch m;
   const std::string exp_text = test::emitted();
-  ASSERT_TRUE(std::regex_search(exp_text, m, std::regex("ecef_m: \\[([^\\]]+)\\]")));
-  std::string base = m[1];
-  base.erase(std::remove(base.begin(), base.end(), ' '), base.end());
+  const std::string base = test::experiment_base_xyz(exp_text);
+  ASSERT_FALSE(base.empty());
   const fs::path ls = dir / "ls.csv";
-  ASSERT_EQ(test::run_plnav_logged(
-                fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
-                            "{0}/brdc0010.22n --pl-config {0}/pl.yaml --pls PL01,PL02 --max-gps 4 "
-                            "--elev-mask 10 --out {2}",
-                            sim.string(), base, ls.string()),
-                dir / "ls.log"),
-            0)
+  ASSERT_EQ(test::experiment_ls(sim, base, "PL01,PL02", ls, dir / "ls.log"), 0)
       << test::read_file(dir / "ls.log");
   const std::string csv = test::read_file(ls);
   double t0_tow_s = 0.0;

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_runs.hpp"
 #include "common/run_plnav.hpp"
 #include "common/test_data.hpp"
 #include "exp_fixture.hpp"
@@ -60,18 +61,10 @@ TEST(FlaggedCli, FuseRunAndEvaluateCountTheSameFlaggedEpochs) {
       << test::read_file(dir / "sim.log");
   // The experiment's LS settings (docs/run.md): base position, 4 highest GPS, 10 deg mask.
   const std::string exp_text = test::read_file(sim / "experiment.yaml");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(exp_text, m, std::regex("ecef_m: \\[([^\\]]+)\\]")));
-  std::string base = m[1];
-  base.erase(std::remove(base.begin(), base.end(), ' '), base.end());
+  const std::string base = test::experiment_base_xyz(exp_text);
+  ASSERT_FALSE(base.empty());
   const fs::path ls = dir / "ls.csv";
-  ASSERT_EQ(test::run_plnav_logged(
-                fmt::format("ls --rover {0}/rover.obs --base {0}/base.obs --base-xyz {1} --nav "
-                            "{0}/brdc0010.22n --pl-config {0}/pl.yaml --pls PL01 --max-gps 4 "
-                            "--elev-mask 10 --out {2}",
-                            sim.string(), base, ls.string()),
-                dir / "ls.log"),
-            0)
+  ASSERT_EQ(test::experiment_ls(sim, base, "PL01", ls, dir / "ls.log"), 0)
       << test::read_file(dir / "ls.log");
   const std::string csv = test::read_file(ls);
   const long flagged = count_of(csv, ",chi2_flagged,"), ok = count_of(csv, ",ok,");

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "cli_runs.hpp"
 #include "exp_fixture.hpp"
 #include "plnav/io/trajectory.hpp"
 #include "plnav/io/truth.hpp"
@@ -19,15 +20,6 @@ namespace fs = std::filesystem;
 
 std::string tight_run_file(const fs::path& data, const std::string& extra) {
   return test::tc_default_run_file(data, "", "  pl_sigma_m: 1.8\n" + extra);
-}
-
-int run_fuse(const fs::path& dir, const std::string& yaml, const std::string& args = "") {
-  test::write_file(dir / "run.yaml", yaml);
-  const fs::path exe = fs::path(PLNAV_BINARY_DIR) / "plnav";
-  const std::string cmd = fmt::format("{} fuse --config {} --out {} {} > {} 2> {}", exe.string(),
-                                      (dir / "run.yaml").string(), (dir / "out.csv").string(), args,
-                                      (dir / "stdout.txt").string(), (dir / "stderr.txt").string());
-  return std::system(cmd.c_str());
 }
 
 /// Mean 3D antenna error of the fused output against the truth, after the settling (s).
@@ -52,7 +44,7 @@ TEST(FuseTight, BatchAndFixedLagFromRinex) {
   const fs::path data = test::simulated_default();
   const fs::path dir = test::temp_dir("exp_fuse_tight");
   for (const std::string mode : {"batch", "fixed-lag"}) {
-    ASSERT_EQ(run_fuse(dir, tight_run_file(data, ""), "--mode " + mode), 0)
+    ASSERT_EQ(test::fuse_in(dir, tight_run_file(data, ""), "--mode " + mode), 0)
         << test::read_file(dir / "stderr.txt");
     const std::string log = test::read_file(dir / "stderr.txt");
     EXPECT_NE(log.find("coupling: tight"), std::string::npos) << log;
@@ -75,7 +67,7 @@ TEST(FuseTight, WithoutABaseRunsUndifferenced) {
   std::string yaml = tight_run_file(data, "");
   yaml = test::replace_once(yaml, "  base: " + (data / "base.obs").string() + "\n", "");
   yaml = test::replace_once(yaml, "pls: [PL01, PL02]", "pls: none");
-  ASSERT_EQ(run_fuse(dir, yaml), 0) << test::read_file(dir / "stderr.txt");
+  ASSERT_EQ(test::fuse_in(dir, yaml), 0) << test::read_file(dir / "stderr.txt");
   const std::string log = test::read_file(dir / "stderr.txt");
   EXPECT_NE(log.find("undifferenced pseudoranges"), std::string::npos) << log;
   EXPECT_EQ(log.find("an SPP of the base's observations"), std::string::npos)
@@ -104,7 +96,7 @@ TEST(FuseTight, BadRunFilesNameTheProblem) {
        "PL09"},
   };
   for (const Case& c : cases) {
-    EXPECT_NE(run_fuse(dir, c.yaml), 0) << c.expect;
+    EXPECT_NE(test::fuse_in(dir, c.yaml), 0) << c.expect;
     const std::string err = test::read_file(dir / "stderr.txt");
     EXPECT_NE(err.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in\n" << err;
   }
