@@ -7,14 +7,16 @@
 # the re-fix time after each blocked stretch, the TC NEES. Extra `fgo.tight` keys (an ablation)
 # go in as a YAML flow-map body. Prints figures; not a test.
 #
-#   bench/tc_phase_seeds.sh [SEEDS] [PLNAV_BINARY] [EXTRA_TIGHT_KEYS]
-#   (defaults: 20, build/plnav, none; e.g. bench/tc_phase_seeds.sh 20 build/plnav \
-#    'phase_variance_factor: false')
+#   bench/tc_phase_seeds.sh [SEEDS] [PLNAV_BINARY] [EXTRA_TIGHT_KEYS] [FIRST_SEED]
+#   (defaults: 20, build/plnav, none, 1: seeds FIRST_SEED..FIRST_SEED+SEEDS-1; e.g. the hold-out
+#    seeds 21..40: bench/tc_phase_seeds.sh 20 build/plnav 'phase_variance_factor: false' 21)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 seeds="${1:-20}"
 plnav="$(realpath "${2:-$here/../build/plnav}")"
 extra="${3:-}"
+first="${4:-1}"
+last=$((first + seeds - 1))
 [[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
 ex="$(realpath "$here/../examples")"
 tmp="$(mktemp -d)"
@@ -24,7 +26,7 @@ tight="carrier_phase: true${extra:+, $extra}"
 runs="$tmp/runs.tsv"
 : > "$runs"
 for name in parking_lot parking_garage; do
-  for seed in $(seq 1 "$seeds"); do
+  for seed in $(seq "$first" "$last"); do
     d="$tmp/$name/$seed"
     "$plnav" simulate "$ex/$name/scenario.yaml" --out "$d" --seed "$seed" > /dev/null 2>&1
     {
@@ -41,5 +43,5 @@ for name in parking_lot parking_garage; do
     done
   done
 done
-echo "TC + carrier phase, seeds 1..$seeds; extra tight keys: '${extra:-none}'"
+echo "TC + carrier phase, seeds $first..$last; extra tight keys: '${extra:-none}'"
 python3 "$here/tc_phase_seeds.py" --table "$runs"

@@ -188,7 +188,7 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
     Eigen::MatrixXd Q_c;
     bp_conditional(a_dd, Q_dd, fixed_rows, fixed_z, rows, a_c, Q_c);
     auto t0 = std::chrono::steady_clock::now();
-    const DdIntegerFix fix = resolve_dd_integers(a_c, Q_c, tight);
+    const DdIntegerFix fix = resolve_dd_integers(a_c, Q_c, tight, tight.ar_min_success_rate);
     times.lambda_s += bp_since(t0);
     if (!std::isfinite(ar.ratio) || (fix.accepted && fix.ratio < ar.ratio)) ar.ratio = fix.ratio;
     if (!fix.accepted) {
