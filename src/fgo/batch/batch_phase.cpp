@@ -270,14 +270,31 @@ void bp_label_nodes(ceres::Problem& problem, const BatchChain& c, const NodeExtr
   }
 }
 
+/// The epochs' phase rows where a node observes the epoch, none elsewhere (no other field
+/// copied): an epoch outside the IMU span has no node, and an arc seen only there would get an
+/// ambiguity without a residual, which fails the ambiguity covariance and with it AR for the
+/// whole run (review finding 6).
+std::vector<GnssEpoch> bp_attached_phases(const BatchChain& c,
+                                          const std::vector<GnssEpoch>& epochs) {
+  std::vector<GnssEpoch> out(epochs.size());
+  for (const Node& node : c.nodes) {
+    if (node.fix < 0) continue;
+    const size_t e = size_t(node.fix);
+    out[e].t_s = epochs[e].t_s;
+    out[e].phases = epochs[e].phases;
+  }
+  return out;
+}
+
 }  // namespace
 
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
-                         const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
+                         const std::vector<GnssEpoch>& all_epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
                          const AttachAt& attach, const NodeExtraBlocks& extras,
                          std::vector<double>& amb, TightResult& out) {
+  const std::vector<GnssEpoch> epochs = bp_attached_phases(c, all_epochs);
   PhaseArcs arcs = phase_arcs(epochs);
   if (arcs.arcs.empty()) return;
   const size_t n = c.nodes.size();

@@ -19,7 +19,8 @@ using AttachAt = std::function<ceres::ResidualBlockId(AttachedFactor&&, size_t)>
 /// caller's attach resolves kArcBlock + i to &amb[i] (amb is sized here before any attach and
 /// never resized after). Fills out.phase_*, out.ambiguity, out.fixed_nodes and the phase
 /// fields of out.nodes; leaves the solution in the problem's blocks. Nothing happens without
-/// phase rows. extras: each node's clock and bias blocks (for the band covariance).
+/// phase rows; the phase rows of an epoch without a node (outside the IMU span) are ignored,
+/// arcs included. extras: each node's clock and bias blocks (for the band covariance).
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
