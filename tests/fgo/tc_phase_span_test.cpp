@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 
+#include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
 
@@ -115,6 +116,16 @@ TEST(TcPhaseSpan, AnArcSeenOnlyAfterTheImuEndsDoesNotDisableTheFix) {
         (antenna_position(s, kLever) - antenna_position(test::truth_state(traj, s.t_s), kLever))
             .norm(),
         0.04);
+}
+
+TEST(TcPhaseSpan, SuccessRateOutsideZeroToOneIsRefused) {
+  TightOptions t;
+  t.ar_min_success_rate = 1.5;
+  EXPECT_THROW(t.validate(), InputError);
+  t.ar_min_success_rate = std::nan("");
+  EXPECT_THROW(t.validate(), InputError);
+  t.ar_min_success_rate = 0.0;  // the ratio test only
+  EXPECT_NO_THROW(t.validate());
 }
 
 }  // namespace

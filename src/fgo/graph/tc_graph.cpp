@@ -45,6 +45,9 @@ void TightOptions::validate() const {
   if (ar_min_ambiguities < 1)
     throw InputError("fuse: tight.ar_min_ambiguities must be >= 1 (got " +
                      std::to_string(ar_min_ambiguities) + ")");
+  if (!(ar_min_success_rate >= 0.0 && ar_min_success_rate <= 1.0))
+    throw InputError("fuse: tight.ar_min_success_rate must be in [0, 1] (got " +
+                     std::to_string(ar_min_success_rate) + ")");
 }
 
 void set_undifferenced_defaults(const ReceiverClass& rover, TightOptions& t) {
