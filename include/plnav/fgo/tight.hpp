@@ -99,8 +99,9 @@ struct TightOptions {
   /// Multiplies every phase sigma. Carrier multipath comes from the same reflections as the
   /// code's and is correlated over the same time, so white weights over-count its epochs; the
   /// rover class's pseudorange_sigma_scale (5.48 for ublox) makes the covariance consistent
-  /// (NEES ~5 instead of ~75) and, with fixed_max_sigma_m, removes every wrong fix of the
-  /// 20-seed campaign, at the cost of the fixed share (docs/fgo.md "Carrier phase"). Default 1:
+  /// (NEES ~5 instead of ~75) and, with fixed_max_sigma_m and ar_min_success_rate, removes
+  /// every wrong fix of seeds 1–40, at the cost of the fixed share (docs/fgo.md "Carrier
+  /// phase"). Default 1:
   /// the parking-lot figures of issue 22 (>= 90 % fixed) hold only unscaled.
   double phase_sigma_scale = 1.0;
   /// Ratio test: second-best over best squared norm of LAMBDA's candidates must reach this.
