@@ -28,8 +28,14 @@ constexpr double kCmcMinDof = 2.0;
 /// Retired arcs kept per class (the most recent; older ones are dropped).
 constexpr size_t kCmcMaxRetired = 1000;
 
+/// Pass-1 sums: Σ over arcs of the centred Σ(y − ȳ)², Σ(y_k − ȳ)(y_k−1 − ȳ), samples, pairs.
 struct CmcSums {
   double c0 = 0.0, c1 = 0.0, n = 0.0, np = 0.0;
+};
+
+/// Pass-2 sums of `count` arcs of length n: their centred Σ(y − ȳ)² and model variance sums.
+struct CmcLength {
+  double n = 0.0, count = 0.0, c0 = 0.0, var_model_m2 = 0.0;
 };
 
 /// Σ(y − ȳ)² and Σ(y_k − ȳ)(y_k−1 − ȳ) of one arc.
@@ -39,36 +45,36 @@ void cmc_centred(const CmcArc& a, double* c0, double* c1) {
   *c1 = a.sp - m * (a.pa + a.pb) + static_cast<double>(a.np) * m * m;
 }
 
-CmcEstimate cmc_pool(const std::vector<const CmcArc*>& arcs) {
+/// Adds one arc to the pass-1 sums and returns its pass-2 entry.
+CmcLength cmc_add(const CmcArc& a, CmcSums* s) {
+  double c0 = 0.0, c1 = 0.0;
+  cmc_centred(a, &c0, &c1);
+  s->c0 += c0;
+  s->c1 += c1;
+  s->n += static_cast<double>(a.n);
+  s->np += static_cast<double>(a.np);
+  return CmcLength{static_cast<double>(a.n), 1.0, c0, a.var_model_m2};
+}
+
+CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
   CmcEstimate e;
   // Pass 1: the lag-1 correlation of the centred samples.
-  CmcSums s;
-  for (const CmcArc* a : arcs) {
-    double c0 = 0.0, c1 = 0.0;
-    cmc_centred(*a, &c0, &c1);
-    s.c0 += c0;
-    s.c1 += c1;
-    s.n += static_cast<double>(a->n);
-    s.np += static_cast<double>(a->np);
-  }
   if (!(s.c0 > 0.0) || s.np < 1.0) return e;
   e.rho = std::clamp((s.c1 / s.np) / (s.c0 / s.n), 0.0, kCmcMaxRho);
   const double g = (1.0 + e.rho) / (1.0 - e.rho);
   // Pass 2: the variance. Centring on the arc's own mean removes n·Var(ȳ) = s²·h(n) of
   // Σ(y − ȳ)², h(n) = 1 + 2 Σ_k (1 − k/n) ρ^k = g − 2ρ(1 − ρⁿ)/(n(1 − ρ)²) for AR(1), so
-  // E[Σ(y − ȳ)²] = s²·(n − h(n)).
+  // E[Σ(y − ȳ)²] = s²·(n − h(n)). Arcs of one length share h(n): one pow per length.
   double c0 = 0.0, dof = 0.0, vm = 0.0, n = 0.0;
-  for (const CmcArc* a : arcs) {
-    const double na = static_cast<double>(a->n);
+  for (const CmcLength& l : lengths) {
+    const double na = l.n;
     const double h =
         g - 2.0 * e.rho * (1.0 - std::pow(e.rho, na)) / (na * (1.0 - e.rho) * (1.0 - e.rho));
     if (na - h < kCmcMinDof) continue;  // too short to say anything about s²
-    double a0 = 0.0, a1 = 0.0;
-    cmc_centred(*a, &a0, &a1);
-    c0 += a0;
-    dof += na - h;
-    vm += a->var_model_m2;
-    n += na;
+    c0 += l.c0;
+    dof += l.count * (na - h);
+    vm += l.var_model_m2;
+    n += l.count * na;
   }
   if (dof / g < kCmcMinIndependent || !(vm > 0.0)) return e;
   e.var_m2 = c0 / dof;
@@ -120,19 +126,42 @@ void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m,
 
 void CodeNoiseModel::retire(const Live& l) {
   if (l.a.n < kCmcMinArcSamples) return;
-  auto& r = retired_[l.cls];
-  r.push_back(l.a);
-  if (r.size() > kCmcMaxRetired) r.erase(r.begin());
+  // Running sums instead of a list re-pooled every epoch; the oldest arc beyond the cap is
+  // subtracted again.
+  Retired& r = retired_[l.cls];
+  auto apply = [&r](const CmcArc& a, double sign) {
+    CmcSums s;
+    const CmcLength one = cmc_add(a, &s);
+    r.c0 += sign * s.c0;
+    r.c1 += sign * s.c1;
+    r.n += sign * s.n;
+    r.np += sign * s.np;
+    LengthSums& b = r.by_length[a.n];
+    b.count += sign > 0.0 ? 1 : -1;
+    b.c0 += sign * one.c0;
+    b.var_model_m2 += sign * one.var_model_m2;
+    if (b.count == 0) r.by_length.erase(a.n);
+  };
+  apply(l.a, 1.0);
+  r.order.push_back(l.a);
+  if (r.order.size() > kCmcMaxRetired) {
+    apply(r.order.front(), -1.0);
+    r.order.pop_front();
+  }
 }
 
 void CodeNoiseModel::end_epoch() {
+  std::vector<CmcLength> lengths;
   for (int cls = 0; cls < kClasses; ++cls) {
-    std::vector<const CmcArc*> arcs;
-    for (const CmcArc& a : retired_[cls])
-      arcs.push_back(&a);
+    const Retired& r = retired_[cls];
+    CmcSums s{r.c0, r.c1, r.n, r.np};
+    lengths.clear();
+    for (const auto& [n, b] : r.by_length)
+      lengths.push_back(
+          CmcLength{static_cast<double>(n), static_cast<double>(b.count), b.c0, b.var_model_m2});
     for (const auto& [key, l] : live_)
-      if (l.cls == cls && l.a.n >= kCmcMinArcSamples) arcs.push_back(&l.a);
-    est_[cls] = cmc_pool(arcs);
+      if (l.cls == cls && l.a.n >= kCmcMinArcSamples) lengths.push_back(cmc_add(l.a, &s));
+    est_[cls] = cmc_pool(s, lengths);
   }
 }
 

@@ -11,6 +11,8 @@
 // max(1, s²·g / σ²_model), g = (1 + ρ)/(1 − ρ).
 
 #include <array>
+#include <deque>
+#include <map>
 #include <unordered_map>
 #include <vector>
 
@@ -47,7 +49,8 @@ class CodeNoiseModel {
   /// One sample of signal `key` in arc `arc` (class cls) at epoch number `epoch` (counting
   /// up by one per filter epoch): CMC (m) and the model's SD code variance (m²).
   void add(int key, long arc, int cls, long epoch, double cmc_m, double var_model_m2);
-  /// Recomputes the pooled estimates from the live and the retired arcs (once per epoch).
+  /// Recomputes the pooled estimates from the live arcs and the retired arcs' running sums
+  /// (once per epoch).
   void end_epoch();
   /// The variance factor of class cls (`prior` until the estimate is valid).
   double factor(int cls, double prior) const { return est_[cls].valid ? est_[cls].factor : prior; }
@@ -59,9 +62,22 @@ class CodeNoiseModel {
     long last_epoch = 0;
     CmcArc a;
   };
+  /// The retired arcs of one arc length n: their count and sums of the centred Σ(y − ȳ)² and
+  /// of the model variance (the mean-removal correction h(n) depends on n and ρ only).
+  struct LengthSums {
+    long count = 0;
+    double c0 = 0.0, var_model_m2 = 0.0;
+  };
+  /// One class's retired arcs as running sums (pass 1: lag-1 sums; pass 2: per length), and
+  /// the order they came in, so that the oldest beyond the cap is subtracted again.
+  struct Retired {
+    double c0 = 0.0, c1 = 0.0, n = 0.0, np = 0.0;
+    std::map<long, LengthSums> by_length;
+    std::deque<CmcArc> order;
+  };
   void retire(const Live& l);
   std::unordered_map<int, Live> live_;  ///< Per signal key: its current arc.
-  std::array<std::vector<CmcArc>, kClasses> retired_;
+  std::array<Retired, kClasses> retired_;
   std::array<CmcEstimate, kClasses> est_{};
 };
 
