@@ -123,8 +123,11 @@ bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>
   if (!lam.ok || lam.candidates.empty()) return false;
   fix->ratio = std::isnan(lam.ratio) ? 0.0 : std::min(lam.ratio, kEngRatioCap);
   if (!(lam.ratio >= opt_.ratio_threshold)) return false;
-  if (lam.bootstrap_success_rate < opt_.min_success_rate) return false;  // counted as ratio
-  if (partial && lam.bootstrap_success_rate < opt_.partial_min_success_rate) return false;
+  // A success-rate failure is counted as a ratio failure; with success_rate_lookback the
+  // epoch's first such set that validates is kept as pending (run_rtk may confirm it later).
+  const bool sr_ok = lam.bootstrap_success_rate >= opt_.min_success_rate &&
+                     !(partial && lam.bootstrap_success_rate < opt_.partial_min_success_rate);
+  if (!sr_ok && !(opt_.success_rate_lookback && !pending_fix_.fixed)) return false;
 
   const Eigen::VectorXd& zc = lam.candidates[0];
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(qa);
@@ -134,7 +137,16 @@ bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>
   fix->sig_k = sk;
   fix->sig_ref = sr;
   fix->n = na;
-  if (!validate_fix(*fix, ldlt.solve(a - zc))) {
+  const bool valid = validate_fix(*fix, ldlt.solve(a - zc));
+  if (!sr_ok) {
+    if (valid) {
+      pending_fix_ = *fix;
+      pending_fix_.fixed = true;
+      pending_fix_.partial = partial;
+    }
+    return false;
+  }
+  if (!valid) {
     fix->n = -1;  // marks the reason for resolve()
     return false;
   }

@@ -177,6 +177,12 @@ void RtkFilter::Impl::inflate_for_code_noise() {
       r = std::max(r, f / code_factor_applied_[cls]);
       code_factor_applied_[cls] = f;
     }
+    // phase_correlation: the phase information so far was white too (conservative likewise).
+    const double g = opt_.phase_correlation ? code_noise_.correlation_factor(cls) : 1.0;
+    if (g > phase_factor_applied_[cls]) {
+      r = std::max(r, g / phase_factor_applied_[cls]);
+      phase_factor_applied_[cls] = g;
+    }
   }
   if (r > 1.0) {
     P_ *= r;

@@ -55,6 +55,10 @@ class CodeNoiseModel {
   /// The variance factor of class cls (`prior` until the estimate is valid).
   double factor(int cls, double prior) const { return est_[cls].valid ? est_[cls].factor : prior; }
   const CmcEstimate& estimate(int cls) const { return est_[cls]; }
+  /// g = (1 + ρ)/(1 − ρ) of class cls's measured lag-1 correlation (1 until it is valid).
+  double correlation_factor(int cls) const {
+    return est_[cls].valid ? (1.0 + est_[cls].rho) / (1.0 - est_[cls].rho) : 1.0;
+  }
 
  private:
   struct Live {

@@ -238,10 +238,10 @@ int RtkFilter::Impl::float_update() {
       const int a0 = block[b], nb = block[b + 1] - block[b];
       const EngSignal& sr = sig_[rows[a0].r];
       const bool phase = rows[a0].phase;
-      R_.setConstant(nb, nb, phase ? sr.var_phase_sd_m2 : sr.var_code_sd_m2);
+      R_.setConstant(nb, nb, phase ? sr.var_phase_update_m2 : sr.var_code_sd_m2);
       for (int a = 0; a < nb; ++a) {
         const EngSignal& sk = sig_[rows[a0 + a].k];
-        R_(a, a) += phase ? sk.var_phase_sd_m2 : sk.var_code_sd_m2;
+        R_(a, a) += phase ? sk.var_phase_update_m2 : sk.var_code_sd_m2;
       }
       const Eigen::LLT<Eigen::MatrixXd> llt(R_);
       if (llt.info() != Eigen::Success) {

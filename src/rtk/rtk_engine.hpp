@@ -42,8 +42,11 @@ struct EngSignal {
   double var_phase_sd_m2 = 0.0;    ///< σ²(rover) + σ²(base) of the undifferenced phase (m²).
   double var_code_sd_m2 = 0.0;     ///< Same for the code (m²), the measured factor applied.
   double var_code_model_m2 = 0.0;  ///< The code variance of the elevation model alone (m²).
-  double phase_sd_m = 0.0;         ///< λ(Φ_rover − Φ_base) (m).
-  double code_sd_m = 0.0;          ///< P_rover − P_base (m).
+  /// The phase variance of the update (m²): var_phase_sd_m2, times the class's measured
+  /// correlation factor with phase_correlation.
+  double var_phase_update_m2 = 0.0;
+  double phase_sd_m = 0.0;  ///< λ(Φ_rover − Φ_base) (m).
+  double code_sd_m = 0.0;   ///< P_rover − P_base (m).
 };
 
 /// Signals differenced against one reference: one system (PLs on GPS L1 join GPS) and band.
@@ -70,7 +73,8 @@ struct EngArc {
 struct EngFix {
   bool fixed = false;
   double ratio = 0.0;
-  int n = 0;  ///< Ambiguities fixed.
+  int n = 0;             ///< Ambiguities fixed.
+  bool partial = false;  ///< A subset of the epoch's fixable DDs.
   Eigen::Vector3d p_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_m2 = Eigen::Matrix3d::Zero();
   std::vector<int> sig_k, sig_ref;  ///< Per fixed DD: indices into sig_ (signal, reference).
@@ -149,6 +153,8 @@ struct RtkFilter::Impl {
   long epoch_index_ = 0;       ///< Epochs processed (time-valid ones).
   /// Per code-noise class: the largest factor the state has been scaled for.
   double code_factor_applied_[CodeNoiseModel::kClasses] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  /// Likewise the largest phase correlation factor applied (phase_correlation).
+  double phase_factor_applied_[CodeNoiseModel::kClasses] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
   Eigen::VectorXd x_;  ///< [p_ecef_m (3); SD ambiguities (cycles)].
   Eigen::MatrixXd P_;
@@ -170,6 +176,9 @@ struct RtkFilter::Impl {
   std::vector<EngFixedDd> last_fix_;  ///< The previous epoch's accepted set (empty: none).
   int fix_streak_ = 0;                ///< Consecutive epochs with agreeing accepted sets.
   int fix_culprit_ = -1;  ///< The first failed validation's culprit this epoch (sig_ index).
+  /// success_rate_lookback: this epoch's first set that passed the ratio test and validation
+  /// but not a success-rate test (fixed = true when there is one).
+  EngFix pending_fix_;
   std::map<std::string, long> counts_;
 
   // Work matrices of the update (kept to avoid allocations every epoch).
@@ -177,5 +186,13 @@ struct RtkFilter::Impl {
   Eigen::VectorXd v_;
   std::vector<int> cols_;  ///< State indices the rows touch (positions first).
 };
+
+/// success_rate_lookback (rtk_lookback.cpp): upgrades, from the last epoch backwards, each
+/// float epoch whose pending set the next (fixed) epoch's set confirms; returns the upgrades.
+long eng_apply_lookback(std::vector<RtkEpochSolution>& epochs);
+
+/// The DDs of a fix as RtkEpochSolution stores them (signal key, reference key, arcs, integer).
+std::vector<std::array<long, 5>> eng_fix_dds(const EngFix& fix, const std::vector<EngSignal>& sig,
+                                             const std::vector<long>& arc_number);
 
 }  // namespace plnav::rtk

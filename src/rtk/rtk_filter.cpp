@@ -203,9 +203,12 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.var_phase_sd_m2 = 2.0 * var_phase;
       s.var_code_model_m2 = s.var_phase_sd_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
       s.var_code_sd_m2 = s.var_code_model_m2;
-      if (opt_.code_noise == CodeNoise::kMeasured)
-        s.var_code_sd_m2 *= code_noise_.factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band),
-                                               opt_.code_noise_prior_factor);
+      s.var_phase_update_m2 = s.var_phase_sd_m2;
+      if (opt_.code_noise == CodeNoise::kMeasured) {
+        const int cls = CodeNoiseModel::class_of(sat.pseudolite, cs.band);
+        s.var_code_sd_m2 *= code_noise_.factor(cls, opt_.code_noise_prior_factor);
+        if (opt_.phase_correlation) s.var_phase_update_m2 *= code_noise_.correlation_factor(cls);
+      }
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);
       if (s.code) s.code_sd_m = cs.rover.code_m - cs.base.code_m;
       const uint32_t b = i < bits.size() && j < bits[i].size() ? bits[i][j] : 0u;
@@ -352,13 +355,22 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
   out->p_ecef_m = x_.head<3>();
   out->cov_ecef_m2 = P_.topLeftCorner<3, 3>();
   if (opt_.ar != ArMode::kOff) {
+    pending_fix_ = EngFix{};
     const EngFix fix = resolve();
     out->ratio = fix.ratio;
+    if (!fix.fixed && pending_fix_.fixed) {
+      out->pending.p_ecef_m = pending_fix_.p_ecef_m;
+      out->pending.cov_ecef_m2 = pending_fix_.cov_m2;
+      out->pending.ratio = pending_fix_.ratio;
+      out->pending.partial = pending_fix_.partial;
+      out->pending.dds = eng_fix_dds(pending_fix_, sig_, arc_number_);
+    }
     if (confirm_fix(fix.fixed ? &fix : nullptr)) {
       out->quality = Quality::kFixed;
       out->p_ecef_m = fix.p_ecef_m;
       out->cov_ecef_m2 = fix.cov_m2;
       out->n_fixed = fix.n;
+      if (opt_.success_rate_lookback) out->fixed_dds = eng_fix_dds(fix, sig_, arc_number_);
       ++consecutive_fixed_;
       if (opt_.ar == ArMode::kFixAndHold && consecutive_fixed_ >= opt_.hold_min_fix_epochs) {
         hold(fix);
@@ -420,6 +432,18 @@ RtkRun run_rtk(const std::vector<CarrierEpoch>& epochs, const Eigen::Vector3d& b
     }
   }
   run.counts = f.counts();
+  if (opt.success_rate_lookback) {
+    const long up = eng_apply_lookback(run.epochs);
+    run.counts["fix_lookback"] = up;
+    run.counts["epochs_fixed"] += up;
+    run.counts["epochs_float"] -= up;
+    for (const RtkEpochSolution& s : run.epochs)  // the upgraded epochs' subsets
+      if (s.quality == Quality::kFixed && !s.pending.dds.empty() && s.pending.partial)
+        ++run.counts["partial_fixes"];
+    run.first_fix_epoch = -1;
+    for (size_t k = 0; k < run.epochs.size() && run.first_fix_epoch < 0; ++k)
+      if (run.epochs[k].quality == Quality::kFixed) run.first_fix_epoch = static_cast<int>(k);
+  }
   return run;
 }
 

@@ -66,6 +66,10 @@ void rtks_ar_keys(schema::Visitor& v, RtkOptions& o) {
   v.number("partial_min_success_rate", o.partial_min_success_rate, between(0.0, 1.0), "",
            "the same bootstrap success-rate test for a partial fix (a subset, after the full "
            "set failed), where a wrong set passes the ratio test most easily; 0 = off");
+  v.boolean("success_rate_lookback", o.success_rate_lookback,
+            "post-processing: an epoch whose set passed the ratio test and the validation but "
+            "not a success-rate test is fixed when the next fixed epoch holds all its DD "
+            "integers (same arcs); applied backwards from fixes that pass every test");
   v.boolean("partial_fixing", o.partial_fixing,
             "when the full set fails the ratio test, drop ambiguities (lowest elevation first) "
             "and try again while min_fix_ambiguities remain");
@@ -102,6 +106,10 @@ void rtks_filter_keys(schema::Visitor& v, RtkOptions& o) {
   v.number("code_noise_prior_factor", o.code_noise_prior_factor, between(1.0, 1e4), "",
            "code_noise measured: the code variance factor of a band (or the PLs) until its "
            "code minus phase has been measured");
+  v.boolean("phase_correlation", o.phase_correlation,
+            "code_noise measured: the phase variance of the filter update times (1 + ρ)/(1 − ρ), "
+            "ρ the class's measured code-minus-phase lag-1 correlation (carrier multipath shares "
+            "the code's reflections); the residual tests keep the white variance");
   v.number("pl_phase_sigma_m", o.pl_phase_sigma_m, between(1e-5, 1.0), "m",
            "pseudolite undifferenced phase sigma, no elevation model");
   v.number("ambiguity_rw_cyc_sqrt_s", o.ambiguity_rw_cyc_sqrt_s, nonneg(1e3), "cycles/sqrt(s)",

@@ -10,6 +10,7 @@
 ///
 /// Frames and units: ECEF (WGS84), metres, seconds; ambiguities in cycles.
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -49,8 +50,9 @@ struct RtkOptions {
   /// Ratio test: second-best / best squared norm ≥ this to accept a fix (RTKLIB default 3).
   double ratio_threshold = 3.0;
   /// A set is fixed only when LAMBDA's bootstrap success rate (Teunissen 1998, from the float
-  /// covariance) is at least this; 0 = off (the default: RTKLIB has no such test).
-  double min_success_rate = 0.0;
+  /// covariance) is at least this (0 = off: RTKLIB has no such test); with
+  /// success_rate_lookback the epochs before such a fix that agree with it are fixed too.
+  double min_success_rate = 0.999;
   /// The same test for a partial fix (a subset after the full set failed), where a wrong set
   /// passes the ratio test most easily (few DDs, little redundancy); 0 = off.
   double partial_min_success_rate = 0.999;
@@ -77,6 +79,17 @@ struct RtkOptions {
   /// kMeasured: the factor used for a class (band, pseudolites) until its code noise is
   /// measured.
   double code_noise_prior_factor = 1.0;
+  /// The phase variance of the filter's update times g = (1 + ρ)/(1 − ρ), ρ the measured
+  /// code-minus-phase lag-1 correlation of the signal's class (code_noise measured; 1 until
+  /// measured): carrier multipath comes from the same reflections as the code's and shares its
+  /// correlation time, and g is the white variance that averages like it. The residual tests
+  /// (post-fit, fix validation) keep the per-epoch variance. false = white phase (RTKLIB).
+  bool phase_correlation = false;
+  /// Post-processing (run_rtk): an epoch whose set passed the ratio test and the validation but
+  /// not a success-rate test (min_success_rate, partial_min_success_rate) is reported fixed when
+  /// the next epoch is reported fixed with every DD of that set (same arcs) at the same integer;
+  /// applied backwards, so a run of such epochs ending in a fix passing every test is fixed.
+  bool success_rate_lookback = true;
   /// Pseudolite undifferenced phase sigma (m), no elevation model (a PL sits near the horizon).
   double pl_phase_sigma_m = 0.005;
   /// Ambiguity random walk (cycles/√s), and the sigma (m, of λN) a new arc starts with.
@@ -110,6 +123,19 @@ struct RtkEpochSolution {
   double ratio = 0.0;  ///< Ratio-test statistic of the accepted or last tried set.
   double age_s = 0.0;  ///< Rover − base time tag (s).
   int n_slips = 0;     ///< Signals whose arc restarted this epoch.
+  /// success_rate_lookback: this float epoch's set that passed the ratio test and validation
+  /// but not a success-rate test (empty: none): its fixed position, covariance, ratio and DDs.
+  struct PendingFix {
+    Eigen::Vector3d p_ecef_m = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d cov_ecef_m2 = Eigen::Matrix3d::Zero();
+    double ratio = 0.0;
+    bool partial = false;  ///< A subset (after the full set failed).
+    /// Per DD: signal key, reference key, their arc numbers, the integer (cycles).
+    std::vector<std::array<long, 5>> dds;
+  };
+  PendingFix pending;
+  /// The DDs of the reported fix (same layout as PendingFix::dds; empty unless kFixed).
+  std::vector<std::array<long, 5>> fixed_dds;
 };
 
 /// A whole run.
