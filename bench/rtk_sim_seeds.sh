@@ -8,13 +8,20 @@
 # 21..28 dB-Hz, PLs 24..30) so random slips, a share without LLI, occur. The estimator is told
 # none of the simulator's error values. Prints figures; not a test.
 #
-#   bench/rtk_sim_seeds.sh [SEEDS] [PLNAV_BINARY] [-- extra plnav rtk options]
-#   (defaults: 20, build/plnav)
+#   bench/rtk_sim_seeds.sh [SEEDS] [PLNAV_BINARY] [FIRST_SEED] [-- extra plnav rtk options]
+#   (defaults: 20, build/plnav, 1: seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1; the hold-out
+#   campaign of docs/rtk.md is `bench/rtk_sim_seeds.sh 20 build/plnav 21`)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 seeds="${1:-20}"
 plnav="$(realpath "${2:-$here/../build/plnav}")"
-shift $(( $# >= 2 ? 2 : $# ))
+first=1
+if [[ $# -ge 3 && "$3" != "--" ]]; then
+  first="$3"
+  shift 3
+else
+  shift $(( $# >= 2 ? 2 : $# ))
+fi
 [[ "${1:-}" == "--" ]] && shift
 extra=("$@")
 [[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
@@ -47,7 +54,7 @@ for spec in "parking_lot:$ex/parking_lot/scenario.yaml:" \
             "parking_garage_low_cn0:$ex/parking_garage/scenario.yaml:stress"; do
   IFS=: read -r name src stress <<< "$spec"
   sc="$(scenario "$name" "$src" "$stress")"
-  for seed in $(seq 1 "$seeds"); do
+  for seed in $(seq "$first" $(( first + seeds - 1 ))); do
     d="$tmp/$name/$seed"
     "$plnav" simulate "$sc" --out "$d" --seed "$seed" > /dev/null 2>&1
     base="$(sed -nE 's/^ +ecef_m: \[(.*)\]/\1/p' "$d/experiment.yaml")"

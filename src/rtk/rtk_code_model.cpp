@@ -36,6 +36,7 @@ struct CmcSums {
 /// Pass-2 sums of `count` arcs of length n: their centred Σ(y − ȳ)² and model variance sums.
 struct CmcLength {
   double n = 0.0, count = 0.0, c0 = 0.0, var_model_m2 = 0.0;
+  double x = 0.0, xx = 0.0, xc0 = 0.0;  ///< Σ x̄, Σ x̄², Σ x̄·c0 over the arcs (x̄ = Σx/n).
 };
 
 /// Σ(y − ȳ)² and Σ(y_k − ȳ)(y_k−1 − ȳ) of one arc.
@@ -53,7 +54,30 @@ CmcLength cmc_add(const CmcArc& a, CmcSums* s) {
   s->c1 += c1;
   s->n += static_cast<double>(a.n);
   s->np += static_cast<double>(a.np);
-  return CmcLength{static_cast<double>(a.n), 1.0, c0, a.var_model_m2};
+  const double x = a.sx / static_cast<double>(a.n);
+  return CmcLength{static_cast<double>(a.n), 1.0, c0, a.var_model_m2, x, x * x, x * c0};
+}
+
+/// Least squares of the arcs' centred sums c0 ≈ d·(a + b·x̄), d = n − h(n) their degrees of
+/// freedom, with a, b ≥ 0 (one of them 0 when the free fit makes it negative or the arcs'
+/// elevations cannot separate them).
+void cmc_fit_elevation(double s_dd, double s_ddx, double s_ddxx, double s_dc0, double s_dxc0,
+                       CmcEstimate* e) {
+  const double det = s_dd * s_ddxx - s_ddx * s_ddx;
+  double a = 0.0, b = 0.0;
+  if (det > 1e-9 * s_dd * s_ddxx) {
+    a = (s_ddxx * s_dc0 - s_ddx * s_dxc0) / det;
+    b = (s_dd * s_dxc0 - s_ddx * s_dc0) / det;
+  }
+  if (!(det > 1e-9 * s_dd * s_ddxx) || b < 0.0) {
+    a = s_dc0 / s_dd;
+    b = 0.0;
+  } else if (a < 0.0) {
+    a = 0.0;
+    b = s_dxc0 / s_ddxx;
+  }
+  e->a_m2 = std::max(a, 0.0);
+  e->b_m2 = std::max(b, 0.0);
 }
 
 CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
@@ -66,6 +90,7 @@ CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
   // Σ(y − ȳ)², h(n) = 1 + 2 Σ_k (1 − k/n) ρ^k = g − 2ρ(1 − ρⁿ)/(n(1 − ρ)²) for AR(1), so
   // E[Σ(y − ȳ)²] = s²·(n − h(n)). Arcs of one length share h(n): one pow per length.
   double c0 = 0.0, dof = 0.0, vm = 0.0, n = 0.0;
+  double s_dd = 0.0, s_ddx = 0.0, s_ddxx = 0.0, s_dc0 = 0.0, s_dxc0 = 0.0;
   for (const CmcLength& l : lengths) {
     const double na = l.n;
     const double h =
@@ -73,6 +98,12 @@ CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
     if (na - h < kCmcMinDof) continue;  // too short to say anything about s²
     c0 += l.c0;
     dof += l.count * (na - h);
+    const double d = na - h;
+    s_dd += l.count * d * d;
+    s_ddx += d * d * l.x;
+    s_ddxx += d * d * l.xx;
+    s_dc0 += d * l.c0;
+    s_dxc0 += d * l.xc0;
     vm += l.var_model_m2;
     n += l.count * na;
   }
@@ -80,15 +111,18 @@ CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
   e.var_m2 = c0 / dof;
   e.var_model_m2 = vm / n;
   e.factor = std::max(1.0, e.var_m2 * g / e.var_model_m2);
-  e.valid = std::isfinite(e.factor);
+  cmc_fit_elevation(s_dd, s_ddx, s_ddxx, s_dc0, s_dxc0, &e);
+  e.valid = std::isfinite(e.factor) && std::isfinite(e.a_m2) && std::isfinite(e.b_m2);
   return e;
 }
 
 }  // namespace
 
-void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m,
-                         double var_model_m2) {
-  if (!std::isfinite(cmc_m) || !std::isfinite(var_model_m2) || cls < 0 || cls >= kClasses) return;
+void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m, double var_model_m2,
+                         double x) {
+  if (!std::isfinite(cmc_m) || !std::isfinite(var_model_m2) || !std::isfinite(x) || cls < 0 ||
+      cls >= kClasses)
+    return;
   auto it = live_.find(key);
   if (it != live_.end()) {
     const CmcArc& a = it->second.a;
@@ -121,6 +155,7 @@ void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m,
   a.s2 += y * y;
   a.last_y = y;
   a.var_model_m2 += var_model_m2;
+  a.sx += x;
   it->second.last_epoch = epoch;
 }
 
@@ -140,6 +175,9 @@ void CodeNoiseModel::retire(const Live& l) {
     b.count += sign > 0.0 ? 1 : -1;
     b.c0 += sign * one.c0;
     b.var_model_m2 += sign * one.var_model_m2;
+    b.x += sign * one.x;
+    b.xx += sign * one.xx;
+    b.xc0 += sign * one.xc0;
     if (b.count == 0) r.by_length.erase(a.n);
   };
   apply(l.a, 1.0);
@@ -157,8 +195,8 @@ void CodeNoiseModel::end_epoch() {
     CmcSums s{r.c0, r.c1, r.n, r.np};
     lengths.clear();
     for (const auto& [n, b] : r.by_length)
-      lengths.push_back(
-          CmcLength{static_cast<double>(n), static_cast<double>(b.count), b.c0, b.var_model_m2});
+      lengths.push_back(CmcLength{static_cast<double>(n), static_cast<double>(b.count), b.c0,
+                                  b.var_model_m2, b.x, b.xx, b.xc0});
     for (const auto& [key, l] : live_)
       if (l.cls == cls && l.a.n >= kCmcMinArcSamples) lengths.push_back(cmc_add(l.a, &s));
     est_[cls] = cmc_pool(s, lengths);
@@ -171,8 +209,16 @@ void RtkFilter::Impl::inflate_for_code_noise() {
   // r = new / old times too optimistic. Scaling P by r is exact for what came from code and
   // conservative for what came from phase (both are deweighted).
   double r = 1.0;
+  // code_noise_elevation: a class's factor differs per signal; the largest of this epoch's.
+  double f_signal[CodeNoiseModel::kClasses] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  if (opt_.code_noise_elevation) {
+    for (const auto& s : sig_) {
+      const int cls = CodeNoiseModel::class_of(s.sat->pseudolite, s.sig->band);
+      f_signal[cls] = std::max(f_signal[cls], code_factor_of(s));
+    }
+  }
   for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
-    const double f = code_noise_.factor(cls, opt_.code_noise_prior_factor);
+    const double f = std::max(code_noise_.factor(cls, opt_.code_noise_prior_factor), f_signal[cls]);
     if (f > code_factor_applied_[cls]) {
       r = std::max(r, f / code_factor_applied_[cls]);
       code_factor_applied_[cls] = f;
@@ -190,13 +236,21 @@ void RtkFilter::Impl::inflate_for_code_noise() {
   }
 }
 
+double RtkFilter::Impl::code_factor_of(const EngSignal& s) const {
+  const int cls = CodeNoiseModel::class_of(s.sat->pseudolite, s.sig->band);
+  if (!opt_.code_noise_elevation || s.sat->pseudolite)  // PLs: no elevation model
+    return code_noise_.factor(cls, opt_.code_noise_prior_factor);
+  return code_noise_.factor_at(cls, opt_.code_noise_prior_factor, s.var_code_model_m2,
+                               eng_inv_sin2(s));
+}
+
 void RtkFilter::Impl::measure_code_noise() {
   ++epoch_index_;
   for (const auto& s : sig_) {
     if (!s.phase || !s.code || s.state < 0) continue;
     code_noise_.add(s.key, arc_number_[s.key],
                     CodeNoiseModel::class_of(s.sat->pseudolite, s.sig->band), epoch_index_,
-                    s.code_sd_m - s.phase_sd_m, s.var_code_model_m2);
+                    s.code_sd_m - s.phase_sd_m, s.var_code_model_m2, eng_inv_sin2(s));
   }
   code_noise_.end_epoch();
   if (opt_.code_noise == CodeNoise::kMeasured) inflate_for_code_noise();

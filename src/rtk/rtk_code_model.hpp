@@ -28,6 +28,7 @@ struct CmcArc {
   long np = 0;                          ///< Consecutive pairs.
   double sp = 0.0, pa = 0.0, pb = 0.0;  ///< Σ y_k y_k−1, Σ y_k, Σ y_k−1 over the pairs.
   double var_model_m2 = 0.0;            ///< Σ of the model's SD code variance per sample.
+  double sx = 0.0;                      ///< Σ x, x = 1/sin²(elevation) per sample.
 };
 
 /// Pooled estimate of one class.
@@ -37,6 +38,9 @@ struct CmcEstimate {
   double var_m2 = 0.0;        ///< s², the CMC variance (mean removal corrected).
   double var_model_m2 = 0.0;  ///< Mean model SD code variance of the samples used.
   double factor = 1.0;        ///< max(1, s²·g / σ²_model), g = (1 + ρ)/(1 − ρ).
+  /// The variance as a function of elevation, s²(el) = a + b/sin²(el) (m², a, b ≥ 0), fitted
+  /// to the arcs' centred sums at their mean 1/sin²(el) (satellite classes; PLs: b = 0).
+  double a_m2 = 0.0, b_m2 = 0.0;
 };
 
 class CodeNoiseModel {
@@ -48,13 +52,25 @@ class CodeNoiseModel {
 
   /// One sample of signal `key` in arc `arc` (class cls) at epoch number `epoch` (counting
   /// up by one per filter epoch): CMC (m) and the model's SD code variance (m²).
-  void add(int key, long arc, int cls, long epoch, double cmc_m, double var_model_m2);
+  /// x = 1/sin²(elevation) of the sample (1 for a PL: no elevation model).
+  void add(int key, long arc, int cls, long epoch, double cmc_m, double var_model_m2,
+           double x = 1.0);
   /// Recomputes the pooled estimates from the live arcs and the retired arcs' running sums
   /// (once per epoch).
   void end_epoch();
   /// The variance factor of class cls (`prior` until the estimate is valid).
   double factor(int cls, double prior) const { return est_[cls].valid ? est_[cls].factor : prior; }
   const CmcEstimate& estimate(int cls) const { return est_[cls]; }
+  /// The variance factor of a signal of class cls with model SD code variance var_model_m2 at
+  /// x = 1/sin²(el) from the elevation fit: max(1, g·(a + b·x)/var_model_m2) (`prior` until the
+  /// estimate is valid).
+  double factor_at(int cls, double prior, double var_model_m2, double x) const {
+    const CmcEstimate& e = est_[cls];
+    if (!e.valid || !(var_model_m2 > 0.0)) return prior;
+    const double g = (1.0 + e.rho) / (1.0 - e.rho);
+    const double f = g * (e.a_m2 + e.b_m2 * x) / var_model_m2;
+    return f > 1.0 ? f : 1.0;
+  }
   /// g = (1 + ρ)/(1 − ρ) of class cls's measured lag-1 correlation (1 until it is valid).
   double correlation_factor(int cls) const {
     return est_[cls].valid ? (1.0 + est_[cls].rho) / (1.0 - est_[cls].rho) : 1.0;
@@ -71,6 +87,7 @@ class CodeNoiseModel {
   struct LengthSums {
     long count = 0;
     double c0 = 0.0, var_model_m2 = 0.0;
+    double x = 0.0, xx = 0.0, xc0 = 0.0;  ///< Σ x̄, Σ x̄², Σ x̄·c0 (x̄: the arc's mean x).
   };
   /// One class's retired arcs as running sums (pass 1: lag-1 sums; pass 2: per length), and
   /// the order they came in, so that the oldest beyond the cap is subtracted again.

@@ -26,6 +26,11 @@ inline constexpr int kEngKeyCount = 1000 * 10;
 /// Position states come first in the state vector.
 inline constexpr int kEngPos = 3;
 
+struct EngSignal;
+/// x = 1/sin²(elevation) of a signal for the code noise's elevation fit (sin floored at sin 5°,
+/// the elevation model's floor; 1 for a PL: no elevation model).
+double eng_inv_sin2(const EngSignal& s);
+
 /// One signal of the current epoch with what the double differences need.
 struct EngSignal {
   const CarrierSat* sat = nullptr;
@@ -104,6 +109,9 @@ struct RtkFilter::Impl {
   void mark_arcs_seen(double t_s);
   /// Feeds this epoch's code minus phase of every arc to the code noise model.
   void measure_code_noise();
+  /// The measured code variance factor of signal s (its class's, or from the class's
+  /// elevation fit with code_noise_elevation).
+  double code_factor_of(const EngSignal& s) const;
   /// Scales P when the measured code variance factor rose above the largest applied so far.
   void inflate_for_code_noise();
   int count_transmitters() const;

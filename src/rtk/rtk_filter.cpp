@@ -76,6 +76,12 @@ long eng_drop_duplicates(CarrierEpoch& e) {
 
 }  // namespace
 
+double eng_inv_sin2(const EngSignal& s) {
+  if (s.sat->pseudolite) return 1.0;
+  const double sn = std::sin(std::max(s.elevation_rad, 5.0 * kDegToRad));
+  return 1.0 / (sn * sn);
+}
+
 RtkFilter::Impl::Impl(const Eigen::Vector3d& base, const RtkOptions& o)
     : opt_(o), base_ecef_m_(base), slips_(o.slips) {
   opt_.validate();
@@ -206,7 +212,7 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.var_phase_update_m2 = s.var_phase_sd_m2;
       if (opt_.code_noise == CodeNoise::kMeasured) {
         const int cls = CodeNoiseModel::class_of(sat.pseudolite, cs.band);
-        s.var_code_sd_m2 *= code_noise_.factor(cls, opt_.code_noise_prior_factor);
+        s.var_code_sd_m2 *= code_factor_of(s);
         if (opt_.phase_correlation) s.var_phase_update_m2 *= code_noise_.correlation_factor(cls);
       }
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);

@@ -106,6 +106,10 @@ void rtks_filter_keys(schema::Visitor& v, RtkOptions& o) {
   v.number("code_noise_prior_factor", o.code_noise_prior_factor, between(1.0, 1e4), "",
            "code_noise measured: the code variance factor of a band (or the PLs) until its "
            "code minus phase has been measured");
+  v.boolean("code_noise_elevation", o.code_noise_elevation,
+            "code_noise measured: fit the measured code-minus-phase variance as a + b/sin²(el) "
+            "(a, b >= 0) and give each signal its own factor max(1, g·(a + b/sin²el)/σ²_model) "
+            "instead of its class's one factor");
   v.boolean("phase_correlation", o.phase_correlation,
             "code_noise measured: the phase variance of the filter update times (1 + ρ)/(1 − ρ), "
             "ρ the class's measured code-minus-phase lag-1 correlation (carrier multipath shares "

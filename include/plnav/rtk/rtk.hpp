@@ -85,6 +85,12 @@ struct RtkOptions {
   /// correlation time, and g is the white variance that averages like it. The residual tests
   /// (post-fit, fix validation) keep the per-epoch variance. false = white phase (RTKLIB).
   bool phase_correlation = false;
+  /// code_noise measured: the measured variance as a function of elevation, s²(el) = a +
+  /// b/sin²(el) fitted to the code-minus-phase arcs (a, b ≥ 0), so the factor is per signal,
+  /// max(1, g·s²(el)/σ²_model(el)), instead of one factor per class relative to the model's
+  /// mean (which leaves high satellites over-confident when the error does not follow the
+  /// model's elevation shape).
+  bool code_noise_elevation = false;
   /// Post-processing (run_rtk): an epoch whose set passed the ratio test and the validation but
   /// not a success-rate test (min_success_rate, partial_min_success_rate) is reported fixed when
   /// the next epoch is reported fixed with every DD of that set (same arcs) at the same integer;
