@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "plnav/core/constants.hpp"
 #include "rtk_engine.hpp"
 
 namespace plnav::rtk {
@@ -234,6 +235,12 @@ void RtkFilter::Impl::inflate_for_code_noise() {
     P_ *= r;
     count("code_noise_inflations");
   }
+}
+
+double eng_inv_sin2(const EngSignal& s) {
+  if (s.sat->pseudolite) return 1.0;
+  const double sn = std::sin(std::max(s.elevation_rad, 5.0 * kDegToRad));
+  return 1.0 / (sn * sn);
 }
 
 double RtkFilter::Impl::code_factor_of(const EngSignal& s) const {

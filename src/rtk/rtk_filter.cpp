@@ -76,12 +76,6 @@ long eng_drop_duplicates(CarrierEpoch& e) {
 
 }  // namespace
 
-double eng_inv_sin2(const EngSignal& s) {
-  if (s.sat->pseudolite) return 1.0;
-  const double sn = std::sin(std::max(s.elevation_rad, 5.0 * kDegToRad));
-  return 1.0 / (sn * sn);
-}
-
 RtkFilter::Impl::Impl(const Eigen::Vector3d& base, const RtkOptions& o)
     : opt_(o), base_ecef_m_(base), slips_(o.slips) {
   opt_.validate();
@@ -424,33 +418,6 @@ RtkAmbiguityState RtkFilter::ambiguity(const SatId& id, int band) const {
   a.value_cyc = impl_->x_(k);
   a.sigma_cyc = std::sqrt(std::max(impl_->P_(k, k), 0.0));
   return a;
-}
-
-RtkRun run_rtk(const std::vector<CarrierEpoch>& epochs, const Eigen::Vector3d& base_ecef_m,
-               const RtkOptions& opt) {
-  RtkFilter f(base_ecef_m, opt);
-  RtkRun run;
-  run.epochs.reserve(epochs.size());
-  for (const auto& e : epochs) {
-    run.epochs.push_back(f.update(e));
-    if (run.first_fix_epoch < 0 && run.epochs.back().quality == Quality::kFixed) {
-      run.first_fix_epoch = static_cast<int>(run.epochs.size()) - 1;
-    }
-  }
-  run.counts = f.counts();
-  if (opt.success_rate_lookback) {
-    const long up = eng_apply_lookback(run.epochs);
-    run.counts["fix_lookback"] = up;
-    run.counts["epochs_fixed"] += up;
-    run.counts["epochs_float"] -= up;
-    for (const RtkEpochSolution& s : run.epochs)  // the upgraded epochs' subsets
-      if (s.quality == Quality::kFixed && !s.pending.dds.empty() && s.pending.partial)
-        ++run.counts["partial_fixes"];
-    run.first_fix_epoch = -1;
-    for (size_t k = 0; k < run.epochs.size() && run.first_fix_epoch < 0; ++k)
-      if (run.epochs[k].quality == Quality::kFixed) run.first_fix_epoch = static_cast<int>(k);
-  }
-  return run;
 }
 
 }  // namespace plnav::rtk

@@ -1,4 +1,5 @@
-// success_rate_lookback (docs/rtk.md "Ambiguity resolution"): in post-processing an epoch whose
+// run_rtk (the streaming filter over a run) and its success_rate_lookback (docs/rtk.md
+// "Ambiguity resolution"): in post-processing an epoch whose
 // set passed the ratio test and the validation but not a success-rate test is reported fixed
 // when the next epoch's reported fix holds every one of its DDs (same signal and reference
 // arcs) at the same integer. Applied from the last epoch backwards, a run of such epochs that
@@ -40,6 +41,33 @@ long eng_apply_lookback(std::vector<RtkEpochSolution>& epochs) {
     ++upgraded;
   }
   return upgraded;
+}
+
+RtkRun run_rtk(const std::vector<CarrierEpoch>& epochs, const Eigen::Vector3d& base_ecef_m,
+               const RtkOptions& opt) {
+  RtkFilter f(base_ecef_m, opt);
+  RtkRun run;
+  run.epochs.reserve(epochs.size());
+  for (const auto& e : epochs) {
+    run.epochs.push_back(f.update(e));
+    if (run.first_fix_epoch < 0 && run.epochs.back().quality == Quality::kFixed) {
+      run.first_fix_epoch = static_cast<int>(run.epochs.size()) - 1;
+    }
+  }
+  run.counts = f.counts();
+  if (opt.success_rate_lookback) {
+    const long up = eng_apply_lookback(run.epochs);
+    run.counts["fix_lookback"] = up;
+    run.counts["epochs_fixed"] += up;
+    run.counts["epochs_float"] -= up;
+    for (const RtkEpochSolution& s : run.epochs)  // the upgraded epochs' subsets
+      if (s.quality == Quality::kFixed && !s.pending.dds.empty() && s.pending.partial)
+        ++run.counts["partial_fixes"];
+    run.first_fix_epoch = -1;
+    for (size_t k = 0; k < run.epochs.size() && run.first_fix_epoch < 0; ++k)
+      if (run.epochs[k].quality == Quality::kFixed) run.first_fix_epoch = static_cast<int>(k);
+  }
+  return run;
 }
 
 }  // namespace plnav::rtk
