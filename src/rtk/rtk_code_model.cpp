@@ -224,8 +224,10 @@ void RtkFilter::Impl::inflate_for_code_noise() {
       r = std::max(r, f / code_factor_applied_[cls]);
       code_factor_applied_[cls] = f;
     }
-    // phase_correlation: the phase information so far was white too (conservative likewise).
-    const double g = opt_.phase_correlation ? code_noise_.correlation_factor(cls) : 1.0;
+    // phase_correlation: the phase information so far was white too (conservative likewise);
+    // phase_noise_measured: its variance was the model's.
+    const double g = (opt_.phase_correlation ? code_noise_.correlation_factor(cls) : 1.0) *
+                     (opt_.phase_noise_measured ? phase_noise_factor(cls) : 1.0);
     if (g > phase_factor_applied_[cls]) {
       r = std::max(r, g / phase_factor_applied_[cls]);
       phase_factor_applied_[cls] = g;

@@ -50,8 +50,9 @@ struct EngSignal {
   /// The phase variance of the update (m²): var_phase_sd_m2, times the class's measured
   /// correlation factor with phase_correlation.
   double var_phase_update_m2 = 0.0;
-  double phase_sd_m = 0.0;  ///< λ(Φ_rover − Φ_base) (m).
-  double code_sd_m = 0.0;   ///< P_rover − P_base (m).
+  double var_phase_model_m2 = 0.0;  ///< The phase model's SD variance alone (m²).
+  double phase_sd_m = 0.0;          ///< λ(Φ_rover − Φ_base) (m).
+  double code_sd_m = 0.0;           ///< P_rover − P_base (m).
 };
 
 /// Signals differenced against one reference: one system (PLs on GPS L1 join GPS) and band.
@@ -152,7 +153,16 @@ struct RtkFilter::Impl {
   /// fix_confirm_epochs consecutive accepted sets agreeing on every common DD integer.
   bool confirm_fix(const EngFix* fix);
 
+  // rtk_phase_noise.cpp (phase_noise_measured).
+  /// Adds the reported fix's DD phase residuals (at its fixed position and integers) to the
+  /// per-class sums of r'R⁻¹r and degrees of freedom.
+  void measure_phase_noise(const EngFix& fix);
+  /// max(1, k²) of class cls (1 until 20 degrees of freedom).
+  double phase_noise_factor(int cls) const;
+
   void count(const char* what, long n = 1) { counts_[what] += n; }
+  double phase_chi2_[CodeNoiseModel::kClasses] = {};  ///< Σ r'R⁻¹r of the fixes' DD phases.
+  double phase_dof_[CodeNoiseModel::kClasses] = {};   ///< Σ degrees of freedom.
 
   RtkOptions opt_;
   Eigen::Vector3d base_ecef_m_;

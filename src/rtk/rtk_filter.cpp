@@ -201,13 +201,17 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.lambda_m = cs.wavelength_m;
       s.elevation_rad = sat.elevation_rad;
       s.var_phase_sd_m2 = 2.0 * var_phase;
-      s.var_code_model_m2 = s.var_phase_sd_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
+      s.var_phase_model_m2 = s.var_phase_sd_m2;
+      if (opt_.phase_noise_measured)
+        s.var_phase_sd_m2 *= phase_noise_factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band));
+      s.var_code_model_m2 = s.var_phase_model_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
       s.var_code_sd_m2 = s.var_code_model_m2;
       s.var_phase_update_m2 = s.var_phase_sd_m2;
       if (opt_.code_noise == CodeNoise::kMeasured) {
         const int cls = CodeNoiseModel::class_of(sat.pseudolite, cs.band);
         s.var_code_sd_m2 *= code_factor_of(s);
         if (opt_.phase_correlation) s.var_phase_update_m2 *= code_noise_.correlation_factor(cls);
+        (void)cls;
       }
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);
       if (s.code) s.code_sd_m = cs.rover.code_m - cs.base.code_m;
@@ -371,6 +375,7 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
       out->cov_ecef_m2 = fix.cov_m2;
       out->n_fixed = fix.n;
       if (opt_.success_rate_lookback) out->fixed_dds = eng_fix_dds(fix, sig_, arc_number_);
+      if (opt_.phase_noise_measured) measure_phase_noise(fix);
       ++consecutive_fixed_;
       if (opt_.ar == ArMode::kFixAndHold && consecutive_fixed_ >= opt_.hold_min_fix_epochs) {
         hold(fix);

@@ -110,6 +110,9 @@ void rtks_filter_keys(schema::Visitor& v, RtkOptions& o) {
             "code_noise measured: fit the measured code-minus-phase variance as a + b/sin²(el) "
             "(a, b >= 0) and give each signal its own factor max(1, g·(a + b/sin²el)/σ²_model) "
             "instead of its class's one factor");
+  v.boolean("phase_noise_measured", o.phase_noise_measured,
+            "the phase variance times max(1, k²), k² the reported fixes' DD phase residuals' "
+            "r'R⁻¹r per degree of freedom (per class; from 20 degrees of freedom on)");
   v.boolean("phase_correlation", o.phase_correlation,
             "code_noise measured: the phase variance of the filter update times (1 + ρ)/(1 − ρ), "
             "ρ the class's measured code-minus-phase lag-1 correlation (carrier multipath shares "

@@ -91,6 +91,11 @@ struct RtkOptions {
   /// mean (which leaves high satellites over-confident when the error does not follow the
   /// model's elevation shape).
   bool code_noise_elevation = false;
+  /// The phase variance (update and residual tests) times max(1, k²), k² the mean squared
+  /// DD phase residual of the reported fixes over its model variance per degree of freedom
+  /// (per class, satellites by band and PLs; used from 20 degrees of freedom on). A wrong fix
+  /// leaves large residuals, so it raises k² (more caution), never lowers it.
+  bool phase_noise_measured = false;
   /// Post-processing (run_rtk): an epoch whose set passed the ratio test and the validation but
   /// not a success-rate test (min_success_rate, partial_min_success_rate) is reported fixed when
   /// the next epoch is reported fixed with every DD of that set (same arcs) at the same integer;
