@@ -26,6 +26,11 @@ inline constexpr int kEngKeyCount = 1000 * 10;
 /// Position states come first in the state vector.
 inline constexpr int kEngPos = 3;
 
+struct EngSignal;
+/// x = 1/sin²(elevation) of a signal for the code noise's elevation fit (sin floored at sin 5°,
+/// the elevation model's floor; 1 for a PL: no elevation model).
+double eng_inv_sin2(const EngSignal& s);
+
 /// One signal of the current epoch with what the double differences need.
 struct EngSignal {
   const CarrierSat* sat = nullptr;
@@ -42,8 +47,12 @@ struct EngSignal {
   double var_phase_sd_m2 = 0.0;    ///< σ²(rover) + σ²(base) of the undifferenced phase (m²).
   double var_code_sd_m2 = 0.0;     ///< Same for the code (m²), the measured factor applied.
   double var_code_model_m2 = 0.0;  ///< The code variance of the elevation model alone (m²).
-  double phase_sd_m = 0.0;         ///< λ(Φ_rover − Φ_base) (m).
-  double code_sd_m = 0.0;          ///< P_rover − P_base (m).
+  /// The phase variance of the update (m²): var_phase_sd_m2, times the class's measured
+  /// correlation factor with phase_correlation.
+  double var_phase_update_m2 = 0.0;
+  double var_phase_model_m2 = 0.0;  ///< The phase model's SD variance alone (m²).
+  double phase_sd_m = 0.0;          ///< λ(Φ_rover − Φ_base) (m).
+  double code_sd_m = 0.0;           ///< P_rover − P_base (m).
 };
 
 /// Signals differenced against one reference: one system (PLs on GPS L1 join GPS) and band.
@@ -70,7 +79,8 @@ struct EngArc {
 struct EngFix {
   bool fixed = false;
   double ratio = 0.0;
-  int n = 0;  ///< Ambiguities fixed.
+  int n = 0;             ///< Ambiguities fixed.
+  bool partial = false;  ///< A subset of the epoch's fixable DDs.
   Eigen::Vector3d p_ecef_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_m2 = Eigen::Matrix3d::Zero();
   std::vector<int> sig_k, sig_ref;  ///< Per fixed DD: indices into sig_ (signal, reference).
@@ -100,6 +110,9 @@ struct RtkFilter::Impl {
   void mark_arcs_seen(double t_s);
   /// Feeds this epoch's code minus phase of every arc to the code noise model.
   void measure_code_noise();
+  /// The measured code variance factor of signal s (its class's, or from the class's
+  /// elevation fit with code_noise_elevation).
+  double code_factor_of(const EngSignal& s) const;
   /// Scales P when the measured code variance factor rose above the largest applied so far.
   void inflate_for_code_noise();
   int count_transmitters() const;
@@ -140,7 +153,16 @@ struct RtkFilter::Impl {
   /// fix_confirm_epochs consecutive accepted sets agreeing on every common DD integer.
   bool confirm_fix(const EngFix* fix);
 
+  // rtk_phase_noise.cpp (phase_noise_measured).
+  /// Adds the reported fix's DD phase residuals (at its fixed position and integers) to the
+  /// per-class sums of r'R⁻¹r and degrees of freedom.
+  void measure_phase_noise(const EngFix& fix);
+  /// max(1, k²) of class cls (1 until 20 degrees of freedom).
+  double phase_noise_factor(int cls) const;
+
   void count(const char* what, long n = 1) { counts_[what] += n; }
+  double phase_chi2_[CodeNoiseModel::kClasses] = {};  ///< Σ r'R⁻¹r of the fixes' DD phases.
+  double phase_dof_[CodeNoiseModel::kClasses] = {};   ///< Σ degrees of freedom.
 
   RtkOptions opt_;
   Eigen::Vector3d base_ecef_m_;
@@ -149,6 +171,8 @@ struct RtkFilter::Impl {
   long epoch_index_ = 0;       ///< Epochs processed (time-valid ones).
   /// Per code-noise class: the largest factor the state has been scaled for.
   double code_factor_applied_[CodeNoiseModel::kClasses] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  /// Likewise the largest phase correlation factor applied (phase_correlation).
+  double phase_factor_applied_[CodeNoiseModel::kClasses] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
   Eigen::VectorXd x_;  ///< [p_ecef_m (3); SD ambiguities (cycles)].
   Eigen::MatrixXd P_;
@@ -170,6 +194,9 @@ struct RtkFilter::Impl {
   std::vector<EngFixedDd> last_fix_;  ///< The previous epoch's accepted set (empty: none).
   int fix_streak_ = 0;                ///< Consecutive epochs with agreeing accepted sets.
   int fix_culprit_ = -1;  ///< The first failed validation's culprit this epoch (sig_ index).
+  /// success_rate_lookback: this epoch's first set that passed the ratio test and validation
+  /// but not a success-rate test (fixed = true when there is one).
+  EngFix pending_fix_;
   std::map<std::string, long> counts_;
 
   // Work matrices of the update (kept to avoid allocations every epoch).
@@ -177,5 +204,13 @@ struct RtkFilter::Impl {
   Eigen::VectorXd v_;
   std::vector<int> cols_;  ///< State indices the rows touch (positions first).
 };
+
+/// success_rate_lookback (rtk_lookback.cpp): upgrades, from the last epoch backwards, each
+/// float epoch whose pending set the next (fixed) epoch's set confirms; returns the upgrades.
+long eng_apply_lookback(std::vector<RtkEpochSolution>& epochs);
+
+/// The DDs of a fix as RtkEpochSolution stores them (signal key, reference key, arcs, integer).
+std::vector<std::array<long, 5>> eng_fix_dds(const EngFix& fix, const std::vector<EngSignal>& sig,
+                                             const std::vector<long>& arc_number);
 
 }  // namespace plnav::rtk

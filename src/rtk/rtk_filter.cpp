@@ -201,11 +201,18 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.lambda_m = cs.wavelength_m;
       s.elevation_rad = sat.elevation_rad;
       s.var_phase_sd_m2 = 2.0 * var_phase;
-      s.var_code_model_m2 = s.var_phase_sd_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
+      s.var_phase_model_m2 = s.var_phase_sd_m2;
+      if (opt_.phase_noise_measured)
+        s.var_phase_sd_m2 *= phase_noise_factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band));
+      s.var_code_model_m2 = s.var_phase_model_m2 * opt_.code_phase_ratio * opt_.code_phase_ratio;
       s.var_code_sd_m2 = s.var_code_model_m2;
-      if (opt_.code_noise == CodeNoise::kMeasured)
-        s.var_code_sd_m2 *= code_noise_.factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band),
-                                               opt_.code_noise_prior_factor);
+      s.var_phase_update_m2 = s.var_phase_sd_m2;
+      if (opt_.code_noise == CodeNoise::kMeasured) {
+        const int cls = CodeNoiseModel::class_of(sat.pseudolite, cs.band);
+        s.var_code_sd_m2 *= code_factor_of(s);
+        if (opt_.phase_correlation) s.var_phase_update_m2 *= code_noise_.correlation_factor(cls);
+        (void)cls;
+      }
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);
       if (s.code) s.code_sd_m = cs.rover.code_m - cs.base.code_m;
       const uint32_t b = i < bits.size() && j < bits[i].size() ? bits[i][j] : 0u;
@@ -352,13 +359,23 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
   out->p_ecef_m = x_.head<3>();
   out->cov_ecef_m2 = P_.topLeftCorner<3, 3>();
   if (opt_.ar != ArMode::kOff) {
+    pending_fix_ = EngFix{};
     const EngFix fix = resolve();
     out->ratio = fix.ratio;
+    if (!fix.fixed && pending_fix_.fixed) {
+      out->pending.p_ecef_m = pending_fix_.p_ecef_m;
+      out->pending.cov_ecef_m2 = pending_fix_.cov_m2;
+      out->pending.ratio = pending_fix_.ratio;
+      out->pending.partial = pending_fix_.partial;
+      out->pending.dds = eng_fix_dds(pending_fix_, sig_, arc_number_);
+    }
     if (confirm_fix(fix.fixed ? &fix : nullptr)) {
       out->quality = Quality::kFixed;
       out->p_ecef_m = fix.p_ecef_m;
       out->cov_ecef_m2 = fix.cov_m2;
       out->n_fixed = fix.n;
+      if (opt_.success_rate_lookback) out->fixed_dds = eng_fix_dds(fix, sig_, arc_number_);
+      if (opt_.phase_noise_measured) measure_phase_noise(fix);
       ++consecutive_fixed_;
       if (opt_.ar == ArMode::kFixAndHold && consecutive_fixed_ >= opt_.hold_min_fix_epochs) {
         hold(fix);
@@ -406,21 +423,6 @@ RtkAmbiguityState RtkFilter::ambiguity(const SatId& id, int band) const {
   a.value_cyc = impl_->x_(k);
   a.sigma_cyc = std::sqrt(std::max(impl_->P_(k, k), 0.0));
   return a;
-}
-
-RtkRun run_rtk(const std::vector<CarrierEpoch>& epochs, const Eigen::Vector3d& base_ecef_m,
-               const RtkOptions& opt) {
-  RtkFilter f(base_ecef_m, opt);
-  RtkRun run;
-  run.epochs.reserve(epochs.size());
-  for (const auto& e : epochs) {
-    run.epochs.push_back(f.update(e));
-    if (run.first_fix_epoch < 0 && run.epochs.back().quality == Quality::kFixed) {
-      run.first_fix_epoch = static_cast<int>(run.epochs.size()) - 1;
-    }
-  }
-  run.counts = f.counts();
-  return run;
 }
 
 }  // namespace plnav::rtk
