@@ -16,9 +16,9 @@ TEST(RtkLookback, MatrtklibL1EarlyEpochsFixedOnlyThroughLookback) {
   PLNAV_DATA_OR_SKIP(dir, "matrtklib_static_mosaic");
   const auto& p = test::eng_matrtklib_cached(dir, "G", 1);
   ASSERT_EQ(p.epochs.size(), 301u);
-  RtkOptions o;
-  ASSERT_GT(o.min_success_rate, 0.0);  // the default under test
-  ASSERT_TRUE(o.success_rate_lookback);
+  RtkOptions o;  // the opt-in profile: full-set success rate 0.999 with the lookback
+  o.min_success_rate = 0.999;
+  o.success_rate_lookback = true;
   const RtkRun with = run_rtk(p.epochs, p.base_ecef_m, o);
   o.success_rate_lookback = false;
   const RtkRun without = run_rtk(p.epochs, p.base_ecef_m, o);

@@ -50,9 +50,10 @@ struct RtkOptions {
   /// Ratio test: second-best / best squared norm ≥ this to accept a fix (RTKLIB default 3).
   double ratio_threshold = 3.0;
   /// A set is fixed only when LAMBDA's bootstrap success rate (Teunissen 1998, from the float
-  /// covariance) is at least this (0 = off: RTKLIB has no such test); with
+  /// covariance) is at least this (0 = off, the default: RTKLIB has no such test, and at 0.999
+  /// an L1-only run's first fix waits ~9 epochs for the float to converge); with
   /// success_rate_lookback the epochs before such a fix that agree with it are fixed too.
-  double min_success_rate = 0.999;
+  double min_success_rate = 0.0;
   /// The same test for a partial fix (a subset after the full set failed), where a wrong set
   /// passes the ratio test most easily (few DDs, little redundancy); 0 = off.
   double partial_min_success_rate = 0.999;
@@ -100,7 +101,9 @@ struct RtkOptions {
   /// not a success-rate test (min_success_rate, partial_min_success_rate) is reported fixed when
   /// the next epoch is reported fixed with every DD of that set (same arcs) at the same integer;
   /// applied backwards, so a run of such epochs ending in a fix passing every test is fixed.
-  bool success_rate_lookback = true;
+  /// Off by default: it labels an epoch with what later epochs knew, so the first fix would no
+  /// longer be the forward filter's (RTKLIB's forward mode, issue 22's time-to-first-fix).
+  bool success_rate_lookback = false;
   /// Pseudolite undifferenced phase sigma (m), no elevation model (a PL sits near the horizon).
   double pl_phase_sigma_m = 0.005;
   /// Ambiguity random walk (cycles/√s), and the sigma (m, of λN) a new arc starts with.
