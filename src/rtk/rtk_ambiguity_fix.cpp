@@ -137,8 +137,12 @@ bool RtkFilter::Impl::try_fix(const std::vector<int>& sk, const std::vector<int>
   fix->sig_k = sk;
   fix->sig_ref = sr;
   fix->n = na;
+  // A set tried only as a lookback candidate must not name a culprit for the epoch's
+  // hold release: the option relabels epochs after the run, it does not steer the filter.
+  const int culprit_before = fix_culprit_;
   const bool valid = validate_fix(*fix, ldlt.solve(a - zc));
   if (!sr_ok) {
+    fix_culprit_ = culprit_before;
     if (valid) {
       pending_fix_ = *fix;
       pending_fix_.fixed = true;

@@ -208,10 +208,10 @@ void RtkFilter::Impl::collect(const CarrierEpoch& e, const std::vector<std::vect
       s.var_code_sd_m2 = s.var_code_model_m2;
       s.var_phase_update_m2 = s.var_phase_sd_m2;
       if (opt_.code_noise == CodeNoise::kMeasured) {
-        const int cls = CodeNoiseModel::class_of(sat.pseudolite, cs.band);
         s.var_code_sd_m2 *= code_factor_of(s);
-        if (opt_.phase_correlation) s.var_phase_update_m2 *= code_noise_.correlation_factor(cls);
-        (void)cls;
+        if (opt_.phase_correlation)
+          s.var_phase_update_m2 *=
+              code_noise_.correlation_factor(CodeNoiseModel::class_of(sat.pseudolite, cs.band));
       }
       s.code = cs.rover.has_code() && cs.base.has_code() && std::isfinite(s.lambda_m);
       if (s.code) s.code_sd_m = cs.rover.code_m - cs.base.code_m;

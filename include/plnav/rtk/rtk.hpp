@@ -147,8 +147,9 @@ struct RtkEpochSolution {
     /// Per DD: signal key, reference key, their arc numbers, the integer (cycles).
     std::vector<std::array<long, 5>> dds;
   };
-  PendingFix pending;
-  /// The DDs of the reported fix (same layout as PendingFix::dds; empty unless kFixed).
+  PendingFix pending;  ///< Filled only with RtkOptions::success_rate_lookback on.
+  /// The DDs of the reported fix (same layout as PendingFix::dds; empty unless kFixed; filled
+  /// only with RtkOptions::success_rate_lookback on).
   std::vector<std::array<long, 5>> fixed_dds;
 };
 

@@ -207,7 +207,8 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "fewest double differences a (partial) fix may have");
   v.number("ar_min_success_rate", t.ar_min_success_rate, between(0.0, 1.0), "",
            "batch: a stretch's integer set is accepted only when the bootstrapped success "
-           "rate of its float covariance (ADOP) is at least this too (\"Carrier phase\"); "
+           "rate of its covariance conditioned on the DDs fixed before (ADOP) is at least this too "
+           "(\"Carrier phase\"); "
            "0 = ratio test only");
   v.boolean("phase_bridge", t.phase_bridge,
             "fixed lag: a phase returning under a new arc after a short gap continues the old "

@@ -36,7 +36,7 @@ double dd_bootstrap_success_rate(const Eigen::MatrixXd& Q);
 /// Q (cycles²); with t.ar_partial, the set shrinks by its largest-variance DD until the test
 /// passes or fewer than t.ar_min_ambiguities remain. min_success_rate > 0: a set is accepted only
 /// when dd_bootstrap_success_rate of its covariance is at least this too (the fixed-lag window's
-/// rule); ≤ 0: no such test (the batch's).
+/// rule, and the batch's with tight.ar_min_success_rate); ≤ 0: no such test.
 DdIntegerFix resolve_dd_integers(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                  const TightOptions& t, double min_success_rate = 0.0);
 
