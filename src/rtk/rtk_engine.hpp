@@ -213,4 +213,8 @@ long eng_apply_lookback(std::vector<RtkEpochSolution>& epochs);
 std::vector<std::array<long, 5>> eng_fix_dds(const EngFix& fix, const std::vector<EngSignal>& sig,
                                              const std::vector<long>& arc_number);
 
+/// A validated set that failed only a success-rate test, as RtkEpochSolution::pending keeps it.
+RtkEpochSolution::PendingFix eng_pending(const EngFix& fix, const std::vector<EngSignal>& sig,
+                                         const std::vector<long>& arc_number);
+
 }  // namespace plnav::rtk

@@ -362,13 +362,8 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
     pending_fix_ = EngFix{};
     const EngFix fix = resolve();
     out->ratio = fix.ratio;
-    if (!fix.fixed && pending_fix_.fixed) {
-      out->pending.p_ecef_m = pending_fix_.p_ecef_m;
-      out->pending.cov_ecef_m2 = pending_fix_.cov_m2;
-      out->pending.ratio = pending_fix_.ratio;
-      out->pending.partial = pending_fix_.partial;
-      out->pending.dds = eng_fix_dds(pending_fix_, sig_, arc_number_);
-    }
+    if (!fix.fixed && pending_fix_.fixed)
+      out->pending = eng_pending(pending_fix_, sig_, arc_number_);
     if (confirm_fix(fix.fixed ? &fix : nullptr)) {
       out->quality = Quality::kFixed;
       out->p_ecef_m = fix.p_ecef_m;

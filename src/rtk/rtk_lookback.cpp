@@ -21,6 +21,17 @@ std::vector<std::array<long, 5>> eng_fix_dds(const EngFix& fix, const std::vecto
   return dds;
 }
 
+RtkEpochSolution::PendingFix eng_pending(const EngFix& fix, const std::vector<EngSignal>& sig,
+                                         const std::vector<long>& arc_number) {
+  RtkEpochSolution::PendingFix p;
+  p.p_ecef_m = fix.p_ecef_m;
+  p.cov_ecef_m2 = fix.cov_m2;
+  p.ratio = fix.ratio;
+  p.partial = fix.partial;
+  p.dds = eng_fix_dds(fix, sig, arc_number);
+  return p;
+}
+
 long eng_apply_lookback(std::vector<RtkEpochSolution>& epochs) {
   long upgraded = 0;
   for (size_t k = epochs.size(); k-- > 1;) {
