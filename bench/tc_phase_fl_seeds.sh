@@ -52,7 +52,7 @@ PY
     for cfg in "${configs[@]}"; do
       echo "$name $cfg seed=$seed $(python3 "$here/tc_phase_fl_eval.py" "$d/out/${cfg}_tc.csv" \
         "$d/truth.csv" ${ends[$name]}) $(grep -o 'fixed lag: [^;]*; gap returns [^;]*new arcs' "$d/run.log" |
-        head -1 | tr ' ' '_')"
+        head -1 | tr ' ' '_') nees=$(grep -o 'NEES [0-9.e+-]*' "$d/run.log" | head -1 | cut -d' ' -f2)"
     done
   done
 done

@@ -128,6 +128,21 @@ struct TightOptions {
   /// them (garage 38 -> 61 wrong epochs): a wrong set that passes the tests is then locked in
   /// (docs/fgo.md "Carrier phase in the fixed lag").
   int ar_prior_hold_updates = 0;
+  /// Fixed lag only (docs/fgo.md "Carrier phase in the fixed lag", experiment, default off):
+  /// carrier multipath is time-correlated, so an arc's slot is tied node to node not by the
+  /// near-constant 1e-3 cycle/sqrt(s) walk but by the increment of a first-order Gauss-Markov
+  /// multipath of sigma σ_mp = phase_multipath_sigma_scale · (the row's own phase sigma) and
+  /// correlation time τ: var = 2 σ_mp² (1 − exp(−Δt/τ)) / λ² per step, so slow multipath is
+  /// absorbed by the slot instead of averaged into the position. The fixed DDs are still held
+  /// at integers at the newest node.
+  bool phase_multipath = false;
+  /// τ of the satellites' phase multipath (s): the rover receiver class's code multipath τ
+  /// (receiver_class.cpp `multipath_tau_s`, ublox 15 s), as phase multipath comes from the same
+  /// reflections.
+  double phase_multipath_tau_s = default_receiver_pair().multipath_tau_s;
+  /// τ of the pseudolites' phase multipath (s); 0: phase_multipath_tau_s.
+  double pl_phase_multipath_tau_s = 0.0;
+  double phase_multipath_sigma_scale = 1.0;
   /// Integer resolution per stretch (docs/fgo.md "Carrier phase"): the run is cut at the epochs
   /// with fewer than 4 phase rows, each DD belongs to the stretch where its two arcs share most
   /// epochs, and LAMBDA (ratio test, partial fixing) runs per stretch in time order on that

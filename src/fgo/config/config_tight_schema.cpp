@@ -218,6 +218,18 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   v.integer("ar_prior_hold_updates", t.ar_prior_hold_updates, 0, 1000, "",
             "fixed lag: a held relation enters the marginal prior once both arcs were held "
             "through this many validated updates; 0 = never");
+  v.boolean("phase_multipath", t.phase_multipath,
+            "fixed lag (experiment): an arc's slot is tied node to node by the increment of a "
+            "Gauss-Markov phase multipath (sigma: the row's, tau below) instead of the "
+            "near-constant walk (\"Carrier phase in the fixed lag\")");
+  v.number("phase_multipath_tau_s", t.phase_multipath_tau_s, between(0.1, 3600.0), "s",
+           "fixed lag: correlation time of the satellites' phase multipath (default: the rover "
+           "receiver class's multipath tau)");
+  v.number("pl_phase_multipath_tau_s", t.pl_phase_multipath_tau_s, between(0.0, 3600.0), "s",
+           "fixed lag: correlation time of the pseudolites' phase multipath; 0 = "
+           "phase_multipath_tau_s");
+  v.number("phase_multipath_sigma_scale", t.phase_multipath_sigma_scale, between(0.01, 100.0), "",
+           "fixed lag: phase multipath sigma over the row's phase sigma");
   v.boolean("ar_per_stretch", t.ar_per_stretch,
             "integer resolution per stretch between the epochs with fewer than 4 phase rows, "
             "in time order, each conditioned on the DDs already fixed (\"Carrier phase\"); "

@@ -3,7 +3,9 @@
 // added from its AttachedFactor value (tc_graph.hpp).
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
+#include "../graph/graph.hpp"
 #include "../graph/tc_graph.hpp"
 #include "../graph/tc_phase.hpp"
 #include "fixed_lag_check.hpp"
@@ -12,6 +14,25 @@
 #include "window_phase.hpp"
 
 namespace plnav::fgo {
+namespace {
+
+/// opt.compute_covariance: the antenna ENU covariance of the newest node as the window has it
+/// after the update (the causal output's: float, or with the held DDs when fixed), for the
+/// runner's NEES; NaN when not available (the runner skips it). Outside the update timing.
+void flt_newest_cov(detail::SlidingWindow& sw, bool solved, const FgoOptions& opt,
+                    SmootherResult& res) {
+  Eigen::Matrix3d c_enu_m2 = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixXd cov;
+  if (solved && sw.newest_covariance(cov)) {
+    const int o = sw.tangent_offset(detail::kPoseBlock);
+    const Eigen::Matrix<double, 6, 6> c_pose = cov.block<6, 6>(o, o);
+    c_enu_m2 = detail::antenna_cov_enu(res.states.back(), c_pose, opt.lever_arm_frd_m);
+  }
+  res.p_ant_cov_enu_m2.push_back(c_enu_m2);
+  res.p_ant_std_enu_m.push_back(c_enu_m2.diagonal().cwiseMax(0.0).cwiseSqrt());
+}
+
+}  // namespace
 
 TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
                                 const std::vector<GnssEpoch>& epochs, const NavState& init,
@@ -181,6 +202,7 @@ TightResult run_fixed_lag_tight(const std::vector<ImuSample>& imu,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     const detail::WindowNode& latest = *win.back();
     res.states.push_back(state_of(latest));
+    if (opt.compute_covariance) flt_newest_cov(sw, clock_seen, opt, res);
     res.has_position.push_back(info.pseudoranges > 0);
     info.clock_m = latest.clock[0];
     info.clock_drift_m_s = latest.clock[1];

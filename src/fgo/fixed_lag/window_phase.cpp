@@ -40,6 +40,8 @@ WindowPhase::WindowPhase(const std::vector<GnssEpoch>& epochs, int first_kind,
   offset_cyc_.assign(n, 0.0);
   last_row_t_s_.assign(n, -1e300);
   tie_index_.assign(n, -1);
+  mp_sigma_cyc_.assign(n, 0.0);
+  mp_tau_s_.assign(n, 0.0);
   held_age_.assign(n, 0);
   newest_elevation_rad_.assign(n, 0.0);
   newest_group_.assign(n, "");
@@ -50,10 +52,22 @@ void WindowPhase::release_holds(WindowNode& newest) {
   hold_factors_ = 0;
 }
 
+double WindowPhase::tie_density(int s, double dt_s) const {
+  const size_t u = size_t(s);
+  if (!tight_.phase_multipath || !(mp_sigma_cyc_[u] > 0.0) || !(dt_s > 0.0))
+    return kArcTie_cyc_sqrt_s;
+  // First-order Gauss-Markov m_{k+1} = ρ m_k + w: the step m_{k+1} − m_k has variance
+  // 2 σ² (1 − ρ), ρ = exp(−Δt/τ); as a walk density over Δt. Never tighter than the constant
+  // ambiguity's walk.
+  const double var_cyc2 =
+      2.0 * mp_sigma_cyc_[u] * mp_sigma_cyc_[u] * -std::expm1(-dt_s / mp_tau_s_[u]);
+  return std::max(kArcTie_cyc_sqrt_s, std::sqrt(var_cyc2 / dt_s));
+}
+
 void WindowPhase::add_ties(WindowNode& last, double dt_s) {
   for (int s = 0; s < slots(); ++s) {
     tie_index_[size_t(s)] = static_cast<long>(last.factors.size());
-    last.factors.push_back({std::make_unique<ScalarRandomWalkFactor>(dt_s, kArcTie_cyc_sqrt_s),
+    last.factors.push_back({std::make_unique<ScalarRandomWalkFactor>(dt_s, tie_density(s, dt_s)),
                             nullptr,
                             {{0, kind(s)}, {1, kind(s)}}});
   }
@@ -202,6 +216,10 @@ void WindowPhase::add_epoch(SlidingWindow& sw, const GnssEpoch* e, const Eigen::
     node.factors.push_back(phase_factor(r, s, origin, loss));
     last_row_t_s_[size_t(s)] = node.t_s;
     newest_elevation_rad_[size_t(s)] = r.elevation_rad;
+    mp_sigma_cyc_[size_t(s)] = tight_.phase_multipath_sigma_scale * r.sigma_m / r.wavelength_m;
+    mp_tau_s_[size_t(s)] = r.pseudolite && tight_.pl_phase_multipath_tau_s > 0.0
+                               ? tight_.pl_phase_multipath_tau_s
+                               : tight_.phase_multipath_tau_s;
     std::string g = std::to_string(r.band);
     g.insert(g.begin(), r.pseudolite ? 'P' : r.system);
     newest_group_[size_t(s)] = g;

@@ -121,6 +121,10 @@ class WindowPhase {
   std::vector<long> gen_;
   std::vector<double> offset_cyc_, last_row_t_s_;
   std::vector<long> tie_index_;
+  // tight.phase_multipath: per slot the multipath sigma (cycles) and τ (s) of its last row.
+  std::vector<double> mp_sigma_cyc_, mp_tau_s_;
+  /// The tie's density (cycles/sqrt(s)) of slot s over a step of dt_s.
+  double tie_density(int s, double dt_s) const;
   std::deque<PhaseNodeRecord> records_;
   std::vector<HeldDd> held_;     // validated at the last update
   std::vector<HeldDd> pending_;  // the search's set awaiting confirmation
