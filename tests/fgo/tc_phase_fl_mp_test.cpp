@@ -1,0 +1,176 @@
+// Carrier phase in the tightly coupled fixed lag with time-correlated phase multipath
+// (tight.phase_multipath, docs/fgo.md "Carrier phase in the fixed lag"). Simulated drive with an
+// independent truth: the exact trajectory, single-differenced pseudoranges and carrier phases
+// from fixed transmitters (6 satellites, 2 pseudolites); every phase carries white noise of its
+// stated sigma plus a first-order Gauss-Markov multipath of the same sigma and a 15 s
+// correlation time (this test's truth side: the assumptions of the model, with the τ of the
+// default receiver class). The float (no integer fix: ratio threshold out of reach) must be
+// consistent with the model and over-confident without it: the window's NEES of the causal
+// antenna position against the truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "plnav/fgo/tight.hpp"
+#include "sim_drive.hpp"
+
+namespace plnav::fgo {
+namespace {
+
+using Eigen::Vector3d;
+using test::kLever;
+
+constexpr double kTmpLambda_m = 299792458.0 / 1575.42e6;
+constexpr double kTmpCodeSigma_m = 0.4, kTmpPhaseSigma_m = 0.005, kTmpTau_s = 15.0;
+constexpr int kTmpSats = 6;
+const Llh kTmpOrigin{48.08, 11.64, 520.0};
+
+/// n epochs at 1 Hz from t0.
+std::vector<GnssEpoch> tmp_make(const Trajectory& traj, double t0, int n, unsigned seed) {
+  const Vector3d o = ecef_from_llh(kTmpOrigin);
+  const Eigen::Matrix3d R = rot_enu_from_ecef(kTmpOrigin).transpose();  // ENU -> ECEF
+  const Vector3d base = o + R * Vector3d(40.0, -25.0, 1.5);
+  std::vector<Vector3d> tx;
+  std::vector<double> el;
+  const double el_deg[kTmpSats] = {85, 62, 40, 29, 23, 54},
+               az_deg[kTmpSats] = {10, 100, 200, 50, 290, 280};
+  for (int i = 0; i < kTmpSats; ++i) {
+    const double e = el_deg[i] * kDegToRad, a = az_deg[i] * kDegToRad;
+    tx.push_back(o +
+                 R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
+                     2.0e7);
+    el.push_back(e);
+  }
+  tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
+  tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
+  el.push_back(0.0);
+  el.push_back(0.0);
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  std::uniform_int_distribution<int> ni(-50000, 50000);
+  std::vector<double> n_int, mp_m;
+  for (size_t i = 0; i < tx.size(); ++i) {
+    n_int.push_back(ni(gen));
+    mp_m.push_back(kTmpPhaseSigma_m * nd(gen));  // stationary start
+  }
+  const double rho_gm = std::exp(-1.0 / kTmpTau_s);
+  std::vector<GnssEpoch> out;
+  for (int k = 0; k < n; ++k) {
+    GnssEpoch e;
+    e.t_s = t0 + k;
+    const Vector3d p_ant = antenna_position(test::truth_state(traj, e.t_s), kLever);
+    for (size_t i = 0; i < tx.size(); ++i) {
+      const bool pl = i >= kTmpSats;
+      const std::string id =
+          pl ? "PL0" + std::to_string(i - kTmpSats + 1) : "G0" + std::to_string(i + 1);
+      PseudorangeRow p;
+      p.signal = id;
+      p.pseudolite = pl;
+      p.tx_ecef_m = tx[i];
+      p.constant_m = -(tx[i] - base).norm();
+      const double rho = (tx[i] - p_ant).norm() + p.constant_m + 120.0 + 0.8 * k;
+      p.observed_m = rho + kTmpCodeSigma_m * nd(gen);
+      p.sigma_m = kTmpCodeSigma_m;
+      e.pseudoranges.push_back(p);
+      if (k > 0)
+        mp_m[i] = rho_gm * mp_m[i] + kTmpPhaseSigma_m * std::sqrt(1.0 - rho_gm * rho_gm) * nd(gen);
+      PhaseRow r;
+      r.signal = id;
+      r.pseudolite = pl;
+      r.system = pl ? 'P' : 'G';
+      r.band = 1;
+      r.arc = id + "/1/1";
+      r.tx_ecef_m = tx[i];
+      r.constant_m = p.constant_m;
+      r.wavelength_m = kTmpLambda_m;
+      r.sigma_m = kTmpPhaseSigma_m;
+      r.elevation_rad = el[i];
+      const double n_cyc = n_int[i] + (pl ? -0.21 : 0.37);
+      r.observed_m = rho + kTmpLambda_m * n_cyc + mp_m[i] + kTmpPhaseSigma_m * nd(gen);
+      e.phases.push_back(r);
+    }
+    e.has_fix = true;  // an LS-like start: metres off
+    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
+    out.push_back(e);
+  }
+  return out;
+}
+
+class TcPhaseFixedLagMultipath : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 100.0);
+    t0 = traj.start_time_s();
+    init = test::truth_state(traj, t0);
+    opt = test::automotive_options();
+    opt.compute_covariance = true;  // the newest node's covariance per update
+    tight.carrier_phase = true;
+    tight.ar_ratio_threshold = 1e12;  // the float only
+  }
+  /// Mean NEES of the causal antenna position from 20 s (the window full, the code start
+  /// forgotten) against the truth; the epochs used in *n.
+  double nees(const TightResult& r, int* n) const {
+    const Eigen::Matrix3d R = rot_enu_from_ecef(kTmpOrigin);
+    double sum = 0.0;
+    *n = 0;
+    const auto& s = r.smoother;
+    for (size_t k = 0; k < s.states.size() && k < s.p_ant_cov_enu_m2.size(); ++k) {
+      if (s.states[k].t_s < t0 + 20.0) continue;
+      const Vector3d e_enu =
+          R * (antenna_position(s.states[k], kLever) -
+               antenna_position(test::truth_state(traj, s.states[k].t_s), kLever));
+      const Eigen::LDLT<Eigen::Matrix3d> ldlt(s.p_ant_cov_enu_m2[k]);
+      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) continue;
+      sum += e_enu.dot(ldlt.solve(e_enu));
+      ++*n;
+    }
+    return *n > 0 ? sum / *n : NAN;
+  }
+  Trajectory traj = test::make_drive(80.0);
+  std::vector<ImuSample> imu;
+  double t0 = 0.0;
+  NavState init;
+  FgoOptions opt;
+  TightOptions tight;
+};
+
+TEST_F(TcPhaseFixedLagMultipath, FloatConsistentOnlyWithTheMultipathModel) {
+  double sum_on = 0.0, sum_off = 0.0, ms_on = 0.0, ms_off = 0.0;  // update medians, last seed
+  int n_on = 0, n_off = 0;
+  for (unsigned seed : {41u, 42u, 43u}) {
+    const std::vector<GnssEpoch> epochs = tmp_make(traj, t0, 81, seed);
+    TightOptions on = tight;
+    on.phase_multipath = true;
+    on.phase_multipath_tau_s = kTmpTau_s;
+    int n = 0;
+    const TightResult r_on = run_fixed_lag_tight(imu, epochs, init, opt, on);
+    sum_on += nees(r_on, &n);
+    ms_on = 1e3 * r_on.smoother.report.update_median_s;
+    n_on += n > 0;
+    TightOptions off = tight;
+    off.phase_multipath = false;
+    const TightResult r_off = run_fixed_lag_tight(imu, epochs, init, opt, off);
+    sum_off += nees(r_off, &n);
+    ms_off = 1e3 * r_off.smoother.report.update_median_s;
+    n_off += n > 0;
+  }
+  ASSERT_EQ(n_on, 3);
+  ASSERT_EQ(n_off, 3);
+  const double nees_on = sum_on / 3.0, nees_off = sum_off / 3.0;
+  std::printf(
+      "TcPhaseFixedLagMultipath: float NEES %.2f with the model, %.2f without (3); update "
+      "median %.2f ms (without: %.2f ms)\n",
+      nees_on, nees_off, ms_on, ms_off);
+  // Expectation 3 (the antenna position's dof) when the covariance is right. Measured 1.4 with
+  // the model (the walk over-states the Gauss-Markov step over several nodes: conservative) and
+  // 12.0 without (white weights average the correlated multipath). The bound 6 (2 x the
+  // expectation, between the two) fails if the model stops absorbing the multipath or if the
+  // white-weight float becomes consistent by some other change.
+  EXPECT_LT(nees_on, 6.0);
+  EXPECT_GT(nees_off, 6.0);
+}
+
+}  // namespace
+}  // namespace plnav::fgo
