@@ -54,7 +54,8 @@ void WindowPhase::release_holds(WindowNode& newest) {
 
 double WindowPhase::tie_density(int s, double dt_s) const {
   const size_t u = size_t(s);
-  if (!tight_.phase_multipath || !(mp_sigma_cyc_[u] > 0.0) || !(dt_s > 0.0))
+  if (!tight_.phase_multipath || !(mp_sigma_cyc_[u] > 0.0) || !(mp_tau_s_[u] > 0.0) ||
+      !(dt_s > 0.0))
     return kArcTie_cyc_sqrt_s;
   // First-order Gauss-Markov m_{k+1} = ρ m_k + w: the step m_{k+1} − m_k has variance
   // 2 σ² (1 − ρ), ρ = exp(−Δt/τ); as a walk density over Δt. Never tighter than the constant
