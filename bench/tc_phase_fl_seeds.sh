@@ -7,7 +7,8 @@
 # fixed epochs, wrong fixes (fixed and > 0.10 m off), and for the garage the re-fix time after
 # its blocked stretches end (file times 80, 105 and 125 s: drive 50, 75, 95 s of its
 # rover_sky_mask; the last one ends the 3-signal stretch). The estimator is told none of the
-# simulator's values. Prints figures; not a test (a few seconds per seed and scenario).
+# simulator's values. Each line ends with nees= (the runner's TC NEES of the run, from the fixed
+# lag's newest-node covariance). Prints figures; not a test (a few seconds per seed and scenario).
 #
 #   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
 #   (defaults: 20, build/plnav, GPS+2PL; SEEDS is N for seeds 1..N or FIRST:N for seeds

@@ -142,6 +142,7 @@ struct TightOptions {
   double phase_multipath_tau_s = default_receiver_pair().multipath_tau_s;
   /// τ of the pseudolites' phase multipath (s); 0: phase_multipath_tau_s.
   double pl_phase_multipath_tau_s = 0.0;
+  /// σ_mp over the row's phase sigma (1: the row's sigma is all multipath).
   double phase_multipath_sigma_scale = 1.0;
   /// Integer resolution per stretch (docs/fgo.md "Carrier phase"): the run is cut at the epochs
   /// with fewer than 4 phase rows, each DD belongs to the stretch where its two arcs share most
