@@ -167,6 +167,16 @@ TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
   off.ar_prior_hold_updates = 0;
   const TightResult r_off = run_fixed_lag_tight(imu, d.epochs, init, opt, off);
   const TfrRefix s_off = tfr_refix(traj, r_off, t0);
+  // The shipped default (search conditioned on the held DDs, no prior holds) re-fixes as fast:
+  // on a consistent float the conditioning is what matters (the prior holds are off by default
+  // after the hold-out campaign, docs/fgo.md). Both are asserted; the remedies-off run is
+  // printed only: on this consistent synthetic float it re-fixes in 4 s too (measured).
+  TightOptions def = tight;
+  def.ar_prior_hold_updates = TightOptions{}.ar_prior_hold_updates;
+  def.ar_condition_on_held = TightOptions{}.ar_condition_on_held;
+  const TfrRefix s_def = tfr_refix(traj, run_fixed_lag_tight(imu, d.epochs, init, opt, def), t0);
+  EXPECT_LE(s_def.refix_s, 5.0);
+  EXPECT_LT(s_def.max_fixed_err_m, 0.05);
   std::printf(
       "TcPhaseFixedLagRefix: re-fix %.0f s after the stretch (remedies off: %.0f s), %d fixed "
       "before it, max fixed error %.4f m (off: %.4f m), %ld relations into the prior, %ld "

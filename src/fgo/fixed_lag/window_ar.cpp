@@ -176,7 +176,11 @@ std::vector<WindowPhase::Dd> WindowPhase::newest_dds() const {
 
 void WindowPhase::resolve(SlidingWindow& sw, SmootherReport& report, TightResult& out,
                           TightNodeInfo& info) {
-  if (records_.empty() || records_.back().arcs.empty()) return;
+  if (records_.empty()) return;
+  if (records_.back().arcs.empty()) {  // an update without phase breaks every held run
+    update_ages({});
+    return;
+  }
   TightResult::AmbiguityResolution& ar = out.ambiguity;
   const std::vector<Dd> dds = newest_dds();
   const int m = static_cast<int>(dds.size());
