@@ -150,6 +150,17 @@ struct TightOptions {
   /// Variance component estimation: the phase χ²/dof of the float solve (at least 1) scales the
   /// formal covariance of the fixed positions (TightResult::phase_variance_factor).
   bool phase_variance_factor = true;
+  /// Batch, experiment (docs/fgo.md "Time-correlated carrier multipath"): a first-order
+  /// Gauss-Markov multipath state per arc and node, m_{k+1} = rho m_k + w, rho = exp(-dt/tau),
+  /// var(w) = sigma_mp²(1 − rho²), added to the arc's phase factors; the white phase sigma stays
+  /// (thermal noise). phase_mp_tau_s: its correlation time (s), 0 = off (default); 15 s is the
+  /// ublox/sdr class's code multipath_tau_s (code-minus-carrier autocorrelation).
+  double phase_mp_tau_s = 0.0;
+  /// Zenith sigma (m) of the single-differenced multipath state (a satellite's grows as
+  /// sqrt((1 + 1/sin²el)/2) at the arc's mean elevation, a PL keeps it): 0.006 m is the
+  /// zenith single difference of RTKLIB's error model (2·0.003 m), the correlated part taken
+  /// as large as the model's total, as the receiver classes take the code's.
+  double phase_mp_sigma_m = 0.006;
   /// Throws InputError naming the option (densities and sigmas must be finite and > 0).
   void validate() const;
 };

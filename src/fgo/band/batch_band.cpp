@@ -74,7 +74,8 @@ bool BandLm::build(const ceres::Problem& problem, const std::vector<ceres::Resid
           blocks_.push_back({p, problem.ParameterBlockSize(p), tangent, problem.GetManifold(p),
                              node, dim_[static_cast<size_t>(node)]});
           dim_[static_cast<size_t>(node)] += tangent;
-          if (dim_[static_cast<size_t>(node)] > (global ? kMaxGlobalDim : kMaxDim)) return false;
+          if (dim_[static_cast<size_t>(node)] > (global ? kMaxGlobalDim : kMaxNodeDim))
+            return false;
         }
         it = index.emplace(p, b).first;
       }

@@ -39,7 +39,7 @@ class BandLm {
   /// block that belongs to a node; the blocks of nodes [first, end) that are not constant in
   /// `problem` are the variables, all others are held at their values. Returns false when the
   /// residual blocks do not have the band structure (a variable block of no node, variables of
-  /// nodes more than one apart, more than kMaxParams blocks or a node of more than kMaxDim
+  /// nodes more than one apart, more than kMaxParams blocks or a node of more than kMaxNodeDim
   /// tangent dimensions): the caller then uses ceres::Solve. globals: a variable block of no
   /// node is a global (border) block instead (at most kMaxGlobalDim tangent dimensions in all).
   bool build(const ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& ids,
@@ -60,7 +60,10 @@ class BandLm {
   bool global_covariance(const std::vector<double*>& globals, Eigen::MatrixXd* cov) const;
 
   static constexpr int kMaxParams = 6;
-  static constexpr int kMaxDim = 32;
+  static constexpr int kMaxDim = 32;  ///< Of one parameter block (Plus buffers).
+  /// Of one node's tangent vector: 18 + biases, plus the carrier-multipath states of the arcs
+  /// spanning the node with tight.phase_mp_tau_s (dense per-node algebra, no fixed buffers).
+  static constexpr int kMaxNodeDim = 96;
   static constexpr int kMaxGlobalDim = 2000;
 
  private:

@@ -292,8 +292,8 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& all_epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
-                         const AttachAt& attach, const NodeExtraBlocks& extras,
-                         std::vector<double>& amb, TightResult& out) {
+                         const AttachAt& attach, const NodeExtraBlocks& code_extras,
+                         std::vector<double>& amb, std::vector<double>& mp, TightResult& out) {
   const std::vector<GnssEpoch> epochs = bp_attached_phases(c, all_epochs);
   PhaseArcs arcs = phase_arcs(epochs);
   if (arcs.arcs.empty()) return;
@@ -306,12 +306,32 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   for (double& a : amb)
     problem.AddParameterBlock(&a, 1);
   out.phase_arcs = static_cast<int>(arcs.arcs.size());
+  // The multipath states (tight.phase_mp_tau_s): node blocks of the band, like the clock.
+  NodeExtraBlocks extras = code_extras;
+  MpLayout layout;
+  const bool with_mp = tight.phase_mp_tau_s > 0.0;
+  if (with_mp) {
+    layout = mp_layout(arcs, node_of_epoch, tight);
+    mp.assign(layout.size, 0.0);
+    for (size_t i = 0; i < arcs.arcs.size(); ++i)
+      for (size_t j = 0; j < layout.nodes[i]; ++j) {
+        double* m = &mp[layout.offset[i] + j];
+        problem.AddParameterBlock(m, 1);
+        extras[layout.first_node[i] + j].push_back(m);
+      }
+    std::vector<double> t_s(n);
+    for (size_t k = 0; k < n; ++k)
+      t_s[k] = c.nodes[k].t_s;
+    for (AttachedFactor& f : make_mp_factors(layout, t_s, tight.phase_mp_tau_s))
+      attach(std::move(f), 0);
+  }
 
   std::vector<BpFactor> factors;
   for (size_t k = 0; k < n; ++k) {
     if (c.nodes[k].fix < 0) continue;
     const size_t e = size_t(c.nodes[k].fix);
-    for (AttachedFactor& f : make_phase_factors(epochs[e], arcs, c.origin_ecef_m, opt, loss))
+    for (AttachedFactor& f : make_phase_factors(epochs[e], arcs, c.origin_ecef_m, opt, loss,
+                                                with_mp ? &layout : nullptr, k))
       factors.push_back({e, attach(std::move(f), k)});
     out.nodes[k].phases = static_cast<int>(epochs[e].phases.size());
     out.phase_factors += out.nodes[k].phases;

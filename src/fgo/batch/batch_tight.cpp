@@ -84,7 +84,9 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   // Every factor is attached through one function: its node-relative keys resolved to this
   // problem's blocks.
   std::vector<double> amb;  // carrier-phase arc ambiguities (cycles), sized once by the phase stage
+  std::vector<double> mp;   // carrier multipath states (m), sized once by the phase stage
   auto block = [&](size_t k, const detail::BlockKey& key) -> double* {
+    if (key.second >= detail::kMpBlock) return &mp[size_t(key.second - detail::kMpBlock)];
     if (key.second >= detail::kArcBlock) return &amb[size_t(key.second - detail::kArcBlock)];
     const size_t node = k + static_cast<size_t>(key.first);
     switch (key.second) {
@@ -147,7 +149,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
     // Phase factors on the solved code-only problem: float, integer fix, fixed solve.
     const auto t_phase = std::chrono::steady_clock::now();
     detail::solve_carrier_phase(problem, c, clock, epochs, opt, tight, loss.get(), attach, extras,
-                                amb, out);
+                                amb, mp, out);
     for (size_t k = 0; k < n; ++k)
       res.states[k] = detail::state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m);
     res.report.solve_s +=

@@ -236,6 +236,14 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
   v.boolean("phase_variance_factor", t.phase_variance_factor,
             "batch: scale the fixed positions' formal covariance by the float solve's phase "
             "χ²/dof (at least 1)");
+  // Time-correlated carrier multipath (helper gm): one block.
+  v.number("phase_mp_tau_s", t.phase_mp_tau_s, between(0.0, 3600.0), "s",
+           "batch, experiment: correlation time of a first-order Gauss-Markov multipath state "
+           "per arc added to its phase factors (\"Time-correlated carrier multipath\"); 0 = "
+           "off");
+  v.number("phase_mp_sigma_m", t.phase_mp_sigma_m, between(1e-4, 1.0), "m",
+           "batch: zenith sigma of that single-differenced multipath state (a satellite's "
+           "grows as `sqrt((1 + 1/sin²el)/2)`)");
 }
 
 }  // namespace

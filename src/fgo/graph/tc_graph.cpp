@@ -30,6 +30,10 @@ void TightOptions::validate() const {
   positive(pseudorange_sigma_scale, "pseudorange_sigma_scale");
   positive(phase_sigma_m, "phase_sigma_m");
   positive(phase_sigma_scale, "phase_sigma_scale");
+  positive(phase_mp_sigma_m, "phase_mp_sigma_m");
+  if (!(phase_mp_tau_s >= 0.0) || !std::isfinite(phase_mp_tau_s))
+    throw InputError("fuse: tight.phase_mp_tau_s must be a finite number >= 0 (got " +
+                     std::to_string(phase_mp_tau_s) + ")");
   if (!(ar_ratio_threshold >= 1.0) || !std::isfinite(ar_ratio_threshold))
     throw InputError("fuse: tight.ar_ratio_threshold must be a finite number >= 1 (got " +
                      std::to_string(ar_ratio_threshold) + ")");

@@ -47,7 +47,101 @@ int tcp_root(std::vector<int>& up, int i) {
   return i;
 }
 
+/// The phase factor plus the arc's multipath state: residual + m / sigma. Blocks: pose (7),
+/// clock (2), ambiguity (1, cycles), multipath (1, m).
+class TcpPhaseMpFactor final : public ceres::SizedCostFunction<1, 7, 2, 1, 1> {
+ public:
+  TcpPhaseMpFactor(const SdPhaseData& d, const Eigen::Vector3d& lever)
+      : phase_(d, lever), w_(1.0 / d.sigma_m) {}
+  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
+    double* inner[3] = {jac ? jac[0] : nullptr, jac ? jac[1] : nullptr, jac ? jac[2] : nullptr};
+    if (!phase_.Evaluate(x, residuals, jac ? inner : nullptr)) return false;
+    residuals[0] += w_ * x[3][0];
+    if (jac && jac[3]) jac[3][0] = w_;
+    return true;
+  }
+
+ private:
+  SdPhaseFactor phase_;
+  double w_;
+};
+
+/// (m_next − rho m) / sigma_w. Blocks: m (1), m_next (1).
+class TcpGmTieFactor final : public ceres::SizedCostFunction<1, 1, 1> {
+ public:
+  TcpGmTieFactor(double rho, double sigma_w) : rho_(rho), w_(1.0 / sigma_w) {}
+  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
+    residuals[0] = w_ * (x[1][0] - rho_ * x[0][0]);
+    if (jac && jac[0]) jac[0][0] = -w_ * rho_;
+    if (jac && jac[1]) jac[1][0] = w_;
+    return true;
+  }
+
+ private:
+  double rho_, w_;
+};
+
+/// m / sigma. Block: m (1).
+class TcpGmPriorFactor final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  explicit TcpGmPriorFactor(double sigma) : w_(1.0 / sigma) {}
+  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
+    residuals[0] = w_ * x[0][0];
+    if (jac && jac[0]) jac[0][0] = w_;
+    return true;
+  }
+
+ private:
+  double w_;
+};
+
 }  // namespace
+
+MpLayout mp_layout(const PhaseArcs& arcs, const std::vector<size_t>& node_of_epoch,
+                   const TightOptions& tight) {
+  constexpr double kMinElevation_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  MpLayout mp;
+  const size_t n = arcs.arcs.size();
+  mp.first_node.resize(n);
+  mp.nodes.resize(n);
+  mp.offset.resize(n);
+  mp.sigma_m.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const PhaseArc& a = arcs.arcs[i];
+    const size_t lo = node_of_epoch[a.first_epoch], hi = node_of_epoch[a.last_epoch];
+    mp.first_node[i] = lo;
+    mp.nodes[i] = hi - lo + 1;
+    mp.offset[i] = mp.size;
+    mp.size += mp.nodes[i];
+    double f = 1.0;
+    if (a.group.front() != 'P') {
+      const double el = std::max(kMinElevation_rad, a.elevation_sum_rad / std::max(1, a.rows));
+      const double s = std::sin(el);
+      f = std::sqrt(0.5 * (1.0 + 1.0 / (s * s)));
+    }
+    mp.sigma_m[i] = tight.phase_mp_sigma_m * f;
+  }
+  return mp;
+}
+
+std::vector<AttachedFactor> make_mp_factors(const MpLayout& mp, const std::vector<double>& t_s,
+                                            double tau_s) {
+  std::vector<AttachedFactor> f;
+  for (size_t i = 0; i < mp.nodes.size(); ++i) {
+    const int at = kMpBlock + static_cast<int>(mp.offset[i]);
+    f.push_back({std::make_unique<TcpGmPriorFactor>(mp.sigma_m[i]), nullptr, {{0, at}}});
+    for (size_t j = 0; j + 1 < mp.nodes[i]; ++j) {
+      const size_t k = mp.first_node[i] + j;
+      const double dt = t_s[k + 1] - t_s[k];
+      const double rho = std::exp(-dt / tau_s);
+      // 1 − rho² as −expm1(−2 dt/tau): no cancellation when tau >> dt.
+      const double sigma_w = mp.sigma_m[i] * std::sqrt(-std::expm1(-2.0 * dt / tau_s));
+      const int m = at + static_cast<int>(j);
+      f.push_back({std::make_unique<TcpGmTieFactor>(rho, sigma_w), nullptr, {{0, m}, {0, m + 1}}});
+    }
+  }
+  return f;
+}
 
 PhaseArcs phase_arcs(const std::vector<GnssEpoch>& epochs) {
   PhaseArcs out;
@@ -150,7 +244,8 @@ int fixed_dd_at_epoch(const GnssEpoch& e, const PhaseArcs& a, const DdBasis& b,
 
 std::vector<AttachedFactor> make_phase_factors(const GnssEpoch& e, const PhaseArcs& arcs,
                                                const Eigen::Vector3d& origin, const FgoOptions& opt,
-                                               const ceres::LossFunction* loss) {
+                                               const ceres::LossFunction* loss, const MpLayout* mp,
+                                               size_t node) {
   std::vector<AttachedFactor> f;
   for (const PhaseRow& r : e.phases) {
     SdPhaseData d;
@@ -161,6 +256,14 @@ std::vector<AttachedFactor> make_phase_factors(const GnssEpoch& e, const PhaseAr
     d.wavelength_m = r.wavelength_m;
     d.sigma_m = r.sigma_m;
     const int arc = arcs.index.at(r.arc);
+    if (mp) {
+      const size_t i = size_t(arc);
+      const int m = kMpBlock + static_cast<int>(mp->offset[i] + (node - mp->first_node[i]));
+      f.push_back({std::make_unique<TcpPhaseMpFactor>(d, opt.lever_arm_frd_m),
+                   loss,
+                   {{0, kPoseBlock}, {0, kClockBlock}, {0, kArcBlock + arc}, {0, m}}});
+      continue;
+    }
     f.push_back({std::make_unique<SdPhaseFactor>(d, opt.lever_arm_frd_m),
                  loss,
                  {{0, kPoseBlock}, {0, kClockBlock}, {0, kArcBlock + arc}}});

@@ -17,6 +17,8 @@ namespace plnav::fgo::detail {
 /// Block kind of arc i's ambiguity (cycles): kArcBlock + i. The node offset of such a key is
 /// ignored: an arc's state is global to the run, not a node's.
 inline constexpr int kArcBlock = 1 << 20;
+/// Block kind of multipath state i (MpLayout, metres): kMpBlock + i, node offset ignored too.
+inline constexpr int kMpBlock = 1 << 24;
 
 /// One ambiguity arc (PhaseRow::arc): the epochs it spans and its place in the DD basis.
 struct PhaseArc {
@@ -59,11 +61,31 @@ DdBasis dd_basis(const PhaseArcs& a);
 int fixed_dd_at_epoch(const GnssEpoch& e, const PhaseArcs& a, const DdBasis& b,
                       const std::vector<bool>& fixed);
 
-/// The phase factors of one epoch on its node (offset 0): pose, clock, arc ambiguity.
+/// The time-correlated carrier multipath states (tight.phase_mp_tau_s > 0; docs/fgo.md
+/// "Time-correlated carrier multipath"): per arc one scalar (m) at every node from the node of
+/// its first epoch to that of its last (gaps included, so every tie joins consecutive nodes and
+/// the band solver keeps its structure), arc i's state at node k at offset[i] + k − first_node[i].
+struct MpLayout {
+  std::vector<size_t> first_node, nodes, offset;
+  std::vector<double> sigma_m;  ///< Stationary sigma of the arc's state (m).
+  size_t size = 0;
+};
+/// node_of_epoch[e]: the node observing epoch e. sigma: tight.phase_mp_sigma_m at the zenith, a
+/// satellite arc's grown as sqrt((1 + 1/sin²el)/2) at its mean elevation (clamped at 5 deg).
+MpLayout mp_layout(const PhaseArcs& arcs, const std::vector<size_t>& node_of_epoch,
+                   const TightOptions& tight);
+/// The prior N(0, sigma²) on each arc's first state and the ties m_{k+1} = rho m_k + w, rho =
+/// exp(−dt/tau), var(w) = sigma²(1 − rho²), dt from node_t_s. No loss (a process model).
+std::vector<AttachedFactor> make_mp_factors(const MpLayout& mp, const std::vector<double>& node_t_s,
+                                            double tau_s);
+
+/// The phase factors of one epoch on its node (offset 0): pose, clock, arc ambiguity, and with
+/// mp the arc's multipath state at `node` (residual + m / sigma).
 std::vector<AttachedFactor> make_phase_factors(const GnssEpoch& e, const PhaseArcs& arcs,
                                                const Eigen::Vector3d& origin_ecef_m,
                                                const FgoOptions& opt,
-                                               const ceres::LossFunction* loss);
+                                               const ceres::LossFunction* loss,
+                                               const MpLayout* mp = nullptr, size_t node = 0);
 
 /// (observed − constant − range_scale·|tx − p_ant| − clock) / λ of a row (cycles): the arc's
 /// ambiguity implied by a position and clock.
