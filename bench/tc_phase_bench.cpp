@@ -20,6 +20,8 @@
 //   slip_every_s=S          mean time between slips per transmitter (default 600; 0: none)
 //   cov=0|1                 FgoOptions::compute_covariance, the runner's default 1
 //   band=0|1                FgoOptions::batch_band_solver (default 1)
+//   mp_tau_s=S              the carrier run's tight.phase_mp_tau_s (default 0: off; docs/fgo.md
+//                           "Time-correlated carrier multipath")
 //   runs=N                  runs of each mode (default 1): the figures of the run with the least
 //                           CPU time (a shared machine: the others' load only adds)
 #include <chrono>
@@ -149,9 +151,10 @@ struct TpbRun {
 };
 
 TpbRun tpb_run(const std::vector<ImuSample>& imu, const std::vector<GnssEpoch>& epochs,
-               const NavState& init, const FgoOptions& opt, bool carrier) {
+               const NavState& init, const FgoOptions& opt, bool carrier, double mp_tau_s) {
   TightOptions tight;
   tight.carrier_phase = carrier;
+  tight.phase_mp_tau_s = carrier ? mp_tau_s : 0.0;
   TpbRun out;
   const auto t = Clock::now();
   const std::clock_t c = std::clock();
@@ -197,7 +200,7 @@ void tpb_print(const char* name, const TpbRun& x, const Trajectory& traj) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double duration_s = 3600.0, slip_every_s = 600.0;
+  double duration_s = 3600.0, slip_every_s = 600.0, mp_tau_s = 0.0;
   int sats = 8, runs = 1;
   std::string mode = "both";
   FgoOptions opt;
@@ -220,6 +223,8 @@ int main(int argc, char** argv) {
       opt.compute_covariance = value == "1";
     } else if (key == "runs") {
       runs = std::atoi(value.c_str());
+    } else if (key == "mp_tau_s") {
+      mp_tau_s = std::atof(value.c_str());
     } else if (key == "band") {
       opt.batch_band_solver = value == "1";
     } else {
@@ -232,7 +237,7 @@ int main(int argc, char** argv) {
       !(duration_s > 60.0)) {
     std::fprintf(stderr,
                  "usage: bench_tc_phase_bench [duration_s > 60] [mode=both|code|carrier|none] "
-                 "[sats=4..8] [slip_every_s=S] [cov=0|1] [band=0|1]\n");
+                 "[sats=4..8] [slip_every_s=S] [cov=0|1] [band=0|1] [mp_tau_s=S]\n");
     return 2;
   }
   const Trajectory traj = bench::make_drive(duration_s);
@@ -256,11 +261,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < runs; ++i) {
     // Alternating, so that a change of the machine's load affects both modes alike.
     if (mode == "code" || mode == "both") {
-      TpbRun x = tpb_run(imu, epochs, init, opt, false);
+      TpbRun x = tpb_run(imu, epochs, init, opt, false, mp_tau_s);
       if (x.cpu_s < code.cpu_s) code = std::move(x);
     }
     if (mode == "carrier" || mode == "both") {
-      TpbRun x = tpb_run(imu, epochs, init, opt, true);
+      TpbRun x = tpb_run(imu, epochs, init, opt, true, mp_tau_s);
       if (x.cpu_s < carrier.cpu_s) carrier = std::move(x);
     }
   }

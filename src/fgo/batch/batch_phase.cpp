@@ -292,8 +292,8 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& all_epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
-                         const AttachAt& attach, const NodeExtraBlocks& code_extras,
-                         std::vector<double>& amb, std::vector<double>& mp, TightResult& out) {
+                         const AttachAt& attach, NodeExtraBlocks& extras, std::vector<double>& amb,
+                         std::vector<double>& mp, TightResult& out) {
   const std::vector<GnssEpoch> epochs = bp_attached_phases(c, all_epochs);
   PhaseArcs arcs = phase_arcs(epochs);
   if (arcs.arcs.empty()) return;
@@ -306,8 +306,8 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   for (double& a : amb)
     problem.AddParameterBlock(&a, 1);
   out.phase_arcs = static_cast<int>(arcs.arcs.size());
-  // The multipath states (tight.phase_mp_tau_s): node blocks of the band, like the clock.
-  NodeExtraBlocks extras = code_extras;
+  // The multipath states (tight.phase_mp_tau_s): node blocks of the band, like the clock (in
+  // extras also for the caller's final covariance).
   MpLayout layout;
   const bool with_mp = tight.phase_mp_tau_s > 0.0;
   if (with_mp) {

@@ -20,14 +20,15 @@ using AttachAt = std::function<ceres::ResidualBlockId(AttachedFactor&&, size_t)>
 /// never resized after). Fills out.phase_*, out.ambiguity, out.fixed_nodes and the phase
 /// fields of out.nodes; leaves the solution in the problem's blocks. Nothing happens without
 /// phase rows; the phase rows of an epoch without a node (outside the IMU span) are ignored,
-/// arcs included. extras: each node's clock and bias blocks (for the band covariance). mp: with
+/// arcs included. extras: each node's clock and bias blocks (for the band covariance), the
+/// node's multipath states appended here. mp: with
 /// tight.phase_mp_tau_s > 0 the multipath states (m, MpLayout), sized here before any attach
 /// (the caller's attach resolves kMpBlock + i to &mp[i]); empty otherwise.
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
-                         const AttachAt& attach, const NodeExtraBlocks& extras,
-                         std::vector<double>& amb, std::vector<double>& mp, TightResult& out);
+                         const AttachAt& attach, NodeExtraBlocks& extras, std::vector<double>& amb,
+                         std::vector<double>& mp, TightResult& out);
 
 }  // namespace plnav::fgo::detail
