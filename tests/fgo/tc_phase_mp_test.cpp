@@ -106,6 +106,7 @@ TEST_F(TcPhaseMp, GaussMarkovStateMakesTheFixedCovarianceHonest) {
   // Consistent: 3 in expectation. The multipath of 10 transmitters decorrelates over ~2τ = 30 s,
   // so 121 s give ~40 independent squared errors (10 × 4 windows, mixed into 3 axes): the
   // ratio's relative spread ~ sqrt(2/40) = 0.22; [1, 9] is 3 within a factor 3 (5 spreads).
+  // Measured 2.9 here, 3.0 and 4.4 with seeds 41/42 and 51/52 (without the state 141, 220).
   EXPECT_GT(a.nees, 1.0);
   EXPECT_LT(a.nees, 9.0);
   // Without the state the white 5 mm phase sigma claims a few mm for the cm errors: NEES well
