@@ -13,6 +13,7 @@
 #include <string>
 
 #include "phase_sim.hpp"
+#include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "sim_drive.hpp"
 #include "tc_drive.hpp"
@@ -112,6 +113,17 @@ TEST_F(TcPhaseMp, GaussMarkovStateMakesTheFixedCovarianceHonest) {
   // Without the state the white 5 mm phase sigma claims a few mm for the cm errors: NEES well
   // above the same factor-3 band's top.
   EXPECT_GT(b.nees, 9.0);
+}
+
+TEST(TcPhaseMpOptions, BadKeysAreRefused) {
+  TightOptions t;
+  t.phase_mp_tau_s = -1.0;
+  EXPECT_THROW(t.validate(), InputError);
+  t.phase_mp_tau_s = 15.0;
+  t.phase_mp_sigma_m = 0.0;
+  EXPECT_THROW(t.validate(), InputError);
+  t.phase_mp_sigma_m = 0.01;
+  EXPECT_NO_THROW(t.validate());
 }
 
 }  // namespace
