@@ -18,20 +18,23 @@ namespace plnav::fgo::test {
 inline const Llh kTcOrigin{48.08, 11.64, 520.0};
 
 /// Transmitters around origin: 8 satellites (ENU directions, 2e7 m away; index 0..7) and 2
-/// pseudolites 80-120 m from the start, a few metres up (index 8, 9); a base 47 m away.
+/// pseudolites 80-120 m from the start, a few metres up (index 8, 9); a base 47 m away. The
+/// second constructor takes other satellites (the phase tests' 6-satellite sky).
 struct TcSky {
   Eigen::Vector3d base;             ///< base antenna (ECEF, m)
   std::vector<Eigen::Vector3d> tx;  ///< transmitters (ECEF, m)
   std::vector<double> el_rad;       ///< satellites' elevation (rad); 0 for the pseudolites
   std::vector<bool> pl;             ///< pseudolite or not
-  explicit TcSky(const Llh& origin = kTcOrigin) {
+  explicit TcSky(const Llh& origin = kTcOrigin)
+      : TcSky(origin, {75, 50, 35, 20, 60, 28, 42, 15}, {0, 70, 140, 200, 250, 300, 20, 110}) {}
+  /// Satellites at the given elevations and azimuths (deg; index 0..n-1), then the same 2
+  /// pseudolites (index n, n+1) and base.
+  TcSky(const Llh& origin, const std::vector<double>& el_deg, const std::vector<double>& az_deg) {
     const Eigen::Vector3d o = ecef_from_llh(origin);
     const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
     base = o + R * Eigen::Vector3d(40.0, -25.0, 1.5);
-    const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
-                 az[8] = {0, 70, 140, 200, 250, 300, 20, 110};
-    for (int i = 0; i < 8; ++i) {
-      const double e = el[i] * kDegToRad, a = az[i] * kDegToRad;
+    for (size_t i = 0; i < el_deg.size() && i < az_deg.size(); ++i) {
+      const double e = el_deg[i] * kDegToRad, a = az_deg[i] * kDegToRad;
       tx.push_back(o + R *
                            Eigen::Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a),
                                            std::sin(e)) *

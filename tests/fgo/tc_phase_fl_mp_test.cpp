@@ -14,7 +14,7 @@
 #include <random>
 
 #include "plnav/fgo/tight.hpp"
-#include "sim_drive.hpp"
+#include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -25,28 +25,13 @@ using test::kLever;
 constexpr double kTmpLambda_m = 299792458.0 / 1575.42e6;
 constexpr double kTmpCodeSigma_m = 0.4, kTmpPhaseSigma_m = 0.005, kTmpTau_s = 15.0;
 constexpr int kTmpSats = 6;
-const Llh kTmpOrigin{48.08, 11.64, 520.0};
 
 /// n epochs at 1 Hz from t0.
 std::vector<GnssEpoch> tmp_make(const Trajectory& traj, double t0, int n, unsigned seed) {
-  const Vector3d o = ecef_from_llh(kTmpOrigin);
-  const Eigen::Matrix3d R = rot_enu_from_ecef(kTmpOrigin).transpose();  // ENU -> ECEF
-  const Vector3d base = o + R * Vector3d(40.0, -25.0, 1.5);
-  std::vector<Vector3d> tx;
-  std::vector<double> el;
-  const double el_deg[kTmpSats] = {85, 62, 40, 29, 23, 54},
-               az_deg[kTmpSats] = {10, 100, 200, 50, 290, 280};
-  for (int i = 0; i < kTmpSats; ++i) {
-    const double e = el_deg[i] * kDegToRad, a = az_deg[i] * kDegToRad;
-    tx.push_back(o +
-                 R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
-                     2.0e7);
-    el.push_back(e);
-  }
-  tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
-  tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
-  el.push_back(0.0);
-  el.push_back(0.0);
+  const test::TcSky sky(test::kTcOrigin, {85, 62, 40, 29, 23, 54}, {10, 100, 200, 50, 290, 280});
+  const std::vector<Vector3d>& tx = sky.tx;
+  const std::vector<double>& el = sky.el_rad;
+  const Vector3d& base = sky.base;
   std::mt19937 gen(seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::uniform_int_distribution<int> ni(-50000, 50000);
@@ -98,13 +83,9 @@ std::vector<GnssEpoch> tmp_make(const Trajectory& traj, double t0, int n, unsign
   return out;
 }
 
-class TcPhaseFixedLagMultipath : public ::testing::Test {
+class TcPhaseFixedLagMultipath : public test::TcDrive {
  protected:
-  void SetUp() override {
-    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 100.0);
-    t0 = traj.start_time_s();
-    init = test::truth_state(traj, t0);
-    opt = test::automotive_options();
+  TcPhaseFixedLagMultipath() : TcDrive(80.0, 100.0) {
     opt.compute_covariance = true;  // the newest node's covariance per update
     tight.carrier_phase = true;
     tight.ar_ratio_threshold = 1e12;  // the float only
@@ -112,7 +93,7 @@ class TcPhaseFixedLagMultipath : public ::testing::Test {
   /// Mean NEES of the causal antenna position from 20 s (the window full, the code start
   /// forgotten) against the truth; the epochs used in *n.
   double nees(const TightResult& r, int* n) const {
-    const Eigen::Matrix3d R = rot_enu_from_ecef(kTmpOrigin);
+    const Eigen::Matrix3d R = rot_enu_from_ecef(test::kTcOrigin);
     double sum = 0.0;
     *n = 0;
     const auto& s = r.smoother;
@@ -128,12 +109,6 @@ class TcPhaseFixedLagMultipath : public ::testing::Test {
     }
     return *n > 0 ? sum / *n : NAN;
   }
-  Trajectory traj = test::make_drive(80.0);
-  std::vector<ImuSample> imu;
-  double t0 = 0.0;
-  NavState init;
-  FgoOptions opt;
-  TightOptions tight;
 };
 
 TEST_F(TcPhaseFixedLagMultipath, FloatConsistentOnlyWithTheMultipathModel) {

@@ -16,7 +16,7 @@
 #include <random>
 
 #include "plnav/fgo/tight.hpp"
-#include "sim_drive.hpp"
+#include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -43,25 +43,10 @@ bool tfr_kept(size_t tx) {
 /// n epochs at 1 Hz from t0; no_phase_at: epochs without any phase row (IMU-and-code only).
 TfrData tfr_make(const Trajectory& traj, double t0, int n, unsigned seed, int no_phase_from = -1,
                  int no_phase_to = -1) {
-  const Llh origin{48.08, 11.64, 520.0};
-  const Vector3d o = ecef_from_llh(origin);
-  const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
-  const Vector3d base = o + R * Vector3d(40.0, -25.0, 1.5);
-  std::vector<Vector3d> tx;
-  std::vector<double> el;
-  const double el_deg[kTfrSats] = {85, 62, 40, 29, 23, 54},
-               az_deg[kTfrSats] = {10, 100, 200, 50, 290, 280};
-  for (int i = 0; i < kTfrSats; ++i) {
-    const double e = el_deg[i] * kDegToRad, a = az_deg[i] * kDegToRad;
-    tx.push_back(o +
-                 R * Vector3d(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e)) *
-                     2.0e7);
-    el.push_back(e);
-  }
-  tx.push_back(o + R * Vector3d(90.0, 60.0, 6.0));
-  tx.push_back(o + R * Vector3d(-50.0, 110.0, 4.0));
-  el.push_back(0.0);
-  el.push_back(0.0);
+  const test::TcSky sky(test::kTcOrigin, {85, 62, 40, 29, 23, 54}, {10, 100, 200, 50, 290, 280});
+  const std::vector<Vector3d>& tx = sky.tx;
+  const std::vector<double>& el = sky.el_rad;
+  const Vector3d& base = sky.base;
   std::mt19937 gen(seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::uniform_int_distribution<int> ni(-50000, 50000);
@@ -138,21 +123,9 @@ TfrRefix tfr_refix(const Trajectory& traj, const TightResult& r, double t0) {
   return out;
 }
 
-class TcPhaseFixedLagRefix : public ::testing::Test {
+class TcPhaseFixedLagRefix : public test::TcDrive {
  protected:
-  void SetUp() override {
-    imu = exact_imu_samples(traj, traj.start_time_s(), traj.end_time_s(), 100.0);
-    t0 = traj.start_time_s();
-    init = test::truth_state(traj, t0);
-    opt = test::automotive_options();
-    tight.carrier_phase = true;
-  }
-  Trajectory traj = test::make_drive(80.0);
-  std::vector<ImuSample> imu;
-  double t0 = 0.0;
-  NavState init;
-  FgoOptions opt;
-  TightOptions tight;
+  TcPhaseFixedLagRefix() : TcDrive(80.0, 100.0) { tight.carrier_phase = true; }
 };
 
 TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {

@@ -12,7 +12,7 @@
 
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/tight.hpp"
-#include "sim_drive.hpp"
+#include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
@@ -31,12 +31,8 @@ struct TpsData {
 /// n epochs at 1 Hz from t0 of 7 satellites (8 from epoch `late_from` on: G08 rises); epochs
 /// past the trajectory's end see the antenna where the trajectory ends.
 TpsData tps_make(const Trajectory& traj, int n, int late_from) {
-  const Llh origin{48.08, 11.64, 520.0};
-  const Vector3d o = ecef_from_llh(origin);
-  const Eigen::Matrix3d R = rot_enu_from_ecef(origin).transpose();  // ENU -> ECEF
-  const Vector3d base = o + R * Vector3d(40.0, -25.0, 1.5);
-  const double el[8] = {75, 50, 35, 20, 60, 28, 42, 15},
-               az[8] = {0, 70, 140, 200, 250, 300, 20, 110};
+  const test::TcSky sky;  // its 8 satellites; the pseudolites are not used here
+  const Vector3d& base = sky.base;
   std::mt19937 gen(5);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::uniform_int_distribution<int> ni(-50000, 50000);
@@ -49,11 +45,7 @@ TpsData tps_make(const Trajectory& traj, int n, int late_from) {
     const double t_truth = std::min(e.t_s, traj.end_time_s());
     const Vector3d p_ant = antenna_position(test::truth_state(traj, t_truth), kLever);
     for (int i = 0; i < (k >= late_from ? 8 : 7); ++i) {
-      const double elr = el[i] * kDegToRad, azr = az[i] * kDegToRad;
-      const Vector3d tx = o + R *
-                                  Vector3d(std::cos(elr) * std::sin(azr),
-                                           std::cos(elr) * std::cos(azr), std::sin(elr)) *
-                                  2.0e7;
+      const Vector3d& tx = sky.tx[size_t(i)];
       const std::string id = "G0" + std::to_string(i + 1);
       PseudorangeRow p;
       p.signal = id;
@@ -70,7 +62,7 @@ TpsData tps_make(const Trajectory& traj, int n, int late_from) {
       r.constant_m = p.constant_m;
       r.wavelength_m = kTpsLambdaL1_m;
       r.sigma_m = kTpsPhaseSigma_m;
-      r.elevation_rad = elr;
+      r.elevation_rad = sky.el_rad[size_t(i)];
       if (!d.n_cyc.count(r.arc)) d.n_cyc[r.arc] = ni(gen) + bias_cyc;
       r.observed_m = rho + kTpsLambdaL1_m * d.n_cyc[r.arc] + kTpsPhaseSigma_m * nd(gen);
       e.phases.push_back(r);
