@@ -110,9 +110,10 @@ struct TightOptions {
   /// largest variance one by one down to ar_min_ambiguities and try again.
   bool ar_partial = true;
   int ar_min_ambiguities = 4;
-  /// Batch: a stretch's (partial) integer set is accepted only when the bootstrapped success
-  /// rate of its conditional float covariance (ADOP approximation, Teunissen) is at least this
-  /// too (0 = no such test). The fixed lag's first fixes use the same 0.999 (its own constant).
+  /// Both smoothers: an integer set (the batch's per stretch, the fixed lag's per update, each
+  /// conditioned on the DDs already fixed or held) is accepted only when the bootstrapped
+  /// success rate of its conditional float covariance (ADOP approximation, Teunissen) is at
+  /// least this too (0 = no such test).
   double ar_min_success_rate = 0.999;
   /// Fixed lag only (docs/fgo.md "Carrier phase in the fixed lag"): when a signal's phase
   /// returns under a new arc name after a gap of at most phase_bridge_gap_s (s), the window

@@ -25,8 +25,9 @@ namespace {
 /// batch's values (src/fgo/batch/batch_phase.cpp, docs/fgo.md "Carrier phase").
 constexpr double kWarHoldSigma_cyc = 1e-3;
 constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
-/// First fixes need a bootstrapped success rate (the ADOP approximation) of at least this, and
-/// the same integer set from the search at kWarConfirmUpdates consecutive updates. Why: on the
+/// First fixes need a bootstrapped success rate (the ADOP approximation) of at least
+/// tight.ar_min_success_rate (default 0.999, the batch's key), and the same integer set from the
+/// search at kWarConfirmUpdates consecutive updates. Why: on the
 /// simulated drives the code is biased by metres for tens of seconds (the start of
 /// examples/parking_lot, seed 1: 4-5 m while the window's position sigma is 0.1-0.5 m), so the
 /// float is far from the truth in its own metric, and LAMBDA's ratio test (it compares the two
@@ -34,7 +35,6 @@ constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
 /// set changes from update to update as the geometry moves the biased float; a right one stays.
 /// 5 updates (5 s at 1 Hz) removed every fix > 0.15 m off on seed 1 of both drives (3: one
 /// left at 2.6 m); the success rate alone removed the static-start ones only.
-constexpr double kWarMinSuccessRate = 0.999;
 constexpr int kWarConfirmUpdates = 5;
 
 /// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
@@ -109,7 +109,7 @@ DdIntegerFix war_search_free(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
     Qff -= Qfk * ldlt.solve(Qfk.transpose());
     if (nk >= t.fixed_min_dd) opt.ar_min_ambiguities = 1;
   }
-  fix = resolve_dd_integers(af, Qff, opt, kWarMinSuccessRate);
+  fix = resolve_dd_integers(af, Qff, opt, t.ar_min_success_rate);
   for (int& r : fix.rows)
     r = free_rows[size_t(r)];
   return fix;

@@ -35,8 +35,8 @@ double dd_bootstrap_success_rate(const Eigen::MatrixXd& Q);
 /// LAMBDA with the ratio test (t.ar_ratio_threshold) on the float DDs a (cycles) with covariance
 /// Q (cycles²); with t.ar_partial, the set shrinks by its largest-variance DD until the test
 /// passes or fewer than t.ar_min_ambiguities remain. min_success_rate > 0: a set is accepted only
-/// when dd_bootstrap_success_rate of its covariance is at least this too (the fixed-lag window's
-/// rule, and the batch's with tight.ar_min_success_rate); ≤ 0: no such test.
+/// when dd_bootstrap_success_rate of its covariance is at least this too (both smoothers pass
+/// tight.ar_min_success_rate); ≤ 0: no such test.
 DdIntegerFix resolve_dd_integers(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                  const TightOptions& t, double min_success_rate = 0.0);
 
