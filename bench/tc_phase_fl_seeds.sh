@@ -8,7 +8,8 @@
 # its blocked stretches end (file times 80, 105 and 125 s: drive 50, 75, 95 s of its
 # rover_sky_mask; the last one ends the 3-signal stretch). The estimator is told none of the
 # simulator's values. Each line ends with nees= (the runner's TC NEES of the run, from the fixed
-# lag's newest-node covariance). Prints figures; not a test (a few seconds per seed and scenario).
+# lag's newest-node covariance), with tight.ar_prior_hold_updates also prior_holds= and
+# prior_conflicts= (TightResult::ar_prior_holds / ar_prior_conflicts). Prints figures; not a test (a few seconds per seed and scenario).
 #
 #   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
 #   (defaults: 20, build/plnav, GPS+2PL; SEEDS is N for seeds 1..N or FIRST:N for seeds
@@ -53,7 +54,9 @@ PY
     for cfg in "${configs[@]}"; do
       echo "$name $cfg seed=$seed $(python3 "$here/tc_phase_fl_eval.py" "$d/out/${cfg}_tc.csv" \
         "$d/truth.csv" ${ends[$name]}) $(grep -o 'fixed lag: [^;]*; gap returns [^;]*new arcs' "$d/run.log" |
-        head -1 | tr ' ' '_') nees=$(grep -o 'NEES [0-9.e+-]*' "$d/run.log" | head -1 | cut -d' ' -f2)"
+        head -1 | tr ' ' '_') nees=$(grep -o 'NEES [0-9.e+-]*' "$d/run.log" | head -1 | cut -d' ' -f2)$(
+        grep -o '[0-9]* held relations into the prior, [0-9]* prior conflicts' "$d/run.log" |
+        head -1 | awk '{print " prior_holds=" $1 " prior_conflicts=" $7}')"
     done
   done
 done

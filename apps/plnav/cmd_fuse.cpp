@@ -332,6 +332,9 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
           "by the validation; gap returns {} bridged, {} new arcs; {} of {} nodes fixed",
           tr.phase_arcs, tr.ar_updates, tr.ar_fixed_updates, tr.ar_validation_failures,
           tr.phase_bridged, tr.phase_bridge_rejected, tr.fixed_nodes, tr.nodes.size());
+    if (c.tight.carrier_phase && mode != "batch" && tr.ar_prior_holds > 0)
+      jump_line += fmt::format("; {} held relations into the prior, {} prior conflicts",
+                               tr.ar_prior_holds, tr.ar_prior_conflicts);
     s.r = std::move(tr.smoother);
     s.nodes = std::move(tr.nodes);
     s.lagged_nodes = std::move(tr.lagged_nodes);

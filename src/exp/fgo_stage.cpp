@@ -179,6 +179,9 @@ std::string carrier_phase_summary(const fgo::TightResult& r, const PhaseRowCount
         "bridged, {} new arcs",
         r.ar_updates, r.ar_fixed_updates, r.ar_validation_failures, r.phase_bridged,
         r.phase_bridge_rejected);
+  if (r.ar_prior_holds > 0)  // tight.ar_prior_hold_updates (off by default)
+    s += fmt::format("; {} held relations into the prior, {} prior conflicts", r.ar_prior_holds,
+                     r.ar_prior_conflicts);
   return s;
 }
 

@@ -259,8 +259,11 @@ struct TightResult {
   /// attempt, with a validated fix, and with a fix released by the validation.
   long phase_bridged = 0, phase_bridge_rejected = 0;
   long ar_updates = 0, ar_fixed_updates = 0, ar_validation_failures = 0;
-  /// Fixed lag: held relations carried into the marginal prior (ar_prior_hold_updates).
-  long ar_prior_holds = 0;
+  /// Fixed lag: held relations carried into the marginal prior (ar_prior_hold_updates), and
+  /// the times a held DD at the front node disagreed with the relation the prior already
+  /// carries for its two arcs (the prior's integer from a set released or replaced since; it
+  /// cannot be withdrawn, so the held one is not added): counted per marginalisation.
+  long ar_prior_holds = 0, ar_prior_conflicts = 0;
   /// Phase χ² per factor (as pseudorange_chi2_per_factor) of the float and the final solve
   /// (fixed lag: of the window at the last update with an AR attempt).
   double phase_chi2_float = std::numeric_limits<double>::quiet_NaN();

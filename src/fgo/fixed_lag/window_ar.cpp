@@ -150,7 +150,13 @@ void WindowPhase::carry_holds(WindowNode& front, TightResult& out) {
         held_age_[size_t(h.b.slot)] < k)
       continue;
     double z = 0.0;
-    if (prior.known(h.a.slot, h.b.slot, &z) || !prior.join(h.a.slot, h.b.slot, h.z)) continue;
+    if (prior.known(h.a.slot, h.b.slot, &z)) {
+      // A relation cannot be taken back out of the marginal prior: a held DD that disagrees
+      // with it (the prior's came from a set released or replaced since) is only counted.
+      if (std::abs(z - h.z) >= 0.5) ++out.ar_prior_conflicts;
+      continue;
+    }
+    if (!prior.join(h.a.slot, h.b.slot, h.z)) continue;
     front.factors.push_back({std::make_unique<AmbiguityDifferenceFactor>(h.z, kWarHoldSigma_cyc),
                              nullptr,
                              {{0, kind(h.a.slot)}, {0, kind(h.b.slot)}}});
