@@ -208,11 +208,14 @@ void RtkFilter::Impl::inflate_for_code_noise() {
   // The state so far was built with the code variance of the factor applied until now; when the
   // measured factor rises above every factor applied before, the information the code gave is
   // r = new / old times too optimistic. Scaling P by r is exact for what came from code and
-  // conservative for what came from phase (both are deweighted).
+  // conservative for what came from phase (both are deweighted). The code part runs with
+  // code_noise measured, the phase part whenever a phase factor is in use: phase_correlation
+  // (code_noise measured: its ρ is the CMC's) or phase_noise_measured (any code_noise).
+  const bool code_measured = opt_.code_noise == CodeNoise::kMeasured;
   double r = 1.0;
   // code_noise_elevation: a class's factor differs per signal; the largest of this epoch's.
   double f_signal[CodeNoiseModel::kClasses] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  if (opt_.code_noise_elevation) {
+  if (code_measured && opt_.code_noise_elevation) {
     for (const auto& s : sig_) {
       const int cls = CodeNoiseModel::class_of(s.sat->pseudolite, s.sig->band);
       f_signal[cls] = std::max(f_signal[cls], code_factor_of(s));
@@ -220,14 +223,15 @@ void RtkFilter::Impl::inflate_for_code_noise() {
   }
   for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
     const double f = std::max(code_noise_.factor(cls, opt_.code_noise_prior_factor), f_signal[cls]);
-    if (f > code_factor_applied_[cls]) {
+    if (code_measured && f > code_factor_applied_[cls]) {
       r = std::max(r, f / code_factor_applied_[cls]);
       code_factor_applied_[cls] = f;
     }
     // phase_correlation: the phase information so far was white too (conservative likewise);
     // phase_noise_measured: its variance was the model's.
-    const double g = (opt_.phase_correlation ? code_noise_.correlation_factor(cls) : 1.0) *
-                     (opt_.phase_noise_measured ? phase_noise_factor(cls) : 1.0);
+    const double g =
+        (code_measured && opt_.phase_correlation ? code_noise_.correlation_factor(cls) : 1.0) *
+        (opt_.phase_noise_measured ? phase_noise_factor(cls) : 1.0);
     if (g > phase_factor_applied_[cls]) {
       r = std::max(r, g / phase_factor_applied_[cls]);
       phase_factor_applied_[cls] = g;
@@ -262,7 +266,8 @@ void RtkFilter::Impl::measure_code_noise() {
                     s.code_sd_m - s.phase_sd_m, s.var_code_model_m2, eng_inv_sin2(s));
   }
   code_noise_.end_epoch();
-  if (opt_.code_noise == CodeNoise::kMeasured) inflate_for_code_noise();
+  if (opt_.code_noise == CodeNoise::kMeasured || opt_.phase_noise_measured)
+    inflate_for_code_noise();
   // The factors in use now (× 100, for the run's summary and tests).
   for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
     if (!code_noise_.estimate(cls).valid) continue;
@@ -270,6 +275,12 @@ void RtkFilter::Impl::measure_code_noise() {
     counts_["code_noise_factor_x100_" + name] =
         std::lround(100.0 * code_noise_.factor(cls, opt_.code_noise_prior_factor));
   }
+  if (opt_.phase_noise_measured)  // max(1, k²) × 100 per class once fixes were measured
+    for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls)
+      if (phase_dof_[cls] > 0.0)
+        counts_[(cls == 0 ? std::string("phase_noise_factor_x100_pl")
+                          : "phase_noise_factor_x100_band" + std::to_string(cls))] =
+            std::lround(100.0 * phase_noise_factor(cls));
 }
 
 }  // namespace plnav::rtk

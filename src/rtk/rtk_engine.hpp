@@ -113,7 +113,9 @@ struct RtkFilter::Impl {
   /// The measured code variance factor of signal s (its class's, or from the class's
   /// elevation fit with code_noise_elevation).
   double code_factor_of(const EngSignal& s) const;
-  /// Scales P when the measured code variance factor rose above the largest applied so far.
+  /// Scales P when the measured code variance factor (code_noise measured) or the phase
+  /// variance factor (phase_correlation with code_noise measured; phase_noise_measured with
+  /// any code_noise) rose above the largest applied so far.
   void inflate_for_code_noise();
   int count_transmitters() const;
   /// The epoch's solution from the updated state: code fallback, float or fixed (and hold).
