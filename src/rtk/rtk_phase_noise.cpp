@@ -1,8 +1,12 @@
 // phase_noise_measured (docs/rtk.md "Code noise from code minus phase"): the phase variance
 // factor from the reported fixes' DD phase residuals. At a fix the integers are known, so the
 // DD phase residual at the fixed position is the phase error less what the position absorbed:
-// E[r'R⁻¹r] = (m − 3)·k² over one epoch's m fixed DDs (kinematic: 3 position unknowns), k² the
-// ratio of the true to the model's phase variance. A wrong fix leaves residuals of a sizeable
+// E[r'R⁻¹r] ≈ (m − 3)·k² over one epoch's m fixed DDs (kinematic: 3 position unknowns), k² the
+// ratio of the true to the model's phase variance. An approximation: (m − 3) holds for a
+// position estimated from this epoch's fixed DDs alone, while fix.p_ecef_m is the filter's
+// position conditioned on the code and the dynamics too, which absorbs a little less of the
+// phase error (the expectation lies between (m − 3)·k² and m·k², close to the former when the
+// fixed phase dominates the position, as it does). A wrong fix leaves residuals of a sizeable
 // fraction of a cycle, so it raises k² (more caution), never lowers it.
 #include <algorithm>
 #include <map>
