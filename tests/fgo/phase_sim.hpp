@@ -1,11 +1,13 @@
 #pragma once
 /// @file phase_sim.hpp
-/// Synthetic carrier phase for the TC phase tests (tc_phase_test, tc_phase_fl_test) on the
+/// Synthetic carrier phase for the TC phase tests (tc_phase_*_test.cpp) on the
 /// drive of tc_drive.hpp, with an independent truth: noisy single-differenced pseudoranges
 /// (0.4 m) and carrier phases (5 mm) from TcSky's transmitters, known integer SD ambiguities
 /// plus a non-integer receiver phase-bias difference per group (so only double differences are
-/// integers), the known relative clock tc_clock_m. Optional: one transmitter's phase event (a
-/// slip, detected or not, a gap, a slip during a gap) and a blocked stretch (phase_sim_block).
+/// integers), the known relative clock tc_clock_m. Optional (PhaseSimOptions): one
+/// transmitter's phase event (a slip, detected or not, a gap, a slip during a gap), a blocked
+/// stretch (in the generator, or phase_sim_block on a made run), epochs without phase, a rising
+/// transmitter, Gauss-Markov phase multipath.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,26 +46,74 @@ struct PhaseSimData {
   std::map<std::string, double> n_cyc;
 };
 
-/// n epochs at 1 Hz from t0 (the drive's start): transmitter i is "G0<i+1>" (satellites) or
-/// "PL0<i-7>" (pseudolites), arcs "<id>/1/1"; each epoch has an LS-like fix metres off.
-inline PhaseSimData phase_sim_make(const Trajectory& traj, const TcSky& sky, double t0, int n,
-                                   const PhaseSimEvent& event, unsigned seed) {
+/// What phase_sim_make generates beyond the defaults. Every option is off by default, and one
+/// that is off draws nothing, so a run without it is the same as before it existed.
+struct PhaseSimOptions {
+  PhaseSimEvent event;  ///< one transmitter's slip / gap
+  /// A blocked stretch generated in place: in epochs [block_from, block_to) only the
+  /// transmitters block_keep (indices) are generated (code and phase, nothing drawn for the
+  /// others); from block_to on the others' phase is on arc "<id>/1/2" with the same integer (a
+  /// re-acquired track; phase_sim_block instead edits a made run and moves the integers).
+  int block_from = -1, block_to = -1;
+  std::vector<int> block_keep;
+  /// No phase row of any transmitter in epochs [no_phase_from, no_phase_to) (code stays; the
+  /// phase noise is drawn all the same).
+  int no_phase_from = -1, no_phase_to = -1;
+  /// Only the transmitters [0, n_tx) of the sky (-1: all); transmitter rise_tx (-1: none) only
+  /// from epoch rise_epoch on (nothing drawn for it before: a rising satellite).
+  int n_tx = -1;
+  int rise_tx = -1, rise_epoch = 0;
+  /// Each transmitter's integer drawn at its first row (after the row's code noise) instead of
+  /// all of them before the first epoch.
+  bool integer_at_first_row = false;
+  /// First-order Gauss-Markov phase multipath on every phase (m, 1 sigma, stationary start: each
+  /// transmitter's start value drawn after its integer; correlation time tau, s; one step per
+  /// epoch at 1 Hz, x = ρ x + sigma √(1 − ρ²) w, drawn after the code noise). 0: none.
+  double multipath_sigma_m = 0.0, multipath_tau_s = 0.0;
+  /// Epochs past the trajectory's end see the antenna where it ends.
+  bool clamp_to_trajectory = false;
+};
+
+/// n epochs at 1 Hz from t0 (the drive's start): satellite i is "G0<i+1>", the pseudolites
+/// "PL01", "PL02" (after the sky's satellites), arcs "<id>/1/1"; each epoch has an LS-like fix
+/// metres off.
+inline PhaseSimData phase_sim_generate(const Trajectory& traj, const TcSky& sky, double t0, int n,
+                                       const PhaseSimOptions& o, unsigned seed) {
   std::mt19937 gen(seed);
   std::normal_distribution<double> nd(0.0, 1.0);
   std::uniform_int_distribution<int> ni(-50000, 50000);
   // Receivers' phase-bias difference (cycles), one per group: not an integer.
   const double bias_gps = 0.37, bias_pl = -0.21;
-  std::vector<double> n_int;
-  for (size_t i = 0; i < sky.tx.size(); ++i)
-    n_int.push_back(ni(gen));
+  const size_t n_tx = o.n_tx < 0 ? sky.tx.size() : size_t(o.n_tx);
+  const int n_sat = static_cast<int>(std::count(sky.pl.begin(), sky.pl.end(), false));
+  const bool mp = o.multipath_sigma_m > 0.0;
+  const double rho_gm = mp ? std::exp(-1.0 / o.multipath_tau_s) : 0.0;
+  std::vector<double> n_int(n_tx, 0.0), mp_m(n_tx, 0.0);
+  std::vector<bool> drawn(n_tx, false);
+  if (!o.integer_at_first_row)
+    for (size_t i = 0; i < n_tx; ++i) {
+      n_int[i] = ni(gen);
+      drawn[i] = true;
+      if (mp) mp_m[i] = o.multipath_sigma_m * nd(gen);  // stationary start
+    }
+  const PhaseSimEvent& event = o.event;
+  const auto kept = [&](size_t i) {
+    return std::find(o.block_keep.begin(), o.block_keep.end(), static_cast<int>(i)) !=
+           o.block_keep.end();
+  };
   PhaseSimData d;
   for (int k = 0; k < n; ++k) {
     GnssEpoch e;
     e.t_s = t0 + k;
-    const Eigen::Vector3d p_ant = antenna_position(truth_state(traj, e.t_s), kLever);
-    for (size_t i = 0; i < sky.tx.size(); ++i) {
+    const double t_truth = o.clamp_to_trajectory ? std::min(e.t_s, traj.end_time_s()) : e.t_s;
+    const Eigen::Vector3d p_ant = antenna_position(truth_state(traj, t_truth), kLever);
+    const bool blocked = k >= o.block_from && k < o.block_to;
+    for (size_t i = 0; i < n_tx; ++i) {
+      if (blocked && !kept(i)) continue;
+      if (static_cast<int>(i) == o.rise_tx && k < o.rise_epoch) continue;
       const bool pl = sky.pl[i];
-      const std::string id = pl ? "PL0" + std::to_string(i - 7) : "G0" + std::to_string(i + 1);
+      const std::string id = pl ? "PL0" + std::to_string(static_cast<int>(i) - n_sat + 1)
+                                : "G0" + std::to_string(i + 1);
       PseudorangeRow p;
       p.signal = id;
       p.pseudolite = pl;
@@ -73,23 +123,32 @@ inline PhaseSimData phase_sim_make(const Trajectory& traj, const TcSky& sky, dou
       p.observed_m = rho + kPhaseSimCodeSigma_m * nd(gen);
       p.sigma_m = kPhaseSimCodeSigma_m;
       e.pseudoranges.push_back(p);
+      if (mp && k > 0)
+        mp_m[i] =
+            rho_gm * mp_m[i] + o.multipath_sigma_m * std::sqrt(1.0 - rho_gm * rho_gm) * nd(gen);
+      if (!drawn[i]) {
+        n_int[i] = ni(gen);
+        drawn[i] = true;
+      }
       const double noise = nd(gen);  // drawn in the gap too: the same noise either way
       const bool this_tx = static_cast<int>(i) == event.tx;
       if (this_tx && k >= event.epoch && k < event.epoch + event.gap_epochs) continue;
+      if (k >= o.no_phase_from && k < o.no_phase_to) continue;
       const bool after = this_tx && k >= event.epoch + event.gap_epochs;
+      const bool reacquired = o.block_to >= 0 && !kept(i) && k >= o.block_to;
       PhaseRow r;
       r.signal = id;
       r.pseudolite = pl;
       r.system = pl ? 'P' : 'G';
       r.band = 1;
-      r.arc = id + "/1/" + (after && event.new_arc ? "2" : "1");
+      r.arc = id + "/1/" + ((after && event.new_arc) || reacquired ? "2" : "1");
       r.tx_ecef_m = p.tx_ecef_m;
       r.constant_m = p.constant_m;
       r.wavelength_m = kPhaseSimLambdaL1_m;
       r.sigma_m = kPhaseSimPhaseSigma_m;
       r.elevation_rad = sky.el_rad[i];
       const double n_cyc = n_int[i] + (pl ? bias_pl : bias_gps) + (after ? event.cycles : 0.0);
-      r.observed_m = rho + kPhaseSimLambdaL1_m * n_cyc + kPhaseSimPhaseSigma_m * noise;
+      r.observed_m = rho + kPhaseSimLambdaL1_m * n_cyc + mp_m[i] + kPhaseSimPhaseSigma_m * noise;
       d.n_cyc[r.arc] = n_cyc;
       e.phases.push_back(r);
     }
@@ -98,6 +157,14 @@ inline PhaseSimData phase_sim_make(const Trajectory& traj, const TcSky& sky, dou
     d.epochs.push_back(e);
   }
   return d;
+}
+
+/// phase_sim_generate with only a one-transmitter event.
+inline PhaseSimData phase_sim_make(const Trajectory& traj, const TcSky& sky, double t0, int n,
+                                   const PhaseSimEvent& event, unsigned seed) {
+  PhaseSimOptions o;
+  o.event = event;
+  return phase_sim_generate(traj, sky, t0, n, o, seed);
 }
 
 /// A blocked stretch: in epochs [from, to) only the transmitters `keep` are seen (code and

@@ -11,8 +11,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 
+#include "phase_sim.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "tc_drive.hpp"
 
@@ -22,65 +22,16 @@ namespace {
 using Eigen::Vector3d;
 using test::kLever;
 
-constexpr double kTmpLambda_m = 299792458.0 / 1575.42e6;
-constexpr double kTmpCodeSigma_m = 0.4, kTmpPhaseSigma_m = 0.005, kTmpTau_s = 15.0;
-constexpr int kTmpSats = 6;
+constexpr double kTmpTau_s = 15.0;
 
-/// n epochs at 1 Hz from t0.
+/// n epochs at 1 Hz from t0 (phase_sim.hpp) on a 6-satellite sky, every phase with a
+/// Gauss-Markov multipath of the phase sigma (5 mm) and correlation time kTmpTau_s.
 std::vector<GnssEpoch> tmp_make(const Trajectory& traj, double t0, int n, unsigned seed) {
   const test::TcSky sky(test::kTcOrigin, {85, 62, 40, 29, 23, 54}, {10, 100, 200, 50, 290, 280});
-  const std::vector<Vector3d>& tx = sky.tx;
-  const std::vector<double>& el = sky.el_rad;
-  const Vector3d& base = sky.base;
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::uniform_int_distribution<int> ni(-50000, 50000);
-  std::vector<double> n_int, mp_m;
-  for (size_t i = 0; i < tx.size(); ++i) {
-    n_int.push_back(ni(gen));
-    mp_m.push_back(kTmpPhaseSigma_m * nd(gen));  // stationary start
-  }
-  const double rho_gm = std::exp(-1.0 / kTmpTau_s);
-  std::vector<GnssEpoch> out;
-  for (int k = 0; k < n; ++k) {
-    GnssEpoch e;
-    e.t_s = t0 + k;
-    const Vector3d p_ant = antenna_position(test::truth_state(traj, e.t_s), kLever);
-    for (size_t i = 0; i < tx.size(); ++i) {
-      const bool pl = i >= kTmpSats;
-      const std::string id =
-          pl ? "PL0" + std::to_string(i - kTmpSats + 1) : "G0" + std::to_string(i + 1);
-      PseudorangeRow p;
-      p.signal = id;
-      p.pseudolite = pl;
-      p.tx_ecef_m = tx[i];
-      p.constant_m = -(tx[i] - base).norm();
-      const double rho = (tx[i] - p_ant).norm() + p.constant_m + 120.0 + 0.8 * k;
-      p.observed_m = rho + kTmpCodeSigma_m * nd(gen);
-      p.sigma_m = kTmpCodeSigma_m;
-      e.pseudoranges.push_back(p);
-      if (k > 0)
-        mp_m[i] = rho_gm * mp_m[i] + kTmpPhaseSigma_m * std::sqrt(1.0 - rho_gm * rho_gm) * nd(gen);
-      PhaseRow r;
-      r.signal = id;
-      r.pseudolite = pl;
-      r.system = pl ? 'P' : 'G';
-      r.band = 1;
-      r.arc = id + "/1/1";
-      r.tx_ecef_m = tx[i];
-      r.constant_m = p.constant_m;
-      r.wavelength_m = kTmpLambda_m;
-      r.sigma_m = kTmpPhaseSigma_m;
-      r.elevation_rad = el[i];
-      const double n_cyc = n_int[i] + (pl ? -0.21 : 0.37);
-      r.observed_m = rho + kTmpLambda_m * n_cyc + mp_m[i] + kTmpPhaseSigma_m * nd(gen);
-      e.phases.push_back(r);
-    }
-    e.has_fix = true;  // an LS-like start: metres off
-    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
-    out.push_back(e);
-  }
-  return out;
+  test::PhaseSimOptions o;
+  o.multipath_sigma_m = test::kPhaseSimPhaseSigma_m;
+  o.multipath_tau_s = kTmpTau_s;
+  return test::phase_sim_generate(traj, sky, t0, n, o, seed).epochs;
 }
 
 class TcPhaseFixedLagMultipath : public test::TcDrive {

@@ -12,92 +12,32 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <random>
 
+#include "phase_sim.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "tc_drive.hpp"
 
 namespace plnav::fgo {
 namespace {
 
-using Eigen::Vector3d;
 using test::kLever;
 
-constexpr double kTfrLambda_m = 299792458.0 / 1575.42e6;
-constexpr double kTfrCodeSigma_m = 0.4, kTfrPhaseSigma_m = 0.005;
 constexpr int kTfrSats = 6;
 // The blocked stretch (s after the first epoch): [35, 55); the two highest satellites (0, 1)
 // and PL01 (index kTfrSats) stay.
 constexpr int kTfrBlockFirst = 35, kTfrBlockEnd = 55;
 
-struct TfrData {
-  std::vector<GnssEpoch> epochs;
-  std::map<std::string, double> n_cyc;  // per arc: its SD ambiguity as observed (cycles)
-};
-
-bool tfr_kept(size_t tx) {
-  return tx == 0 || tx == 1 || tx == kTfrSats;
-}
-
-/// n epochs at 1 Hz from t0; no_phase_at: epochs without any phase row (IMU-and-code only).
-TfrData tfr_make(const Trajectory& traj, double t0, int n, unsigned seed, int no_phase_from = -1,
-                 int no_phase_to = -1) {
-  const test::TcSky sky(test::kTcOrigin, {85, 62, 40, 29, 23, 54}, {10, 100, 200, 50, 290, 280});
-  const std::vector<Vector3d>& tx = sky.tx;
-  const std::vector<double>& el = sky.el_rad;
-  const Vector3d& base = sky.base;
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> nd(0.0, 1.0);
-  std::uniform_int_distribution<int> ni(-50000, 50000);
-  std::vector<double> n_int;
-  for (size_t i = 0; i < tx.size(); ++i)
-    n_int.push_back(ni(gen));
-  TfrData d;
-  for (int k = 0; k < n; ++k) {
-    GnssEpoch e;
-    e.t_s = t0 + k;
-    const Vector3d p_ant = antenna_position(test::truth_state(traj, e.t_s), kLever);
-    const bool blocked = k >= kTfrBlockFirst && k < kTfrBlockEnd;
-    for (size_t i = 0; i < tx.size(); ++i) {
-      if (blocked && !tfr_kept(i)) continue;
-      const bool pl = i >= kTfrSats;
-      const std::string id =
-          pl ? "PL0" + std::to_string(i - kTfrSats + 1) : "G0" + std::to_string(i + 1);
-      PseudorangeRow p;
-      p.signal = id;
-      p.pseudolite = pl;
-      p.tx_ecef_m = tx[i];
-      p.constant_m = -(tx[i] - base).norm();
-      const double rho = (tx[i] - p_ant).norm() + p.constant_m + 120.0 + 0.8 * k;
-      p.observed_m = rho + kTfrCodeSigma_m * nd(gen);
-      p.sigma_m = kTfrCodeSigma_m;
-      e.pseudoranges.push_back(p);
-      const double noise = nd(gen);
-      if (k >= no_phase_from && k < no_phase_to) continue;
-      // A new arc after the stretch for every transmitter that was blocked.
-      const bool after = !tfr_kept(i) && k >= kTfrBlockEnd;
-      PhaseRow r;
-      r.signal = id;
-      r.pseudolite = pl;
-      r.system = pl ? 'P' : 'G';
-      r.band = 1;
-      r.arc = id + "/1/" + (after ? "2" : "1");
-      r.tx_ecef_m = tx[i];
-      r.constant_m = p.constant_m;
-      r.wavelength_m = kTfrLambda_m;
-      r.sigma_m = kTfrPhaseSigma_m;
-      r.elevation_rad = el[i];
-      const double n_cyc = n_int[i] + (pl ? -0.21 : 0.37);
-      r.observed_m = rho + kTfrLambda_m * n_cyc + kTfrPhaseSigma_m * noise;
-      d.n_cyc[r.arc] = n_cyc;
-      e.phases.push_back(r);
-    }
-    e.has_fix = true;  // an LS-like start: metres off
-    e.fix_p_ant_ecef_m = p_ant + Vector3d(nd(gen), nd(gen), nd(gen));
-    d.epochs.push_back(e);
-  }
-  return d;
+/// n epochs at 1 Hz from t0 on the fixture's sky (phase_sim.hpp), with the blocked stretch;
+/// no_phase_from/to: epochs without any phase row (IMU-and-code only).
+test::PhaseSimData tfr_make(const Trajectory& traj, const test::TcSky& sky, double t0, int n,
+                            unsigned seed, int no_phase_from = -1, int no_phase_to = -1) {
+  test::PhaseSimOptions o;
+  o.block_from = kTfrBlockFirst;
+  o.block_to = kTfrBlockEnd;
+  o.block_keep = {0, 1, kTfrSats};
+  o.no_phase_from = no_phase_from;
+  o.no_phase_to = no_phase_to;
+  return test::phase_sim_generate(traj, sky, t0, n, o, seed);
 }
 
 /// Seconds from the stretch's end to the first causal node labelled fixed (inf: none); the
@@ -126,10 +66,11 @@ TfrRefix tfr_refix(const Trajectory& traj, const TightResult& r, double t0) {
 class TcPhaseFixedLagRefix : public test::TcDrive {
  protected:
   TcPhaseFixedLagRefix() : TcDrive(80.0, 100.0) { tight.carrier_phase = true; }
+  const test::TcSky sky{test::kTcOrigin, {85, 62, 40, 29, 23, 54}, {10, 100, 200, 50, 290, 280}};
 };
 
 TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
-  const TfrData d = tfr_make(traj, t0, 81, 31);
+  const test::PhaseSimData d = tfr_make(traj, sky, t0, 81, 31);
   tight.ar_prior_hold_updates = 5;  // the held relations into the prior (default 0)
   const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight);
   const TfrRefix s = tfr_refix(traj, r, t0);
@@ -165,15 +106,7 @@ TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
   EXPECT_LT(s.max_fixed_err_m, 0.05);
   EXPECT_GT(r.ar_prior_holds, 0);
   // The held DDs at the end are the true integers (held at 1e-3 cycle: within 0.01 cycle).
-  int checked = 0;
-  for (size_t i = 0; i < r.phase_arc_names.size(); ++i) {
-    if (!r.arc_fixed[i]) continue;
-    const size_t p = size_t(r.arc_partner[i]);
-    const double truth = d.n_cyc.at(r.phase_arc_names[i]) - d.n_cyc.at(r.phase_arc_names[p]);
-    EXPECT_NEAR(r.arc_ambiguity_cyc[i] - r.arc_ambiguity_cyc[p], truth, 0.01)
-        << r.phase_arc_names[i] << " - " << r.phase_arc_names[p];
-    ++checked;
-  }
+  const int checked = test::phase_sim_check_dd(r, d).fixed;
   // 5 GPS DDs + the PL pair at the end, all of them held.
   EXPECT_EQ(checked, 6);
 }
@@ -184,7 +117,7 @@ TEST_F(TcPhaseFixedLagRefix, RefixesWithinFiveSecondsAfterTheBlockedStretch) {
 // even though the relations validated before are still kept for later.
 TEST_F(TcPhaseFixedLagRefix, LaggedNodeNotFixedAfterAnUpdateWithoutHolds) {
   // The first 31 epochs (open sky: the stretch starts at 35 s); no phase at epochs [20, 26).
-  const TfrData d = tfr_make(traj, t0, 31, 32, 20, 26);
+  const test::PhaseSimData d = tfr_make(traj, sky, t0, 31, 32, 20, 26);
   std::vector<NavState> lagged;
   const TightResult r = run_fixed_lag_tight(imu, d.epochs, init, opt, tight, &lagged);
   ASSERT_EQ(r.lagged_nodes.size(), lagged.size());
