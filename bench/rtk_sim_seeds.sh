@@ -8,20 +8,24 @@
 # 21..28 dB-Hz, PLs 24..30) so random slips, a share without LLI, occur. The estimator is told
 # none of the simulator's error values. Prints figures; not a test.
 #
-#   bench/rtk_sim_seeds.sh [SEEDS] [PLNAV_BINARY] [FIRST_SEED] [-- extra plnav rtk options]
-#   (defaults: 20, build/plnav, 1: seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1; the hold-out
-#   campaign of docs/rtk.md is `bench/rtk_sim_seeds.sh 20 build/plnav 21`)
+#   bench/rtk_sim_seeds.sh [SEEDS] [PLNAV_BINARY] [-- extra plnav rtk options]
+#   (defaults: 20, build/plnav; SEEDS is N for seeds 1..N or FIRST:N for seeds
+#   FIRST..FIRST+N-1; the hold-out campaign of docs/rtk.md is
+#   `bench/rtk_sim_seeds.sh 21:20 build/plnav`). The old 3rd argument FIRST_SEED still works
+#   this session (a deprecation line on stderr).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-seeds="${1:-20}"
+source "$here/seeds_arg.sh"
+seeds_parse "${1:-20}"
 plnav="$(realpath "${2:-$here/../build/plnav}")"
-first=1
 if [[ $# -ge 3 && "$3" != "--" ]]; then
-  first="$3"
+  seeds_old_first "$0" "$1" "$3"
   shift 3
 else
   shift $(( $# >= 2 ? 2 : $# ))
 fi
+first="$seeds_first"
+seeds="$seeds_count"
 [[ "${1:-}" == "--" ]] && shift
 extra=("$@")
 [[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }

@@ -9,7 +9,8 @@
 # rover_sky_mask; the last one ends the 3-signal stretch). The estimator is told none of the
 # simulator's values. Each line ends with nees= (the runner's TC NEES of the run, from the fixed
 # lag's newest-node covariance), with tight.ar_prior_hold_updates also prior_holds= and
-# prior_conflicts= (TightResult::ar_prior_holds / ar_prior_conflicts). Prints figures; not a test (a few seconds per seed and scenario).
+# prior_conflicts= (TightResult::ar_prior_holds / ar_prior_conflicts). Prints figures; not a
+# test (a few seconds per seed and scenario).
 #
 #   bench/tc_phase_fl_seeds.sh [SEEDS] [PLNAV_BINARY] [CONFIG ...]
 #   (defaults: 20, build/plnav, GPS+2PL; SEEDS is N for seeds 1..N or FIRST:N for seeds
@@ -18,9 +19,10 @@
 #   TC_FL_TIGHT='{"phase_sigma_scale": 5.48}' adds keys to the run's fgo.tight.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-seeds_arg="${1:-20}"
-if [[ "$seeds_arg" == *:* ]]; then first="${seeds_arg%%:*}"; count="${seeds_arg##*:}"
-else first=1; count="$seeds_arg"; fi
+source "$here/seeds_arg.sh"
+seeds_parse "${1:-20}"
+first="$seeds_first"
+count="$seeds_count"
 plnav="$(realpath "${2:-$here/../build/plnav}")"
 shift $(( $# >= 2 ? 2 : $# ))
 configs=("$@")

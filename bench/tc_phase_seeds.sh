@@ -7,16 +7,20 @@
 # the re-fix time after each blocked stretch, the TC NEES. Extra `fgo.tight` keys (an ablation)
 # go in as a YAML flow-map body. Prints figures; not a test.
 #
-#   bench/tc_phase_seeds.sh [SEEDS] [PLNAV_BINARY] [EXTRA_TIGHT_KEYS] [FIRST_SEED]
-#   (defaults: 20, build/plnav, none, 1: seeds FIRST_SEED..FIRST_SEED+SEEDS-1; e.g. the hold-out
-#    seeds 21..40: bench/tc_phase_seeds.sh 20 build/plnav 'phase_variance_factor: false' 21)
+#   bench/tc_phase_seeds.sh [SEEDS] [PLNAV_BINARY] [EXTRA_TIGHT_KEYS]
+#   (defaults: 20, build/plnav, none; SEEDS is N for seeds 1..N or FIRST:N for seeds
+#   FIRST..FIRST+N-1, e.g. the hold-out seeds 21..40:
+#   bench/tc_phase_seeds.sh 21:20 build/plnav 'phase_variance_factor: false'). The old 4th
+#   argument FIRST_SEED still works this session (a deprecation line on stderr).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-seeds="${1:-20}"
+source "$here/seeds_arg.sh"
+seeds_parse "${1:-20}"
 plnav="$(realpath "${2:-$here/../build/plnav}")"
 extra="${3:-}"
-first="${4:-1}"
-last=$((first + seeds - 1))
+[[ $# -ge 4 ]] && seeds_old_first "$0" "$1" "$4"
+first="$seeds_first"
+last=$((first + seeds_count - 1))
 [[ -x "$plnav" ]] || { echo "no plnav binary at $plnav (build it first)" >&2; exit 1; }
 ex="$(realpath "$here/../examples")"
 tmp="$(mktemp -d)"
