@@ -308,11 +308,16 @@ void trust_checks(const ceres::Solver::Summary& summary, const FgoOptions& opt,
 }
 
 void batch_covariance(ceres::Problem& problem, const BatchChain& c, const FgoOptions& opt,
-                      SmootherResult& res, const NodeExtraBlocks* extras) {
+                      SmootherResult& res, const NodeExtraBlocks* extras,
+                      const std::vector<Eigen::Matrix<double, 6, 6>>* pose_cov) {
   std::vector<Eigen::Matrix<double, 6, 6>> band;
-  if (extras && band_pose_covariances(problem, c, *extras, band)) {
+  const std::vector<Eigen::Matrix<double, 6, 6>>* poses =
+      pose_cov && pose_cov->size() == c.blocks.size() ? pose_cov : nullptr;
+  if (!poses && extras && band_pose_covariances(problem, c, *extras, band)) poses = &band;
+  if (poses) {
     for (size_t k = 0; k < c.blocks.size(); ++k) {
-      const Eigen::Matrix3d C_enu = antenna_cov_enu(res.states[k], band[k], opt.lever_arm_frd_m);
+      const Eigen::Matrix3d C_enu =
+          antenna_cov_enu(res.states[k], (*poses)[k], opt.lever_arm_frd_m);
       res.p_ant_cov_enu_m2.push_back(C_enu);
       res.p_ant_std_enu_m.push_back(C_enu.diagonal().cwiseMax(0.0).cwiseSqrt());
     }

@@ -240,8 +240,9 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
 void bp_label_nodes(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
                     const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
                     const TightOptions& tight, const PhaseArcs& arcs, const DdBasis& basis,
-                    const std::vector<bool>& fixed, std::vector<double>& amb, TightResult& out) {
-  std::vector<Eigen::Matrix<double, 6, 6>> poses;
+                    const std::vector<bool>& fixed, std::vector<double>& amb, TightResult& out,
+                    std::vector<Eigen::Matrix<double, 6, 6>>& poses) {
+  poses.clear();
   bool have_cov = false;
   if (tight.fixed_max_sigma_m > 0.0) {
     std::vector<double*> globals;
@@ -268,6 +269,7 @@ void bp_label_nodes(ceres::Problem& problem, const BatchChain& c, const NodeExtr
     }
     out.fixed_nodes += info.ambiguities_fixed ? 1 : 0;
   }
+  if (!have_cov) poses.clear();
 }
 
 /// The epochs' phase rows where a node observes the epoch, none elsewhere (no other field
@@ -293,7 +295,9 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<GnssEpoch>& all_epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
                          const AttachAt& attach, NodeExtraBlocks& extras, std::vector<double>& amb,
-                         std::vector<double>& mp, TightResult& out) {
+                         std::vector<double>& mp, TightResult& out,
+                         std::vector<Eigen::Matrix<double, 6, 6>>& pose_cov) {
+  pose_cov.clear();
   const std::vector<GnssEpoch> epochs = bp_attached_phases(c, all_epochs);
   PhaseArcs arcs = phase_arcs(epochs);
   if (arcs.arcs.empty()) return;
@@ -384,7 +388,7 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   out.arc_ambiguity_cyc = amb;
   for (size_t k = 0; k < fixed.size(); ++k)
     if (fixed[k]) out.arc_fixed[size_t(basis.child[k])] = true;
-  bp_label_nodes(problem, c, extras, epochs, opt, tight, arcs, basis, fixed, amb, out);
+  bp_label_nodes(problem, c, extras, epochs, opt, tight, arcs, basis, fixed, amb, out, pose_cov);
 }
 
 }  // namespace plnav::fgo::detail

@@ -23,12 +23,16 @@ using AttachAt = std::function<ceres::ResidualBlockId(AttachedFactor&&, size_t)>
 /// arcs included. extras: each node's clock and bias blocks (for the band covariance), the
 /// node's multipath states appended here. mp: with
 /// tight.phase_mp_tau_s > 0 the multipath states (m, MpLayout), sized here before any attach
-/// (the caller's attach resolves kMpBlock + i to &mp[i]); empty otherwise.
+/// (the caller's attach resolves kMpBlock + i to &mp[i]); empty otherwise. pose_cov: the pose
+/// covariances that the labels computed (band_arrow_covariances with the arcs as globals, at
+/// the values left in the problem: what band_pose_covariances gives there), one per node, for
+/// the caller's final covariance; empty when the labels computed none.
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
                          const TightOptions& tight, const ceres::LossFunction* loss,
                          const AttachAt& attach, NodeExtraBlocks& extras, std::vector<double>& amb,
-                         std::vector<double>& mp, TightResult& out);
+                         std::vector<double>& mp, TightResult& out,
+                         std::vector<Eigen::Matrix<double, 6, 6>>& pose_cov);
 
 }  // namespace plnav::fgo::detail

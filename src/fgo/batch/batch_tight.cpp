@@ -145,11 +145,13 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   }
   detail::warm_start(problem, c, opt, res.report, extras);
   detail::solve_batch(problem, c, opt, t_start, res, extras);
+  // The carrier-phase labels' pose covariances at the final values (empty without them).
+  std::vector<Eigen::Matrix<double, 6, 6>> pose_cov;
   if (tight.carrier_phase) {
     // Phase factors on the solved code-only problem: float, integer fix, fixed solve.
     const auto t_phase = std::chrono::steady_clock::now();
     detail::solve_carrier_phase(problem, c, clock, epochs, opt, tight, loss.get(), attach, extras,
-                                amb, mp, out);
+                                amb, mp, out, pose_cov);
     for (size_t k = 0; k < n; ++k)
       res.states[k] = detail::state_from_blocks(c.blocks[k], c.nodes[k].t_s, c.origin_ecef_m);
     res.report.solve_s +=
@@ -170,7 +172,7 @@ TightResult run_batch_tight(const std::vector<ImuSample>& imu, const std::vector
   }
   out.pseudorange_chi2_per_factor = detail::chi2_per_factor(problem, pr_ids);
   out.range_rate_chi2_per_factor = detail::chi2_per_factor(problem, rr_ids);
-  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res, &extras);
+  if (opt.compute_covariance) detail::batch_covariance(problem, c, opt, res, &extras, &pose_cov);
   detail::set_bias_names(biases, out);
   detail::report_clock_jumps(epochs, out);
   return out;
