@@ -9,26 +9,20 @@
 #include <Eigen/Cholesky>
 
 #include "../graph/graph.hpp"
+#include "batch_band.hpp"
 
 namespace plnav::fgo::detail {
 
 namespace {
 
-/// Information of a chain problem split into its block-tridiagonal node part (D_k = H_kk,
-/// B_k = H_k,k+1), the node-to-global columns (X_k = H_k,g) and the global block H_gg.
-struct BandArrow {
-  std::vector<int> start;  // first column of node k; start[n]: first global column
-  std::vector<Eigen::MatrixXd> D, B, X;
-  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
-  Eigen::MatrixXd Hgg;
-};
-
-/// Fills a from problem's Jacobian; false when a residual couples nodes more than one apart.
+/// Fills a from problem's Jacobian (node k's columns: pose, motion, extras[k]; a.pose_at all
+/// 0); false when a residual couples nodes more than one apart.
 bool bc_information(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
                     const std::vector<double*>& globals, BandArrow& a) {
   const size_t n = c.nodes.size();
   ceres::Problem::EvaluateOptions eo;
   a.start.assign(n + 1, 0);
+  a.pose_at.assign(n, 0);
   int col = 0;
   for (size_t k = 0; k < n; ++k) {
     a.start[k] = col;
@@ -153,11 +147,17 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
                             const NodeExtraBlocks& extras, const std::vector<double*>& globals,
                             std::vector<Eigen::Matrix<double, 6, 6>>* poses,
                             Eigen::MatrixXd* global_cov) {
-  const size_t n = c.nodes.size();
-  if (n == 0) return false;
+  if (c.nodes.empty()) return false;
   BandArrow a;
   if (!bc_information(problem, c, extras, globals, a)) return false;
   if (!poses) return bc_global_covariance(a, global_cov);
+  return arrow_covariances(a, *poses, global_cov);
+}
+
+bool arrow_covariances(BandArrow& a, std::vector<Eigen::Matrix<double, 6, 6>>& poses,
+                       Eigen::MatrixXd* global_cov) {
+  const size_t n = a.D.size();
+  if (n == 0 || a.pose_at.size() != n) return false;
   // Forward: S_k = D_k − B_{k−1}ᵀ S_{k−1}⁻¹ B_{k−1}, and Y_k = X_k − B_{k−1}ᵀ S_{k−1}⁻¹ Y_{k−1}
   // (the forward sweep of H_xx W = X); backward: W_k = S_k⁻¹ (Y_k − B_k W_{k+1}) = (H_xx⁻¹ X)_k
   // and Σ_k = S_k⁻¹ + G_k Σ_{k+1} G_kᵀ, G_k = S_k⁻¹ B_k, the blocks of H_xx⁻¹. The global blocks:
@@ -173,6 +173,11 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   for (size_t k = 0; k < n; ++k) {
     Eigen::MatrixXd S = a.D[k];
     const long ck = std::max<long>(cprev, a.xcols[k]);
+    if (a.X[k].cols() < ck) {  // a narrow X_k (BandLm::take_arrow): its zero columns made
+      const long c0 = a.X[k].cols();
+      a.X[k].conservativeResize(Eigen::NoChange, ck);
+      a.X[k].rightCols(ck - c0).setZero();
+    }
     if (k > 0) {
       S -= a.B[k - 1].transpose() * Sinv[k - 1] * a.B[k - 1];
       if (cprev > 0)
@@ -199,20 +204,30 @@ bool band_arrow_covariances(ceres::Problem& problem, const BatchChain& c,
   }
   if (global_cov) *global_cov = Q;
   Eigen::MatrixXd W;  // W_k = (H_xx⁻¹ X)_k, from W_{k+1}
-  auto pose_block = [&](const Eigen::MatrixXd& sigma) {
-    Eigen::Matrix<double, 6, 6> P = sigma.topLeftCorner<6, 6>();
-    if (ng > 0) P += W.topRows<6>() * Q * W.topRows<6>().transpose();
+  auto pose_block = [&](const Eigen::MatrixXd& sigma, size_t k) {
+    const int o = a.pose_at[k];
+    Eigen::Matrix<double, 6, 6> P = sigma.block<6, 6>(o, o);
+    if (ng > 0) P += W.middleRows<6>(o) * Q * W.middleRows<6>(o).transpose();
     return P;
   };
-  poses->assign(n, Eigen::Matrix<double, 6, 6>::Zero());
-  Eigen::MatrixXd sigma = Sinv[n - 1];
-  if (ng > 0) W = Sinv[n - 1] * a.X[n - 1];
-  (*poses)[n - 1] = pose_block(sigma);
+  poses.assign(n, Eigen::Matrix<double, 6, 6>::Zero());
+  Eigen::MatrixXd sigma = Sinv[n - 1], T;
+  if (ng > 0) {
+    // X_k's columns beyond its own are zero: X_k − B_k W_{k+1} = −B_k W_{k+1} there.
+    W.setZero(Sinv[n - 1].rows(), ng);
+    const long c = a.X[n - 1].cols();
+    W.leftCols(c) = Sinv[n - 1] * a.X[n - 1];
+  }
+  poses[n - 1] = pose_block(sigma, n - 1);
   for (size_t k = n - 1; k-- > 0;) {
     const Eigen::MatrixXd G = Sinv[k] * a.B[k];
     sigma = Sinv[k] + G * sigma * G.transpose();
-    if (ng > 0) W = Sinv[k] * (a.X[k] - a.B[k] * W);
-    (*poses)[k] = pose_block(sigma);
+    if (ng > 0) {
+      T.noalias() = -(a.B[k] * W);
+      T.leftCols(a.X[k].cols()) += a.X[k];
+      W.noalias() = Sinv[k] * T;
+    }
+    poses[k] = pose_block(sigma, k);
   }
   return true;
 }

@@ -33,6 +33,25 @@ namespace plnav::fgo::detail {
 /// function or parameter tolerance is not taken), max_num_consecutive_invalid_steps. So from the
 /// same start it takes the same steps as ceres::Solve with SPARSE_NORMAL_CHOLESKY, up to the
 /// rounding of the two factorisations, and stops at the same point.
+/// Information (J^T J) of a chain problem as an arrowhead: its block-tridiagonal node part
+/// (D_k = H_kk, B_k = H_k,k+1), the node-to-global columns (X_k = H_k,g over at least the
+/// global columns [0, xcols_k): the columns beyond X_k's are zero) and the global block H_gg
+/// (both triangles of D_k and H_gg).
+struct BandArrow {
+  std::vector<int> start;    // first column of node k; start[n]: first global column (optional)
+  std::vector<int> pose_at;  // per node: the first of its 6 pose tangent columns in D_k
+  std::vector<Eigen::MatrixXd> D, B, X;
+  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
+  Eigen::MatrixXd Hgg;
+};
+
+/// The 6x6 pose blocks of H^-1 per node with the globals marginalised (poses) and the globals'
+/// covariance (global_cov, optional, in a's global order): the forward Schur complements and
+/// the backward recursion of band_arrow_covariances (band_covariance.cpp). Overwrites a.X.
+/// False when a Schur complement is not positive definite.
+bool arrow_covariances(BandArrow& a, std::vector<Eigen::Matrix<double, 6, 6>>& poses,
+                       Eigen::MatrixXd* global_cov = nullptr);
+
 class BandLm {
  public:
   /// Collects the residual blocks `ids` of `problem`. node_of: node index of each parameter
@@ -58,6 +77,13 @@ class BandLm {
   /// undamped forward sweep with every global kept to the end. False when a block is not a
   /// global of this build or a Schur complement is not positive definite.
   bool global_covariance(const std::vector<double*>& globals, Eigen::MatrixXd* cov) const;
+  /// After solve(): the normal equations of the last accepted point (as global_covariance uses
+  /// them), unscaled, moved into a as an arrowhead (globals in this build's order; X_k only
+  /// over its columns [0, xcols_k)); the solver keeps none (global_covariance and take_arrow
+  /// then refuse until the next build and solve). pose_blocks[k]: the pose block (6 tangent
+  /// dimensions) of node first + k, one per node. False (nothing moved) when a pose block is
+  /// not a variable of its node in this build, or before a solve().
+  bool take_arrow(const std::vector<const double*>& pose_blocks, BandArrow& a);
 
   static constexpr int kMaxParams = 6;
   static constexpr int kMaxDim = 32;  ///< Of one parameter block (Plus buffers).

@@ -5,6 +5,7 @@
 // signal), not every global met so far: the coupling of an eliminated global with the nodes
 // after it would otherwise fill in every later node's border row.
 #include <algorithm>
+#include <unordered_map>
 
 #include "batch_band.hpp"
 
@@ -226,6 +227,54 @@ bool BandLm::global_covariance(const std::vector<double*>& globals, MatrixXd* co
       (*cov)(p, q) = scale_[n][cp] * inv(cp, cq) * scale_[n][cq];
     }
   return cov->allFinite();
+}
+
+bool BandLm::take_arrow(const std::vector<const double*>& pose_blocks, BandArrow& a) {
+  // diag_, off_, X_ hold S H S (scale_system): H_ij = (S H S)_ij / (s_i s_j), unscaled in place
+  // and moved into a (no copy of the run's normal equations).
+  const size_t n = static_cast<size_t>(n_);
+  if (pose_blocks.size() != n || scale_.size() != n + 1) return false;
+  std::unordered_map<const double*, size_t> index;
+  index.reserve(blocks_.size());
+  for (size_t b = 0; b < blocks_.size(); ++b)
+    index.emplace(blocks_[b].x, b);
+  std::vector<int> pose_at(n, 0);
+  for (size_t k = 0; k < n; ++k) {
+    const auto it = index.find(pose_blocks[k]);
+    if (it == index.end()) return false;
+    const Block& p = blocks_[it->second];
+    if (p.node != static_cast<int>(k) || p.tangent != 6) return false;
+    pose_at[k] = p.offset;
+  }
+  const auto unscale = [](MatrixXd& m, const VectorXd& si, const VectorXd& sj) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      for (Eigen::Index r = 0; r < m.rows(); ++r)
+        m(r, c) /= si[r] * sj[c];
+  };
+  const VectorXd& sg = scale_[n];
+  a.start.clear();
+  a.pose_at = std::move(pose_at);
+  a.D.resize(n);
+  a.B.resize(n);
+  a.X.resize(n);
+  a.xcols.assign(n, 0);
+  for (size_t k = 0; k < n; ++k) {
+    unscale(diag_[k], scale_[k], scale_[k]);
+    a.D[k] = std::move(diag_[k]);
+    if (k + 1 < n) unscale(off_[k], scale_[k], scale_[k + 1]);
+    a.B[k] = k + 1 < n ? std::move(off_[k]) : MatrixXd();
+    if (g_ > 0) {
+      unscale(X_[k], scale_[k], sg);
+      a.xcols[k] = static_cast<int>(X_[k].cols());
+      a.X[k] = std::move(X_[k]);
+    } else {
+      a.X[k].resize(dim_[k], 0);
+    }
+  }
+  if (g_ > 0) unscale(diag_[n], sg, sg);
+  a.Hgg = g_ > 0 ? std::move(diag_[n]) : MatrixXd(0, 0);
+  scale_.clear();  // the normal equations are gone: global_covariance and take_arrow refuse
+  return true;
 }
 
 double BandLm::model_decrease() const {

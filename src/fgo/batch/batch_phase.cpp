@@ -48,33 +48,60 @@ void bp_initial_ambiguities(const BatchChain& c, const std::vector<Eigen::Vector
     amb[i] = implied[i].empty() ? 0.0 : upper_median(std::move(implied[i]));
 }
 
+/// The solver of the stage's solves: one BandLm for all (its buffers reused), and whether the
+/// last solve was its (then its normal equations are those at the values left in the problem).
+struct BpSolver {
+  BandLm lm;
+  bool band = false;
+};
+
 /// Solves the whole problem (the band solver with the arcs as its border, else ceres::Solve);
 /// returns the solver's iterations. amb_cov (optional): with the band solver, the covariance of
 /// the arcs' ambiguities (amb order) at the solution (BandLm::global_covariance); else left empty.
 int bp_solve(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
-             const FgoOptions& opt, std::vector<double>* amb = nullptr,
+             const FgoOptions& opt, BpSolver& solver, std::vector<double>* amb = nullptr,
              Eigen::MatrixXd* amb_cov = nullptr) {
   const ceres::Solver::Options so = solver_options(opt, false);
   ceres::Solver::Summary summary;
   std::vector<ceres::ResidualBlockId> ids;
   problem.GetResidualBlocks(&ids);
-  BandLm lm;
-  const bool band =
+  BandLm& lm = solver.lm;
+  solver.band =
       opt.batch_band_solver && opt.batch_linear_solver == ceres::SPARSE_NORMAL_CHOLESKY &&
       lm.build(problem, ids, node_of_blocks(c, extras), 0, static_cast<int>(c.nodes.size()), true);
-  if (band)
+  if (solver.band)
     lm.solve(so, &summary);
   else
     ceres::Solve(so, &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw std::runtime_error("fuse: the carrier-phase batch solve failed: " + summary.message);
-  if (band && amb && amb_cov) {
+  if (solver.band && amb && amb_cov) {
     std::vector<double*> blocks;
     for (double& a : *amb)
       blocks.push_back(&a);
     if (!lm.global_covariance(blocks, amb_cov)) amb_cov->resize(0, 0);
   }
   return static_cast<int>(summary.iterations.size()) - 1;
+}
+
+/// The pose covariances of every node with the arcs marginalised at the problem's values: from
+/// the last band solve's normal equations, taken from it (the same J^T J as
+/// band_arrow_covariances evaluates there, without a second evaluation of every factor), else
+/// band_arrow_covariances.
+bool bp_pose_covariances(ceres::Problem& problem, const BatchChain& c,
+                         const NodeExtraBlocks& extras, BpSolver& solver, std::vector<double>& amb,
+                         std::vector<Eigen::Matrix<double, 6, 6>>& poses) {
+  if (solver.band) {
+    std::vector<const double*> pose_blocks;
+    for (const StateBlocks& b : c.blocks)
+      pose_blocks.push_back(b.pose);
+    BandArrow a;
+    if (solver.lm.take_arrow(pose_blocks, a) && arrow_covariances(a, poses)) return true;
+  }
+  std::vector<double*> globals;
+  for (double& a : amb)
+    globals.push_back(&a);
+  return band_arrow_covariances(problem, c, extras, globals, &poses, nullptr);
 }
 
 /// Seconds since t.
@@ -171,7 +198,8 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
                                    const TightOptions& tight, const std::vector<BpStretch>& st,
                                    const DdBasis& basis, const Eigen::VectorXd& a_dd,
                                    const Eigen::MatrixXd& Q_dd, const std::vector<BpFactor>& f,
-                                   std::vector<double>& amb, TightResult::AmbiguityResolution& ar,
+                                   std::vector<double>& amb, BpSolver& solver,
+                                   TightResult::AmbiguityResolution& ar,
                                    TightResult::PhaseTimes& times) {
   const size_t m = basis.child.size();
   std::vector<bool> fixed(m, false);
@@ -206,13 +234,13 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
     }
     const std::vector<double> amb_before = amb;
     t0 = std::chrono::steady_clock::now();
-    times.fixed_iterations += bp_solve(problem, c, extras, opt);
+    times.fixed_iterations += bp_solve(problem, c, extras, opt, solver);
     if (chi2_per_factor(problem, ids) > kFixChi2Ratio * chi2_before + kFixChi2Slack) {
       // Validation failed: this stretch's DD priors removed, solved again.
       for (ceres::ResidualBlockId id : held)
         problem.RemoveResidualBlock(id);
       amb = amb_before;
-      times.fixed_iterations += bp_solve(problem, c, extras, opt);
+      times.fixed_iterations += bp_solve(problem, c, extras, opt, solver);
       times.fixed_solve_s += bp_since(t0);
       if (first_reason.empty()) first_reason = "validation";
       continue;
@@ -240,16 +268,12 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
 void bp_label_nodes(ceres::Problem& problem, const BatchChain& c, const NodeExtraBlocks& extras,
                     const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,
                     const TightOptions& tight, const PhaseArcs& arcs, const DdBasis& basis,
-                    const std::vector<bool>& fixed, std::vector<double>& amb, TightResult& out,
-                    std::vector<Eigen::Matrix<double, 6, 6>>& poses) {
+                    const std::vector<bool>& fixed, std::vector<double>& amb, BpSolver& solver,
+                    TightResult& out, std::vector<Eigen::Matrix<double, 6, 6>>& poses) {
   poses.clear();
   bool have_cov = false;
-  if (tight.fixed_max_sigma_m > 0.0) {
-    std::vector<double*> globals;
-    for (double& a : amb)
-      globals.push_back(&a);
-    have_cov = band_arrow_covariances(problem, c, extras, globals, &poses, nullptr);
-  }
+  if (tight.fixed_max_sigma_m > 0.0)
+    have_cov = bp_pose_covariances(problem, c, extras, solver, amb, poses);
   for (size_t k = 0; k < c.nodes.size(); ++k) {
     if (c.nodes[k].fix < 0) continue;
     TightNodeInfo& info = out.nodes[k];
@@ -343,7 +367,8 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   TightResult::PhaseTimes& times = out.phase_times;
   auto t0 = std::chrono::steady_clock::now();
   Eigen::MatrixXd amb_cov;  // of the float solution, from its band solve
-  times.float_iterations = bp_solve(problem, c, extras, opt, &amb, &amb_cov);
+  BpSolver solver;
+  times.float_iterations = bp_solve(problem, c, extras, opt, solver, &amb, &amb_cov);
   times.float_solve_s = bp_since(t0);
   const std::vector<ceres::ResidualBlockId> ids = bp_ids(factors);
   out.phase_chi2_float = chi2_per_factor(problem, ids);
@@ -382,13 +407,14 @@ void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
   }
   const std::vector<BpStretch> st = bp_stretches(epochs, arcs, basis, tight.ar_per_stretch);
   const std::vector<bool> fixed = bp_fix_stretches(problem, c, extras, opt, tight, st, basis, a_dd,
-                                                   Q_dd, factors, amb, ar, times);
+                                                   Q_dd, factors, amb, solver, ar, times);
   if (!ar.accepted) return;
   out.phase_chi2_per_factor = chi2_per_factor(problem, ids);
   out.arc_ambiguity_cyc = amb;
   for (size_t k = 0; k < fixed.size(); ++k)
     if (fixed[k]) out.arc_fixed[size_t(basis.child[k])] = true;
-  bp_label_nodes(problem, c, extras, epochs, opt, tight, arcs, basis, fixed, amb, out, pose_cov);
+  bp_label_nodes(problem, c, extras, epochs, opt, tight, arcs, basis, fixed, amb, solver, out,
+                 pose_cov);
 }
 
 }  // namespace plnav::fgo::detail

@@ -24,9 +24,10 @@ using AttachAt = std::function<ceres::ResidualBlockId(AttachedFactor&&, size_t)>
 /// node's multipath states appended here. mp: with
 /// tight.phase_mp_tau_s > 0 the multipath states (m, MpLayout), sized here before any attach
 /// (the caller's attach resolves kMpBlock + i to &mp[i]); empty otherwise. pose_cov: the pose
-/// covariances that the labels computed (band_arrow_covariances with the arcs as globals, at
-/// the values left in the problem: what band_pose_covariances gives there), one per node, for
-/// the caller's final covariance; empty when the labels computed none.
+/// covariances that the labels computed at the values left in the problem, the arcs
+/// marginalised (from the last band solve's normal equations: band_pose_covariances' result
+/// there to rounding, 3e-13 relative on the 1 h bench), one per node, for the caller's final
+/// covariance; empty when the labels computed none.
 void solve_carrier_phase(ceres::Problem& problem, const BatchChain& c,
                          const std::vector<Eigen::Vector2d>& clock,
                          const std::vector<GnssEpoch>& epochs, const FgoOptions& opt,

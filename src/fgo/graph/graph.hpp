@@ -206,8 +206,8 @@ void trust_checks(const ceres::Solver::Summary& summary, const FgoOptions& opt,
                   SmootherResult& res);
 /// Antenna position std per node (res.p_ant_std_enu_m) via ceres::Covariance, or a warning.
 /// With extras (the TC's clock blocks) the band recursion band_pose_covariances is tried first.
-/// pose_cov (optional, one per node): the band recursion's result at the problem's current
-/// values already computed by the caller (the carrier-phase labels): used as it is.
+/// pose_cov (optional, one per node): the pose covariances at the problem's current values
+/// already computed by the caller (the carrier-phase labels, batch_phase.hpp): used as they are.
 void batch_covariance(ceres::Problem& problem, const BatchChain& chain, const FgoOptions& opt,
                       SmootherResult& res, const NodeExtraBlocks* extras = nullptr,
                       const std::vector<Eigen::Matrix<double, 6, 6>>* pose_cov = nullptr);
