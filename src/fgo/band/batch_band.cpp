@@ -200,6 +200,10 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
       }
     }
     total += correct_for_loss(t.loss, r, jt);
+    if (nr == 1) {
+      accumulate_row(t, jt.data(), r[0], col);
+      continue;
+    }
     for (int i = 0; i < t.params; ++i) {
       if (t.block[i] < 0) continue;
       const Block& bi = blocks_[static_cast<size_t>(t.block[i])];
@@ -221,6 +225,34 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
   }
   *cost = total;
   return std::isfinite(total);
+}
+
+void BandLm::accumulate_row(const Term& t, const double* j, double r, const int* col) {
+  // One residual: g += J^T r and H += J^T J entry by entry (the same products and sums as the
+  // Eigen expressions of the general case, without their dispatch per block pair).
+  for (int i = 0; i < t.params; ++i) {
+    if (t.block[i] < 0) continue;
+    const Block& bi = blocks_[static_cast<size_t>(t.block[i])];
+    const double* ji = j + col[i];
+    double* g = grad_[static_cast<size_t>(bi.node)].data() + bi.offset;
+    for (int a = 0; a < bi.tangent; ++a)
+      g[a] += ji[a] * r;
+    for (int k = 0; k < t.params; ++k) {
+      if (t.block[k] < 0) continue;
+      const Block& bk = blocks_[static_cast<size_t>(t.block[k])];
+      if (bi.node > bk.node) continue;  // the lower off-diagonal block is off_'s transpose
+      const double* jk = j + col[k];
+      MatrixXd& H = bi.node == bk.node ? diag_[static_cast<size_t>(bi.node)]
+                    : bk.node == n_    ? X_[static_cast<size_t>(bi.node)]
+                                       : off_[static_cast<size_t>(bi.node)];
+      for (int b = 0; b < bk.tangent; ++b) {
+        double* h = &H(bi.offset, bk.offset + b);
+        const double jb = jk[b];
+        for (int a = 0; a < bi.tangent; ++a)
+          h[a] += ji[a] * jb;
+      }
+    }
+  }
 }
 
 void BandLm::scale_system() {

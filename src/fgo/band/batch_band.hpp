@@ -110,6 +110,9 @@ class BandLm {
     int block[kMaxParams];  // index into blocks_, -1: held constant
   };
   bool evaluate(bool with_jacobians, double* cost);
+  /// evaluate()'s normal-equation update for a term of one residual: j its tangent Jacobian
+  /// row (the columns of parameter i from col[i]), r its residual (both loss-corrected).
+  void accumulate_row(const Term& t, const double* j, double r, const int* col);
   void scale_system();
   bool step(double radius, std::vector<Eigen::VectorXd>& dx);
   double model_decrease() const;  // of the last step()
