@@ -264,25 +264,23 @@ void BandLm::scale_system() {
       diag_[n].col(c) *= sg[c];
       diag_[n].row(c) *= sg[c];
     }
-    for (size_t i = 0; i < n; ++i) {
-      for (Eigen::Index c = 0; c < X_[i].cols(); ++c)
-        X_[i].col(c) *= sg[c];
-      for (Eigen::Index c = 0; c < X_[i].rows(); ++c)
-        X_[i].row(c) *= scale_[i][c];
-    }
+    for (size_t i = 0; i < n; ++i)
+      scale_block(X_[i], scale_[i], sg);
   }
   for (size_t i = 0; i < n; ++i) {
-    const VectorXd& si = scale_[i];
-    for (Eigen::Index c = 0; c < diag_[i].cols(); ++c)
-      diag_[i].col(c) *= si[c];
-    for (Eigen::Index c = 0; c < diag_[i].rows(); ++c)
-      diag_[i].row(c) *= si[c];
-    if (i + 1 == n) continue;
-    const VectorXd& sj = scale_[i + 1];
-    for (Eigen::Index c = 0; c < off_[i].cols(); ++c)
-      off_[i].col(c) *= sj[c];
-    for (Eigen::Index c = 0; c < off_[i].rows(); ++c)
-      off_[i].row(c) *= si[c];
+    scale_block(diag_[i], scale_[i], scale_[i]);
+    if (i + 1 < n) scale_block(off_[i], scale_[i], scale_[i + 1]);
+  }
+}
+
+void BandLm::scale_block(MatrixXd& m, const VectorXd& s_row, const VectorXd& s_col) {
+  // m_rc (s_col)_c (s_row)_r in that order: the bits of scaling every column, then every row,
+  // in one pass down the columns.
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    const double sc = s_col[c];
+    double* x = m.col(c).data();
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      x[r] = x[r] * sc * s_row[r];
   }
 }
 

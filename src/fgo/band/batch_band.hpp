@@ -114,6 +114,9 @@ class BandLm {
   /// row (the columns of parameter i from col[i]), r its residual (both loss-corrected).
   void accumulate_row(const Term& t, const double* j, double r, const int* col);
   void scale_system();
+  /// m = diag(s_row) m diag(s_col) in place (scale_system's node blocks).
+  static void scale_block(Eigen::MatrixXd& m, const Eigen::VectorXd& s_row,
+                          const Eigen::VectorXd& s_col);
   bool step(double radius, std::vector<Eigen::VectorXd>& dx);
   double model_decrease() const;  // of the last step()
   double gradient_max_norm() const;
