@@ -200,6 +200,10 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
       }
     }
     total += correct_for_loss(t.loss, r, jt);
+    if (nr == 1) {
+      accumulate_row(t, jt.data(), r[0], col);
+      continue;
+    }
     for (int i = 0; i < t.params; ++i) {
       if (t.block[i] < 0) continue;
       const Block& bi = blocks_[static_cast<size_t>(t.block[i])];
@@ -223,6 +227,34 @@ bool BandLm::evaluate(bool with_jacobians, double* cost) {
   return std::isfinite(total);
 }
 
+void BandLm::accumulate_row(const Term& t, const double* j, double r, const int* col) {
+  // One residual: g += J^T r and H += J^T J entry by entry (the same products and sums as the
+  // Eigen expressions of the general case, without their dispatch per block pair).
+  for (int i = 0; i < t.params; ++i) {
+    if (t.block[i] < 0) continue;
+    const Block& bi = blocks_[static_cast<size_t>(t.block[i])];
+    const double* ji = j + col[i];
+    double* g = grad_[static_cast<size_t>(bi.node)].data() + bi.offset;
+    for (int a = 0; a < bi.tangent; ++a)
+      g[a] += ji[a] * r;
+    for (int k = 0; k < t.params; ++k) {
+      if (t.block[k] < 0) continue;
+      const Block& bk = blocks_[static_cast<size_t>(t.block[k])];
+      if (bi.node > bk.node) continue;  // the lower off-diagonal block is off_'s transpose
+      const double* jk = j + col[k];
+      MatrixXd& H = bi.node == bk.node ? diag_[static_cast<size_t>(bi.node)]
+                    : bk.node == n_    ? X_[static_cast<size_t>(bi.node)]
+                                       : off_[static_cast<size_t>(bi.node)];
+      for (int b = 0; b < bk.tangent; ++b) {
+        double* h = &H(bi.offset, bk.offset + b);
+        const double jb = jk[b];
+        for (int a = 0; a < bi.tangent; ++a)
+          h[a] += ji[a] * jb;
+      }
+    }
+  }
+}
+
 void BandLm::scale_system() {
   // S H S in place (Ceres scales the Jacobian's columns by S, the same to rounding).
   const size_t n = static_cast<size_t>(n_);
@@ -232,25 +264,23 @@ void BandLm::scale_system() {
       diag_[n].col(c) *= sg[c];
       diag_[n].row(c) *= sg[c];
     }
-    for (size_t i = 0; i < n; ++i) {
-      for (Eigen::Index c = 0; c < X_[i].cols(); ++c)
-        X_[i].col(c) *= sg[c];
-      for (Eigen::Index c = 0; c < X_[i].rows(); ++c)
-        X_[i].row(c) *= scale_[i][c];
-    }
+    for (size_t i = 0; i < n; ++i)
+      scale_block(X_[i], scale_[i], sg);
   }
   for (size_t i = 0; i < n; ++i) {
-    const VectorXd& si = scale_[i];
-    for (Eigen::Index c = 0; c < diag_[i].cols(); ++c)
-      diag_[i].col(c) *= si[c];
-    for (Eigen::Index c = 0; c < diag_[i].rows(); ++c)
-      diag_[i].row(c) *= si[c];
-    if (i + 1 == n) continue;
-    const VectorXd& sj = scale_[i + 1];
-    for (Eigen::Index c = 0; c < off_[i].cols(); ++c)
-      off_[i].col(c) *= sj[c];
-    for (Eigen::Index c = 0; c < off_[i].rows(); ++c)
-      off_[i].row(c) *= si[c];
+    scale_block(diag_[i], scale_[i], scale_[i]);
+    if (i + 1 < n) scale_block(off_[i], scale_[i], scale_[i + 1]);
+  }
+}
+
+void BandLm::scale_block(MatrixXd& m, const VectorXd& s_row, const VectorXd& s_col) {
+  // m_rc (s_col)_c (s_row)_r in that order: the bits of scaling every column, then every row,
+  // in one pass down the columns.
+  for (Eigen::Index c = 0; c < m.cols(); ++c) {
+    const double sc = s_col[c];
+    double* x = m.col(c).data();
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      x[r] = x[r] * sc * s_row[r];
   }
 }
 
