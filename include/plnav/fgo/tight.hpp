@@ -110,8 +110,9 @@ struct TightOptions {
   /// largest variance one by one down to ar_min_ambiguities and try again.
   bool ar_partial = true;
   int ar_min_ambiguities = 4;
-  /// Both smoothers: an integer set (the batch's per stretch, the fixed lag's per update, each
-  /// conditioned on the DDs already fixed or held) is accepted only when the bootstrapped
+  /// Both smoothers: an integer set (the batch's per stretch, conditioned on the DDs already
+  /// fixed; the fixed lag's per update, conditioned on the held DDs with ar_condition_on_held)
+  /// is accepted only when the bootstrapped
   /// success rate of its conditional float covariance (ADOP approximation, Teunissen) is at
   /// least this too (0 = no such test).
   double ar_min_success_rate = 0.999;

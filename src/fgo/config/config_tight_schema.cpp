@@ -205,11 +205,13 @@ void tight_section(schema::Visitor& v, TightOptions& t) {
             "test passes");
   v.integer("ar_min_ambiguities", t.ar_min_ambiguities, 1, 1000, "",
             "fewest double differences a (partial) fix may have");
-  v.number("ar_min_success_rate", t.ar_min_success_rate, between(0.0, 1.0), "",
-           "batch and fixed lag: an integer set (the batch's per stretch, the fixed lag's per "
-           "update) is accepted only when the bootstrapped success rate (ADOP) of its "
-           "conditional float covariance (given the DDs fixed or held before) is at least this "
-           "too (\"Carrier phase\"); 0 = ratio test only");
+  v.number(
+      "ar_min_success_rate", t.ar_min_success_rate, between(0.0, 1.0), "",
+      "batch and fixed lag: an integer set (the batch's per stretch, the fixed lag's per "
+      "update) is accepted only when the bootstrapped success rate (ADOP) of its "
+      "conditional float covariance (given the DDs fixed before; fixed lag: the held ones with "
+      "ar_condition_on_held) is at least this "
+      "too (\"Carrier phase\"); 0 = ratio test only");
   v.boolean("phase_bridge", t.phase_bridge,
             "fixed lag: a phase returning under a new arc after a short gap continues the old "
             "arc (ambiguity and fix kept) when it matches the window's IMU prediction within "

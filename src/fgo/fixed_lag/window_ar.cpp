@@ -25,16 +25,16 @@ namespace {
 /// batch's values (src/fgo/batch/batch_phase.cpp, docs/fgo.md "Carrier phase").
 constexpr double kWarHoldSigma_cyc = 1e-3;
 constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
-/// First fixes need a bootstrapped success rate (the ADOP approximation) of at least
-/// tight.ar_min_success_rate (default 0.999, the batch's key), and the same integer set from the
-/// search at kWarConfirmUpdates consecutive updates. Why: on the
-/// simulated drives the code is biased by metres for tens of seconds (the start of
-/// examples/parking_lot, seed 1: 4-5 m while the window's position sigma is 0.1-0.5 m), so the
-/// float is far from the truth in its own metric, and LAMBDA's ratio test (it compares the two
-/// best candidates only) passed wrong sets at ratio 3-5 whose position sat 2.6-4.8 m off. Such a
-/// set changes from update to update as the geometry moves the biased float; a right one stays.
-/// 5 updates (5 s at 1 Hz) removed every fix > 0.15 m off on seed 1 of both drives (3: one
-/// left at 2.6 m); the success rate alone removed the static-start ones only.
+/// Every integer search's set needs a bootstrapped success rate (the ADOP approximation) of at
+/// least tight.ar_min_success_rate (default 0.999, the batch's key); first fixes also need the same
+/// integer set from the search at kWarConfirmUpdates consecutive updates. Why: on the simulated
+/// drives the code is biased by metres for tens of seconds (the start of examples/parking_lot, seed
+/// 1: 4-5 m while the window's position sigma is 0.1-0.5 m), so the float is far from the truth in
+/// its own metric, and LAMBDA's ratio test (it compares the two best candidates only) passed wrong
+/// sets at ratio 3-5 whose position sat 2.6-4.8 m off. Such a set changes from update to update as
+/// the geometry moves the biased float; a right one stays. 5 updates (5 s at 1 Hz) removed every
+/// fix > 0.15 m off on seed 1 of both drives (3: one left at 2.6 m); the success rate alone removed
+/// the static-start ones only.
 constexpr int kWarConfirmUpdates = 5;
 
 /// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
