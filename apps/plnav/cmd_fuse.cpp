@@ -17,15 +17,8 @@
 #include "plnav/fgo/config.hpp"
 #include "plnav/io/trajectory.hpp"
 
+namespace plnav::cli {
 namespace {
-
-using namespace plnav;
-using namespace plnav::fgo;
-using plnav::cli::Fixes;
-using plnav::cli::load_fixes;
-using plnav::cli::load_imu;
-using plnav::cli::load_tight;
-using plnav::cli::TightData;
 
 struct FuseArgs {
   std::string config, imu, positions, mode, out, format = "csv";
@@ -35,13 +28,13 @@ struct FuseArgs {
 
 /// The initial state; in auto mode also the prior sigmas the data supports (into c.fgo.prior)
 /// and the path taken (into init_path).
-NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
-                       const std::vector<PositionFix>& fixes, std::string& init_path,
-                       std::vector<std::string>& warnings) {
-  if (c.init_mode == InitMode::kAuto) {
-    AutoInitOptions ao = c.auto_init;
+fgo::NavState initial_state(fgo::FuseConfig& c, const std::vector<ImuSample>& imu,
+                            const std::vector<fgo::PositionFix>& fixes, std::string& init_path,
+                            std::vector<std::string>& warnings) {
+  if (c.init_mode == fgo::InitMode::kAuto) {
+    fgo::AutoInitOptions ao = c.auto_init;
     ao.mounting_rpy_deg = c.imu_mounting_rpy_deg;
-    const AutoInit ai = auto_initialise(imu, fixes, c.fgo.lever_arm_frd_m, ao, c.fgo.prior);
+    const fgo::AutoInit ai = auto_initialise(imu, fixes, c.fgo.lever_arm_frd_m, ao, c.fgo.prior);
     c.fgo.prior = ai.prior;
     init_path = "auto, " + ai.description;
     warnings = ai.warnings;
@@ -50,12 +43,12 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
   // The state refers to the first fix inside the IMU span (the first node), not to a fix the
   // IMU does not cover.
   auto first = std::find_if(fixes.begin(), fixes.end(),
-                            [&](const PositionFix& f) { return f.t_s >= imu.front().t_s; });
+                            [&](const fgo::PositionFix& f) { return f.t_s >= imu.front().t_s; });
   if (first == fixes.end()) first = fixes.begin();
-  NavState s;
+  fgo::NavState s;
   s.t_s = first->t_s;
   Eigen::Vector3d p_ant, v_ecef, rpy;
-  if (c.init_mode == InitMode::kConfig) {
+  if (c.init_mode == fgo::InitMode::kConfig) {
     // Without init.llh_deg_m (a local-frame user has none): the antenna at the first fix.
     p_ant = c.init_llh_given ? ecef_from_llh({c.init_llh.x(), c.init_llh.y(), c.init_llh.z()})
                              : first->p_ant_ecef_m;
@@ -86,7 +79,7 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
     rpy = at->rpy_deg;
     init_path = "reference (" + c.reference_file + ")";
   }
-  s.q_eb = q_eb_from_rpy(rpy, p_ant);
+  s.q_eb = fgo::q_eb_from_rpy(rpy, p_ant);
   s.p_ecef_m = p_ant - s.q_eb.toRotationMatrix() * c.fgo.lever_arm_frd_m;
   s.v_ecef_m_s = v_ecef;
   return s;
@@ -95,23 +88,25 @@ NavState initial_state(FuseConfig& c, const std::vector<ImuSample>& imu,
 /// One solver's result (batch or fixed lag) and, for a tightly coupled run, its clock states.
 struct Solved {
   std::string mode;
-  SmootherResult r;
-  std::vector<TightNodeInfo> nodes, lagged_nodes;
+  fgo::SmootherResult r;
+  std::vector<fgo::TightNodeInfo> nodes, lagged_nodes;
 };
 
 /// Runs one solver from init and prints its summary (counts, clock jumps, fixed-lag
 /// consistency, warnings) to stderr.
-Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<ImuSample>& imu,
-             const TightData& td, const std::vector<PositionFix>& fixes, const NavState& init,
-             const std::string& init_path, const std::vector<std::string>& init_warnings) {
-  const bool tight = c.coupling == Coupling::kTight;
+Solved solve(const fgo::FuseConfig& c, const std::string& mode, const std::vector<ImuSample>& imu,
+             const TightData& td, const std::vector<fgo::PositionFix>& fixes,
+             const fgo::NavState& init, const std::string& init_path,
+             const std::vector<std::string>& init_warnings) {
+  const bool tight = c.coupling == fgo::Coupling::kTight;
   Solved s;
   s.mode = mode;
   std::string jump_line;
   if (c.mode_both) std::cerr << "plnav fuse: solver " << mode << "\n";
   if (tight) {
-    TightResult tr = mode == "batch" ? run_batch_tight(imu, td.epochs, init, c.fgo, c.tight)
-                                     : run_fixed_lag_tight(imu, td.epochs, init, c.fgo, c.tight);
+    fgo::TightResult tr = mode == "batch"
+                              ? run_batch_tight(imu, td.epochs, init, c.fgo, c.tight)
+                              : run_fixed_lag_tight(imu, td.epochs, init, c.fgo, c.tight);
     jump_line = exp::clock_jump_summary(tr);
     if (c.tight.carrier_phase && mode == "batch")
       jump_line += fmt::format(
@@ -134,13 +129,13 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
     s.nodes = std::move(tr.nodes);
     s.lagged_nodes = std::move(tr.lagged_nodes);
   } else {
-    s.r = mode == "batch" ? run_batch(imu, fixes, init, c.fgo)
-                          : run_fixed_lag(imu, fixes, init, c.fgo);
+    s.r = mode == "batch" ? fgo::run_batch(imu, fixes, init, c.fgo)
+                          : fgo::run_fixed_lag(imu, fixes, init, c.fgo);
   }
   s.r.report.init_path = init_path;
   s.r.report.warnings.insert(s.r.report.warnings.begin(), init_warnings.begin(),
                              init_warnings.end());
-  const SmootherReport& rep = s.r.report;
+  const fgo::SmootherReport& rep = s.r.report;
   std::cerr << "plnav fuse: " << rep.positions_used
             << (tight ? " epochs with signals used, " : " position epochs used, ")
             << rep.positions_outside_imu << " outside the IMU span skipped, "
@@ -172,7 +167,7 @@ Solved solve(const FuseConfig& c, const std::string& mode, const std::vector<Imu
 
 void run_fuse(const FuseArgs& a) {
   cli::StageClock clock(a.timing);
-  FuseConfig c = load_fuse_config(a.config);
+  fgo::FuseConfig c = fgo::load_fuse_config(a.config);
   if (!a.imu.empty()) c.imu_file = a.imu;
   cli::tune_memory_for_large_runs(cli::fuse_heap_pad_bytes(c.imu_file));
   if (!a.positions.empty()) c.positions_file = a.positions;
@@ -180,10 +175,10 @@ void run_fuse(const FuseArgs& a) {
   if (c.mode != "batch" && c.mode != "fixed-lag")
     throw InputError("--mode: expected batch or fixed-lag");
   if (c.imu_file.empty()) throw InputError(a.config, 0, "no IMU file (imu.file or --imu)");
-  const bool tight = c.coupling == Coupling::kTight;
+  const bool tight = c.coupling == fgo::Coupling::kTight;
   if (!tight && c.positions_file.empty())
     throw InputError(a.config, 0, "no positions file (positions.file or --positions)");
-  std::cerr << "plnav fuse: resolved configuration\n" << describe(c);
+  std::cerr << "plnav fuse: resolved configuration\n" << fgo::describe(c);
 
   clock.stage("run file");
   const ImuSamples imu = load_imu(c);
@@ -195,14 +190,14 @@ void run_fuse(const FuseArgs& a) {
   else
     lc = load_fixes(c);
   clock.stage(tight ? "read GNSS + LS" : "read positions");
-  const std::vector<PositionFix>& fixes = tight ? td.fixes : lc.used;
+  const std::vector<fgo::PositionFix>& fixes = tight ? td.fixes : lc.used;
   if (fixes.size() < 2)
     throw InputError(tight ? c.gnss.rover_file : c.positions_file, 0,
                      tight ? "fewer than two LS positions to initialise from"
                            : "fewer than two position epochs");
   if (!tight && !imu.samples.empty()) {  // both spans printed when they do not overlap
     const double t0 = imu.samples.front().t_s, t1 = imu.samples.back().t_s;
-    const long inside = std::count_if(fixes.begin(), fixes.end(), [&](const PositionFix& f) {
+    const long inside = std::count_if(fixes.begin(), fixes.end(), [&](const fgo::PositionFix& f) {
       return f.t_s >= t0 && f.t_s <= t1;
     });
     try {
@@ -219,14 +214,14 @@ void run_fuse(const FuseArgs& a) {
   std::string init_path;
   std::vector<std::string> init_warnings;
   c.fgo.heading_min_motion_m = c.auto_init.min_displacement_m;
-  const NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);
+  const fgo::NavState init = initial_state(c, imu.samples, fixes, init_path, init_warnings);
   std::cerr << "plnav fuse: initialisation: " << init_path << "\n";
   clock.stage("initialisation");
   // The heap may have grown past the region advised at the start while reading (a long
   // recording); the solver's buffers come next.
   cli::advise_huge_pages_on_heap();
 
-  if (c.mode != "fixed-lag" && !c.mode_both && c.output_fixed_lag != FixedLagOutput::kCausal)
+  if (c.mode != "fixed-lag" && !c.mode_both && c.output_fixed_lag != fgo::FixedLagOutput::kCausal)
     throw InputError(a.config, 0,
                      "output.fixed_lag lagged/both needs solver.mode fixed-lag (or [batch, "
                      "fixed-lag])");
@@ -250,9 +245,9 @@ void run_fuse(const FuseArgs& a) {
   }
   for (const Solved& s : runs) {
     const bool lag = s.mode == "fixed-lag";
-    const std::vector<TightNodeInfo>* clocks = tight ? &s.nodes : nullptr;
+    const std::vector<fgo::TightNodeInfo>* clocks = tight ? &s.nodes : nullptr;
     const std::string out = lag ? cli::fixed_lag_path(a.out, c) : a.out;
-    if (!lag || c.output_fixed_lag == FixedLagOutput::kCausal) {
+    if (!lag || c.output_fixed_lag == fgo::FixedLagOutput::kCausal) {
       cli::write_states(a.format, c, imu.samples, {&s.r.states, &s.r.p_ant_std_enu_m, clocks}, lc,
                         out);
       continue;
@@ -262,7 +257,7 @@ void run_fuse(const FuseArgs& a) {
     cli::write_states(a.format, c, imu.samples,
                       {&s.r.lagged, nullptr, tight ? &s.lagged_nodes : nullptr}, lc,
                       cli::lagged_path(out, c));
-    if (c.output_fixed_lag == FixedLagOutput::kBoth)
+    if (c.output_fixed_lag == fgo::FixedLagOutput::kBoth)
       cli::write_states(a.format, c, imu.samples, {&s.r.states, &s.r.p_ant_std_enu_m, clocks}, lc,
                         out);
   }
@@ -291,7 +286,8 @@ void setup_fuse(CLI::App& app) {
   app.callback([a] { run_fuse(*a); });
 }
 
-const bool registered = plnav::cli::register_command(
+const bool registered = register_command(
     {"fuse", "Fuse IMU and GNSS/PL positions or pseudoranges (factor graph)", &setup_fuse});
 
 }  // namespace
+}  // namespace plnav::cli

@@ -1,16 +1,10 @@
 // plnav fuse's inputs (fuse_inputs.hpp).
 #include "fuse_inputs.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 
-#include <fmt/format.h>
-
-#include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/core/geodesy.hpp"
-#include "plnav/core/limits.hpp"
 #include "plnav/exp/fgo_stage.hpp"
 #include "plnav/exp/tc_inputs.hpp"
 #include "plnav/fgo/config.hpp"
@@ -19,7 +13,6 @@
 #include "plnav/imu/imu_io.hpp"
 #include "plnav/io/position_layout.hpp"
 #include "plnav/io/positions.hpp"
-#include "plnav/io/trajectory.hpp"
 #include "plnav/rinex/rinex_nav.hpp"
 #include "plnav/rinex/rinex_obs.hpp"
 

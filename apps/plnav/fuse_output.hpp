@@ -11,26 +11,13 @@
 
 #include <Eigen/Core>
 
+#include "fuse_inputs.hpp"
 #include "plnav/fgo/config.hpp"
 #include "plnav/fgo/smoother.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "plnav/imu/imu_data.hpp"
 
 namespace plnav::cli {
-
-/// The position fixes of a loosely coupled run, split into those the smoother uses and those
-/// positions.withhold keeps back (scored against the output, never used).
-struct Fixes {
-  std::vector<fgo::PositionFix> used, withheld;
-  /// withheld[i] lies in positions.withhold[withheld_window[i]] (the first window holding it).
-  std::vector<int> withheld_window;
-  /// The positions file's velocity (ECEF, m/s) of withheld[i], when the file has velocities
-  /// (an RTKLIB .pos with velocity columns): scored like the position, never used.
-  std::vector<std::optional<Eigen::Vector3d>> withheld_v_ecef_m_s;
-  /// Continuous GPS seconds of the origin of positions.start_s, end_s and withhold: the file's
-  /// first epoch with a position, before keep_quality, skip_quality, max_pdop, chi2_flagged.
-  double t0_s = 0.0;
-};
 
 /// One set of states to write: states[k] with, for a tightly coupled run, clocks[k] (same
 /// node) and, at the nodes, the position std (std_enu, may be null or empty).
