@@ -370,7 +370,14 @@ void RtkFilter::Impl::solve_epoch(const CarrierEpoch& e, int n_dd, RtkEpochSolut
       out->cov_ecef_m2 = fix.cov_m2;
       out->n_fixed = fix.n;
       if (opt_.success_rate_lookback) out->fixed_dds = eng_fix_dds(fix, sig_, arc_number_);
-      if (opt_.phase_noise_measured) measure_phase_noise(fix);
+      if (opt_.phase_noise_measured) {
+        // k² may have risen with this fix: scale P now, so the next epoch's update (which
+        // uses R × the new k², rtk_filter.cpp collect) starts from a state deweighted alike,
+        // not one epoch later (inflate_for_code_noise scales only for a factor above every one
+        // applied, so the call at the next epoch's measure_code_noise adds nothing twice).
+        measure_phase_noise(fix);
+        inflate_for_code_noise();
+      }
       ++consecutive_fixed_;
       if (opt_.ar == ArMode::kFixAndHold && consecutive_fixed_ >= opt_.hold_min_fix_epochs) {
         hold(fix);
