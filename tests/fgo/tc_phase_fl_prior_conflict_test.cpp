@@ -7,11 +7,13 @@
 // one with an undetected slip, which the window's ambiguity ties absorb without a release) and
 // nothing carried by default. A positive case was not constructed: undetected slips of 1-50
 // cycles on a satellite or a PL at 30 or 40 s, with or without ar_condition_on_held, released no
-// held set here (measured), so nothing was re-fixed at another integer.
+// held set here (measured), so nothing was re-fixed at another integer; the counting branch is
+// tested directly instead (war_prior_check, the last test).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
+#include "fgo/fixed_lag/window_phase.hpp"
 #include "phase_sim.hpp"
 #include "plnav/fgo/tight.hpp"
 #include "tc_drive.hpp"
@@ -53,6 +55,28 @@ TEST_F(TcPhaseFlPriorConflict, NoConflictWhileThePriorAndTheHeldDdsAgree) {
   const TightResult def = run(slip, TightOptions{}.ar_prior_hold_updates, "slip, default");
   EXPECT_EQ(def.ar_prior_holds, 0);
   EXPECT_EQ(def.ar_prior_conflicts, 0);
+}
+
+// The counting branch itself (window_ar.cpp carry_holds -> war_prior_check), which the drives
+// above never reach: relations N_a − N_b in the prior against a held DD, closed-form integers.
+TEST(TcPhaseFlPriorCheck, CountsAHeldDdAtAnotherInteger) {
+  using detail::HeldDd;
+  using detail::WarPrior;
+  detail::WarRelations prior(4);
+  ASSERT_TRUE(prior.join(0, 1, 3.0));  // N_0 − N_1 = 3
+  const auto held = [](int a, int b, double z) { return HeldDd{{a, 0}, {b, 0}, z}; };
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 1, 4.0)), WarPrior::kConflicts);
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 1, 3.0)), WarPrior::kAgrees);
+  EXPECT_EQ(detail::war_prior_check(prior, held(1, 0, -3.0)), WarPrior::kAgrees);  // reversed
+  EXPECT_EQ(detail::war_prior_check(prior, held(2, 3, 1.0)), WarPrior::kUnknown);
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 2, 1.0)), WarPrior::kUnknown);
+  // Implied through a chain: N_1 − N_2 = −5 gives N_0 − N_2 = −2.
+  ASSERT_TRUE(prior.join(1, 2, -5.0));
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 2, -2.0)), WarPrior::kAgrees);
+  EXPECT_EQ(detail::war_prior_check(prior, held(2, 0, -2.0)), WarPrior::kConflicts);
+  // The rule is the integer one: 0.5 cycle apart or more is another integer.
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 1, 3.49)), WarPrior::kAgrees);
+  EXPECT_EQ(detail::war_prior_check(prior, held(0, 1, 3.5)), WarPrior::kConflicts);
 }
 
 }  // namespace

@@ -37,36 +37,6 @@ constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
 /// left at 2.6 m); the success rate alone removed the static-start ones only.
 constexpr int kWarConfirmUpdates = 5;
 
-/// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
-struct WarRelations {
-  std::vector<int> up;
-  std::vector<double> pot;
-  explicit WarRelations(int n) : up(size_t(n)), pot(size_t(n), 0.0) {
-    std::iota(up.begin(), up.end(), 0);
-  }
-  int find(int x) {
-    if (up[size_t(x)] == x) return x;
-    const int r = find(up[size_t(x)]);
-    pot[size_t(x)] += pot[size_t(up[size_t(x)])];
-    up[size_t(x)] = r;
-    return r;
-  }
-  /// N_a − N_b = z; false when it contradicts the relations already in.
-  bool join(int a, int b, double z) {
-    const int ra = find(a), rb = find(b);
-    if (ra == rb) return std::abs(pot[size_t(a)] - pot[size_t(b)] - z) < 0.5;
-    up[size_t(ra)] = rb;
-    pot[size_t(ra)] = z - pot[size_t(a)] + pot[size_t(b)];
-    return true;
-  }
-  /// N_a − N_b when known.
-  bool known(int a, int b, double* z) {
-    if (find(a) != find(b)) return false;
-    *z = pot[size_t(a)] - pot[size_t(b)];
-    return true;
-  }
-};
-
 /// The integer search on the free DDs (rows of a, Q) conditioned on the known ones held at
 /// known_z: a_f − Q_fk Q_kk⁻¹ (a_k − z_k) with Q_ff − Q_fk Q_kk⁻¹ Q_kf, the float of a solve
 /// with the known ones held. With at least t.fixed_min_dd known (a fixed position) partial
@@ -117,6 +87,12 @@ DdIntegerFix war_search_free(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
 
 }  // namespace
 
+WarPrior war_prior_check(WarRelations& prior, const HeldDd& held) {
+  double z = 0.0;
+  if (!prior.known(held.a.slot, held.b.slot, &z)) return WarPrior::kUnknown;
+  return std::abs(z - held.z) >= 0.5 ? WarPrior::kConflicts : WarPrior::kAgrees;
+}
+
 void WindowPhase::update_ages(const std::vector<HeldDd>& held) {
   std::vector<bool> in(size_t(slots()), false);
   for (const HeldDd& h : held)
@@ -149,13 +125,11 @@ void WindowPhase::carry_holds(WindowNode& front, TightResult& out) {
     if (!current || !at_front(h) || held_age_[size_t(h.a.slot)] < k ||
         held_age_[size_t(h.b.slot)] < k)
       continue;
-    double z = 0.0;
-    if (prior.known(h.a.slot, h.b.slot, &z)) {
-      // A relation cannot be taken back out of the marginal prior: a held DD that disagrees
-      // with it (the prior's came from a set released or replaced since) is only counted.
-      if (std::abs(z - h.z) >= 0.5) ++out.ar_prior_conflicts;
-      continue;
-    }
+    const WarPrior p = war_prior_check(prior, h);
+    // A relation cannot be taken back out of the marginal prior: a held DD that disagrees with
+    // it (the prior's came from a set released or replaced since) is only counted.
+    if (p == WarPrior::kConflicts) ++out.ar_prior_conflicts;
+    if (p != WarPrior::kUnknown) continue;
     if (!prior.join(h.a.slot, h.b.slot, h.z)) continue;
     front.factors.push_back({std::make_unique<AmbiguityDifferenceFactor>(h.z, kWarHoldSigma_cyc),
                              nullptr,

@@ -8,7 +8,9 @@
 // confirm) cuts the tie at its first node. After each window solve the double differences at
 // the newest node are fixed by LAMBDA on the window's marginal covariance and held at the
 // newest node (window_ar.cpp).
+#include <cmath>
 #include <deque>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,43 @@ struct HeldDd {
   SlotArc a, b;
   double z = 0.0;
 };
+
+/// Integer relations between slots as a weighted union-find: pot[x] = N_x − N_root(x).
+struct WarRelations {
+  std::vector<int> up;
+  std::vector<double> pot;
+  explicit WarRelations(int n) : up(size_t(n)), pot(size_t(n), 0.0) {
+    std::iota(up.begin(), up.end(), 0);
+  }
+  int find(int x) {
+    if (up[size_t(x)] == x) return x;
+    const int r = find(up[size_t(x)]);
+    pot[size_t(x)] += pot[size_t(up[size_t(x)])];
+    up[size_t(x)] = r;
+    return r;
+  }
+  /// N_a − N_b = z; false when it contradicts the relations already in.
+  bool join(int a, int b, double z) {
+    const int ra = find(a), rb = find(b);
+    if (ra == rb) return std::abs(pot[size_t(a)] - pot[size_t(b)] - z) < 0.5;
+    up[size_t(ra)] = rb;
+    pot[size_t(ra)] = z - pot[size_t(a)] + pot[size_t(b)];
+    return true;
+  }
+  /// N_a − N_b when known.
+  bool known(int a, int b, double* z) {
+    if (find(a) != find(b)) return false;
+    *z = pot[size_t(a)] - pot[size_t(b)];
+    return true;
+  }
+};
+
+/// A held DD against the relations already in the marginal prior: not implied by them (it may
+/// enter), the same integer, or another one (tight.ar_prior_hold_updates: counted in
+/// TightResult::ar_prior_conflicts, since a relation cannot be taken back out of the prior).
+enum class WarPrior { kUnknown, kAgrees, kConflicts };
+/// Integer relations differ when they are 0.5 cycle or more apart (window_ar.cpp).
+WarPrior war_prior_check(WarRelations& prior, const HeldDd& held);
 
 /// Per window node: its arcs, every slot's generation there, and the indices of its phase
 /// factors in WindowNode::factors.
