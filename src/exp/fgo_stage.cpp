@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "fgo_summary.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/exp/tc_inputs.hpp"
 #include "plnav/fgo/init.hpp"
@@ -156,7 +157,10 @@ std::string bias_state_summary(const fgo::TightResult& r) {
   return s;
 }
 
-/// The carrier-phase part of a TC summary: rows, arcs, slips, the integer fix, fixed nodes.
+}  // namespace
+
+namespace detail {
+
 std::string carrier_phase_summary(const fgo::TightResult& r, const PhaseRowCounts& pc) {
   std::string slips;
   for (const auto& [name, n] : pc.slips)
@@ -185,7 +189,7 @@ std::string carrier_phase_summary(const fgo::TightResult& r, const PhaseRowCount
   return s;
 }
 
-}  // namespace
+}  // namespace detail
 
 std::vector<fgo::PositionFix> ls_fixes(const LsRun& ls, FlaggedEpochs flagged,
                                        FlaggedEpochCounts* counts) {
@@ -254,7 +258,7 @@ std::vector<TrajectoryPoint> run_tc_stage(const Experiment& e, const LoadedRecor
       res.range_rate_factors, res.smoother.report.iterations, res.smoother.report.final_cost,
       clock_jump_summary(res));
   if (!in.base) summary += "; " + bias_state_summary(res);
-  if (carrier) summary += "; " + carrier_phase_summary(res, phase_counts);
+  if (carrier) summary += "; " + detail::carrier_phase_summary(res, phase_counts);
   if (tight.carrier_phase && !in.base)
     summary += "; tight.carrier_phase ignored: carrier phase needs a base (single differences)";
   if (res.smoother.report.trust_warnings > 0)
