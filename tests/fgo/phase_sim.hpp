@@ -67,8 +67,13 @@ struct PhaseSimOptions {
   /// all of them before the first epoch.
   bool integer_at_first_row = false;
   /// First-order Gauss-Markov phase multipath on every phase (m, 1 sigma, stationary start: each
-  /// transmitter's start value drawn after its integer; correlation time tau, s; one step per
-  /// epoch at 1 Hz, x = ρ x + sigma √(1 − ρ²) w, drawn after the code noise). 0: none.
+  /// transmitter's start value drawn right after its integer, before the first epoch or, with
+  /// integer_at_first_row, at its first row, which then takes no step; correlation time tau, s;
+  /// one step per epoch at 1 Hz, x = ρ x + sigma √(1 − ρ²) w, drawn after the code noise). The
+  /// process does not step through the epochs a transmitter is not generated in (blocked, or
+  /// before rise_epoch): its value stays where it was and takes one step at its next row, not
+  /// the ρ^gap of the time passed (its epochs without phase, no_phase or an event gap, do
+  /// step). 0: none.
   double multipath_sigma_m = 0.0, multipath_tau_s = 0.0;
   /// Epochs past the trajectory's end see the antenna where it ends.
   bool clamp_to_trajectory = false;
@@ -85,6 +90,10 @@ inline PhaseSimData phase_sim_generate(const Trajectory& traj, const TcSky& sky,
   // Receivers' phase-bias difference (cycles), one per group: not an integer.
   const double bias_gps = 0.37, bias_pl = -0.21;
   const size_t n_tx = o.n_tx < 0 ? sky.tx.size() : size_t(o.n_tx);
+  if (n_tx > sky.tx.size()) {
+    ADD_FAILURE() << "phase_sim_generate: n_tx " << n_tx << " > the sky's " << sky.tx.size();
+    return {};
+  }
   const int n_sat = static_cast<int>(std::count(sky.pl.begin(), sky.pl.end(), false));
   const bool mp = o.multipath_sigma_m > 0.0;
   const double rho_gm = mp ? std::exp(-1.0 / o.multipath_tau_s) : 0.0;
@@ -123,13 +132,16 @@ inline PhaseSimData phase_sim_generate(const Trajectory& traj, const TcSky& sky,
       p.observed_m = rho + kPhaseSimCodeSigma_m * nd(gen);
       p.sigma_m = kPhaseSimCodeSigma_m;
       e.pseudoranges.push_back(p);
-      if (mp && k > 0)
-        mp_m[i] =
-            rho_gm * mp_m[i] + o.multipath_sigma_m * std::sqrt(1.0 - rho_gm * rho_gm) * nd(gen);
+      bool mp_started = false;  // this row drew the multipath's stationary start
       if (!drawn[i]) {
         n_int[i] = ni(gen);
         drawn[i] = true;
+        mp_started = mp;
+        if (mp) mp_m[i] = o.multipath_sigma_m * nd(gen);  // stationary start
       }
+      if (mp && k > 0 && !mp_started)
+        mp_m[i] =
+            rho_gm * mp_m[i] + o.multipath_sigma_m * std::sqrt(1.0 - rho_gm * rho_gm) * nd(gen);
       const double noise = nd(gen);  // drawn in the gap too: the same noise either way
       const bool this_tx = static_cast<int>(i) == event.tx;
       if (this_tx && k >= event.epoch && k < event.epoch + event.gap_epochs) continue;
