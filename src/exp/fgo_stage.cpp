@@ -25,12 +25,7 @@ fgo::NavState truth_state(const std::vector<TruthPoint>& truth, double t_s) {
   const TruthPoint* best = &truth.front();
   for (const TruthPoint& p : truth)
     if (std::abs(p.time.seconds() - t_s) < std::abs(best->time.seconds() - t_s)) best = &p;
-  fgo::NavState s;
-  s.t_s = best->time.seconds();
-  s.p_ecef_m = best->p_imu_ecef_m;
-  s.v_ecef_m_s = best->v_imu_ecef_m_s;
-  s.q_eb = fgo::q_eb_from_rpy(best->rpy_deg, best->p_imu_ecef_m);
-  return s;
+  return truth_nav_state(*best);
 }
 
 /// Where the smoothers start: the first state and the options with the prior sigmas it comes with.
@@ -158,6 +153,15 @@ std::string bias_state_summary(const fgo::TightResult& r) {
 }
 
 }  // namespace
+
+fgo::NavState truth_nav_state(const TruthPoint& p) {
+  fgo::NavState s;
+  s.t_s = p.time.seconds();
+  s.p_ecef_m = p.p_imu_ecef_m;
+  s.v_ecef_m_s = p.v_imu_ecef_m_s;
+  s.q_eb = fgo::q_eb_from_rpy(p.rpy_deg, p.p_imu_ecef_m);
+  return s;
+}
 
 namespace detail {
 

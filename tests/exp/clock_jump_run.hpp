@@ -66,12 +66,7 @@ inline TcRun run_tc(const exp::Experiment& e, const exp::LoadedRecording& rec,
   tight.clock_jumps = mode;
   TcRun r;
   const std::vector<GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, tight, &r.counts);
-  const TruthPoint& t0 = rec.truth.front();
-  fgo::NavState init;
-  init.t_s = t0.time.seconds();
-  init.p_ecef_m = t0.p_imu_ecef_m;
-  init.v_ecef_m_s = t0.v_imu_ecef_m_s;
-  init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
+  const fgo::NavState init = exp::truth_nav_state(rec.truth.front());
   const fgo::FgoOptions& opt = e.fgo.options;
   r.batch = fgo::run_batch_tight(rec.imu, epochs, init, opt, tight);
   r.fl = fgo::run_fixed_lag_tight(rec.imu, epochs, init, opt, tight);

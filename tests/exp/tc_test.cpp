@@ -125,12 +125,7 @@ TEST(TightCoupling, GarageFixedLagTcBeatsLcDeadReckoning) {
   };
   const fgo::FgoOptions& opt = e.fgo.options;
   // The runner's start: the truth at the first fix.
-  const TruthPoint& t0 = rec.truth.front();
-  fgo::NavState init;
-  init.t_s = t0.time.seconds();
-  init.p_ecef_m = t0.p_imu_ecef_m;
-  init.v_ecef_m_s = t0.v_imu_ecef_m_s;
-  init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
+  const fgo::NavState init = exp::truth_nav_state(rec.truth.front());
   const std::vector<GnssEpoch> epochs = exp::tc_epochs(ls, in, lo, e.fgo.tight);
   const auto lc_fl = fgo::run_fixed_lag(rec.imu, fixes, init, opt);
   const auto tc_fl = fgo::run_fixed_lag_tight(rec.imu, epochs, init, opt, e.fgo.tight);

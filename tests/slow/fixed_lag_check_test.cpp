@@ -35,12 +35,7 @@ TEST(FixedLagCheck, NoFalseAlarmOnTheDefaultOverSeedsAndTheGarage) {
                                                 (scenario == garage ? "_garage" : ""))
                                      .string());
     const exp::LoadedRecording rec = exp::load_recording(e);
-    const TruthPoint& t0 = rec.truth.front();
-    fgo::NavState init;
-    init.t_s = t0.time.seconds();
-    init.p_ecef_m = t0.p_imu_ecef_m;
-    init.v_ecef_m_s = t0.v_imu_ecef_m_s;
-    init.q_eb = fgo::q_eb_from_rpy(t0.rpy_deg, t0.p_imu_ecef_m);
+    const fgo::NavState init = exp::truth_nav_state(rec.truth.front());
     for (const bool pls : {false, true}) {
       LsRunOptions lo = e.ls;
       lo.selection.all_pls = false;

@@ -12,6 +12,11 @@
 
 namespace plnav::exp {
 
+/// The IMU's state at one truth point: its time (continuous GPS s), the IMU position and
+/// velocity (ECEF, m, m/s) and the body attitude from its roll/pitch/yaw (deg, local level);
+/// the start of `fgo.init: truth` and of tests that start from the truth.
+fgo::NavState truth_nav_state(const TruthPoint& p);
+
 /// True when e asks for FGO and the recording has what it needs (IMU samples).
 bool fgo_available(const Experiment& e, const LoadedRecording& rec);
 
