@@ -12,6 +12,25 @@
 
 namespace plnav::fgo::detail {
 
+/// Information (J^T J) of a chain problem as an arrowhead: its block-tridiagonal node part
+/// (D_k = H_kk, B_k = H_k,k+1), the node-to-global columns (X_k = H_k,g over at least the
+/// global columns [0, xcols_k): the columns beyond X_k's are zero) and the global block H_gg
+/// (both triangles of D_k and H_gg).
+struct BandArrow {
+  std::vector<int> start;    // first column of node k; start[n]: first global column (optional)
+  std::vector<int> pose_at;  // per node: the first of its 6 pose tangent columns in D_k
+  std::vector<Eigen::MatrixXd> D, B, X;
+  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
+  Eigen::MatrixXd Hgg;
+};
+
+/// The 6x6 pose blocks of H^-1 per node with the globals marginalised (poses) and the globals'
+/// covariance (global_cov, optional, in a's global order): the forward Schur complements and
+/// the backward recursion of band_arrow_covariances (band_covariance.cpp). Overwrites a.X.
+/// False when a Schur complement is not positive definite.
+bool arrow_covariances(BandArrow& a, std::vector<Eigen::Matrix<double, 6, 6>>& poses,
+                       Eigen::MatrixXd* global_cov = nullptr);
+
 /// Parameter blocks of a chain problem by node: every residual block of the batch touches the
 /// blocks of one node or of two consecutive nodes, so the normal equations are block
 /// tridiagonal with one block per node (15 tangent dimensions loosely coupled, + 2 clock + 1 PL
@@ -33,25 +52,6 @@ namespace plnav::fgo::detail {
 /// function or parameter tolerance is not taken), max_num_consecutive_invalid_steps. So from the
 /// same start it takes the same steps as ceres::Solve with SPARSE_NORMAL_CHOLESKY, up to the
 /// rounding of the two factorisations, and stops at the same point.
-/// Information (J^T J) of a chain problem as an arrowhead: its block-tridiagonal node part
-/// (D_k = H_kk, B_k = H_k,k+1), the node-to-global columns (X_k = H_k,g over at least the
-/// global columns [0, xcols_k): the columns beyond X_k's are zero) and the global block H_gg
-/// (both triangles of D_k and H_gg).
-struct BandArrow {
-  std::vector<int> start;    // first column of node k; start[n]: first global column (optional)
-  std::vector<int> pose_at;  // per node: the first of its 6 pose tangent columns in D_k
-  std::vector<Eigen::MatrixXd> D, B, X;
-  std::vector<int> xcols;  // per node: 1 + the last global column of X_k that a residual sets
-  Eigen::MatrixXd Hgg;
-};
-
-/// The 6x6 pose blocks of H^-1 per node with the globals marginalised (poses) and the globals'
-/// covariance (global_cov, optional, in a's global order): the forward Schur complements and
-/// the backward recursion of band_arrow_covariances (band_covariance.cpp). Overwrites a.X.
-/// False when a Schur complement is not positive definite.
-bool arrow_covariances(BandArrow& a, std::vector<Eigen::Matrix<double, 6, 6>>& poses,
-                       Eigen::MatrixXd* global_cov = nullptr);
-
 class BandLm {
  public:
   /// Collects the residual blocks `ids` of `problem`. node_of: node index of each parameter
