@@ -117,6 +117,11 @@ CmcEstimate cmc_pool(const CmcSums& s, const std::vector<CmcLength>& lengths) {
   return e;
 }
 
+/// A noise class's suffix in the run's counts: "pl" (class 0), else "band<k>".
+std::string cmc_class_name(int cls) {
+  return cls == 0 ? "pl" : "band" + std::to_string(cls);
+}
+
 }  // namespace
 
 void CodeNoiseModel::add(int key, long arc, int cls, long epoch, double cmc_m, double var_model_m2,
@@ -271,15 +276,13 @@ void RtkFilter::Impl::measure_code_noise() {
   // The factors in use now (× 100, for the run's summary and tests).
   for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls) {
     if (!code_noise_.estimate(cls).valid) continue;
-    const std::string name = cls == 0 ? "pl" : "band" + std::to_string(cls);
-    counts_["code_noise_factor_x100_" + name] =
+    counts_["code_noise_factor_x100_" + cmc_class_name(cls)] =
         std::lround(100.0 * code_noise_.factor(cls, opt_.code_noise_prior_factor));
   }
   if (opt_.phase_noise_measured)  // max(1, k²) × 100 per class once fixes were measured
     for (int cls = 0; cls < CodeNoiseModel::kClasses; ++cls)
       if (phase_dof_[cls] > 0.0)
-        counts_[(cls == 0 ? std::string("phase_noise_factor_x100_pl")
-                          : "phase_noise_factor_x100_band" + std::to_string(cls))] =
+        counts_["phase_noise_factor_x100_" + cmc_class_name(cls)] =
             std::lround(100.0 * phase_noise_factor(cls));
 }
 
