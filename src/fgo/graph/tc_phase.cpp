@@ -6,8 +6,10 @@
 #include <cmath>
 #include <numeric>
 
+#include "plnav/core/constants.hpp"
 #include "plnav/core/error.hpp"
 #include "plnav/fgo/tc_factors.hpp"
+#include "plnav/gnss/elevation_variance.hpp"
 
 namespace plnav::fgo::detail {
 
@@ -81,25 +83,11 @@ class TcpGmTieFactor final : public ceres::SizedCostFunction<1, 1, 1> {
   double rho_, w_;
 };
 
-/// m / sigma. Block: m (1).
-class TcpGmPriorFactor final : public ceres::SizedCostFunction<1, 1> {
- public:
-  explicit TcpGmPriorFactor(double sigma) : w_(1.0 / sigma) {}
-  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
-    residuals[0] = w_ * x[0][0];
-    if (jac && jac[0]) jac[0][0] = w_;
-    return true;
-  }
-
- private:
-  double w_;
-};
-
 }  // namespace
 
 MpLayout mp_layout(const PhaseArcs& arcs, const std::vector<size_t>& node_of_epoch,
                    const TightOptions& tight) {
-  constexpr double kMinElevation_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  constexpr double kMinElevation_rad = 5.0 * kDegToRad;
   MpLayout mp;
   const size_t n = arcs.arcs.size();
   mp.first_node.resize(n);
@@ -114,11 +102,9 @@ MpLayout mp_layout(const PhaseArcs& arcs, const std::vector<size_t>& node_of_epo
     mp.offset[i] = mp.size;
     mp.size += mp.nodes[i];
     double f = 1.0;
-    if (a.group.front() != 'P') {
-      const double el = std::max(kMinElevation_rad, a.elevation_sum_rad / std::max(1, a.rows));
-      const double s = std::sin(el);
-      f = std::sqrt(0.5 * (1.0 + 1.0 / (s * s)));
-    }
+    if (a.group.front() != 'P')  // (1 + 1/sin²el)/2: the shared elevation model, 1 at the zenith
+      f = std::sqrt(0.5 * elevation_variance_m2(1.0, 1.0, kMinElevation_rad,
+                                                a.elevation_sum_rad / std::max(1, a.rows)));
     mp.sigma_m[i] = tight.phase_mp_sigma_m * f;
   }
   return mp;
@@ -129,7 +115,10 @@ std::vector<AttachedFactor> make_mp_factors(const MpLayout& mp, const std::vecto
   std::vector<AttachedFactor> f;
   for (size_t i = 0; i < mp.nodes.size(); ++i) {
     const int at = kMpBlock + static_cast<int>(mp.offset[i]);
-    f.push_back({std::make_unique<TcpGmPriorFactor>(mp.sigma_m[i]), nullptr, {{0, at}}});
+    f.push_back({std::make_unique<VectorPriorFactor<1>>(Eigen::Matrix<double, 1, 1>::Zero(),
+                                                        Eigen::Matrix<double, 1, 1>(mp.sigma_m[i])),
+                 nullptr,
+                 {{0, at}}});
     for (size_t j = 0; j + 1 < mp.nodes[i]; ++j) {
       const size_t k = mp.first_node[i] + j;
       const double dt = t_s[k + 1] - t_s[k];
