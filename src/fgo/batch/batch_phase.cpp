@@ -188,9 +188,12 @@ std::vector<bool> bp_fix_stretches(ceres::Problem& problem, const BatchChain& c,
       if (!fixed[size_t(k)]) rows.push_back(k);
     Eigen::VectorXd a_c;
     Eigen::MatrixXd Q_c;
-    bp_conditional(a_dd, Q_dd, fixed_rows, fixed_z, rows, a_c, Q_c);
     auto t0 = std::chrono::steady_clock::now();
-    const DdIntegerFix fix = resolve_dd_integers(a_c, Q_c, tight, tight.ar_min_success_rate);
+    DdIntegerFix fix;
+    if (dd_conditional(a_dd, Q_dd, fixed_rows, fixed_z, rows, a_c, Q_c))
+      fix = resolve_dd_integers(a_c, Q_c, tight, tight.ar_min_success_rate);
+    else
+      fix.reason = "covariance_failed";
     times.lambda_s += bp_since(t0);
     if (!std::isfinite(ar.ratio) || (fix.accepted && fix.ratio < ar.ratio)) ar.ratio = fix.ratio;
     if (!fix.accepted) {

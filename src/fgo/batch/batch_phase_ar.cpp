@@ -1,10 +1,8 @@
 // The integer resolution of the carrier-phase batch (batch_phase_ar.hpp; docs/fgo.md "Carrier
-// phase"): stretches, conditional float DDs.
+// phase"): the stretches.
 #include "batch_phase_ar.hpp"
 
 #include <algorithm>
-
-#include <Eigen/Dense>
 
 namespace plnav::fgo::detail {
 
@@ -38,33 +36,6 @@ std::vector<BpStretch> bp_stretches(const std::vector<GnssEpoch>& epochs, const 
   for (BpStretch& s : all)
     if (!s.dd_rows.empty()) out.push_back(std::move(s));
   return out;
-}
-
-void bp_conditional(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
-                    const std::vector<int>& fixed, const std::vector<double>& z_fixed,
-                    const std::vector<int>& rows, Eigen::VectorXd& a_c, Eigen::MatrixXd& Q_c) {
-  const long nr = static_cast<long>(rows.size()), nf = static_cast<long>(fixed.size());
-  a_c.resize(nr);
-  Q_c.resize(nr, nr);
-  for (long i = 0; i < nr; ++i) {
-    a_c[i] = a[rows[size_t(i)]];
-    for (long j = 0; j < nr; ++j)
-      Q_c(i, j) = Q(rows[size_t(i)], rows[size_t(j)]);
-  }
-  if (nf == 0) return;
-  Eigen::MatrixXd Q_ff(nf, nf), Q_rf(nr, nf);
-  Eigen::VectorXd d(nf);
-  for (long i = 0; i < nf; ++i) {
-    d[i] = a[fixed[size_t(i)]] - z_fixed[size_t(i)];
-    for (long j = 0; j < nf; ++j)
-      Q_ff(i, j) = Q(fixed[size_t(i)], fixed[size_t(j)]);
-  }
-  for (long i = 0; i < nr; ++i)
-    for (long j = 0; j < nf; ++j)
-      Q_rf(i, j) = Q(rows[size_t(i)], fixed[size_t(j)]);
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(Q_ff);
-  a_c -= Q_rf * ldlt.solve(d);
-  Q_c -= Q_rf * ldlt.solve(Q_rf.transpose());
 }
 
 }  // namespace plnav::fgo::detail

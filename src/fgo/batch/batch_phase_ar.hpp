@@ -1,7 +1,7 @@
 #pragma once
 // Internal: the integer resolution of the carrier-phase batch (batch_phase.cpp; docs/fgo.md
-// "Carrier phase"): the stretches of a run between its blocked epochs and the float DDs of a
-// stretch conditioned on the DDs already fixed (the integer search: ../graph/phase_ar.hpp).
+// "Carrier phase"): the stretches of a run between its blocked epochs (the conditional float
+// DDs and the integer search: ../graph/phase_ar.hpp).
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,11 +26,5 @@ struct BpStretch {
 /// blocked epochs belongs to no stretch (float).
 std::vector<BpStretch> bp_stretches(const std::vector<GnssEpoch>& epochs, const PhaseArcs& arcs,
                                     const DdBasis& basis, bool per_stretch);
-
-/// The float DDs `rows` of (a, Q) conditioned on the DDs `fixed` being the integers z_fixed:
-/// a_c = a_r − Q_rf Q_ff⁻¹ (a_f − z_f), Q_c = Q_rr − Q_rf Q_ff⁻¹ Q_fr (cycles, cycles²).
-void bp_conditional(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
-                    const std::vector<int>& fixed, const std::vector<double>& z_fixed,
-                    const std::vector<int>& rows, Eigen::VectorXd& a_c, Eigen::MatrixXd& Q_c);
 
 }  // namespace plnav::fgo::detail

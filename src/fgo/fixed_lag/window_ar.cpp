@@ -11,8 +11,6 @@
 #include <numeric>
 #include <tuple>
 
-#include <Eigen/Cholesky>
-
 #include "../graph/phase_ar.hpp"
 #include "plnav/fgo/tc_factors.hpp"
 #include "window_phase.hpp"
@@ -38,8 +36,8 @@ constexpr double kWarChi2Ratio = 2.0, kWarChi2Slack = 0.5;
 constexpr int kWarConfirmUpdates = 5;
 
 /// The integer search on the free DDs (rows of a, Q) conditioned on the known ones held at
-/// known_z: a_f − Q_fk Q_kk⁻¹ (a_k − z_k) with Q_ff − Q_fk Q_kk⁻¹ Q_kf, the float of a solve
-/// with the known ones held. With at least t.fixed_min_dd known (a fixed position) partial
+/// known_z (dd_conditional, ../graph/phase_ar.hpp: the float of a solve with the known ones
+/// held). With at least t.fixed_min_dd known (a fixed position) partial
 /// fixing may go down to one DD: a wrong integer of the new DD would then show against the
 /// fixed ones in the validation instead of moving the whole solution. The result's rows index
 /// a.
@@ -52,33 +50,14 @@ DdIntegerFix war_search_free(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
     fix.reason = "all_held";
     return fix;
   }
-  Eigen::VectorXd af(nf);
-  Eigen::MatrixXd Qff(nf, nf), Qfk(nf, nk);
-  for (long i = 0; i < nf; ++i) {
-    af[i] = a[free_rows[size_t(i)]];
-    for (long j = 0; j < nf; ++j)
-      Qff(i, j) = Q(free_rows[size_t(i)], free_rows[size_t(j)]);
-    for (long j = 0; j < nk; ++j)
-      Qfk(i, j) = Q(free_rows[size_t(i)], known_rows[size_t(j)]);
+  Eigen::VectorXd af;
+  Eigen::MatrixXd Qff;
+  if (!dd_conditional(a, Q, known_rows, known_z, free_rows, af, Qff)) {
+    fix.reason = "covariance_failed";
+    return fix;
   }
   TightOptions opt = t;
-  if (nk > 0) {
-    Eigen::VectorXd dk(nk);
-    Eigen::MatrixXd Qkk(nk, nk);
-    for (long i = 0; i < nk; ++i) {
-      dk[i] = a[known_rows[size_t(i)]] - known_z[size_t(i)];
-      for (long j = 0; j < nk; ++j)
-        Qkk(i, j) = Q(known_rows[size_t(i)], known_rows[size_t(j)]);
-    }
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Qkk + Qkk.transpose()));
-    if (ldlt.info() != Eigen::Success) {
-      fix.reason = "covariance_failed";
-      return fix;
-    }
-    af -= Qfk * ldlt.solve(dk);
-    Qff -= Qfk * ldlt.solve(Qfk.transpose());
-    if (nk >= t.fixed_min_dd) opt.ar_min_ambiguities = 1;
-  }
+  if (nk >= t.fixed_min_dd) opt.ar_min_ambiguities = 1;
   fix = resolve_dd_integers(af, Qff, opt, t.ar_min_success_rate);
   for (int& r : fix.rows)
     r = free_rows[size_t(r)];

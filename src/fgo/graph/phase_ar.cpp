@@ -67,4 +67,33 @@ DdIntegerFix resolve_dd_integers(const Eigen::VectorXd& a, const Eigen::MatrixXd
   return out;
 }
 
+bool dd_conditional(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
+                    const std::vector<int>& known, const std::vector<double>& z_known,
+                    const std::vector<int>& rows, Eigen::VectorXd& a_c, Eigen::MatrixXd& Q_c) {
+  const long nr = static_cast<long>(rows.size()), nk = static_cast<long>(known.size());
+  a_c.resize(nr);
+  Q_c.resize(nr, nr);
+  for (long i = 0; i < nr; ++i) {
+    a_c[i] = a[rows[size_t(i)]];
+    for (long j = 0; j < nr; ++j)
+      Q_c(i, j) = Q(rows[size_t(i)], rows[size_t(j)]);
+  }
+  if (nk == 0) return true;
+  Eigen::MatrixXd Q_kk(nk, nk), Q_rk(nr, nk);
+  Eigen::VectorXd d(nk);
+  for (long i = 0; i < nk; ++i) {
+    d[i] = a[known[size_t(i)]] - z_known[size_t(i)];
+    for (long j = 0; j < nk; ++j)
+      Q_kk(i, j) = Q(known[size_t(i)], known[size_t(j)]);
+  }
+  for (long i = 0; i < nr; ++i)
+    for (long j = 0; j < nk; ++j)
+      Q_rk(i, j) = Q(rows[size_t(i)], known[size_t(j)]);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (Q_kk + Q_kk.transpose()));
+  if (ldlt.info() != Eigen::Success) return false;
+  a_c -= Q_rk * ldlt.solve(d);
+  Q_c -= Q_rk * ldlt.solve(Q_rk.transpose());
+  return true;
+}
+
 }  // namespace plnav::fgo::detail

@@ -40,4 +40,13 @@ double dd_bootstrap_success_rate(const Eigen::MatrixXd& Q);
 DdIntegerFix resolve_dd_integers(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
                                  const TightOptions& t, double min_success_rate = 0.0);
 
+/// The float DDs `rows` of (a, Q) conditioned on the DDs `known` being the integers z_known:
+/// a_c = a_r − Q_rk Q_kk⁻¹ (a_k − z_k), Q_c = Q_rr − Q_rk Q_kk⁻¹ Q_kr (cycles, cycles²; Q_kk
+/// symmetrised first), the float of a solve with the known DDs held. Both smoothers' search
+/// after a partial fix (the batch's later stretches, the fixed lag's held DDs). False when Q_kk
+/// is not factorisable (a_c, Q_c then undefined).
+bool dd_conditional(const Eigen::VectorXd& a, const Eigen::MatrixXd& Q,
+                    const std::vector<int>& known, const std::vector<double>& z_known,
+                    const std::vector<int>& rows, Eigen::VectorXd& a_c, Eigen::MatrixXd& Q_c);
+
 }  // namespace plnav::fgo::detail
